@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(creepdem VERSION 0.1.0 LANGUAGES CXX)
+
+# creepdem: 2D bonded-particle DEM with rate-process-theory friction for rock creep.
+# Dependency direction (one way): rpt (none) <- dem (Eigen, OpenMP) <- io (HDF5) <- study/apps;
+# models (SUNDIALS, Ceres) and calibrate (NLopt, Ceres, MPI) call their libraries through
+# adapter files of their own.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CREEPDEM_WERROR "Treat warnings as errors" OFF)
+option(CREEPDEM_WITH_MPI "Build the MPI evaluation farm" ON)
+option(CREEPDEM_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+
+include(cmake/creepdem_helpers.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(GTest 1.12 REQUIRED)
+find_package(benchmark REQUIRED)
+if(CREEPDEM_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+
+# Version string carried into every result file's provenance.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE CREEPDEM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT CREEPDEM_GIT_DESCRIBE)
+  set(CREEPDEM_GIT_DESCRIBE "unknown")
+endif()
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/creepdem/version.hpp @ONLY)
+add_library(creepdem_version INTERFACE)
+target_include_directories(creepdem_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+add_library(creepdem::version ALIAS creepdem_version)
+
+include(CTest)
+enable_testing()
+
+add_subdirectory(rpt)
+add_subdirectory(dem)
+add_subdirectory(io)
+add_subdirectory(models)
+add_subdirectory(calibrate)
+add_subdirectory(apps)
+add_subdirectory(bench)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# calibrate: see README.md (to be filled by its issue)

@@ -1,0 +1,1 @@
+# models: see README.md (to be filled by its issue)

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Install creepdem's Debian dependencies (idempotent) and build it in Release.
+# Usage: scripts/setup.sh [--no-build]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+pkgs=(build-essential cmake pkg-config
+      libeigen3-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libsundials-dev
+      libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
+      libcli11-dev libfmt-dev libspdlog-dev libopenmpi-dev openmpi-bin gnuplot-nox)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+[ "${1:-}" = "--no-build" ] && exit 0
+cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$here/build" -j "$(nproc)"
