@@ -1,0 +1,20 @@
+#include "models/model_registry.hpp"
+
+#include "models/burgers.hpp"
+#include "models/damage_burgers.hpp"
+#include "models/errors.hpp"
+
+namespace creepdem::models {
+
+std::vector<std::string> model_names() { return {"burgers", "norton_burgers", "damage_burgers"}; }
+
+std::unique_ptr<CreepModel> make_model(const std::string& name) {
+  if (name == "burgers") return std::make_unique<BurgersModel>(MaxwellDashpot::linear);
+  if (name == "norton_burgers") return std::make_unique<BurgersModel>(MaxwellDashpot::norton);
+  if (name == "damage_burgers") return std::make_unique<DamageBurgersModel>();
+  std::string known;
+  for (const auto& n : model_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown model '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace creepdem::models

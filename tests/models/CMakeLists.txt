@@ -1,0 +1,6 @@
+# Tests of models/: closed-form verification of the CVODE path, fitting recovery, lab-data
+# ingestion and segmentation on the real Z3 Leine salt test, CLI end-to-end runs.
+creepdem_add_test(NAME models_simulate_test
+  SOURCES simulate_test.cpp
+  LIBS creepdem::models
+  LABELS verification)
