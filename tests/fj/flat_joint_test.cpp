@@ -151,6 +151,22 @@ TEST(FlatJoint, ShearIncrementAppliedOnceInTheBreakingStep) {
   FAIL() << "no shear break";
 }
 
+// A tension break releases the bond's shear force (physics.md 2.5); if part of the element
+// is still closed (bending), shear then rebuilds incrementally from zero under friction.
+TEST(FlatJoint, TensionBreakReleasesTheBondShearForce) {
+  FlatJointState s = bonded_joint(1);
+  const double g = 2.0 * s.tensile_strength / s.kn;  // centroid twice past the tensile limit
+  const double theta = 4.0 * g / s.half_length;      // ... but closed for x > R_fj/4
+  const double ds = 1e-8;
+  const FlatJointResult r = update_flat_joint(s, kMu, at(g, ds, theta));
+  ASSERT_EQ(r.tension_breaks, 0b1);
+  ASSERT_GT(r.normal_force, 0.0) << "the closed quarter still carries compression";
+  EXPECT_EQ(r.shear_force, 0.0);
+  const FlatJointResult next = update_flat_joint(s, kMu, at(g, ds, 0.0));
+  const double kse = s.ks * element_area(s);
+  EXPECT_DOUBLE_EQ(next.shear_force, std::max(-kse * ds, -kMu.mu * next.normal_force));
+}
+
 // Bonded bending stiffness dM/dtheta = -kn t (2 R_fj)^3 / 12 for any Nr (section 2.3: the
 // element's own kn I_e theta term makes the sum exact).
 TEST(FlatJoint, BondedBendingStiffnessMatchesClosedFormForAnyNr) {
