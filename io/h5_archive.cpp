@@ -1,0 +1,213 @@
+#include "io/h5_archive.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
+#include "io/h5_path.hpp"
+
+namespace creepdem::io {
+
+namespace {
+
+void check_text(const std::string& what, const std::string& key, const std::string& value,
+                std::vector<std::string>& errors) {
+  if (value.find('\0') != std::string::npos) {
+    errors.push_back(what + " '" + key + "' contains a NUL byte (not storable as HDF5 string)");
+  }
+}
+
+std::string join_messages(const std::string& head, const std::vector<std::string>& errors) {
+  std::string m = head;
+  for (std::size_t i = 0; i < errors.size(); ++i) m += (i ? "; " : "") + errors[i];
+  return m;
+}
+
+void write_into(h5::File& f, const std::string& group, const dem::Archive& a) {
+  h5::Group root = f.root();
+  h5::Group g = group == "/" ? std::move(root) : root.create_group(group.substr(1));
+  const auto tag_units = [&](h5::Dataset& d, const std::string& key) {
+    if (auto it = a.units.find(key); it != a.units.end()) d.write_text_attribute("units", it->second);
+  };
+  for (const auto& [key, v] : a.reals) {
+    h5::Dataset d = g.write_reals(key, v);
+    tag_units(d, key);
+  }
+  for (const auto& [key, v] : a.ints) {
+    h5::Dataset d = g.write_ints(key, v);
+    tag_units(d, key);
+  }
+  for (const auto& [key, v] : a.texts) {
+    h5::Dataset d = g.write_text(key, v);
+    tag_units(d, key);
+  }
+}
+
+[[noreturn]] void throw_os(const std::string& file, const std::string& operation, int err) {
+  throw H5Error(file, "", operation, std::strerror(err));
+}
+
+// Pushes the closed temporary to stable storage before it replaces the target, so a crash
+// right after the rename cannot expose a file whose blocks never reached the disk.
+void sync_file(const std::string& target, const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw_os(target, "open temporary '" + path + "' for fsync", errno);
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw_os(target, "fsync temporary '" + path + "'", err);
+}
+
+// Makes the rename itself durable. Best effort: some file systems refuse fsync on a directory
+// and the rename is already atomic for every process that can observe it.
+void sync_parent_dir(const std::string& file) {
+  std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  if (dir.empty()) dir = ".";
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+std::vector<std::string> validate_archive(const dem::Archive& a) {
+  std::vector<std::string> errors;
+  std::set<std::string> keys;
+  const auto add_key = [&](const std::string& key, const char* kind) {
+    if (auto why = detail::path_problem(key)) {
+      errors.push_back(std::string(kind) + " key '" + key + "': " + *why);
+    }
+    if (!keys.insert(key).second) {
+      errors.push_back("key '" + key + "' is used by more than one of reals/ints/texts");
+    }
+  };
+  for (const auto& kv : a.reals) add_key(kv.first, "real");
+  for (const auto& kv : a.ints) add_key(kv.first, "integer");
+  for (const auto& [key, value] : a.texts) {
+    add_key(key, "text");
+    check_text("text", key, value, errors);
+  }
+  // A key that is a parent path of another would have to be a dataset and a group at once;
+  // in sorted order its descendants directly follow "key/".
+  for (const auto& key : keys) {
+    auto it = keys.lower_bound(key + "/");
+    if (it != keys.end() && it->compare(0, key.size() + 1, key + "/") == 0) {
+      errors.push_back("key '" + key + "' is also the parent of key '" + *it + "'");
+    }
+  }
+  for (const auto& [key, unit] : a.units) {
+    if (!keys.count(key)) errors.push_back("units given for key '" + key + "' which holds no value");
+    check_text("unit of", key, unit, errors);
+  }
+  return errors;
+}
+
+void write_archive(const std::string& file, const dem::Archive& a, const std::string& root_group) {
+  write_archives(file, {{root_group, &a}});
+}
+
+void write_archives(const std::string& file,
+                    const std::vector<std::pair<std::string, const dem::Archive*>>& groups) {
+  std::vector<std::string> errors;
+  std::vector<std::string> names;
+  for (const auto& [group, archive] : groups) {
+    if (auto why = detail::group_problem(group)) {
+      errors.push_back("group '" + group + "': " + *why);
+      continue;
+    }
+    const std::string name = detail::normalize_group(group);
+    if (archive == nullptr) {
+      errors.push_back("group '" + name + "': archive pointer is null");
+      continue;
+    }
+    for (const auto& e : validate_archive(*archive)) errors.push_back("group '" + name + "': " + e);
+    for (const auto& other : names) {
+      if (detail::contains(other, name) || detail::contains(name, other)) {
+        errors.push_back("groups '" + other + "' and '" + name + "' overlap");
+      }
+    }
+    names.push_back(name);
+  }
+  if (!errors.empty()) {
+    throw std::invalid_argument(join_messages("write_archives('" + file + "'): ", errors));
+  }
+
+  const std::string tmp = file + ".tmp-" + std::to_string(::getpid());
+  bool created = false;
+  try {
+    h5::File f = h5::File::create(tmp, /*strict_close=*/true);
+    created = true;
+    for (std::size_t i = 0; i < groups.size(); ++i) write_into(f, names[i], *groups[i].second);
+    f.close();
+    sync_file(file, tmp);
+    std::error_code ec;
+    std::filesystem::rename(tmp, file, ec);
+    if (ec) throw_os(file, "rename temporary '" + tmp + "' over target", ec.value());
+    created = false;
+    sync_parent_dir(file);
+  } catch (const H5Error& e) {
+    std::error_code ignored;
+    if (created) std::filesystem::remove(tmp, ignored);
+    // Report the target the caller named; the temporary appears in the detail.
+    if (e.file() == file) throw;
+    throw H5Error(file, e.object(), e.operation(),
+                  e.detail() + " (writing via temporary '" + tmp + "')");
+  } catch (...) {
+    std::error_code ignored;
+    if (created) std::filesystem::remove(tmp, ignored);
+    throw;
+  }
+}
+
+namespace {
+
+void read_tree(const h5::Group& g, const std::string& prefix, dem::Archive& a) {
+  for (const auto& [name, member] : g.members()) {
+    const std::string key = prefix.empty() ? name : prefix + "/" + name;
+    if (member == h5::Group::Member::group) {
+      read_tree(g.open_group(name), key, a);
+      continue;
+    }
+    if (member != h5::Group::Member::dataset) continue;
+    const h5::Dataset d = g.open_dataset(name);
+    switch (d.type()) {
+      case h5::Dataset::Type::real: a.reals[key] = d.read_reals(); break;
+      case h5::Dataset::Type::integer: a.ints[key] = d.read_ints(); break;
+      case h5::Dataset::Type::text: a.texts[key] = d.read_text(); break;
+      case h5::Dataset::Type::other:
+        throw H5Error(d.file_path(), d.path(), "read archive",
+                      "datatype is neither float, integer nor string");
+    }
+    if (d.has_attribute("units")) a.units[key] = d.read_text_attribute("units");
+  }
+}
+
+}  // namespace
+
+dem::Archive read_archive(const std::string& file, const std::string& root_group) {
+  if (auto why = detail::group_problem(root_group)) {
+    throw std::invalid_argument("read_archive('" + file + "'): group '" + root_group + "': " +
+                                *why);
+  }
+  const std::string name = detail::normalize_group(root_group);
+  try {
+    const h5::File f = h5::File::open_read(file);
+    const h5::Group root = f.root();
+    dem::Archive a;
+    read_tree(root.open_group(name.substr(1)), "", a);
+    return a;
+  } catch (const H5Error& e) {
+    if (!e.object().empty()) throw;
+    // File-level failures (missing, not HDF5) still say which group was wanted.
+    throw H5Error(e.file(), name, e.operation(), e.detail());
+  }
+}
+
+}  // namespace creepdem::io
