@@ -11,10 +11,15 @@ add_library(creepdem_models STATIC
   model_registry.cpp
   simulate.cpp
   sundials/cvode_integrator.cpp
+  lab/units.cpp
+  lab/csv_reader.cpp
+  lab/schedule.cpp
+  lab/segmentation.cpp
+  lab/toml_input.cpp
 )
 target_include_directories(creepdem_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_models
   PUBLIC creepdem_version
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  PRIVATE tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 creepdem_set_warnings(creepdem_models)
 add_library(creepdem::models ALIAS creepdem_models)

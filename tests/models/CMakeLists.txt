@@ -4,3 +4,8 @@ creepdem_add_test(NAME models_simulate_test
   SOURCES simulate_test.cpp
   LIBS creepdem::models
   LABELS verification)
+creepdem_add_test(NAME models_lab_test
+  SOURCES lab_test.cpp
+  LIBS creepdem::models
+  LABELS verification)
+target_compile_definitions(models_lab_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
