@@ -59,6 +59,8 @@ herr_t collect_error(unsigned /*n*/, const H5E_error2_t* e, void* out) noexcept 
     std::string line = e->func_name ? e->func_name : "?";
     line += ": ";
     line += e->desc ? e->desc : "";
+    // Some HDF5 descriptions embed ctime() output with its newline; keep messages one line.
+    std::replace(line.begin(), line.end(), '\n', ' ');
     lines.push_back(std::move(line));
     return 0;
   } catch (...) {
@@ -174,7 +176,7 @@ Handle& Handle::operator=(Handle&& other) noexcept {
   if (this != &other) {
     try {
       close();
-    } catch (const H5Error&) {
+    } catch (...) {
       // A failing close of the replaced id cannot be reported from a move; the id is dropped.
     }
     id_ = std::exchange(other.id_, -1);
