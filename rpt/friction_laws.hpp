@@ -37,6 +37,11 @@ struct AllFrictionLaws<std::variant<L...>> {
 }  // namespace detail
 static_assert(detail::AllFrictionLaws<FrictionLaw>::value);
 
+// The recommended RPT law for creep stages: stable up to the spring's own timestep limit at
+// creep speeds, where the velocity form needs dt orders of magnitude smaller (docs/rpt.md,
+// "Default").
+using DefaultRptFriction = RptCreepSlipFriction;
+
 // The kName of the held law; inverse of make_friction_law.
 [[nodiscard]] std::string to_string(const FrictionLaw& law);
 // Every accepted law name, in FrictionLaw order.

@@ -162,6 +162,28 @@ TEST(RptCreepSlip, CoulombCapAfterRelaxation) {
   EXPECT_TRUE(loose.slipping);
 }
 
+// The most a contact can carry after one step, whatever the trial force: z_new = atanh(e^-kappa)
+// as z -> inf, i.e. mu_dt = 2 atanh(exp(-kappa)) / beta = ln coth(kappa/2) / beta
+//                         ~ ln(Fn / (beta ks alpha0 S dt)) / beta.
+TEST(RptCreepSlip, OneStepStrengthCeiling) {
+  const double fn = 1e3, ks = 1e9, dt = 1e-7;
+  for (double scale : {1.0, 1e10}) {
+    const auto law = make(EyringForm::kSinh, scale, 1e3);
+    const double beta = law.law().beta();
+    const double kappa = 2.0 * law.law().alpha() * ks * beta / fn * dt;
+    // atanh(y) = (ln(1+y) - ln(1-y))/2 with 1 - e^-kappa from expm1 (kappa ~ 1e-14 here).
+    const double mu_dt = (std::log1p(std::exp(-kappa)) - std::log(-std::expm1(-kappa))) / beta;
+    const double got = law.update(1e9, fn, 0.0, ks, dt).shear_force / fn;
+    EXPECT_NEAR(got / mu_dt, 1.0, 1e-12) << "S=" << scale;
+    EXPECT_NEAR(got, std::log(fn / (beta * ks * law.law().alpha() * dt)) / beta, 1e-6);
+  }
+  // 0.87 in real time, 0.25 at S = 1e10 (docs/rpt.md).
+  EXPECT_NEAR(make(EyringForm::kSinh, 1.0, 1e3).update(1e9, fn, 0.0, ks, dt).shear_force / fn,
+              0.869, 1e-3);
+  EXPECT_NEAR(make(EyringForm::kSinh, 1e10, 1e3).update(1e9, fn, 0.0, ks, dt).shear_force / fn,
+              0.248, 1e-3);
+}
+
 TEST(RptCreepSlip, ValidateNamesKeys) {
   RptCreepParams p;
   p.mu_max = -1.0;

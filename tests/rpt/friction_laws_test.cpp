@@ -25,6 +25,10 @@ TEST(RptFrictionLaws, FactoryAndToStringRoundTrip) {
   EXPECT_TRUE(std::holds_alternative<ConstantFriction>(make_friction_law("constant")));
 }
 
+TEST(RptFrictionLaws, DefaultRptLawIsCreepSlip) {
+  EXPECT_STREQ(DefaultRptFriction::kName, "rpt_creep");
+}
+
 TEST(RptFrictionLaws, UnknownNameThrowsWithNameAndChoices) {
   try {
     (void)make_friction_law("rpt");
