@@ -14,7 +14,6 @@
 // Stability: while sliding the law acts as a dashpot c = dFs/dv = Fn / (beta sqrt(v^2 +
 // 4 alpha0^2 S^2)) on the contact's mass m; an explicit step is stable only for dt < 2 m / c,
 // which at creep speeds is far below DEM timesteps (docs/rpt.md, "Stability").
-#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
