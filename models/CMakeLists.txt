@@ -16,10 +16,12 @@ add_library(creepdem_models STATIC
   lab/schedule.cpp
   lab/segmentation.cpp
   lab/toml_input.cpp
+  fit/goodness.cpp
+  fit/ceres_fit.cpp
 )
 target_include_directories(creepdem_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_models
   PUBLIC creepdem_version
-  PRIVATE tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  PRIVATE Ceres::ceres tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 creepdem_set_warnings(creepdem_models)
 add_library(creepdem::models ALIAS creepdem_models)

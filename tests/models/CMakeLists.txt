@@ -9,3 +9,7 @@ creepdem_add_test(NAME models_lab_test
   LIBS creepdem::models
   LABELS verification)
 target_compile_definitions(models_lab_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+creepdem_add_test(NAME models_fit_test
+  SOURCES fit_test.cpp
+  LIBS creepdem::models
+  LABELS verification)

@@ -1,0 +1,362 @@
+// The only file that talks to Ceres 2.1: parameter fits and their covariance.
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "models/burgers.hpp"
+#include "models/burgers_closed_form.hpp"
+#include "models/errors.hpp"
+#include "models/fit/fit.hpp"
+
+namespace creepdem::models {
+
+const char* to_string(RobustLoss l) {
+  switch (l) {
+    case RobustLoss::none: return "none";
+    case RobustLoss::huber: return "huber";
+    case RobustLoss::cauchy: return "cauchy";
+  }
+  return "?";
+}
+
+RobustLoss parse_robust_loss(const std::string& s) {
+  if (s == "none") return RobustLoss::none;
+  if (s == "huber") return RobustLoss::huber;
+  if (s == "cauchy") return RobustLoss::cauchy;
+  throw InputError("unknown robust loss '" + s + "' (known: none, huber, cauchy)");
+}
+
+std::vector<std::string> FitOptions::validate() const {
+  std::vector<std::string> e;
+  if (!(loss_scale >= 0.0) || !std::isfinite(loss_scale))
+    e.push_back("fit.loss_scale = " + std::to_string(loss_scale) + " must be >= 0 (0 = auto)");
+  if (max_iterations <= 0) e.push_back("fit.max_iterations must be > 0");
+  if (!(function_tolerance > 0.0)) e.push_back("fit.function_tolerance must be > 0");
+  if (!(parameter_tolerance > 0.0)) e.push_back("fit.parameter_tolerance must be > 0");
+  if (!(gradient_tolerance > 0.0)) e.push_back("fit.gradient_tolerance must be > 0");
+  return e;
+}
+
+double robust_noise(std::span<const double> y) {
+  if (y.size() < 3) return 0.0;
+  std::vector<double> d(y.size() - 1);
+  for (std::size_t i = 0; i + 1 < y.size(); ++i) d[i] = y[i + 1] - y[i];
+  auto med = [](std::vector<double> v) {
+    const auto m = v.begin() + static_cast<long>(v.size() / 2);
+    std::nth_element(v.begin(), m, v.end());
+    return *m;
+  };
+  const double md = med(d);
+  for (auto& x : d) x = std::abs(x - md);
+  return 1.4826 * med(d) / std::sqrt(2.0);
+}
+
+namespace {
+
+void require(const std::vector<std::string>& errors, const char* what) {
+  if (errors.empty()) return;
+  std::string m = std::string("invalid ") + what + ":";
+  for (const auto& e : errors) m += "\n  " + e;
+  throw InputError(m);
+}
+
+double data_scale(std::span<const double> strain) {
+  double s = 0.0;
+  for (double v : strain) s = std::max(s, std::abs(v));
+  return s > 0.0 ? s : 1.0;
+}
+
+// Scaled residual scale at which the robust loss bends.
+double loss_scale(const FitOptions& o, std::span<const double> strain, double scale) {
+  const double a = o.loss_scale > 0.0 ? o.loss_scale : 1.345 * robust_noise(strain);
+  return std::max(a, 1e-12 * scale) / scale;
+}
+
+std::unique_ptr<ceres::LossFunction> make_loss(const FitOptions& o, double a) {
+  switch (o.loss) {
+    case RobustLoss::none: return nullptr;
+    case RobustLoss::huber: return std::make_unique<ceres::HuberLoss>(a);
+    case RobustLoss::cauchy: return std::make_unique<ceres::CauchyLoss>(a);
+  }
+  return nullptr;
+}
+
+struct Space {
+  std::vector<ParameterSpec> specs;
+  std::vector<int> fixed_idx;
+  [[nodiscard]] double to_u(std::size_t i, double p) const {
+    return specs[i].log_scale ? std::log(p) : p;
+  }
+  [[nodiscard]] double to_p(std::size_t i, double u) const {
+    return specs[i].log_scale ? std::exp(u) : u;
+  }
+};
+
+Space make_space(std::vector<ParameterSpec> specs, const std::vector<double>& start,
+                 const FitOptions& o, const std::string& model) {
+  Space s{std::move(specs), {}};
+  if (start.size() != s.specs.size())
+    throw InputError(model + ": start vector has " + std::to_string(start.size()) +
+                     " values, expected " + std::to_string(s.specs.size()));
+  std::vector<std::string> errors;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const auto& sp = s.specs[i];
+    if (!std::isfinite(start[i]) || start[i] < sp.lower || start[i] > sp.upper) {
+      std::ostringstream m;
+      m << model << "." << sp.name << " start = " << start[i] << " outside [" << sp.lower << ", "
+        << sp.upper << "]";
+      errors.push_back(m.str());
+    }
+  }
+  require(errors, "fit start values");
+  for (const auto& f : o.fixed) {
+    const auto it = std::find_if(s.specs.begin(), s.specs.end(),
+                                 [&f](const ParameterSpec& p) { return p.name == f; });
+    if (it == s.specs.end()) throw InputError(model + ": cannot fix unknown parameter '" + f + "'");
+    s.fixed_idx.push_back(static_cast<int>(it - s.specs.begin()));
+  }
+  std::sort(s.fixed_idx.begin(), s.fixed_idx.end());
+  s.fixed_idx.erase(std::unique(s.fixed_idx.begin(), s.fixed_idx.end()), s.fixed_idx.end());
+  return s;
+}
+
+// Bounds, fixed subset, solve, covariance; fills everything but the model-specific fields.
+FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& space,
+                const FitOptions& o, double scale, std::size_t n_points) {
+  const auto t0 = std::chrono::steady_clock::now();
+  double* block = u.data();
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const int k = static_cast<int>(i);
+    problem.SetParameterLowerBound(block, k, space.to_u(i, space.specs[i].lower));
+    problem.SetParameterUpperBound(block, k, space.to_u(i, space.specs[i].upper));
+  }
+  const std::size_t n_free = u.size() - space.fixed_idx.size();
+  if (!space.fixed_idx.empty()) {
+    if (n_free == 0) problem.SetParameterBlockConstant(block);
+    else problem.SetManifold(block, new ceres::SubsetManifold(static_cast<int>(u.size()),
+                                                             space.fixed_idx));
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.gradient_tolerance = o.gradient_tolerance;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+
+  FitResult r;
+  r.num_residuals = n_points;
+  r.iterations = static_cast<int>(summary.iterations.size());
+  r.converged = summary.termination_type == ceres::CONVERGENCE;
+  r.message = summary.BriefReport();
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    r.names.push_back(space.specs[i].name);
+    r.units.push_back(space.specs[i].unit);
+    r.values.push_back(space.to_p(i, u[i]));
+    r.fixed.push_back(std::find(space.fixed_idx.begin(), space.fixed_idx.end(),
+                                static_cast<int>(i)) != space.fixed_idx.end());
+  }
+  // Residual variance from the plain (non-robust) residuals of the final evaluation.
+  double ss = 0.0;
+  {
+    double cost = 0.0;
+    std::vector<double> res;
+    ceres::Problem::EvaluateOptions eo;
+    eo.apply_loss_function = false;
+    problem.Evaluate(eo, &cost, &res, nullptr, nullptr);
+    for (double v : res) ss += v * v;
+  }
+  r.rmse = std::sqrt(ss / static_cast<double>(std::max<std::size_t>(n_points, 1))) * scale;
+  r.std_errors.assign(u.size(), std::numeric_limits<double>::quiet_NaN());
+  if (n_free > 0 && n_points > n_free) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.num_threads = 1;
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double*, const double*>> blocks{{block, block}};
+    if (cov.Compute(blocks, &problem)) {
+      std::vector<double> c(u.size() * u.size());
+      if (cov.GetCovarianceBlock(block, block, c.data())) {
+        r.covariance_ok = true;
+        const double s2 = ss / static_cast<double>(n_points - n_free);
+        for (std::size_t i = 0; i < u.size(); ++i) {
+          if (r.fixed[i]) {
+            r.std_errors[i] = 0.0;
+            continue;
+          }
+          const double su = std::sqrt(std::max(0.0, c[i * u.size() + i] * s2));
+          r.std_errors[i] = space.specs[i].log_scale ? r.values[i] * su : su;
+        }
+      }
+    }
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+struct BurgersPointResidual {
+  const PiecewiseLinear* stress;
+  double t, y, inv_scale;
+  template <class T>
+  bool operator()(const T* const u, T* r) const {
+    using std::exp;
+    const T eps = burgers_strain(exp(u[0]), exp(u[1]), exp(u[2]), exp(u[3]), *stress, t);
+    r[0] = (eps - y) * inv_scale;
+    return true;
+  }
+};
+
+// One block for the whole record: one CVODE run gives all residuals.
+class CvodeRecordCost final : public ceres::CostFunction {
+ public:
+  CvodeRecordCost(const CreepModel& m, const LoadHistory& h, std::span<const double> t,
+                  std::span<const double> y, const Space& space, const SimulationSettings& s,
+                  double scale, const ceres::LossFunction* loss)
+      : m_(m), h_(h), t_(t), y_(y), space_(space), s_(s), inv_scale_(1.0 / scale), loss_(loss) {
+    set_num_residuals(static_cast<int>(t.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(space.specs.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const std::size_t np = space_.specs.size(), n = t_.size();
+    std::vector<double> u(parameters[0], parameters[0] + np);
+    std::vector<double> raw(n);
+    if (!raw_residuals(u, raw)) return false;
+    for (std::size_t i = 0; i < n; ++i) residuals[i] = transform(raw[i]);
+    if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+    std::vector<double> plus(n), minus(n);
+    for (std::size_t k = 0; k < np; ++k) {
+      const double h = 1e-6 * std::max(1.0, std::abs(u[k]));
+      std::vector<double> up = u, um = u;
+      up[k] += h;
+      um[k] -= h;
+      if (!raw_residuals(up, plus) || !raw_residuals(um, minus)) return false;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double dr = (plus[i] - minus[i]) / (2.0 * h);
+        jacobians[0][i * np + k] = dtransform(raw[i]) * dr;
+      }
+    }
+    return true;
+  }
+
+ private:
+  bool raw_residuals(const std::vector<double>& u, std::vector<double>& out) const {
+    std::vector<double> p(u.size());
+    for (std::size_t i = 0; i < u.size(); ++i) p[i] = space_.to_p(i, u[i]);
+    // Finite differences may step just outside a bound; clamp there instead of failing.
+    for (std::size_t i = 0; i < u.size(); ++i)
+      p[i] = std::clamp(p[i], space_.specs[i].lower, space_.specs[i].upper);
+    try {
+      const SimulationResult r = simulate(m_, p, h_, t_, s_);
+      // After a failure the strain is held at its (finite) failure value: a continuous
+      // extension, so candidates that fail slightly before the record ends stay comparable.
+      for (std::size_t i = 0; i < t_.size(); ++i) {
+        const double model = i < r.strain.size() ? r.strain[i] : r.failure_strain;
+        out[i] = (model - y_[i]) * inv_scale_;
+      }
+      return true;
+    } catch (const SolverError&) {
+      return false;  // an infeasible point for the optimiser, not an error of the fit
+    }
+  }
+  [[nodiscard]] double transform(double r) const {
+    if (!loss_) return r;
+    double rho[3];
+    loss_->Evaluate(r * r, rho);
+    return std::copysign(std::sqrt(rho[0]), r);
+  }
+  [[nodiscard]] double dtransform(double r) const {
+    if (!loss_) return 1.0;
+    double rho[3];
+    loss_->Evaluate(r * r, rho);
+    if (rho[0] <= 0.0) return rho[1];
+    return rho[1] * std::abs(r) / std::sqrt(rho[0]);
+  }
+
+  const CreepModel& m_;
+  const LoadHistory& h_;
+  std::span<const double> t_, y_;
+  const Space& space_;
+  const SimulationSettings& s_;
+  double inv_scale_;
+  const ceres::LossFunction* loss_;
+};
+
+void check_data(std::span<const double> t, std::span<const double> y) {
+  if (t.size() != y.size()) throw InputError("fit: times and strains differ in length");
+  if (t.size() < 5) throw InputError("fit: need at least 5 data points");
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (!std::isfinite(t[i]) || !std::isfinite(y[i]) || (i > 0 && t[i] < t[i - 1]))
+      throw InputError("fit: data point " + std::to_string(i) +
+                       " is not finite or time decreases");
+}
+
+}  // namespace
+
+FitResult fit_burgers_closed_form(const PiecewiseLinear& stress, std::span<const double> times,
+                                  std::span<const double> strain,
+                                  const std::vector<double>& start, const FitOptions& o) {
+  require(o.validate(), "fit options");
+  check_data(times, strain);
+  const BurgersModel model;
+  const Space space = make_space(model.parameters(), start, o, "burgers");
+  std::vector<double> u(start.size());
+  for (std::size_t i = 0; i < u.size(); ++i) u[i] = space.to_u(i, start[i]);
+  const double scale = data_scale(strain);
+  const double a = loss_scale(o, strain, scale);
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    auto* cost = new ceres::AutoDiffCostFunction<BurgersPointResidual, 1, 4>(
+        new BurgersPointResidual{&stress, times[i], strain[i], 1.0 / scale});
+    problem.AddResidualBlock(cost, make_loss(o, a).release(), u.data());
+  }
+  FitResult r = solve(problem, u, space, o, scale, times.size());
+  r.model = model.name();
+  r.method = "closed_form_autodiff";
+  return r;
+}
+
+FitResult fit_model(const CreepModel& model, const LoadHistory& history,
+                    std::span<const double> times, std::span<const double> strain,
+                    const std::vector<double>& start, const FitOptions& o,
+                    const SimulationSettings& simulation) {
+  require(o.validate(), "fit options");
+  check_data(times, strain);
+  const Space space = make_space(model.parameters(), start, o, model.name());
+  std::vector<double> u(start.size());
+  for (std::size_t i = 0; i < u.size(); ++i) u[i] = space.to_u(i, start[i]);
+  const double scale = data_scale(strain);
+  const auto loss = make_loss(o, loss_scale(o, strain, scale));
+  // Invalid settings or start values are input errors, raised before the optimiser runs.
+  (void)simulate(model, start, history, times.subspan(0, 1), simulation);
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new CvodeRecordCost(model, history, times, strain, space, simulation, scale, loss.get()),
+      nullptr, u.data());
+  FitResult r = solve(problem, u, space, o, scale, times.size());
+  if (o.loss != RobustLoss::none) {
+    // solve() measured the transformed residuals; report the plain RMSE instead.
+    std::vector<double> p = r.values;
+    const SimulationResult s = simulate(model, p, history, times, simulation);
+    double ss = 0.0;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const double m = i < s.strain.size() ? s.strain[i] : s.failure_strain;
+      ss += (m - strain[i]) * (m - strain[i]);
+    }
+    r.rmse = std::sqrt(ss / static_cast<double>(times.size()));
+  }
+  r.model = model.name();
+  r.method = "cvode_numeric";
+  return r;
+}
+
+}  // namespace creepdem::models
