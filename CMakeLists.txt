@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(creepdem VERSION 0.1.0 LANGUAGES CXX)
+project(creepdem VERSION 0.1.0 LANGUAGES C CXX)
 
 # creepdem: 2D bonded-particle DEM with rate-process-theory friction for rock creep.
 # Dependency direction (one way): rpt (none) <- dem (Eigen, OpenMP) <- io (HDF5) <- study/apps;
@@ -52,13 +52,12 @@ add_library(creepdem::version ALIAS creepdem_version)
 include(CTest)
 enable_testing()
 
-add_subdirectory(rpt)
-add_subdirectory(dem)
-add_subdirectory(io)
-add_subdirectory(models)
-add_subdirectory(calibrate)
-add_subdirectory(apps)
-add_subdirectory(bench)
+# The list exists so that one part can be built while another is being rewritten.
+set(CREEPDEM_PARTS "rpt;dem;io;models;calibrate;apps;bench" CACHE STRING "Parts to build")
+set(CREEPDEM_TEST_AREAS "dem;fj;rpt;io;models;study;calibrate" CACHE STRING "Test areas to build")
+foreach(part ${CREEPDEM_PARTS})
+  add_subdirectory(${part})
+endforeach()
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

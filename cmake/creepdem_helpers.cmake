@@ -21,8 +21,11 @@ function(creepdem_add_test)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   creepdem_set_warnings(${T_NAME})
   include(GoogleTest)
+  # gtest_discover_tests flattens PROPERTIES into one list: escape the label separators so a
+  # test with several labels keeps all of them (and the TIMEOUT after them).
+  string(REPLACE ";" "\\;" labels_escaped "${T_LABELS}")
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    PROPERTIES LABELS "${labels_escaped}" TIMEOUT ${T_TIMEOUT}
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -1,0 +1,12 @@
+# dem: the engine. Depends on Eigen, OpenMP and the rpt laws only.
+add_library(creepdem_dem STATIC
+  linear_model.cpp
+  simulation.cpp
+  checkpoint.cpp
+  packing_io.cpp
+  flat_joint.cpp
+  hybrid_assignment.cpp)
+target_include_directories(creepdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(creepdem_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX creepdem::rpt)
+creepdem_set_warnings(creepdem_dem)
+add_library(creepdem::dem ALIAS creepdem_dem)

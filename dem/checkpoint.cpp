@@ -1,0 +1,170 @@
+// Checkpoint and restart: every piece of state that influences later cycles goes into the
+// archive, so a restored simulation continues bit-identically.
+#include <algorithm>
+
+#include "dem/simulation.hpp"
+
+namespace creepdem::dem {
+
+namespace {
+template <class T>
+std::vector<std::int64_t> to_i64(const std::vector<T>& v) {
+  return std::vector<std::int64_t>(v.begin(), v.end());
+}
+template <class T>
+std::vector<T> from_i64(const std::vector<std::int64_t>& v) {
+  std::vector<T> out(v.size());
+  std::transform(v.begin(), v.end(), out.begin(), [](std::int64_t q) { return static_cast<T>(q); });
+  return out;
+}
+std::vector<double> settings_vector(const EngineSettings& s, const LinearParams& a, const LinearParams& b,
+                                    double wall_mu) {
+  return {s.local_damping, s.timestep_safety, s.skin, s.track_energy ? 1.0 : 0.0, s.density_scaling_dt,
+          a.effective_modulus, a.stiffness_ratio, a.normal_stiffness, a.shear_stiffness,
+          a.normal_damping_ratio, a.shear_damping_ratio, a.dashpot_no_tension ? 1.0 : 0.0,
+          b.effective_modulus, b.stiffness_ratio, b.normal_stiffness, b.shear_stiffness,
+          b.normal_damping_ratio, b.shear_damping_ratio, b.dashpot_no_tension ? 1.0 : 0.0, wall_mu};
+}
+}  // namespace
+
+Archive Simulation::checkpoint() const {
+  Archive a;
+  a.texts["format"] = "creepdem-dem-checkpoint-1";
+  a.reals["settings/values"] = settings_vector(settings_, lm_, wall_lm_, wall_friction_.mu);
+  a.ints["settings/friction_law_index"] = {static_cast<std::int64_t>(friction_.index())};
+  a.reals["clock/time"] = {time_};
+  a.reals["clock/dt"] = {dt_};
+  a.reals["clock/skin"] = {skin_};
+  a.reals["energy/dropped_slip_work"] = {dropped_slip_work_};
+  a.reals["energy/dashpot_work"] = {dashpot_work_};
+  a.ints["clock/steps"] = {steps_};
+  a.ints["clock/rebuilds"] = {rebuilds_};
+  a.ints["clock/stage"] = {stage_};
+  a.ints["clock/flags"] = {neighbors_valid_ ? 1 : 0, forces_valid_ ? 1 : 0, dt_fixed_ ? 1 : 0};
+  a.units["clock/time"] = "s"; a.units["clock/dt"] = "s"; a.units["clock/skin"] = "m";
+
+  const std::pair<const char*, const std::vector<double>*> parts[] = {
+      {"x", &p_.x}, {"y", &p_.y}, {"vx", &p_.vx}, {"vy", &p_.vy}, {"omega", &p_.w},
+      {"theta", &p_.theta}, {"r", &p_.r}, {"mass", &p_.mass}, {"inertia", &p_.inertia},
+      {"inv_mass", &p_.inv_mass}, {"inv_inertia", &p_.inv_inertia}, {"fx", &p_.fx},
+      {"fy", &p_.fy}, {"torque", &p_.torque}, {"damping_work", &p_.damping_work},
+      {"ext_fx", &p_.ext_fx}, {"ext_fy", &p_.ext_fy}, {"ext_torque", &p_.ext_torque}};
+  for (const auto& [k, v] : parts) a.reals[std::string("particles/") + k] = *v;
+  a.units["particles/x"] = "m"; a.units["particles/y"] = "m"; a.units["particles/r"] = "m";
+  a.units["particles/vx"] = "m/s"; a.units["particles/vy"] = "m/s"; a.units["particles/omega"] = "rad/s";
+  a.units["particles/mass"] = "kg"; a.units["particles/fx"] = "N"; a.units["particles/fy"] = "N";
+  a.units["particles/torque"] = "N m";
+  a.ints["particles/fixity"] = to_i64(p_.fixity);
+  a.reals["reference/x"] = x_ref_; a.reals["reference/y"] = y_ref_; a.reals["reference/r"] = r_ref_;
+
+  a.ints["pairs/i"] = to_i64(pair_i_); a.ints["pairs/j"] = to_i64(pair_j_);
+  a.reals["pairs/kn"] = pair_kn_; a.reals["pairs/ks"] = pair_ks_;
+  a.reals["pairs/fs"] = pair_fs_; a.reals["pairs/slip_work"] = pair_slip_work_;
+  a.reals["pairs/fn_out"] = pair_fn_out_; a.reals["pairs/fs_out"] = pair_fs_out_;
+  a.units["pairs/fs"] = "N"; a.units["pairs/kn"] = "N/m";
+
+  a.ints["wall_contacts/wall"] = to_i64(wc_wall_); a.ints["wall_contacts/ball"] = to_i64(wc_ball_);
+  a.reals["wall_contacts/kn"] = wc_kn_; a.reals["wall_contacts/ks"] = wc_ks_;
+  a.reals["wall_contacts/fs"] = wc_fs_; a.reals["wall_contacts/slip_work"] = wc_slip_work_;
+  a.reals["wall_contacts/fn_out"] = wc_fn_out_; a.reals["wall_contacts/fs_out"] = wc_fs_out_;
+
+  std::vector<double> wr;
+  std::vector<std::int64_t> wi;
+  for (const auto& w : walls_) {
+    const double v[] = {w.x0, w.y0, w.x1, w.y1, w.vx, w.vy, w.servo_dir_x, w.servo_dir_y,
+                        w.servo_target, w.servo_gain, w.servo_max_speed, w.force_x, w.force_y,
+                        w.stress, w.stiffness_sum, w.work, w.ref_x0, w.ref_y0};
+    wr.insert(wr.end(), std::begin(v), std::end(v));
+    wi.push_back(static_cast<std::int64_t>(w.motion));
+    wi.push_back(w.active_contacts);
+  }
+  a.reals["walls/state"] = wr;  // 18 values per wall, in the order written above
+  a.ints["walls/motion_contacts"] = wi;
+
+  std::vector<double> cr;
+  std::vector<std::int64_t> coff{0}, cmem;
+  for (const auto& c : circles_) {
+    const double v[] = {c.cx, c.cy, c.radius, c.strain[0], c.strain[1], c.strain[2],
+                        c.strain_rate[0], c.strain_rate[1], c.strain_rate[2]};
+    cr.insert(cr.end(), std::begin(v), std::end(v));
+    cmem.insert(cmem.end(), c.members.begin(), c.members.end());
+    coff.push_back(static_cast<std::int64_t>(cmem.size()));
+  }
+  a.reals["circles/state"] = cr;
+  a.ints["circles/member_offsets"] = coff;
+  a.ints["circles/members"] = cmem;
+  return a;
+}
+
+void Simulation::restore(const Archive& a) {
+  if (a.text("format") != "creepdem-dem-checkpoint-1")
+    throw InputError("restore: unknown checkpoint format '" + a.text("format") + "'");
+  if (a.real("settings/values") != settings_vector(settings_, lm_, wall_lm_, wall_friction_.mu) ||
+      a.integer("settings/friction_law_index").at(0) != static_cast<std::int64_t>(friction_.index()))
+    throw InputError("restore: the checkpoint was written with other engine or contact settings");
+  time_ = a.real("clock/time").at(0);
+  dt_ = a.real("clock/dt").at(0);
+  skin_ = a.real("clock/skin").at(0);
+  dropped_slip_work_ = a.real("energy/dropped_slip_work").at(0);
+  dashpot_work_ = a.real("energy/dashpot_work").at(0);
+  steps_ = a.integer("clock/steps").at(0);
+  rebuilds_ = a.integer("clock/rebuilds").at(0);
+  stage_ = static_cast<std::int32_t>(a.integer("clock/stage").at(0));
+  const auto& flags = a.integer("clock/flags");
+
+  std::pair<const char*, std::vector<double>*> parts[] = {
+      {"x", &p_.x}, {"y", &p_.y}, {"vx", &p_.vx}, {"vy", &p_.vy}, {"omega", &p_.w},
+      {"theta", &p_.theta}, {"r", &p_.r}, {"mass", &p_.mass}, {"inertia", &p_.inertia},
+      {"inv_mass", &p_.inv_mass}, {"inv_inertia", &p_.inv_inertia}, {"fx", &p_.fx},
+      {"fy", &p_.fy}, {"torque", &p_.torque}, {"damping_work", &p_.damping_work},
+      {"ext_fx", &p_.ext_fx}, {"ext_fy", &p_.ext_fy}, {"ext_torque", &p_.ext_torque}};
+  for (auto& [k, v] : parts) *v = a.real(std::string("particles/") + k);
+  p_.fixity = from_i64<std::uint8_t>(a.integer("particles/fixity"));
+  x_ref_ = a.real("reference/x"); y_ref_ = a.real("reference/y"); r_ref_ = a.real("reference/r");
+
+  pair_i_ = from_i64<std::int32_t>(a.integer("pairs/i"));
+  pair_j_ = from_i64<std::int32_t>(a.integer("pairs/j"));
+  pair_kn_ = a.real("pairs/kn"); pair_ks_ = a.real("pairs/ks");
+  pair_fs_ = a.real("pairs/fs"); pair_slip_work_ = a.real("pairs/slip_work");
+  pair_fn_out_ = a.real("pairs/fn_out"); pair_fs_out_ = a.real("pairs/fs_out");
+  pair_dashpot_work_.assign(pair_i_.size(), 0.0);
+
+  wc_wall_ = from_i64<std::int32_t>(a.integer("wall_contacts/wall"));
+  wc_ball_ = from_i64<std::int32_t>(a.integer("wall_contacts/ball"));
+  wc_kn_ = a.real("wall_contacts/kn"); wc_ks_ = a.real("wall_contacts/ks");
+  wc_fs_ = a.real("wall_contacts/fs"); wc_slip_work_ = a.real("wall_contacts/slip_work");
+  wc_fn_out_ = a.real("wall_contacts/fn_out"); wc_fs_out_ = a.real("wall_contacts/fs_out");
+
+  const auto& wr = a.real("walls/state");
+  const auto& wi = a.integer("walls/motion_contacts");
+  walls_.assign(wi.size() / 2, Wall{});
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    Wall& w = walls_[k];
+    const double* v = &wr.at(18 * k);
+    w.x0 = v[0]; w.y0 = v[1]; w.x1 = v[2]; w.y1 = v[3]; w.vx = v[4]; w.vy = v[5];
+    w.servo_dir_x = v[6]; w.servo_dir_y = v[7]; w.servo_target = v[8]; w.servo_gain = v[9];
+    w.servo_max_speed = v[10]; w.force_x = v[11]; w.force_y = v[12]; w.stress = v[13];
+    w.stiffness_sum = v[14]; w.work = v[15]; w.ref_x0 = v[16]; w.ref_y0 = v[17];
+    w.motion = static_cast<WallMotion>(wi[2 * k]);
+    w.active_contacts = static_cast<int>(wi[2 * k + 1]);
+  }
+
+  const auto& cr = a.real("circles/state");
+  const auto& coff = a.integer("circles/member_offsets");
+  const auto& cmem = a.integer("circles/members");
+  circles_.assign(coff.size() - 1, MeasurementCircle{});
+  for (std::size_t k = 0; k < circles_.size(); ++k) {
+    auto& c = circles_[k];
+    const double* v = &cr.at(9 * k);
+    c.cx = v[0]; c.cy = v[1]; c.radius = v[2];
+    c.strain = {v[3], v[4], v[5]};
+    c.strain_rate = {v[6], v[7], v[8]};
+    c.members.assign(cmem.begin() + coff[k], cmem.begin() + coff[k + 1]);
+  }
+  build_adjacency();
+  neighbors_valid_ = flags.at(0) != 0;
+  forces_valid_ = flags.at(1) != 0;
+  dt_fixed_ = flags.at(2) != 0;
+}
+
+}  // namespace creepdem::dem

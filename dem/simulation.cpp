@@ -1,0 +1,716 @@
+#include "dem/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+namespace creepdem::dem {
+
+namespace {
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+// Closest point of segment (x0,y0)-(x1,y1) to (px,py).
+inline void closest_on_segment(const Wall& w, double px, double py, double& qx, double& qy) {
+  const double ex = w.x1 - w.x0, ey = w.y1 - w.y0;
+  const double len2 = ex * ex + ey * ey;
+  double s = len2 > 0.0 ? ((px - w.x0) * ex + (py - w.y0) * ey) / len2 : 0.0;
+  s = std::clamp(s, 0.0, 1.0);
+  qx = w.x0 + s * ex;
+  qy = w.y0 + s * ey;
+}
+}  // namespace
+
+double Wall::length() const { return std::hypot(x1 - x0, y1 - y0); }
+
+std::vector<std::string> EngineSettings::validate() const {
+  std::vector<std::string> e;
+  if (!(local_damping >= 0.0 && local_damping < 1.0))
+    e.push_back("engine.local_damping = " + num(local_damping) + ": must be in [0, 1)");
+  if (!(timestep_safety > 0.0 && timestep_safety <= 1.0))
+    e.push_back("engine.timestep_safety = " + num(timestep_safety) + ": must be in (0, 1]");
+  if (!(skin >= 0.0) || !std::isfinite(skin))
+    e.push_back("engine.skin = " + num(skin) + ": must be finite and >= 0");
+  if (!(density_scaling_dt >= 0.0) || !std::isfinite(density_scaling_dt))
+    e.push_back("engine.density_scaling_dt = " + num(density_scaling_dt) + ": must be >= 0");
+  return e;
+}
+
+Simulation::Simulation(EngineSettings settings, LinearParams ball_contact,
+                       rpt::FrictionLaw ball_friction, LinearParams wall_contact,
+                       rpt::ConstantFriction wall_friction)
+    : settings_(settings),
+      lm_(ball_contact),
+      friction_(std::move(ball_friction)),
+      wall_lm_(wall_contact),
+      wall_friction_(wall_friction) {
+  throw_if_invalid("engine settings", settings_.validate());
+  throw_if_invalid("ball-ball linear contact", lm_.validate("contact.linear"));
+  throw_if_invalid("ball-wall linear contact", wall_lm_.validate("contact.wall"));
+  throw_if_invalid("wall friction", wall_friction_.validate());
+  std::visit([](const auto& law) { throw_if_invalid("ball friction", law.validate()); }, friction_);
+}
+
+std::int32_t Simulation::add_particle(double x, double y, double radius, double density) {
+  if (!std::isfinite(x) || !std::isfinite(y))
+    throw InputError("particle position (" + num(x) + ", " + num(y) + ") must be finite");
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    throw InputError("particle radius = " + num(radius) + ": must be finite and > 0");
+  if (!(density > 0.0) || !std::isfinite(density))
+    throw InputError("particle density = " + num(density) + ": must be finite and > 0");
+  const double m = density * kPi * radius * radius * kThickness;
+  p_.x.push_back(x); p_.y.push_back(y);
+  p_.vx.push_back(0); p_.vy.push_back(0); p_.w.push_back(0); p_.theta.push_back(0);
+  p_.r.push_back(radius); p_.mass.push_back(m); p_.inertia.push_back(0.5 * m * radius * radius);
+  p_.inv_mass.push_back(1.0 / m); p_.inv_inertia.push_back(1.0 / (0.5 * m * radius * radius));
+  p_.fx.push_back(0); p_.fy.push_back(0); p_.torque.push_back(0); p_.damping_work.push_back(0);
+  p_.ext_fx.push_back(0); p_.ext_fy.push_back(0); p_.ext_torque.push_back(0); p_.fixity.push_back(0);
+  x_ref_.push_back(x); y_ref_.push_back(y); r_ref_.push_back(radius);
+  neighbors_valid_ = false;
+  forces_valid_ = false;
+  return static_cast<std::int32_t>(p_.size() - 1);
+}
+
+void Simulation::set_radius(std::int32_t i, double radius, double density) {
+  if (!(radius > 0.0)) throw InputError("set_radius: radius = " + num(radius) + ": must be > 0");
+  const double m = density * kPi * radius * radius * kThickness;
+  p_.r[i] = radius;
+  p_.mass[i] = m;
+  p_.inertia[i] = 0.5 * m * radius * radius;
+  p_.inv_mass[i] = (p_.fixity[i] & 1) ? 0.0 : 1.0 / m;
+  p_.inv_inertia[i] = (p_.fixity[i] & 2) ? 0.0 : 1.0 / p_.inertia[i];
+  forces_valid_ = false;  // the neighbour criterion tracks radius growth itself
+}
+
+void Simulation::set_velocity(std::int32_t i, double vx, double vy, double w) {
+  p_.vx[i] = vx; p_.vy[i] = vy; p_.w[i] = w;
+}
+
+void Simulation::set_external_load(std::int32_t i, double fx, double fy, double torque) {
+  p_.ext_fx.at(i) = fx; p_.ext_fy.at(i) = fy; p_.ext_torque.at(i) = torque;
+}
+
+void Simulation::set_fixity(std::int32_t i, bool translation, bool rotation) {
+  p_.fixity.at(i) = static_cast<std::uint8_t>((translation ? 1 : 0) | (rotation ? 2 : 0));
+  p_.inv_mass[i] = translation ? 0.0 : 1.0 / p_.mass[i];
+  p_.inv_inertia[i] = rotation ? 0.0 : 1.0 / p_.inertia[i];
+  if (settings_.density_scaling_dt > 0.0) neighbors_valid_ = false;  // re-scale at the rebuild
+}
+
+std::int32_t Simulation::add_wall(const Wall& w) {
+  Wall c = w;
+  if (!(c.length() > 0.0)) throw InputError("wall has zero length");
+  if (c.motion == WallMotion::servo) {
+    const double d = std::hypot(c.servo_dir_x, c.servo_dir_y);
+    if (!(d > 0.0)) throw InputError("servo wall needs a non-zero servo direction");
+    c.servo_dir_x /= d; c.servo_dir_y /= d;
+    if (!(c.servo_gain > 0.0 && c.servo_gain < 1.0))
+      throw InputError("wall.servo_gain = " + num(c.servo_gain) + ": must be in (0, 1)");
+  }
+  c.ref_x0 = c.x0; c.ref_y0 = c.y0;
+  walls_.push_back(c);
+  neighbors_valid_ = false;
+  forces_valid_ = false;
+  return static_cast<std::int32_t>(walls_.size() - 1);
+}
+
+void Simulation::remove_wall(std::int32_t w) {
+  if (w < 0 || static_cast<std::size_t>(w) >= walls_.size())
+    throw InputError("remove_wall: no wall " + std::to_string(w));
+  walls_.erase(walls_.begin() + w);
+  // Keep the other walls' contact histories: drop this wall's contacts, renumber the rest.
+  std::size_t k2 = 0;
+  for (std::size_t k = 0; k < wc_wall_.size(); ++k) {
+    if (wc_wall_[k] == w) { dropped_slip_work_ += wc_slip_work_[k]; continue; }
+    wc_wall_[k2] = wc_wall_[k] > w ? wc_wall_[k] - 1 : wc_wall_[k];
+    wc_ball_[k2] = wc_ball_[k]; wc_fs_[k2] = wc_fs_[k]; wc_slip_work_[k2] = wc_slip_work_[k];
+    wc_kn_[k2] = wc_kn_[k]; wc_ks_[k2] = wc_ks_[k]; wc_fn_out_[k2] = wc_fn_out_[k]; wc_fs_out_[k2] = wc_fs_out_[k];
+    ++k2;
+  }
+  for (auto* v : {&wc_wall_, &wc_ball_}) v->resize(k2);
+  for (auto* v : {&wc_fs_, &wc_slip_work_, &wc_kn_, &wc_ks_, &wc_fn_out_, &wc_fs_out_}) v->resize(k2);
+  neighbors_valid_ = false;
+  forces_valid_ = false;
+}
+
+void Simulation::set_timestep(double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("timestep = " + num(dt) + ": must be > 0");
+  dt_ = dt;
+  dt_fixed_ = true;
+}
+
+std::size_t Simulation::add_measurement_circle(double cx, double cy, double radius) {
+  if (!(radius > 0.0)) throw InputError("measurement circle radius = " + num(radius) + ": must be > 0");
+  MeasurementCircle c;
+  c.cx = cx; c.cy = cy; c.radius = radius;
+  circles_.push_back(c);
+  neighbors_valid_ = false;  // membership is set at the next rebuild
+  return circles_.size() - 1;
+}
+
+// ------------------------------------------------------------------------------------------
+// Neighbour list: cell list over the current bounding box, pairs within R1 + R2 + skin.
+// History (shear force, slip work) carries over by merging the sorted old and new lists.
+
+void Simulation::flush_dropped_pair(std::size_t k) { dropped_slip_work_ += pair_slip_work_[k]; }
+
+void Simulation::rebuild_neighbors() {
+  const std::size_t n = p_.size();
+  if (skin_ <= 0.0) {
+    double rmin = std::numeric_limits<double>::max();
+    for (double r : p_.r) rmin = std::min(rmin, r);
+    skin_ = settings_.skin > 0.0 ? settings_.skin : (n ? 0.2 * rmin : 0.0);
+  }
+  std::vector<std::int32_t> ni, nj;
+  if (n > 1) {
+    double xmin = p_.x[0], xmax = p_.x[0], ymin = p_.y[0], ymax = p_.y[0], rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      xmin = std::min(xmin, p_.x[i]); xmax = std::max(xmax, p_.x[i]);
+      ymin = std::min(ymin, p_.y[i]); ymax = std::max(ymax, p_.y[i]);
+      rmax = std::max(rmax, p_.r[i]);
+    }
+    double h = 2.0 * rmax + skin_;
+    // A runaway ball must not blow up the grid: at most ~4 cells per ball.
+    while (((xmax - xmin) / h + 1.0) * ((ymax - ymin) / h + 1.0) > 4.0 * static_cast<double>(n) + 16.0) h *= 2.0;
+    const auto ncx = static_cast<std::int64_t>((xmax - xmin) / h) + 1;
+    const auto ncy = static_cast<std::int64_t>((ymax - ymin) / h) + 1;
+    std::vector<std::int32_t> cell_of(n), start(static_cast<std::size_t>(ncx * ncy) + 1, 0), list(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto cx = std::min<std::int64_t>(static_cast<std::int64_t>((p_.x[i] - xmin) / h), ncx - 1);
+      const auto cy = std::min<std::int64_t>(static_cast<std::int64_t>((p_.y[i] - ymin) / h), ncy - 1);
+      cell_of[i] = static_cast<std::int32_t>(cy * ncx + cx);
+      ++start[cell_of[i] + 1];
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    {
+      std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) list[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
+    }
+    std::vector<std::int32_t> cand;
+    for (std::size_t i = 0; i < n; ++i) {
+      cand.clear();
+      const std::int64_t cx = cell_of[i] % ncx, cy = cell_of[i] / ncx;
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const std::int64_t yy = cy + dy;
+        if (yy < 0 || yy >= ncy) continue;
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const std::int64_t xx = cx + dx;
+          if (xx < 0 || xx >= ncx) continue;
+          const auto c = static_cast<std::size_t>(yy * ncx + xx);
+          for (std::int32_t q = start[c]; q < start[c + 1]; ++q) {
+            const std::int32_t j = list[q];
+            if (j <= static_cast<std::int32_t>(i)) continue;
+            const double ddx = p_.x[j] - p_.x[i], ddy = p_.y[j] - p_.y[i];
+            const double reach = p_.r[i] + p_.r[j] + skin_;
+            if (ddx * ddx + ddy * ddy < reach * reach) cand.push_back(j);
+          }
+        }
+      }
+      std::sort(cand.begin(), cand.end());
+      for (std::int32_t j : cand) { ni.push_back(static_cast<std::int32_t>(i)); nj.push_back(j); }
+    }
+  }
+  // Drop pairs that are flat joints (they live in their own set).
+  {
+    std::size_t f = 0, w = 0;
+    for (std::size_t k = 0; k < ni.size(); ++k) {
+      while (f < fj_i_.size() && (fj_i_[f] < ni[k] || (fj_i_[f] == ni[k] && fj_j_[f] < nj[k]))) ++f;
+      if (f < fj_i_.size() && fj_i_[f] == ni[k] && fj_j_[f] == nj[k]) continue;
+      ni[w] = ni[k]; nj[w] = nj[k]; ++w;
+    }
+    ni.resize(w); nj.resize(w);
+  }
+  // Merge with the old list to carry history.
+  std::vector<double> nfs(ni.size(), 0.0), nslip(ni.size(), 0.0);
+  {
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < ni.size(); ++k) {
+      while (o < pair_i_.size() && (pair_i_[o] < ni[k] || (pair_i_[o] == ni[k] && pair_j_[o] < nj[k]))) {
+        flush_dropped_pair(o);
+        ++o;
+      }
+      if (o < pair_i_.size() && pair_i_[o] == ni[k] && pair_j_[o] == nj[k]) {
+        nfs[k] = pair_fs_[o];
+        nslip[k] = pair_slip_work_[o];
+        ++o;
+      }
+    }
+    for (; o < pair_i_.size(); ++o) flush_dropped_pair(o);
+  }
+  pair_i_ = std::move(ni); pair_j_ = std::move(nj);
+  pair_fs_ = std::move(nfs); pair_slip_work_ = std::move(nslip);
+  const std::size_t np = pair_i_.size();
+  pair_kn_.resize(np); pair_ks_.resize(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    pair_kn_[k] = lm_.kn_ball_ball(p_.r[pair_i_[k]], p_.r[pair_j_[k]]);
+    pair_ks_[k] = lm_.ks_from_kn(pair_kn_[k]);
+  }
+  pair_fn_out_.assign(np, 0.0); pair_fs_out_.assign(np, 0.0); pair_dashpot_work_.assign(np, 0.0);
+
+  // Ball-wall candidates, sorted by (wall, ball), history merged the same way.
+  std::vector<std::int32_t> nw, nb;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double qx, qy;
+      closest_on_segment(walls_[w], p_.x[i], p_.y[i], qx, qy);
+      const double d = std::hypot(qx - p_.x[i], qy - p_.y[i]);
+      if (d < p_.r[i] + skin_) { nw.push_back(static_cast<std::int32_t>(w)); nb.push_back(static_cast<std::int32_t>(i)); }
+    }
+  }
+  std::vector<double> wfs(nw.size(), 0.0), wslip(nw.size(), 0.0);
+  {
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < nw.size(); ++k) {
+      while (o < wc_wall_.size() && (wc_wall_[o] < nw[k] || (wc_wall_[o] == nw[k] && wc_ball_[o] < nb[k]))) {
+        dropped_slip_work_ += wc_slip_work_[o];
+        ++o;
+      }
+      if (o < wc_wall_.size() && wc_wall_[o] == nw[k] && wc_ball_[o] == nb[k]) {
+        wfs[k] = wc_fs_[o]; wslip[k] = wc_slip_work_[o]; ++o;
+      }
+    }
+    for (; o < wc_wall_.size(); ++o) dropped_slip_work_ += wc_slip_work_[o];
+  }
+  wc_wall_ = std::move(nw); wc_ball_ = std::move(nb);
+  wc_fs_ = std::move(wfs); wc_slip_work_ = std::move(wslip);
+  wc_kn_.resize(wc_ball_.size()); wc_ks_.resize(wc_ball_.size());
+  for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
+    wc_kn_[k] = wall_lm_.kn_ball_wall(p_.r[wc_ball_[k]]);
+    wc_ks_[k] = wall_lm_.ks_from_kn(wc_kn_[k]);
+  }
+  wc_fn_out_.assign(wc_ball_.size(), 0.0); wc_fs_out_.assign(wc_ball_.size(), 0.0);
+
+  build_adjacency();
+  x_ref_ = p_.x; y_ref_ = p_.y; r_ref_ = p_.r;
+  for (auto& w : walls_) { w.ref_x0 = w.x0; w.ref_y0 = w.y0; }
+  for (auto& c : circles_) {
+    c.members.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = p_.x[i] - c.cx, dy = p_.y[i] - c.cy;
+      if (dx * dx + dy * dy < c.radius * c.radius) c.members.push_back(static_cast<std::int32_t>(i));
+    }
+  }
+  if (settings_.density_scaling_dt > 0.0) recompute_inertias();
+  neighbors_valid_ = true;
+  ++rebuilds_;
+  if (!dt_fixed_) dt_ = stable_timestep();
+}
+
+void Simulation::build_adjacency() {
+  const std::size_t n = p_.size();
+  const std::size_t nslots = pair_i_.size() + fj_i_.size();
+  adj_offset_.assign(n + 1, 0);
+  auto first = [&](std::size_t s) { return s < pair_i_.size() ? pair_i_[s] : fj_i_[s - pair_i_.size()]; };
+  auto second = [&](std::size_t s) { return s < pair_i_.size() ? pair_j_[s] : fj_j_[s - pair_i_.size()]; };
+  for (std::size_t s = 0; s < nslots; ++s) { ++adj_offset_[first(s) + 1]; ++adj_offset_[second(s) + 1]; }
+  for (std::size_t i = 1; i <= n; ++i) adj_offset_[i] += adj_offset_[i - 1];
+  adj_entry_.assign(2 * nslots, 0);
+  std::vector<std::int32_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
+  for (std::size_t s = 0; s < nslots; ++s) {  // slot order: each body sums in increasing slot
+    adj_entry_[fill[first(s)]++] = static_cast<std::int32_t>(2 * s);
+    adj_entry_[fill[second(s)]++] = static_cast<std::int32_t>(2 * s + 1);
+  }
+  slot_fx_.assign(nslots, 0.0); slot_fy_.assign(nslots, 0.0); slot_t_.assign(2 * nslots, 0.0);
+}
+
+// Density scaling (PFC "scaled" mode, physics.md 3.3): inertia raised so that the requested dt
+// is stable for each body. Destroys physical time; for quasi-static stages only.
+void Simulation::recompute_inertias() {
+  const std::size_t n = p_.size();
+  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    const double s = pair_kn_[k] + pair_ks_[k];
+    kt[pair_i_[k]] += s; kt[pair_j_[k]] += s;
+    kr[pair_i_[k]] += pair_ks_[k] * p_.r[pair_i_[k]] * p_.r[pair_i_[k]];
+    kr[pair_j_[k]] += pair_ks_[k] * p_.r[pair_j_[k]] * p_.r[pair_j_[k]];
+  }
+  for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
+    kt[wc_ball_[k]] += wc_kn_[k] + wc_ks_[k];
+    kr[wc_ball_[k]] += wc_ks_[k] * p_.r[wc_ball_[k]] * p_.r[wc_ball_[k]];
+  }
+  const double f = settings_.density_scaling_dt / settings_.timestep_safety;
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.inv_mass[i] = (p_.fixity[i] & 1) ? 0.0 : 1.0 / std::max(p_.mass[i], kt[i] * f * f);
+    p_.inv_inertia[i] = (p_.fixity[i] & 2) ? 0.0 : 1.0 / std::max(p_.inertia[i], kr[i] * f * f);
+  }
+}
+
+double Simulation::stable_timestep() {
+  if (!neighbors_valid_) rebuild_neighbors();
+  const std::size_t n = p_.size();
+  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    const double s = pair_kn_[k] + pair_ks_[k];
+    kt[pair_i_[k]] += s; kt[pair_j_[k]] += s;
+    kr[pair_i_[k]] += pair_ks_[k] * p_.r[pair_i_[k]] * p_.r[pair_i_[k]];
+    kr[pair_j_[k]] += pair_ks_[k] * p_.r[pair_j_[k]] * p_.r[pair_j_[k]];
+  }
+  for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
+    kt[wc_ball_[k]] += wc_kn_[k] + wc_ks_[k];
+    kr[wc_ball_[k]] += wc_ks_[k] * p_.r[wc_ball_[k]] * p_.r[wc_ball_[k]];
+  }
+  double best = std::numeric_limits<double>::max();
+  double kmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kt[i] > 0.0 && p_.inv_mass[i] > 0.0) best = std::min(best, std::sqrt(1.0 / (p_.inv_mass[i] * kt[i])));
+    if (kr[i] > 0.0 && p_.inv_inertia[i] > 0.0) best = std::min(best, std::sqrt(1.0 / (p_.inv_inertia[i] * kr[i])));
+    kmax = std::max(kmax, kt[i]);
+  }
+  if (best == std::numeric_limits<double>::max()) {
+    // No contact within the skin yet: assume six neighbours of the ball-ball stiffness (the
+    // densest 2D arrangement of equal disks).
+    double mmin = std::numeric_limits<double>::max(), rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) { mmin = std::min(mmin, p_.mass[i]); rmax = std::max(rmax, p_.r[i]); }
+    const double kn = lm_.kn_ball_ball(rmax, rmax);
+    best = std::sqrt(mmin / (6.0 * (kn + lm_.ks_from_kn(kn))));
+  }
+  return settings_.timestep_safety * best;
+}
+
+// ------------------------------------------------------------------------------------------
+// Forces
+
+template <class Law>
+void Simulation::lm_loop(const Law& law) {
+  const std::int64_t np = static_cast<std::int64_t>(pair_i_.size());
+  const double* __restrict x = p_.x.data();
+  const double* __restrict y = p_.y.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vy = p_.vy.data();
+  const double* __restrict w = p_.w.data();
+  const double* __restrict r = p_.r.data();
+  const double* __restrict mass = p_.mass.data();
+  const std::int32_t* __restrict pi = pair_i_.data();
+  const std::int32_t* __restrict pj = pair_j_.data();
+  const double* __restrict kn = pair_kn_.data();
+  const double* __restrict ks = pair_ks_.data();
+  double* __restrict fs_hist = pair_fs_.data();
+  double* __restrict slip = pair_slip_work_.data();
+  double* __restrict fn_out = pair_fn_out_.data();
+  double* __restrict fs_out = pair_fs_out_.data();
+  double* __restrict dpw = pair_dashpot_work_.data();
+  double* __restrict sfx = slot_fx_.data();
+  double* __restrict sfy = slot_fy_.data();
+  double* __restrict st = slot_t_.data();
+  const double dt = dt_;
+  const bool energy = settings_.track_energy;
+  const LinearParams lp = lm_;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < np; ++k) {
+    const std::int32_t i = pi[k], j = pj[k];
+    const double dx = x[j] - x[i], dy = y[j] - y[i];
+    const double rs = r[i] + r[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= rs * rs) {  // not touching: no force, shear history released
+      fs_hist[k] = 0.0; fn_out[k] = 0.0; fs_out[k] = 0.0; dpw[k] = 0.0;
+      sfx[k] = 0.0; sfy[k] = 0.0; st[2 * k] = 0.0; st[2 * k + 1] = 0.0;
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    const double nx = dx / d, ny = dy / d;
+    const double tx = -ny, ty = nx;
+    const double gap = d - rs;
+    const double r1c = r[i] + 0.5 * gap, r2c = r[j] + 0.5 * gap;  // lever arms to x_c
+    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
+    LinearKinematics kin;
+    kin.gap = gap;
+    kin.dn_dot = dvx * nx + dvy * ny;
+    kin.ds_dot = dvx * tx + dvy * ty - (r1c * w[i] + r2c * w[j]);
+    kin.dt = dt;
+    const double mc = mass[i] * mass[j] / (mass[i] + mass[j]);
+    const LinearResult res = update_linear(fs_hist[k], kn[k], ks[k], lp, law, kin, mc);
+    fs_hist[k] = res.spring_shear;
+    fn_out[k] = res.normal_force;
+    fs_out[k] = res.shear_force;
+    if (energy) { slip[k] += res.slip_work; dpw[k] = res.dashpot_work; }
+    sfx[k] = res.normal_force * nx + res.shear_force * tx;
+    sfy[k] = res.normal_force * ny + res.shear_force * ty;
+    st[2 * k] = -r1c * res.shear_force;      // (x_c - x1) x (-F)
+    st[2 * k + 1] = -r2c * res.shear_force;  // (x_c - x2) x F
+  }
+}
+
+void Simulation::compute_forces() {
+  std::visit([this](const auto& law) { lm_loop(law); }, friction_);
+  const std::int64_t n = static_cast<std::int64_t>(p_.size());
+  const std::int32_t* __restrict off = adj_offset_.data();
+  const std::int32_t* __restrict ent = adj_entry_.data();
+  const double* __restrict sfx = slot_fx_.data();
+  const double* __restrict sfy = slot_fy_.data();
+  const double* __restrict st = slot_t_.data();
+  double* __restrict fx = p_.fx.data();
+  double* __restrict fy = p_.fy.data();
+  double* __restrict tq = p_.torque.data();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    double ax = 0.0, ay = 0.0, at = 0.0;
+    for (std::int32_t q = off[i]; q < off[i + 1]; ++q) {
+      const std::int32_t e = ent[q];
+      const std::int32_t s = e >> 1;
+      const double sign = (e & 1) ? 1.0 : -1.0;  // ball 2 gets +F, ball 1 gets -F
+      ax += sign * sfx[s];
+      ay += sign * sfy[s];
+      at += st[e];
+    }
+    fx[i] = ax; fy[i] = ay; tq[i] = at;
+  }
+  if (settings_.track_energy) {
+    for (double v : pair_dashpot_work_) dashpot_work_ += v;
+  }
+  // Ball-wall contacts: few, serial, added after the ball-ball sums in a fixed order.
+  for (auto& wl : walls_) { wl.force_x = wl.force_y = 0.0; wl.active_contacts = 0; wl.stiffness_sum = 0.0; }
+  const LinearParams wp = wall_lm_;
+  for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
+    Wall& wl = walls_[wc_wall_[k]];
+    const std::int32_t i = wc_ball_[k];
+    double qx, qy;
+    closest_on_segment(wl, p_.x[i], p_.y[i], qx, qy);
+    const double dx = qx - p_.x[i], dy = qy - p_.y[i];  // n points from the ball to the wall
+    const double d = std::hypot(dx, dy);
+    const double gap = d - p_.r[i];
+    if (gap >= 0.0 || d <= 0.0) { wc_fs_[k] = 0.0; wc_fn_out_[k] = wc_fs_out_[k] = 0.0; continue; }
+    const double nx = dx / d, ny = dy / d, tx = -ny, ty = nx;
+    const double rc = p_.r[i] + 0.5 * gap;
+    const double dvx = wl.vx - p_.vx[i], dvy = wl.vy - p_.vy[i];
+    LinearKinematics kin{gap, dvx * nx + dvy * ny, dvx * tx + dvy * ty - rc * p_.w[i], dt_};
+    const LinearResult res = update_linear(wc_fs_[k], wc_kn_[k], wc_ks_[k], wp, wall_friction_, kin, p_.mass[i]);
+    wc_fs_[k] = res.spring_shear;
+    wc_fn_out_[k] = res.normal_force;
+    wc_fs_out_[k] = res.shear_force;
+    if (settings_.track_energy) { wc_slip_work_[k] += res.slip_work; dashpot_work_ += res.dashpot_work; }
+    const double Fx = res.normal_force * nx + res.shear_force * tx;  // on the wall
+    const double Fy = res.normal_force * ny + res.shear_force * ty;
+    p_.fx[i] -= Fx; p_.fy[i] -= Fy;
+    p_.torque[i] += -rc * res.shear_force;
+    wl.force_x += Fx; wl.force_y += Fy;
+    ++wl.active_contacts;
+    wl.stiffness_sum += wc_kn_[k];
+  }
+  for (auto& wl : walls_) {
+    // Compression: the balls push the wall against its inward direction (servo walls) or
+    // along either side of its normal (other walls).
+    const double L = wl.length();
+    const bool servo = wl.motion == WallMotion::servo;
+    const double ux = servo ? wl.servo_dir_x : -(wl.y1 - wl.y0) / L;
+    const double uy = servo ? wl.servo_dir_y : (wl.x1 - wl.x0) / L;
+    const double s = -(wl.force_x * ux + wl.force_y * uy) / (L * kThickness);
+    wl.stress = servo ? s : std::fabs(s);
+  }
+  forces_valid_ = true;
+}
+
+void Simulation::update_servos() {
+  for (auto& wl : walls_) {
+    if (wl.motion != WallMotion::servo) continue;
+    const double err = wl.servo_target - wl.stress;
+    double v;
+    if (wl.stiffness_sum > 0.0) {
+      // One cycle changes the wall stress by k_sum v dt / A_w; ask for alpha_s of the error.
+      const double gain = wl.servo_gain * wl.length() * kThickness / (wl.stiffness_sum * dt_);
+      v = gain * err;
+    } else {
+      v = err > 0.0 ? wl.servo_max_speed : -wl.servo_max_speed;
+    }
+    v = std::clamp(v, -wl.servo_max_speed, wl.servo_max_speed);
+    wl.vx = v * wl.servo_dir_x;
+    wl.vy = v * wl.servo_dir_y;
+  }
+}
+
+void Simulation::update_circles() {
+  for (auto& c : circles_) {
+    const std::size_t m = c.members.size();
+    if (m < 3) { c.strain_rate = {0, 0, 0}; continue; }
+    double mx = 0, my = 0, mvx = 0, mvy = 0;
+    for (std::int32_t i : c.members) { mx += p_.x[i]; my += p_.y[i]; mvx += p_.vx[i]; mvy += p_.vy[i]; }
+    const double inv = 1.0 / static_cast<double>(m);
+    mx *= inv; my *= inv; mvx *= inv; mvy *= inv;
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero(), B = Eigen::Matrix2d::Zero();
+    for (std::int32_t i : c.members) {
+      const Eigen::Vector2d xt(p_.x[i] - mx, p_.y[i] - my), vt(p_.vx[i] - mvx, p_.vy[i] - mvy);
+      A.noalias() += xt * xt.transpose();
+      B.noalias() += vt * xt.transpose();
+    }
+    const Eigen::Matrix2d L = B * A.inverse();  // least-squares velocity gradient
+    // Compression positive: shortening (negative gradient) is a positive strain rate.
+    c.strain_rate = {-L(0, 0), -L(1, 1), -0.5 * (L(0, 1) + L(1, 0))};
+    for (int q = 0; q < 3; ++q) c.strain[q] += c.strain_rate[q] * dt_;
+  }
+}
+
+std::array<double, 3> Simulation::circle_stress(std::size_t k) const {
+  const auto& c = circles_.at(k);
+  double sxx = 0, syy = 0, sxy = 0;
+  for_each_contact([&](const ContactView& v) {
+    const double dx = p_.x[v.j] - p_.x[v.i], dy = p_.y[v.j] - p_.y[v.i];
+    const double d = std::hypot(dx, dy);
+    if (d <= 0.0) return;
+    const double nx = dx / d, ny = dy / d;
+    const double gap = d - p_.r[v.i] - p_.r[v.j];
+    const double xc = p_.x[v.i] + (p_.r[v.i] + 0.5 * gap) * nx, yc = p_.y[v.i] + (p_.r[v.i] + 0.5 * gap) * ny;
+    if ((xc - c.cx) * (xc - c.cx) + (yc - c.cy) * (yc - c.cy) >= c.radius * c.radius) return;
+    const double Fx = v.fn * nx - v.fs * ny, Fy = v.fn * ny + v.fs * nx;  // on ball 2
+    // sigma_ij = (1/V) sum F_i L_j, compression positive with F on ball 2 and L = x2 - x1.
+    sxx += Fx * dx; syy += Fy * dy; sxy += 0.5 * (Fx * dy + Fy * dx);
+  });
+  const double V = kPi * c.radius * c.radius * kThickness;
+  return {sxx / V, syy / V, sxy / V};
+}
+
+// ------------------------------------------------------------------------------------------
+// Stepping
+
+void Simulation::ensure_ready() {
+  if (!neighbors_valid_) rebuild_neighbors();
+  if (!(dt_ > 0.0)) dt_ = stable_timestep();
+  if (!forces_valid_) compute_forces();
+}
+
+void Simulation::step(std::int64_t nsteps) {
+  if (p_.size() == 0) throw InputError("step: the simulation has no particles");
+  ensure_ready();
+  const std::int64_t n = static_cast<std::int64_t>(p_.size());
+  for (std::int64_t s = 0; s < nsteps; ++s) {
+    const double dt = dt_;
+    const double alpha = settings_.local_damping;
+    const bool energy = settings_.track_energy;
+    double* __restrict x = p_.x.data();
+    double* __restrict y = p_.y.data();
+    double* __restrict vx = p_.vx.data();
+    double* __restrict vy = p_.vy.data();
+    double* __restrict w = p_.w.data();
+    double* __restrict th = p_.theta.data();
+    double* __restrict dw = p_.damping_work.data();
+    const double* __restrict fx = p_.fx.data();
+    const double* __restrict fy = p_.fy.data();
+    const double* __restrict tq = p_.torque.data();
+    const double* __restrict efx = p_.ext_fx.data();
+    const double* __restrict efy = p_.ext_fy.data();
+    const double* __restrict etq = p_.ext_torque.data();
+    const double* __restrict im = p_.inv_mass.data();
+    const double* __restrict ii = p_.inv_inertia.data();
+    const double* __restrict xr = x_ref_.data();
+    const double* __restrict yr = y_ref_.data();
+    const double* __restrict r = p_.r.data();
+    const double* __restrict rr = r_ref_.data();
+    double max_d2 = 0.0, max_dr = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2, max_dr)
+    for (std::int64_t i = 0; i < n; ++i) {
+      double Fx = fx[i] + efx[i], Fy = fy[i] + efy[i], T = tq[i] + etq[i];
+      const double vx0 = vx[i], vy0 = vy[i], w0 = w[i];
+      double Dx = 0.0, Dy = 0.0, Dt = 0.0;
+      if (alpha > 0.0) {
+        // Local damping (physics.md 3.2): F - alpha |F| sign(v), per degree of freedom.
+        Dx = -alpha * std::fabs(Fx) * ((vx0 > 0) - (vx0 < 0));
+        Dy = -alpha * std::fabs(Fy) * ((vy0 > 0) - (vy0 < 0));
+        Dt = -alpha * std::fabs(T) * ((w0 > 0) - (w0 < 0));
+        Fx += Dx; Fy += Dy; T += Dt;
+      }
+      vx[i] += Fx * im[i] * dt;
+      vy[i] += Fy * im[i] * dt;
+      w[i] += T * ii[i] * dt;
+      // Damping work at the mid-step velocity (the one consistent with leapfrog).
+      if (energy && alpha > 0.0)
+        dw[i] -= 0.5 * (Dx * (vx0 + vx[i]) + Dy * (vy0 + vy[i]) + Dt * (w0 + w[i])) * dt;
+      x[i] += vx[i] * dt;
+      y[i] += vy[i] * dt;
+      th[i] += w[i] * dt;
+      const double ddx = x[i] - xr[i], ddy = y[i] - yr[i];
+      max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+      max_dr = std::max(max_dr, r[i] - rr[i]);
+    }
+    double max_wall = 0.0;
+    for (auto& wl : walls_) {
+      const double ddx = wl.vx * dt, ddy = wl.vy * dt;
+      wl.x0 += ddx; wl.y0 += ddy; wl.x1 += ddx; wl.y1 += ddy;
+      // Work done by the wall on the balls: -(force of the balls on the wall) . displacement.
+      if (energy) wl.work += -(wl.force_x * ddx + wl.force_y * ddy);
+      max_wall = std::max(max_wall, std::hypot(wl.x0 - wl.ref_x0, wl.y0 - wl.ref_y0));
+    }
+    const double max_d = std::sqrt(max_d2);
+    if (2.0 * (max_d + max_dr) >= skin_ || max_d + max_dr + max_wall >= skin_) rebuild_neighbors();
+    time_ += dt;
+    ++steps_;
+    compute_forces();
+    update_servos();
+    update_circles();
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Queries
+
+std::size_t Simulation::lm_active_count() const {
+  std::size_t c = 0;
+  for (double f : pair_fn_out_) c += (f != 0.0);
+  return c;
+}
+std::size_t Simulation::active_contact_count() const { return lm_active_count() + fj_i_.size(); }
+std::size_t Simulation::wall_contact_count() const {
+  std::size_t c = 0;
+  for (double f : wc_fn_out_) c += (f != 0.0);
+  return c;
+}
+
+std::vector<std::int32_t> Simulation::contact_counts() const {
+  std::vector<std::int32_t> c(p_.size(), 0);
+  for (std::size_t k = 0; k < pair_i_.size(); ++k)
+    if (pair_fn_out_[k] != 0.0) { ++c[pair_i_[k]]; ++c[pair_j_[k]]; }
+  for (std::size_t k = 0; k < wc_ball_.size(); ++k)
+    if (wc_fn_out_[k] != 0.0) ++c[wc_ball_[k]];
+  return c;
+}
+
+void Simulation::for_each_contact(const std::function<void(const ContactView&)>& f) const {
+  for (std::size_t k = 0; k < pair_i_.size(); ++k)
+    if (pair_fn_out_[k] != 0.0 || pair_fs_out_[k] != 0.0)
+      f({pair_i_[k], pair_j_[k], pair_fn_out_[k], pair_fs_out_[k], 0.0, false});
+}
+
+Energy Simulation::energy() const {
+  Energy e;
+  // Leapfrog velocities lag the positions by half a step; advance them by dt/2 with the
+  // current (undamped) forces so kinetic and strain energy refer to the same instant.
+  const double h = 0.5 * dt_;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double vx = p_.vx[i] + h * (p_.fx[i] + p_.ext_fx[i]) * p_.inv_mass[i];
+    const double vy = p_.vy[i] + h * (p_.fy[i] + p_.ext_fy[i]) * p_.inv_mass[i];
+    const double w = p_.w[i] + h * (p_.torque[i] + p_.ext_torque[i]) * p_.inv_inertia[i];
+    e.kinetic += 0.5 * p_.mass[i] * (vx * vx + vy * vy) + 0.5 * p_.inertia[i] * w * w;
+    e.damping += p_.damping_work[i];
+  }
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    const double fn = pair_fn_out_[k] != 0.0 ? pair_fn_out_[k] : 0.0;
+    if (fn == 0.0) continue;
+    // Spring energy only (the dashpot part of fn is not stored).
+    const double dx = p_.x[pair_j_[k]] - p_.x[pair_i_[k]], dy = p_.y[pair_j_[k]] - p_.y[pair_i_[k]];
+    const double gap = std::hypot(dx, dy) - p_.r[pair_i_[k]] - p_.r[pair_j_[k]];
+    const double fns = gap < 0.0 ? -pair_kn_[k] * gap : 0.0;
+    e.strain += 0.5 * fns * fns / pair_kn_[k] + 0.5 * pair_fs_[k] * pair_fs_[k] / pair_ks_[k];
+  }
+  for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
+    if (wc_fn_out_[k] == 0.0) continue;
+    const Wall& wl = walls_[wc_wall_[k]];
+    double qx, qy;
+    closest_on_segment(wl, p_.x[wc_ball_[k]], p_.y[wc_ball_[k]], qx, qy);
+    const double gap = std::hypot(qx - p_.x[wc_ball_[k]], qy - p_.y[wc_ball_[k]]) - p_.r[wc_ball_[k]];
+    const double fns = gap < 0.0 ? -wc_kn_[k] * gap : 0.0;
+    e.strain += 0.5 * fns * fns / wc_kn_[k] + 0.5 * wc_fs_[k] * wc_fs_[k] / wc_ks_[k];
+  }
+  e.slip = dropped_slip_work_;
+  for (double v : pair_slip_work_) e.slip += v;
+  for (double v : wc_slip_work_) e.slip += v;
+  e.dashpot = dashpot_work_;
+  for (const auto& wl : walls_) e.boundary_work += wl.work;
+  return e;
+}
+
+}  // namespace creepdem::dem

@@ -1,0 +1,106 @@
+// Engine properties: restart equivalence and thread independence, both bitwise.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "test_util.hpp"
+
+using namespace creepdem::dem;
+using creepdem::dem::test::bitwise_equal;
+using creepdem::dem::test::explicit_lm;
+using creepdem::dem::test::make_sim;
+
+namespace {
+EngineSettings busy_settings() {
+  EngineSettings s;
+  s.local_damping = 0.3;
+  s.track_energy = true;
+  return s;
+}
+
+// Frictional, damped, dashpots, a servo wall and a measurement circle: every state path.
+Simulation busy_sim() {
+  LinearParams lm = explicit_lm(1e7, 5e6);
+  lm.normal_damping_ratio = 0.05;
+  lm.shear_damping_ratio = 0.05;
+  auto sim = make_sim(lm, 0.5, busy_settings(), 0.3);
+  test::add_random_box(sim, 300, 0.04, 0.05, 0.6e-3, 0.9e-3, 9, 0.3);
+  Wall top;
+  top.x0 = 0; top.y0 = 0.03; top.x1 = 0.04; top.y1 = 0.03;
+  top.motion = WallMotion::servo;
+  top.servo_dir_y = -1;
+  top.servo_target = 1e5;
+  top.servo_max_speed = 0.2;
+  sim.add_wall(top);
+  sim.add_measurement_circle(0.02, 0.01, 0.008);
+  return sim;
+}
+
+void expect_same_state(const Simulation& a, const Simulation& b) {
+  const auto& p = a.particles();
+  const auto& q = b.particles();
+  EXPECT_TRUE(bitwise_equal(p.x, q.x));
+  EXPECT_TRUE(bitwise_equal(p.y, q.y));
+  EXPECT_TRUE(bitwise_equal(p.vx, q.vx));
+  EXPECT_TRUE(bitwise_equal(p.vy, q.vy));
+  EXPECT_TRUE(bitwise_equal(p.w, q.w));
+  EXPECT_TRUE(bitwise_equal(p.fx, q.fx));
+  EXPECT_TRUE(bitwise_equal(p.torque, q.torque));
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ(a.walls().back().y0, b.walls().back().y0);
+  EXPECT_EQ(a.circle(0).strain[1], b.circle(0).strain[1]);
+  EXPECT_EQ(a.energy().slip, b.energy().slip);
+  EXPECT_EQ(a.energy().damping, b.energy().damping);
+  // Whole checkpoints equal, key by key.
+  const auto ca = a.checkpoint(), cb = b.checkpoint();
+  for (const auto& [k, v] : ca.reals) EXPECT_TRUE(bitwise_equal(v, cb.real(k))) << k;
+  for (const auto& [k, v] : ca.ints) EXPECT_EQ(v, cb.integer(k)) << k;
+}
+}  // namespace
+
+TEST(Property, RestartContinuesBitIdentically) {
+  auto a = busy_sim();
+  a.step(4000);
+  const Archive mid = a.checkpoint();
+  a.step(4000);
+  ASSERT_GT(a.rebuild_count(), 3);
+
+  auto b = make_sim([] { LinearParams lm = explicit_lm(1e7, 5e6); lm.normal_damping_ratio = 0.05; lm.shear_damping_ratio = 0.05; return lm; }(),
+                    0.5, busy_settings(), 0.3);
+  b.restore(mid);
+  b.step(4000);
+  expect_same_state(a, b);
+}
+
+TEST(Property, RestoreRejectsOtherSettings) {
+  auto a = busy_sim();
+  a.step(10);
+  auto b = make_sim(explicit_lm(1e7, 5e6), 0.5, busy_settings(), 0.3);
+  EXPECT_THROW(b.restore(a.checkpoint()), InputError);
+}
+
+TEST(Property, OneAndTwoThreadsGiveIdenticalState) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto a = busy_sim();
+  a.step(6000);
+  omp_set_num_threads(2);
+  auto b = busy_sim();
+  b.step(6000);
+  omp_set_num_threads(saved);
+  expect_same_state(a, b);
+}
+
+TEST(Property, EnergyBalanceWithFrictionDampingAndMovingWall) {
+  // Ek + Es + dissipation - boundary work stays at its initial value (the energy the balls
+  // started with); slip work is estimated per step, so allow 2 % of the energy involved.
+  auto sim = busy_sim();
+  sim.step(1);
+  const double e0 = sim.energy().balance_error();
+  sim.step(8000);
+  const auto e = sim.energy();
+  const double scale = e.kinetic + e.strain + e.slip + e.damping + e.dashpot + std::fabs(e.boundary_work);
+  EXPECT_GT(e.slip, 0.0);
+  EXPECT_GT(e.damping, 0.0);
+  EXPECT_GT(e.dashpot, 0.0);
+  EXPECT_NEAR(e.balance_error(), e0, 0.02 * scale);
+}
