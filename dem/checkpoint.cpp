@@ -31,6 +31,7 @@ Archive Simulation::checkpoint() const {
   Archive a;
   a.texts["format"] = "creepdem-dem-checkpoint-1";
   a.reals["settings/values"] = settings_vector(settings_, lm_, wall_lm_, wall_friction_.mu);
+  a.texts["settings/friction_law"] = rpt::to_string(friction_);
   a.ints["settings/friction_law_index"] = {static_cast<std::int64_t>(friction_.index())};
   a.reals["clock/time"] = {time_};
   a.reals["clock/dt"] = {dt_};
@@ -68,6 +69,36 @@ Archive Simulation::checkpoint() const {
   a.reals["wall_contacts/fs"] = wc_fs_; a.reals["wall_contacts/slip_work"] = wc_slip_work_;
   a.reals["wall_contacts/fn_out"] = wc_fn_out_; a.reals["wall_contacts/fs_out"] = wc_fs_out_;
 
+  {
+    // Flat joints: 16 reals and 6 integers per contact (order below).
+    std::vector<double> fr;
+    std::vector<std::int64_t> fi;
+    for (const auto& st : fj_state_) {
+      const double v[] = {st.reference_gap, st.bend_rotation, st.half_length, st.kn, st.ks,
+                          st.tensile_strength, st.cohesion, st.tan_friction_angle};
+      fr.insert(fr.end(), std::begin(v), std::end(v));
+      fr.insert(fr.end(), st.element_gap.begin(), st.element_gap.end());
+      fr.insert(fr.end(), st.shear_force.begin(), st.shear_force.end());
+      fi.push_back(st.num_elements);
+      fi.push_back(static_cast<std::int64_t>(st.type));
+      fi.insert(fi.end(), st.bonded.begin(), st.bonded.end());
+    }
+    a.ints["flat_joints/i"] = to_i64(fj_i_); a.ints["flat_joints/j"] = to_i64(fj_j_);
+    a.reals["flat_joints/state"] = fr; a.ints["flat_joints/flags"] = fi;
+    a.reals["flat_joints/fn_out"] = fj_fn_out_; a.reals["flat_joints/fs_out"] = fj_fs_out_;
+    a.reals["flat_joints/m_out"] = fj_m_out_;
+    // Crack log: 5 reals (time, x, y, length, normal angle), 5 ints (ball1, ball2, element, mode, stage).
+    std::vector<double> cr;
+    std::vector<std::int64_t> ci;
+    for (const auto& c : cracks_) {
+      const double v[] = {c.time, c.x, c.y, c.length, c.normal_angle};
+      cr.insert(cr.end(), std::begin(v), std::end(v));
+      const std::int64_t u[] = {c.ball1, c.ball2, c.element, static_cast<std::int64_t>(c.mode), c.stage};
+      ci.insert(ci.end(), std::begin(u), std::end(u));
+    }
+    a.reals["cracks/reals"] = cr; a.ints["cracks/ints"] = ci;
+    a.ints["cracks/counts"] = {tension_cracks_, shear_cracks_};
+  }
   std::vector<double> wr;
   std::vector<std::int64_t> wi;
   for (const auto& w : walls_) {
@@ -135,6 +166,44 @@ void Simulation::restore(const Archive& a) {
   wc_fs_ = a.real("wall_contacts/fs"); wc_slip_work_ = a.real("wall_contacts/slip_work");
   wc_fn_out_ = a.real("wall_contacts/fn_out"); wc_fs_out_ = a.real("wall_contacts/fs_out");
 
+  {
+    fj_i_ = from_i64<std::int32_t>(a.integer("flat_joints/i"));
+    fj_j_ = from_i64<std::int32_t>(a.integer("flat_joints/j"));
+    const auto& fr = a.real("flat_joints/state");
+    const auto& fi = a.integer("flat_joints/flags");
+    constexpr std::size_t nr = 8 + 2 * kMaxFlatJointElements, ni = 2 + kMaxFlatJointElements;
+    if (fr.size() != nr * fj_i_.size() || fi.size() != ni * fj_i_.size())
+      throw InputError("restore: flat-joint arrays have inconsistent sizes");
+    fj_state_.assign(fj_i_.size(), FlatJointState{});
+    for (std::size_t k = 0; k < fj_state_.size(); ++k) {
+      auto& st = fj_state_[k];
+      const double* v = &fr[nr * k];
+      st.reference_gap = v[0]; st.bend_rotation = v[1]; st.half_length = v[2]; st.kn = v[3]; st.ks = v[4];
+      st.tensile_strength = v[5]; st.cohesion = v[6]; st.tan_friction_angle = v[7];
+      for (int e = 0; e < kMaxFlatJointElements; ++e) {
+        st.element_gap[e] = v[8 + e];
+        st.shear_force[e] = v[8 + kMaxFlatJointElements + e];
+        st.bonded[e] = static_cast<std::uint8_t>(fi[ni * k + 2 + e]);
+      }
+      st.num_elements = static_cast<std::uint8_t>(fi[ni * k]);
+      st.type = static_cast<FlatJointType>(fi[ni * k + 1]);
+    }
+    fj_fn_out_ = a.real("flat_joints/fn_out"); fj_fs_out_ = a.real("flat_joints/fs_out");
+    fj_m_out_ = a.real("flat_joints/m_out");
+    fj_breaks_.assign(fj_i_.size(), 0);
+    const auto& cr = a.real("cracks/reals");
+    const auto& ci = a.integer("cracks/ints");
+    cracks_.assign(ci.size() / 5, Crack{});
+    for (std::size_t k = 0; k < cracks_.size(); ++k) {
+      auto& c = cracks_[k];
+      c.time = cr.at(5 * k); c.x = cr[5 * k + 1]; c.y = cr[5 * k + 2]; c.length = cr[5 * k + 3]; c.normal_angle = cr[5 * k + 4];
+      c.ball1 = static_cast<std::int32_t>(ci[5 * k]); c.ball2 = static_cast<std::int32_t>(ci[5 * k + 1]);
+      c.element = static_cast<std::int32_t>(ci[5 * k + 2]); c.mode = static_cast<CrackMode>(ci[5 * k + 3]);
+      c.stage = static_cast<std::int32_t>(ci[5 * k + 4]);
+    }
+    const auto& cc = a.integer("cracks/counts");
+    tension_cracks_ = cc.at(0); shear_cracks_ = cc.at(1);
+  }
   const auto& wr = a.real("walls/state");
   const auto& wi = a.integer("walls/motion_contacts");
   walls_.assign(wi.size() / 2, Wall{});

@@ -169,6 +169,19 @@ void Simulation::rebuild_neighbors() {
     for (double r : p_.r) rmin = std::min(rmin, r);
     skin_ = settings_.skin > 0.0 ? settings_.skin : (n ? 0.2 * rmin : 0.0);
   }
+  // A flat joint with no bond left whose faces have separated by more than the skin is
+  // deleted; if the balls meet again they form a linear contact (physics.md 2.6).
+  {
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < fj_i_.size(); ++k) {
+      const std::int32_t i = fj_i_[k], j = fj_j_[k];
+      const double gap = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+      if (count_bonded_elements(fj_state_[k]) == 0 && gap - fj_state_[k].reference_gap > skin_) continue;
+      fj_i_[w] = i; fj_j_[w] = j; fj_state_[w] = fj_state_[k]; ++w;
+    }
+    fj_i_.resize(w); fj_j_.resize(w); fj_state_.resize(w);
+    fj_fn_out_.assign(w, 0.0); fj_fs_out_.assign(w, 0.0); fj_m_out_.assign(w, 0.0); fj_breaks_.assign(w, 0);
+  }
   std::vector<std::int32_t> ni, nj;
   if (n > 1) {
     double xmin = p_.x[0], xmax = p_.x[0], ymin = p_.y[0], ymax = p_.y[0], rmax = 0.0;
@@ -357,6 +370,14 @@ double Simulation::stable_timestep() {
     kt[wc_ball_[k]] += wc_kn_[k] + wc_ks_[k];
     kr[wc_ball_[k]] += wc_ks_[k] * p_.r[wc_ball_[k]] * p_.r[wc_ball_[k]];
   }
+  for (std::size_t k = 0; k < fj_i_.size(); ++k) {
+    const auto st = flat_joint_stiffness(fj_state_[k]);
+    kt[fj_i_[k]] += st.translational; kt[fj_j_[k]] += st.translational;
+    // Bending stiffness plus the shear spring acting on each ball's lever arm.
+    const double ri = p_.r[fj_i_[k]], rj = p_.r[fj_j_[k]];
+    kr[fj_i_[k]] += st.rotational + st.shear * ri * ri;
+    kr[fj_j_[k]] += st.rotational + st.shear * rj * rj;
+  }
   double best = std::numeric_limits<double>::max();
   double kmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -438,8 +459,115 @@ void Simulation::lm_loop(const Law& law) {
   }
 }
 
+template <class Law>
+void Simulation::fj_loop(const Law& law) {
+  const std::int64_t nf = static_cast<std::int64_t>(fj_i_.size());
+  const std::size_t base = pair_i_.size();
+  const double dt = dt_;
+  bool any_break = false;
+#pragma omp parallel for schedule(static) reduction(|| : any_break)
+  for (std::int64_t k = 0; k < nf; ++k) {
+    const std::int32_t i = fj_i_[k], j = fj_j_[k];
+    const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+    const double d = std::sqrt(dx * dx + dy * dy);
+    const double nx = dx / d, ny = dy / d, tx = -ny, ty = nx;
+    const double gap = d - p_.r[i] - p_.r[j];
+    const double r1c = p_.r[i] + 0.5 * gap, r2c = p_.r[j] + 0.5 * gap;
+    const double dvx = p_.vx[j] - p_.vx[i], dvy = p_.vy[j] - p_.vy[i];
+    const double ds_dot = dvx * tx + dvy * ty - (r1c * p_.w[i] + r2c * p_.w[j]);
+    const FlatJointKinematics kin{gap, ds_dot * dt, (p_.w[j] - p_.w[i]) * dt, std::fabs(ds_dot), dt};
+    const FlatJointResult res = update_flat_joint(fj_state_[k], law, kin);
+    fj_fn_out_[k] = res.normal_force;
+    fj_fs_out_[k] = res.shear_force;
+    fj_m_out_[k] = res.moment;
+    fj_breaks_[k] = static_cast<std::uint8_t>(res.tension_breaks | (res.shear_breaks << 4));
+    any_break = any_break || fj_breaks_[k] != 0;
+    const std::size_t sl = base + static_cast<std::size_t>(k);
+    slot_fx_[sl] = res.normal_force * nx + res.shear_force * tx;
+    slot_fy_[sl] = res.normal_force * ny + res.shear_force * ty;
+    slot_t_[2 * sl] = -r1c * res.shear_force - res.moment;
+    slot_t_[2 * sl + 1] = -r2c * res.shear_force + res.moment;
+  }
+  if (any_break) record_cracks();
+}
+
+// Serial scan in contact order, so the crack log is identical for any thread count.
+void Simulation::record_cracks() {
+  for (std::size_t k = 0; k < fj_i_.size(); ++k) {
+    if (fj_breaks_[k] == 0) continue;
+    const std::int32_t i = fj_i_[k], j = fj_j_[k];
+    const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+    const double d = std::hypot(dx, dy);
+    const double nx = dx / d, ny = dy / d;
+    const double gap = d - p_.r[i] - p_.r[j];
+    const double xc = p_.x[i] + (p_.r[i] + 0.5 * gap) * nx, yc = p_.y[i] + (p_.r[i] + 0.5 * gap) * ny;
+    const FlatJointState& st = fj_state_[k];
+    for (int e = 0; e < st.num_elements; ++e) {
+      const bool ten = (fj_breaks_[k] >> e) & 1, shr = (fj_breaks_[k] >> (4 + e)) & 1;
+      if (!ten && !shr) continue;
+      Crack c;
+      c.time = time_;
+      const double xe = element_centre(st, e);
+      c.x = xc - ny * xe;  // along t = (-n_y, n_x)
+      c.y = yc + nx * xe;
+      c.length = element_length(st);
+      c.normal_angle = std::atan2(ny, nx);
+      c.ball1 = i; c.ball2 = j; c.element = e;
+      c.mode = ten ? CrackMode::tension : CrackMode::shear;
+      c.stage = stage_;
+      (ten ? tension_cracks_ : shear_cracks_) += 1;
+      cracks_.push_back(c);
+    }
+  }
+}
+
+std::vector<double> Simulation::pair_gaps() {
+  if (!neighbors_valid_) rebuild_neighbors();
+  std::vector<double> g(pair_i_.size());
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    const std::int32_t i = pair_i_[k], j = pair_j_[k];
+    g[k] = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+  }
+  return g;
+}
+
+HybridCounts Simulation::install_flat_joints(const FlatJointParams& fp, double control_gap,
+                                             double installation_gap, Rng& rng) {
+  throw_if_invalid("flat-joint parameters", fp.validate());
+  if (!(installation_gap >= control_gap))
+    throw InputError("installation_gap = " + num(installation_gap) + " must be >= control_gap = " + num(control_gap));
+  const auto gaps = pair_gaps();
+  if (installation_gap > skin_)
+    throw InputError("installation_gap = " + num(installation_gap) + " m exceeds the neighbour skin " + num(skin_) +
+                     " m: pairs beyond the skin would be missed (raise engine.skin)");
+  HybridCounts counts;
+  std::vector<std::int32_t> ni, nj;
+  std::vector<FlatJointState> ns;
+  // Merge the new joints into the (sorted) existing set.
+  std::size_t f = 0;
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    const HybridModel m = classify_hybrid(gaps[k], control_gap, installation_gap);
+    if (m == HybridModel::linear) { ++counts.linear; continue; }
+    if (m == HybridModel::none) { ++counts.none; continue; }
+    ++counts.flat_joint;
+    while (f < fj_i_.size() && (fj_i_[f] < pair_i_[k] || (fj_i_[f] == pair_i_[k] && fj_j_[f] < pair_j_[k]))) {
+      ni.push_back(fj_i_[f]); nj.push_back(fj_j_[f]); ns.push_back(fj_state_[f]); ++f;
+    }
+    ni.push_back(pair_i_[k]); nj.push_back(pair_j_[k]);
+    ns.push_back(install_flat_joint(fp, p_.r[pair_i_[k]], p_.r[pair_j_[k]], gaps[k], false, rng.uniform()));
+  }
+  for (; f < fj_i_.size(); ++f) { ni.push_back(fj_i_[f]); nj.push_back(fj_j_[f]); ns.push_back(fj_state_[f]); }
+  fj_i_ = std::move(ni); fj_j_ = std::move(nj); fj_state_ = std::move(ns);
+  const std::size_t w = fj_i_.size();
+  fj_fn_out_.assign(w, 0.0); fj_fs_out_.assign(w, 0.0); fj_m_out_.assign(w, 0.0); fj_breaks_.assign(w, 0);
+  neighbors_valid_ = false;  // the new joints leave the linear pair list at the rebuild
+  forces_valid_ = false;
+  if (!dt_fixed_) dt_ = 0.0;
+  return counts;
+}
+
 void Simulation::compute_forces() {
-  std::visit([this](const auto& law) { lm_loop(law); }, friction_);
+  std::visit([this](const auto& law) { lm_loop(law); fj_loop(law); }, friction_);
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
   const std::int32_t* __restrict off = adj_offset_.data();
   const std::int32_t* __restrict ent = adj_entry_.data();
@@ -664,6 +792,8 @@ std::vector<std::int32_t> Simulation::contact_counts() const {
   std::vector<std::int32_t> c(p_.size(), 0);
   for (std::size_t k = 0; k < pair_i_.size(); ++k)
     if (pair_fn_out_[k] != 0.0) { ++c[pair_i_[k]]; ++c[pair_j_[k]]; }
+  for (std::size_t k = 0; k < fj_i_.size(); ++k)
+    if (fj_fn_out_[k] != 0.0 || count_bonded_elements(fj_state_[k]) > 0) { ++c[fj_i_[k]]; ++c[fj_j_[k]]; }
   for (std::size_t k = 0; k < wc_ball_.size(); ++k)
     if (wc_fn_out_[k] != 0.0) ++c[wc_ball_[k]];
   return c;
@@ -673,6 +803,8 @@ void Simulation::for_each_contact(const std::function<void(const ContactView&)>&
   for (std::size_t k = 0; k < pair_i_.size(); ++k)
     if (pair_fn_out_[k] != 0.0 || pair_fs_out_[k] != 0.0)
       f({pair_i_[k], pair_j_[k], pair_fn_out_[k], pair_fs_out_[k], 0.0, false});
+  for (std::size_t k = 0; k < fj_i_.size(); ++k)
+    f({fj_i_[k], fj_j_[k], fj_fn_out_[k], fj_fs_out_[k], fj_m_out_[k], true});
 }
 
 Energy Simulation::energy() const {
@@ -704,6 +836,11 @@ Energy Simulation::energy() const {
     const double gap = std::hypot(qx - p_.x[wc_ball_[k]], qy - p_.y[wc_ball_[k]]) - p_.r[wc_ball_[k]];
     const double fns = gap < 0.0 ? -wc_kn_[k] * gap : 0.0;
     e.strain += 0.5 * fns * fns / wc_kn_[k] + 0.5 * wc_fs_[k] * wc_fs_[k] / wc_ks_[k];
+  }
+  for (std::size_t k = 0; k < fj_i_.size(); ++k) {
+    const std::int32_t i = fj_i_[k], j = fj_j_[k];
+    const double gap = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+    e.strain += flat_joint_strain_energy(fj_state_[k], gap);
   }
   e.slip = dropped_slip_work_;
   for (double v : pair_slip_work_) e.slip += v;

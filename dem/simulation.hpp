@@ -17,6 +17,8 @@
 
 #include "dem/archive.hpp"
 #include "dem/conventions.hpp"
+#include "dem/flat_joint.hpp"
+#include "dem/hybrid_assignment.hpp"
 #include "dem/linear_model.hpp"
 #include "dem/rng.hpp"
 #include "rpt/friction_laws.hpp"
@@ -82,6 +84,18 @@ struct Energy {
   }
 };
 
+// A broken flat-joint element (crack log entry).
+struct Crack {
+  double time = 0;          // [s] DEM time
+  double x = 0, y = 0;      // element centre [m]
+  double length = 0;        // element length [m]
+  double normal_angle = 0;  // direction of the contact normal [rad]
+  std::int32_t ball1 = 0, ball2 = 0;  // the contact id is the ball pair
+  std::int32_t element = 0;
+  CrackMode mode = CrackMode::tension;
+  std::int32_t stage = 0;
+};
+
 class Simulation {
  public:
   Simulation(EngineSettings settings, LinearParams ball_contact, rpt::FrictionLaw ball_friction,
@@ -96,6 +110,14 @@ class Simulation {
   // A fixed degree of freedom keeps its current velocity (zero unless set) whatever the forces.
   void set_fixity(std::int32_t i, bool translation, bool rotation);
   void remove_wall(std::int32_t w);
+  // Hybrid assignment (seed section 5.1 step 4; dem/hybrid_assignment.hpp): every ball-ball pair
+  // present now with gap g < control_gap becomes a flat joint (type drawn from `rng` with
+  // phi_B, phi_G); control_gap <= g <= installation_gap stays a linear contact, as does every
+  // contact that forms later. Returns the counts.
+  HybridCounts install_flat_joints(const FlatJointParams& p, double control_gap,
+                                   double installation_gap, Rng& rng);
+  // Gaps of all present ball-ball pairs (for solving the control gap from a target ratio).
+  [[nodiscard]] std::vector<double> pair_gaps();
   void set_friction(rpt::FrictionLaw law) { friction_ = std::move(law); }
   void set_stage(std::int32_t stage) { stage_ = stage; }
 
@@ -119,6 +141,12 @@ class Simulation {
   [[nodiscard]] std::size_t active_contact_count() const;  // LM pairs overlapping + FJ contacts
   [[nodiscard]] std::size_t lm_active_count() const;
   [[nodiscard]] std::size_t fj_count() const { return fj_i_.size(); }
+  [[nodiscard]] const std::vector<FlatJointState>& flat_joints() const { return fj_state_; }
+  [[nodiscard]] std::vector<FlatJointState>& mutable_flat_joints() { return fj_state_; }
+  [[nodiscard]] const std::vector<std::int32_t>& fj_first() const { return fj_i_; }
+  [[nodiscard]] const std::vector<std::int32_t>& fj_second() const { return fj_j_; }
+  [[nodiscard]] const std::vector<Crack>& cracks() const { return cracks_; }
+  [[nodiscard]] std::int64_t crack_count(CrackMode m) const { return m == CrackMode::tension ? tension_cracks_ : shear_cracks_; }
   [[nodiscard]] std::size_t wall_contact_count() const;
   [[nodiscard]] std::int64_t rebuild_count() const { return rebuilds_; }
   [[nodiscard]] std::vector<std::int32_t> contact_counts() const;  // per ball (active contacts)
@@ -151,6 +179,8 @@ class Simulation {
   void build_adjacency();
   void flush_dropped_pair(std::size_t k);
   template <class Law> void lm_loop(const Law& law);
+  template <class Law> void fj_loop(const Law& law);
+  void record_cracks();
 
   EngineSettings settings_;
   LinearParams lm_;
@@ -168,6 +198,11 @@ class Simulation {
   std::vector<double> pair_fn_out_, pair_fs_out_;
   // Flat-joint contacts, sorted by (i, j), kept until deleted.
   std::vector<std::int32_t> fj_i_, fj_j_;
+  std::vector<FlatJointState> fj_state_;
+  std::vector<double> fj_fn_out_, fj_fs_out_, fj_m_out_;
+  std::vector<std::uint8_t> fj_breaks_;  // tension mask | shear mask << 4, this cycle
+  std::vector<Crack> cracks_;
+  std::int64_t tension_cracks_ = 0, shear_cracks_ = 0;
   // Per-slot force on ball 2 and torque on each side, slots = [LM pairs | FJ contacts].
   std::vector<double> slot_fx_, slot_fy_, slot_t_;  // slot_t_[2*s + side]
   std::vector<std::int32_t> adj_offset_, adj_entry_;  // CSR: entry = 2*slot + side (1 = ball 2)

@@ -2,5 +2,7 @@ creepdem_add_test(NAME dem_unit_test SOURCES linear_model_test.cpp packing_io_te
                   LIBS creepdem::dem LABELS unit)
 creepdem_add_test(NAME dem_verification_test SOURCES verification_test.cpp
                   LIBS creepdem::dem LABELS verification)
+creepdem_add_test(NAME dem_bonded_test SOURCES bonded_test.cpp
+                  LIBS creepdem::dem LABELS verification)
 creepdem_add_test(NAME dem_property_test SOURCES property_test.cpp
                   LIBS creepdem::dem LABELS property)
