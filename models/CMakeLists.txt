@@ -18,6 +18,10 @@ add_library(creepdem_models STATIC
   lab/toml_input.cpp
   fit/goodness.cpp
   fit/ceres_fit.cpp
+  virtual_lab.cpp
+  report/gnuplot.cpp
+  report/reference.cpp
+  report/compare.cpp
 )
 target_include_directories(creepdem_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_models
@@ -25,3 +29,15 @@ target_link_libraries(creepdem_models
   PRIVATE Ceres::ceres tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 creepdem_set_warnings(creepdem_models)
 add_library(creepdem::models ALIAS creepdem_models)
+
+# Target names carry the area prefix (project-wide uniqueness); the programs are `compare` and
+# `virtual-lab`.
+add_executable(models_compare cli/compare.cpp)
+set_target_properties(models_compare PROPERTIES OUTPUT_NAME compare)
+target_link_libraries(models_compare PRIVATE creepdem::models CLI11::CLI11)
+creepdem_set_warnings(models_compare)
+
+add_executable(models_virtual_lab cli/virtual_lab.cpp)
+set_target_properties(models_virtual_lab PROPERTIES OUTPUT_NAME virtual-lab)
+target_link_libraries(models_virtual_lab PRIVATE creepdem::models CLI11::CLI11)
+creepdem_set_warnings(models_virtual_lab)

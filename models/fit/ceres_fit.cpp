@@ -39,6 +39,8 @@ std::vector<std::string> FitOptions::validate() const {
   if (!(function_tolerance > 0.0)) e.push_back("fit.function_tolerance must be > 0");
   if (!(parameter_tolerance > 0.0)) e.push_back("fit.parameter_tolerance must be > 0");
   if (!(gradient_tolerance > 0.0)) e.push_back("fit.gradient_tolerance must be > 0");
+  if (!(post_failure_rate >= 0.0) || !std::isfinite(post_failure_rate))
+    e.push_back("fit.post_failure_rate must be finite and >= 0");
   return e;
 }
 
@@ -219,8 +221,9 @@ class CvodeRecordCost final : public ceres::CostFunction {
  public:
   CvodeRecordCost(const CreepModel& m, const LoadHistory& h, std::span<const double> t,
                   std::span<const double> y, const Space& space, const SimulationSettings& s,
-                  double scale, const ceres::LossFunction* loss)
-      : m_(m), h_(h), t_(t), y_(y), space_(space), s_(s), inv_scale_(1.0 / scale), loss_(loss) {
+                  double scale, const ceres::LossFunction* loss, double post_failure_rate)
+      : m_(m), h_(h), t_(t), y_(y), space_(space), s_(s), inv_scale_(1.0 / scale), loss_(loss),
+        post_failure_rate_(post_failure_rate) {
     set_num_residuals(static_cast<int>(t.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(space.specs.size()));
   }
@@ -257,10 +260,13 @@ class CvodeRecordCost final : public ceres::CostFunction {
       p[i] = std::clamp(p[i], space_.specs[i].lower, space_.specs[i].upper);
     try {
       const SimulationResult r = simulate(m_, p, h_, t_, s_);
-      // After a failure the strain is held at its (finite) failure value: a continuous
-      // extension, so candidates that fail slightly before the record ends stay comparable.
+      // After a failure the strain runs away at post_failure_rate from its (finite) failure
+      // value: continuous in the parameters, so candidates failing near the record end stay
+      // comparable, while failing long before it costs dearly.
       for (std::size_t i = 0; i < t_.size(); ++i) {
-        const double model = i < r.strain.size() ? r.strain[i] : r.failure_strain;
+        const double model = i < r.strain.size()
+                                 ? r.strain[i]
+                                 : r.failure_strain + post_failure_rate_ * (t_[i] - r.failure_time);
         out[i] = (model - y_[i]) * inv_scale_;
       }
       return true;
@@ -289,6 +295,7 @@ class CvodeRecordCost final : public ceres::CostFunction {
   const SimulationSettings& s_;
   double inv_scale_;
   const ceres::LossFunction* loss_;
+  double post_failure_rate_;
 };
 
 void check_data(std::span<const double> t, std::span<const double> y) {
@@ -340,7 +347,8 @@ FitResult fit_model(const CreepModel& model, const LoadHistory& history,
   (void)simulate(model, start, history, times.subspan(0, 1), simulation);
   ceres::Problem problem;
   problem.AddResidualBlock(
-      new CvodeRecordCost(model, history, times, strain, space, simulation, scale, loss.get()),
+      new CvodeRecordCost(model, history, times, strain, space, simulation, scale, loss.get(),
+                           o.post_failure_rate),
       nullptr, u.data());
   FitResult r = solve(problem, u, space, o, scale, times.size());
   if (o.loss != RobustLoss::none) {
@@ -349,7 +357,9 @@ FitResult fit_model(const CreepModel& model, const LoadHistory& history,
     const SimulationResult s = simulate(model, p, history, times, simulation);
     double ss = 0.0;
     for (std::size_t i = 0; i < times.size(); ++i) {
-      const double m = i < s.strain.size() ? s.strain[i] : s.failure_strain;
+      const double m = i < s.strain.size()
+                           ? s.strain[i]
+                           : s.failure_strain + o.post_failure_rate * (times[i] - s.failure_time);
       ss += (m - strain[i]) * (m - strain[i]);
     }
     r.rmse = std::sqrt(ss / static_cast<double>(times.size()));

@@ -29,6 +29,9 @@ struct FitOptions {
   double parameter_tolerance = 1e-12;
   double gradient_tolerance = 1e-16;
   std::vector<std::string> fixed;  // parameter names held at their start value
+  // CVODE path: a model that fails before a data point predicts there
+  // eps_f + post_failure_rate (t - t_f), a runaway that penalises premature failure.
+  double post_failure_rate = 1e-6;  // [1/s], ~0.36 %/h
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };

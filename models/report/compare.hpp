@@ -1,0 +1,61 @@
+#pragma once
+// The comparison report: fit the continuum models to a reference record and write tables,
+// figures and report.md into a directory. Everything is written into a temporary sibling
+// directory first and renamed into place at the end, so a failed run leaves an existing
+// output directory untouched.
+#include <string>
+#include <vector>
+
+#include "models/fit/fit.hpp"
+#include "models/fit/goodness.hpp"
+#include "models/lab/segmentation.hpp"
+#include "models/report/reference.hpp"
+#include "models/simulate.hpp"
+
+namespace creepdem::models {
+
+struct CompareOptions {
+  std::string out_dir;
+  std::vector<std::string> models{"burgers", "norton_burgers", "damage_burgers"};
+  RobustLoss loss = RobustLoss::none;
+  std::size_t max_fit_points = 2000;  // uniform subsample of the record used by the fits
+  bool plots = true;
+  double relative_tolerance = 1e-8;   // CVODE, for fits and predictions
+
+  [[nodiscard]] std::vector<std::string> validate() const;
+};
+
+struct ModelComparison {
+  FitResult fit;
+  std::vector<StageFitError> stages;
+  StageFitError overall;
+  bool failed = false;
+  double failure_time = 0.0;  // [s]
+  bool accelerates = false;   // strain rate rises inside a creep hold (tertiary creep)
+};
+
+struct CompareSummary {
+  ReferenceRecord reference;
+  SegmentationResult segmentation;
+  std::vector<StageSummary> stages;
+  std::vector<ModelComparison> models;
+  double history_rms_error = 0.0;   // [Pa] idealised vs measured stress
+  double closed_form_vs_cvode = 0.0;  // max |closed form - CVODE| for fitted Burgers [-]
+  std::vector<std::string> files;   // written, relative to out_dir
+  double seconds = 0.0;
+};
+
+// The stress history the models are driven with: the segmented stages as ideal ramps between
+// hold levels (hold = median stress), starting from the first sample.
+[[nodiscard]] PiecewiseLinear idealised_history(const std::vector<double>& time,
+                                                const std::vector<double>& stress,
+                                                const SegmentationResult& seg);
+
+// Graphical Burgers start values from the first creep hold (physics.md 6.3).
+[[nodiscard]] std::vector<double> burgers_start_values(const LabRecord& record,
+                                                       const std::vector<StageSummary>& stages);
+
+[[nodiscard]] CompareSummary run_compare(const ReferenceReader& reader,
+                                         const CompareOptions& options);
+
+}  // namespace creepdem::models
