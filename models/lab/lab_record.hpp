@@ -26,7 +26,7 @@ struct SegmentationSettings {
   double hold_rate_threshold = 0.0;  // [Pa/s] |dsigma/dt| below this = hold; 0 = auto
   double min_hold_duration = 0.0;    // [s] shorter holds are pauses inside ramps; 0 = auto
   double rate_window_fraction = 0.1; // strain-rate regression window / hold duration
-  double creep_level_fraction = 0.1; // creep hold if level - baseline > this * range
+  double creep_level_fraction = 0.08; // creep hold if level - baseline > this * range
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
