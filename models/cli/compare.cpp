@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("--loss", loss, "robust loss: none, huber, cauchy")->capture_default_str();
   app.add_option("--max-fit-points", o.max_fit_points, "samples used by the fits")
       ->capture_default_str();
+  app.add_option("--max-iterations", o.max_iterations, "Ceres iterations per fit")
+      ->capture_default_str();
   app.add_option("--rtol", o.relative_tolerance, "CVODE relative tolerance")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip gnuplot figures");
   try {

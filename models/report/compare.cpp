@@ -30,6 +30,7 @@ std::vector<std::string> CompareOptions::validate() const {
     if (std::find(known.begin(), known.end(), m) == known.end())
       e.push_back("compare.models: unknown model '" + m + "'");
   if (max_fit_points < 10) e.push_back("compare.max_fit_points must be >= 10");
+  if (max_iterations <= 0) e.push_back("compare.max_iterations must be > 0");
   if (!(relative_tolerance > 0.0 && relative_tolerance < 1e-3))
     e.push_back("compare.relative_tolerance must be in (0, 1e-3)");
   return e;
@@ -227,6 +228,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
   sim.strain_absolute_tolerance = 1e-12;
   FitOptions fo;
   fo.loss = o.loss;
+  fo.max_iterations = o.max_iterations;
 
   const FitResult* burgers_fit = nullptr;
   sum.models.reserve(o.models.size());  // burgers_fit points into it

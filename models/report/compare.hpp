@@ -21,6 +21,7 @@ struct CompareOptions {
   std::size_t max_fit_points = 2000;  // uniform subsample of the record used by the fits
   bool plots = true;
   double relative_tolerance = 1e-8;   // CVODE, for fits and predictions
+  int max_iterations = 100;           // per fit (Ceres)
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };

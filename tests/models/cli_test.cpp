@@ -118,7 +118,7 @@ TEST(ModelsCli, CompareOnSaltWritesFiniteReport) {
   const auto dir = scratch("salt");
   const auto out = dir / "report";
   const std::string cmd = std::string(MODELS_COMPARE_EXE) + " --mapping " + kRoot +
-                          "/studies/lab/z3leine.toml --max-fit-points 800 --out " + out.string();
+                          "/studies/lab/z3leine.toml --max-fit-points 1000 --max-iterations 25 --out " + out.string();
   ASSERT_EQ(run(cmd), 0);
   for (const char* f : {"report.md", "fit_parameters.csv", "stage_errors.csv", "stage_errors.md",
                         "stages.csv", "stages.md", "strain_vs_time.png",
