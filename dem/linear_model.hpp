@@ -60,10 +60,12 @@ struct LinearResult {
 
 // One LM update (physics.md 1.3, absolute normal mode). `fs_spring` is the stored shear
 // history; `mass` is the contact's effective mass for the dashpots.
+// `mass` is only read when dashpots are on; slip work is only computed when `want_work`.
 template <class Law>
 [[nodiscard]] inline LinearResult update_linear(double fs_spring, double kn, double ks,
                                                 const LinearParams& p, const Law& law,
-                                                const LinearKinematics& k, double mass) noexcept {
+                                                const LinearKinematics& k, double mass,
+                                                bool want_work = true) noexcept {
   LinearResult r{0.0, 0.0, 0.0, 0.0, 0.0, false};
   if (k.gap >= 0.0) return r;  // inactive: no force, shear history released
   const double fn = -kn * k.gap;
@@ -71,8 +73,12 @@ template <class Law>
   const auto upd = law.update(fs_trial, fn, std::fabs(k.ds_dot), ks, k.dt);
   r.spring_shear = upd.shear_force;
   r.slipping = upd.slipping;
+  r.normal_force = fn;
+  r.shear_force = upd.shear_force;
   // Work of the slider: force times the part of the shear increment the spring did not store.
-  r.slip_work = std::fabs(0.5 * (upd.shear_force + fs_spring) * (fs_trial - upd.shear_force) / ks);
+  if (want_work)
+    r.slip_work = std::fabs(0.5 * (upd.shear_force + fs_spring) * (fs_trial - upd.shear_force) / ks);
+  if (p.normal_damping_ratio <= 0.0 && p.shear_damping_ratio <= 0.0) return r;
   double fn_d = 0.0, fs_d = 0.0;
   if (p.normal_damping_ratio > 0.0) {
     fn_d = -2.0 * p.normal_damping_ratio * std::sqrt(mass * kn) * k.dn_dot;

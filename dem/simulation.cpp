@@ -6,6 +6,8 @@
 #include <numeric>
 #include <sstream>
 
+#include <omp.h>
+
 #include <Eigen/Dense>
 
 namespace creepdem::dem {
@@ -400,7 +402,7 @@ double Simulation::stable_timestep() {
 // Forces
 
 template <class Law>
-void Simulation::lm_loop(const Law& law) {
+void Simulation::lm_loop(const Law& law, bool fused) {
   const std::int64_t np = static_cast<std::int64_t>(pair_i_.size());
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
@@ -424,7 +426,11 @@ void Simulation::lm_loop(const Law& law) {
   const double dt = dt_;
   const bool energy = settings_.track_energy;
   const LinearParams lp = lm_;
-#pragma omp parallel for schedule(static)
+  const bool dashpots = lp.has_dashpots();
+  double* __restrict bfx = p_.fx.data();
+  double* __restrict bfy = p_.fy.data();
+  double* __restrict btq = p_.torque.data();
+#pragma omp parallel for schedule(static) if (!fused)
   for (std::int64_t k = 0; k < np; ++k) {
     const std::int32_t i = pi[k], j = pj[k];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
@@ -432,11 +438,12 @@ void Simulation::lm_loop(const Law& law) {
     const double d2 = dx * dx + dy * dy;
     if (d2 >= rs * rs) {  // not touching: no force, shear history released
       fs_hist[k] = 0.0; fn_out[k] = 0.0; fs_out[k] = 0.0; dpw[k] = 0.0;
-      sfx[k] = 0.0; sfy[k] = 0.0; st[2 * k] = 0.0; st[2 * k + 1] = 0.0;
+      if (!fused) { sfx[k] = 0.0; sfy[k] = 0.0; st[2 * k] = 0.0; st[2 * k + 1] = 0.0; }
       continue;
     }
     const double d = std::sqrt(d2);
-    const double nx = dx / d, ny = dy / d;
+    const double inv_d = 1.0 / d;
+    const double nx = dx * inv_d, ny = dy * inv_d;
     const double tx = -ny, ty = nx;
     const double gap = d - rs;
     const double r1c = r[i] + 0.5 * gap, r2c = r[j] + 0.5 * gap;  // lever arms to x_c
@@ -446,26 +453,32 @@ void Simulation::lm_loop(const Law& law) {
     kin.dn_dot = dvx * nx + dvy * ny;
     kin.ds_dot = dvx * tx + dvy * ty - (r1c * w[i] + r2c * w[j]);
     kin.dt = dt;
-    const double mc = mass[i] * mass[j] / (mass[i] + mass[j]);
-    const LinearResult res = update_linear(fs_hist[k], kn[k], ks[k], lp, law, kin, mc);
+    const double mc = dashpots ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
+    const LinearResult res = update_linear(fs_hist[k], kn[k], ks[k], lp, law, kin, mc, energy);
     fs_hist[k] = res.spring_shear;
     fn_out[k] = res.normal_force;
     fs_out[k] = res.shear_force;
     if (energy) { slip[k] += res.slip_work; dpw[k] = res.dashpot_work; }
-    sfx[k] = res.normal_force * nx + res.shear_force * tx;
-    sfy[k] = res.normal_force * ny + res.shear_force * ty;
-    st[2 * k] = -r1c * res.shear_force;      // (x_c - x1) x (-F)
-    st[2 * k + 1] = -r2c * res.shear_force;  // (x_c - x2) x F
+    const double Fx = res.normal_force * nx + res.shear_force * tx;
+    const double Fy = res.normal_force * ny + res.shear_force * ty;
+    const double t1 = -r1c * res.shear_force;  // (x_c - x1) x (-F)
+    const double t2 = -r2c * res.shear_force;  // (x_c - x2) x F
+    if (fused) {
+      bfx[i] -= Fx; bfy[i] -= Fy; btq[i] += t1;
+      bfx[j] += Fx; bfy[j] += Fy; btq[j] += t2;
+    } else {
+      sfx[k] = Fx; sfy[k] = Fy; st[2 * k] = t1; st[2 * k + 1] = t2;
+    }
   }
 }
 
 template <class Law>
-void Simulation::fj_loop(const Law& law) {
+void Simulation::fj_loop(const Law& law, bool fused) {
   const std::int64_t nf = static_cast<std::int64_t>(fj_i_.size());
   const std::size_t base = pair_i_.size();
   const double dt = dt_;
   bool any_break = false;
-#pragma omp parallel for schedule(static) reduction(|| : any_break)
+#pragma omp parallel for schedule(static) reduction(|| : any_break) if (!fused)
   for (std::int64_t k = 0; k < nf; ++k) {
     const std::int32_t i = fj_i_[k], j = fj_j_[k];
     const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
@@ -482,11 +495,16 @@ void Simulation::fj_loop(const Law& law) {
     fj_m_out_[k] = res.moment;
     fj_breaks_[k] = static_cast<std::uint8_t>(res.tension_breaks | (res.shear_breaks << 4));
     any_break = any_break || fj_breaks_[k] != 0;
-    const std::size_t sl = base + static_cast<std::size_t>(k);
-    slot_fx_[sl] = res.normal_force * nx + res.shear_force * tx;
-    slot_fy_[sl] = res.normal_force * ny + res.shear_force * ty;
-    slot_t_[2 * sl] = -r1c * res.shear_force - res.moment;
-    slot_t_[2 * sl + 1] = -r2c * res.shear_force + res.moment;
+    const double Fx = res.normal_force * nx + res.shear_force * tx;
+    const double Fy = res.normal_force * ny + res.shear_force * ty;
+    const double t1 = -r1c * res.shear_force - res.moment, t2 = -r2c * res.shear_force + res.moment;
+    if (fused) {
+      p_.fx[i] -= Fx; p_.fy[i] -= Fy; p_.torque[i] += t1;
+      p_.fx[j] += Fx; p_.fy[j] += Fy; p_.torque[j] += t2;
+    } else {
+      const std::size_t sl = base + static_cast<std::size_t>(k);
+      slot_fx_[sl] = Fx; slot_fy_[sl] = Fy; slot_t_[2 * sl] = t1; slot_t_[2 * sl + 1] = t2;
+    }
   }
   if (any_break) record_cracks();
 }
@@ -567,7 +585,18 @@ HybridCounts Simulation::install_flat_joints(const FlatJointParams& fp, double c
 }
 
 void Simulation::compute_forces() {
-  std::visit([this](const auto& law) { lm_loop(law); fj_loop(law); }, friction_);
+  const bool fused = omp_get_max_threads() == 1;
+  if (fused) {
+    std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
+    std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+    std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
+  }
+  std::visit([this, fused](const auto& law) { lm_loop(law, fused); fj_loop(law, fused); }, friction_);
+  if (!fused) gather_forces();
+  finish_forces();
+}
+
+void Simulation::gather_forces() {
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
   const std::int32_t* __restrict off = adj_offset_.data();
   const std::int32_t* __restrict ent = adj_entry_.data();
@@ -590,6 +619,9 @@ void Simulation::compute_forces() {
     }
     fx[i] = ax; fy[i] = ay; tq[i] = at;
   }
+}
+
+void Simulation::finish_forces() {
   if (settings_.track_energy) {
     for (double v : pair_dashpot_work_) dashpot_work_ += v;
   }

@@ -173,13 +173,17 @@ class Simulation {
   void ensure_ready();
   void rebuild_neighbors();
   void compute_forces();
+  void gather_forces();
+  void finish_forces();
   void update_servos();
   void update_circles();
   void recompute_inertias();
   void build_adjacency();
   void flush_dropped_pair(std::size_t k);
-  template <class Law> void lm_loop(const Law& law);
-  template <class Law> void fj_loop(const Law& law);
+  // `fused`: one thread, so contact forces are added to the bodies directly in slot order;
+  // that is the same order (hence the same bits) as the per-body gather used with threads.
+  template <class Law> void lm_loop(const Law& law, bool fused);
+  template <class Law> void fj_loop(const Law& law, bool fused);
   void record_cracks();
 
   EngineSettings settings_;

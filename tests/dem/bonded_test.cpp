@@ -162,7 +162,7 @@ TEST(Bonded, LinearContactSlidesAtTheEyringRateInBothForms) {
   vp.eyring = ep;
   rpt::RptCreepParams cp;
   cp.eyring = ep;
-  for (const rpt::FrictionLaw law : {rpt::FrictionLaw{rpt::RptVelocityFriction(vp)}, rpt::FrictionLaw{rpt::RptCreepSlipFriction(cp)}}) {
+  for (const rpt::FrictionLaw& law : {rpt::FrictionLaw{rpt::RptVelocityFriction(vp)}, rpt::FrictionLaw{rpt::RptCreepSlipFriction(cp)}}) {
     for (double dt : {2e-7, 1e-7}) {
       const double v = steady_slide_speed(law, tau, dt);
       EXPECT_NEAR(v, v_exact, 0.02 * v_exact) << rpt::to_string(law) << " dt " << dt;

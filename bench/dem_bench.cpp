@@ -1,0 +1,131 @@
+// dem-bench: whole-engine cost per contact-step on a reference packing, printed as one JSON
+// object. Protocol (issue 2 / shared/bench/README.md): platens above and below the packing
+// move toward each other at 0.003 m/s each, lateral sides free, LM with E* = 34.15 GPa,
+// kappa* = 1.8, mu = 0.577, no damping, rho = 2737, timestep from the stable-step estimate.
+// --model flatjoint puts flat joints on every pair within the installation gap; --model hybrid
+// puts them where g < g_c (g_c solved for LM/FJ = 17.5 %) with RPT creep-slip friction.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <string>
+
+#include "dem/packing_io.hpp"
+#include "dem/simulation.hpp"
+#include "rpt/friction_laws.hpp"
+
+using namespace creepdem;
+
+namespace {
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"creepdem engine benchmark"};
+  std::string packing, model = "linear", lateral = "free";
+  long steps = 2000, warmup = 200;
+  int threads = 1;
+  double damping = 0.0;
+  app.add_option("--packing", packing, "CSV x,y,r in metres")->required();
+  app.add_option("--model", model, "linear | flatjoint | hybrid")->check(CLI::IsMember({"linear", "flatjoint", "hybrid"}));
+  app.add_option("--steps", steps, "timed cycles")->check(CLI::PositiveNumber);
+  app.add_option("--warmup", warmup, "untimed cycles first")->check(CLI::NonNegativeNumber);
+  app.add_option("--lateral", lateral, "free (the protocol) | walls (fixed side walls) | servo (side walls held at the packing's 3.7 MPa, keeping it confined like LAMMPS' periodic x)")
+      ->check(CLI::IsMember({"free", "walls", "servo"}));
+  app.add_option("--damping", damping, "local damping coefficient (protocol: 0)")->check(CLI::Range(0.0, 0.99));
+  app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    omp_set_num_threads(threads);
+    const auto disks = dem::read_packing_csv(packing);
+    dem::LinearParams lm;
+    lm.effective_modulus = 34.15e9;
+    lm.stiffness_ratio = 1.8;
+    dem::LinearParams wall = lm;
+    rpt::FrictionLaw law = rpt::ConstantFriction{0.577};
+    if (model == "hybrid") law = rpt::RptCreepSlipFriction(rpt::RptCreepParams{});
+    dem::EngineSettings settings;
+    settings.local_damping = damping;
+    dem::Simulation sim(settings, lm, law, wall, rpt::ConstantFriction{0.0});
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    for (const auto& d : disks) {
+      sim.add_particle(d.x, d.y, d.r, 2737.0);
+      xmin = std::min(xmin, d.x - d.r); xmax = std::max(xmax, d.x + d.r);
+      ymin = std::min(ymin, d.y - d.r); ymax = std::max(ymax, d.y + d.r);
+    }
+    dem::Wall bottom;
+    bottom.x0 = xmin - 1e-3; bottom.x1 = xmax + 1e-3; bottom.y0 = bottom.y1 = ymin;
+    bottom.motion = dem::WallMotion::velocity; bottom.vy = 0.003;
+    dem::Wall top = bottom;
+    top.y0 = top.y1 = ymax; top.vy = -0.003;
+    std::swap(top.x0, top.x1);
+    sim.add_wall(bottom);
+    sim.add_wall(top);
+    if (lateral != "free") {
+      dem::Wall left;
+      left.x0 = left.x1 = xmin; left.y0 = ymax + 1e-3; left.y1 = ymin - 1e-3;
+      dem::Wall right;
+      right.x0 = right.x1 = xmax; right.y0 = ymin - 1e-3; right.y1 = ymax + 1e-3;
+      if (lateral == "servo") {
+        for (auto* w : {&left, &right}) {
+          w->motion = dem::WallMotion::servo;
+          w->servo_target = 3.7e6;
+          w->servo_max_speed = 1.0;
+        }
+        left.servo_dir_x = 1.0;
+        right.servo_dir_x = -1.0;
+      }
+      sim.add_wall(left);
+      sim.add_wall(right);
+    }
+    std::size_t fj = 0;
+    if (model != "linear") {
+      dem::FlatJointParams fp;
+      fp.effective_modulus = 34.15e9; fp.stiffness_ratio = 1.8; fp.tensile_strength = 26.85e6;
+      fp.cohesion = 49.48e6; fp.friction_angle = 30.0 * dem::kPi / 180.0; fp.num_elements = 2;
+      const double g_o = 0.05e-3;
+      const auto gaps = sim.pair_gaps();
+      const double g_c = model == "flatjoint" ? std::numeric_limits<double>::max() / 2
+                                              : dem::solve_control_gap(gaps, g_o, 0.175);
+      dem::Rng rng(1, "bench");
+      fj = sim.install_flat_joints(fp, std::min(g_c, g_o), g_o, rng).flat_joint;
+    }
+    sim.step(warmup);
+    const auto rebuilds0 = sim.rebuild_count();
+    double contacts_sum = 0.0;
+    const long chunk = std::max(1L, steps / 10);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long done = 0; done < steps;) {
+      const long n = std::min(chunk, steps - done);
+      sim.step(n);
+      done += n;
+      contacts_sum += static_cast<double>(sim.active_contact_count() + sim.wall_contact_count()) * n;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double contacts = contacts_sum / static_cast<double>(steps);
+    std::printf("{\"packing\": \"%s\", \"model\": \"%s\", \"lateral\": \"%s\", \"threads\": %d, \"particles\": %zu, "
+                "\"contacts\": %.1f, \"flat_joints\": %zu, \"verlet_pairs\": %zu, \"steps\": %ld, "
+                "\"timestep_s\": %.4e, \"rebuilds\": %lld, \"seconds\": %.4f, "
+                "\"ns_per_contact_step\": %.2f, \"ns_per_particle_step\": %.2f, \"cpu\": \"%s\"}\n",
+                packing.c_str(), model.c_str(), lateral.c_str(), threads, sim.particles().size(), contacts, fj,
+                sim.pair_count(), steps, sim.timestep(),
+                static_cast<long long>(sim.rebuild_count() - rebuilds0), seconds,
+                1e9 * seconds / (contacts * static_cast<double>(steps)),
+                1e9 * seconds / (static_cast<double>(sim.particles().size()) * static_cast<double>(steps)),
+                cpu_model().c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dem-bench: %s\n", e.what());
+    return 1;
+  }
+}
