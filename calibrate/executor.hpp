@@ -1,0 +1,36 @@
+#pragma once
+// Batch evaluation back ends. A batch is identified by index: result i always belongs to
+// request i, whichever worker ran it, so results do not depend on the number of workers.
+#include <cstddef>
+#include <vector>
+
+#include "calibrate/objective.hpp"
+
+namespace creepdem::calibrate {
+
+class BatchExecutor {
+ public:
+  virtual ~BatchExecutor() = default;
+  virtual std::vector<Evaluation> evaluate(Model& model, const std::vector<EvaluationRequest>& batch) = 0;
+  [[nodiscard]] virtual std::size_t concurrency() const = 0;
+};
+
+class SerialExecutor final : public BatchExecutor {
+ public:
+  std::vector<Evaluation> evaluate(Model& model, const std::vector<EvaluationRequest>& batch) override;
+  [[nodiscard]] std::size_t concurrency() const override { return 1; }
+};
+
+// std::thread workers pulling indices from a shared counter; the model must be thread-safe.
+// A model exception is rethrown (the lowest failing index) after all workers joined.
+class ThreadPoolExecutor final : public BatchExecutor {
+ public:
+  explicit ThreadPoolExecutor(std::size_t workers);  // 0 = std::thread::hardware_concurrency()
+  std::vector<Evaluation> evaluate(Model& model, const std::vector<EvaluationRequest>& batch) override;
+  [[nodiscard]] std::size_t concurrency() const override { return workers_; }
+
+ private:
+  std::size_t workers_;
+};
+
+}  // namespace creepdem::calibrate
