@@ -6,3 +6,5 @@ creepdem_add_test(NAME dem_bonded_test SOURCES bonded_test.cpp
                   LIBS creepdem::dem LABELS verification)
 creepdem_add_test(NAME dem_property_test SOURCES property_test.cpp
                   LIBS creepdem::dem LABELS property)
+creepdem_add_test(NAME dem_checkpoint_h5_test SOURCES checkpoint_h5_test.cpp
+                  LIBS creepdem::dem creepdem::io LABELS property)
