@@ -57,7 +57,6 @@ std::vector<TraceEntry> Evaluator::evaluate(const std::vector<std::vector<double
   std::vector<long> slot(points.size(), -1);  // trace index per point
   std::vector<EvaluationRequest> to_run;
   std::vector<std::size_t> run_slot;          // trace index of each request to run
-  std::size_t pending_new = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     std::vector<double> u = points[i];
     for (double& x : u) x = std::clamp(x, 0.0, 1.0);
@@ -73,8 +72,7 @@ std::vector<TraceEntry> Evaluator::evaluate(const std::vector<std::vector<double
       }
     }
     if (slot[i] >= 0) continue;
-    if (pending_new >= remaining()) continue;  // over budget: left unusable below
-    ++pending_new;
+    if (remaining() == 0) continue;  // over budget (trace_ already holds this batch's new points)
     TraceEntry t;
     t.index = trace_.size();
     t.stage = stage;

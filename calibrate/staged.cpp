@@ -134,10 +134,15 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       std::vector<Sample> hist{{u[j], cur.residuals[t]}};
       std::vector<TraceEntry> entries{cur};
       std::size_t used = 0;
+      std::vector<double> infeasible;  // stage-parameter values that gave no usable result
+      double retreat = -1.0;           // next point after an infeasible one, if set
       while (used < o.max_evaluations_per_stage && ev.remaining() > 0) {
         // Propose this round's points: a Newton step on the remembered slope, else a probe.
         std::vector<double> cand;
-        if (hist.size() == 1) {
+        if (retreat >= 0.0) {
+          cand.push_back(retreat);
+          retreat = -1.0;
+        } else if (hist.size() == 1) {
           const auto it = slope.find(st.parameter);
           if (it != slope.end() && it->second != 0.0)
             cand.push_back(std::clamp(u[j] - hist[0].g / it->second, u[j] - o.max_step, u[j] + o.max_step));
@@ -162,7 +167,10 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
         used += res.size();
         bool progressed = false;
         for (std::size_t k = 0; k < res.size(); ++k) {
-          if (!res[k].usable) continue;
+          if (!res[k].usable) {
+            if (res[k].evaluation.note != "budget exhausted") infeasible.push_back(pts[k][j]);
+            continue;
+          }
           const double uk = pts[k][j];
           bool dup = false;
           for (const auto& h : hist) dup = dup || h.u == uk;
@@ -171,7 +179,20 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
           entries.push_back(res[k]);
           progressed = true;
         }
-        if (!progressed) break;  // infeasible or repeated points: no information left
+        if (!progressed) {
+          // Infeasible: retreat halfway towards the best feasible sample (a first probe flips
+          // to the other side instead); give up once the retreat is below a probe step.
+          const auto bestf = std::min_element(hist.begin(), hist.end(), [](const Sample& a, const Sample& b) {
+            return std::abs(a.g) < std::abs(b.g);
+          });
+          if (infeasible.empty() || used >= o.max_evaluations_per_stage) break;
+          const double bad = infeasible.back();
+          double next = hist.size() == 1 ? bestf->u - (bad - bestf->u) : 0.5 * (bestf->u + bad);
+          next = std::clamp(next, 0.0, 1.0);
+          if (std::abs(next - bestf->u) < 0.25 * o.probe_step) break;
+          retreat = next;
+          continue;
+        }
         const auto best = std::min_element(hist.begin(), hist.end(), [](const Sample& a, const Sample& b) {
           return std::abs(a.g) < std::abs(b.g);
         });

@@ -52,7 +52,7 @@ std::map<std::string, double> SyntheticRockModel::smooth(const std::map<std::str
 
 Evaluation SyntheticRockModel::evaluate(const std::map<std::string, double>& p, std::uint64_t seed) {
   Evaluation e;
-  if (get(p, "cohesion", 10e6) < s_.collapse_below_cohesion) {
+  if (get(p, "control_gap", 1e-5) > s_.collapse_above_gap) {
     e.feasible = false;
     e.note = "specimen collapsed under its confinement";
     return e;
@@ -87,9 +87,9 @@ Evaluation SyntheticRockModel::evaluate(const std::map<std::string, double>& p, 
 
 std::string SyntheticRockModel::cache_identity() const {
   char b[512];
-  std::snprintf(b, sizeof b, "synthetic-rock-1 k=%.17g s=%.17g b=%.17g a=%.17g rm=%.17g g=%.17g t=%.17g n=%.17g rn=%.17g cb=%.17g",
+  std::snprintf(b, sizeof b, "synthetic-rock-1 k=%.17g s=%.17g b=%.17g a=%.17g rm=%.17g g=%.17g t=%.17g n=%.17g rn=%.17g cg=%.17g",
                 s_.modulus_factor, s_.softening, s_.strength_factor, s_.cohesion_exponent, s_.ratio_max,
-                s_.gap_scale, s_.tensile_factor, s_.noise, s_.ratio_noise, s_.collapse_below_cohesion);
+                s_.gap_scale, s_.tensile_factor, s_.noise, s_.ratio_noise, s_.collapse_above_gap);
   return b;
 }
 

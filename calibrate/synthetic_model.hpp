@@ -22,7 +22,7 @@ struct SyntheticRockSettings {
   double tensile_factor = 0.7;        // tensile_strength_macro = k sigma_t (1 - 0.5 ratio)
   double noise = 0.01;                // total relative noise (standard deviation) per response
   double ratio_noise = 0.002;         // absolute noise of the ratio (fraction)
-  double collapse_below_cohesion = 0.0;  // c below this: infeasible (a collapsing specimen)
+  double collapse_above_gap = 1.0;   // m; g_c above this: too few bonds, the specimen collapses
 };
 
 class SyntheticRockModel final : public Model {
