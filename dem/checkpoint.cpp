@@ -32,6 +32,9 @@ Archive Simulation::checkpoint() const {
   a.texts["format"] = "creepdem-dem-checkpoint-1";
   a.reals["settings/values"] = settings_vector(settings_, lm_, wall_lm_, wall_friction_.mu);
   a.texts["settings/friction_law"] = rpt::to_string(friction_);
+  // Stress corrosion can be switched between cycles, so it is state, not a fixed setting.
+  const auto& sc = settings_.stress_corrosion;
+  a.reals["state/stress_corrosion"] = {sc.enabled ? 1.0 : 0.0, sc.rate, sc.exponent, sc.activation_ratio};
   a.ints["settings/friction_law_index"] = {static_cast<std::int64_t>(friction_.index())};
   a.reals["clock/time"] = {time_};
   a.reals["clock/dt"] = {dt_};
@@ -133,6 +136,12 @@ void Simulation::restore(const Archive& a) {
   if (a.real("settings/values") != settings_vector(settings_, lm_, wall_lm_, wall_friction_.mu) ||
       a.integer("settings/friction_law_index").at(0) != static_cast<std::int64_t>(friction_.index()))
     throw InputError("restore: the checkpoint was written with other engine or contact settings");
+  {
+    const auto& sc = a.real("state/stress_corrosion");
+    StressCorrosionParams p;
+    p.enabled = sc.at(0) != 0.0; p.rate = sc.at(1); p.exponent = sc.at(2); p.activation_ratio = sc.at(3);
+    settings_.stress_corrosion = p;
+  }
   time_ = a.real("clock/time").at(0);
   dt_ = a.real("clock/dt").at(0);
   skin_ = a.real("clock/skin").at(0);

@@ -1,4 +1,5 @@
 #include "dem/linear_model.hpp"
+#include "dem/stress_corrosion.hpp"
 
 #include <sstream>
 
@@ -32,6 +33,20 @@ std::vector<std::string> LinearParams::validate(const std::string& prefix) const
     bad("normal_damping_ratio", normal_damping_ratio, "in [0, 1)");
   if (!(shear_damping_ratio >= 0.0 && shear_damping_ratio < 1.0))
     bad("shear_damping_ratio", shear_damping_ratio, "in [0, 1)");
+  return e;
+}
+
+}  // namespace creepdem::dem
+
+namespace creepdem::dem {
+
+std::vector<std::string> StressCorrosionParams::validate() const {
+  std::vector<std::string> e;
+  if (!enabled) return e;
+  if (!(rate >= 0.0) || !std::isfinite(rate)) e.push_back("stress_corrosion.rate = " + num(rate) + ": must be finite and >= 0");
+  if (!(exponent >= 0.0) || !std::isfinite(exponent)) e.push_back("stress_corrosion.exponent = " + num(exponent) + ": must be finite and >= 0");
+  if (!(activation_ratio >= 0.0 && activation_ratio < 1.0))
+    e.push_back("stress_corrosion.activation_ratio = " + num(activation_ratio) + ": must be in [0, 1)");
   return e;
 }
 

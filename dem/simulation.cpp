@@ -58,6 +58,7 @@ Simulation::Simulation(EngineSettings settings, LinearParams ball_contact,
   throw_if_invalid("ball-ball linear contact", lm_.validate("contact.linear"));
   throw_if_invalid("ball-wall linear contact", wall_lm_.validate("contact.wall"));
   throw_if_invalid("wall friction", wall_friction_.validate());
+  throw_if_invalid("stress corrosion", settings_.stress_corrosion.validate());
   std::visit([](const auto& law) { throw_if_invalid("ball friction", law.validate()); }, friction_);
 }
 
@@ -141,6 +142,11 @@ void Simulation::remove_wall(std::int32_t w) {
   for (auto* v : {&wc_fs_, &wc_slip_work_, &wc_kn_, &wc_ks_, &wc_fn_out_, &wc_fs_out_}) v->resize(k2);
   neighbors_valid_ = false;
   forces_valid_ = false;
+}
+
+void Simulation::set_stress_corrosion(const StressCorrosionParams& p) {
+  throw_if_invalid("stress corrosion", p.validate());
+  settings_.stress_corrosion = p;
 }
 
 void Simulation::set_timestep(double dt) {
@@ -477,6 +483,7 @@ void Simulation::fj_loop(const Law& law, bool fused) {
   const std::int64_t nf = static_cast<std::int64_t>(fj_i_.size());
   const std::size_t base = pair_i_.size();
   const double dt = dt_;
+  const StressCorrosionParams corrosion = settings_.stress_corrosion;
   bool any_break = false;
 #pragma omp parallel for schedule(static) reduction(|| : any_break) if (!fused)
   for (std::int64_t k = 0; k < nf; ++k) {
@@ -489,7 +496,18 @@ void Simulation::fj_loop(const Law& law, bool fused) {
     const double dvx = p_.vx[j] - p_.vx[i], dvy = p_.vy[j] - p_.vy[i];
     const double ds_dot = dvx * tx + dvy * ty - (r1c * p_.w[i] + r2c * p_.w[j]);
     const FlatJointKinematics kin{gap, ds_dot * dt, (p_.w[j] - p_.w[i]) * dt, std::fabs(ds_dot), dt};
-    const FlatJointResult res = update_flat_joint(fj_state_[k], law, kin);
+    FlatJointState& fst = fj_state_[k];
+    const FlatJointResult res = update_flat_joint(fst, law, kin);
+    if (corrosion.enabled && count_bonded_elements(fst) > 0) {
+      double sigma = 0.0;  // largest tensile stress over the bonded elements
+      for (int e = 0; e < fst.num_elements; ++e)
+        if (fst.bonded[e]) sigma = std::max(sigma, -element_load(fst, e, gap).normal_force / element_area(fst));
+      const double s_new = corroded_strength(corrosion, fst.tensile_strength, sigma, dt);
+      if (s_new != fst.tensile_strength) {
+        fst.cohesion *= fst.tensile_strength > 0.0 ? s_new / fst.tensile_strength : 0.0;
+        fst.tensile_strength = s_new;
+      }
+    }
     fj_fn_out_[k] = res.normal_force;
     fj_fs_out_[k] = res.shear_force;
     fj_m_out_[k] = res.moment;

@@ -21,6 +21,7 @@
 #include "dem/hybrid_assignment.hpp"
 #include "dem/linear_model.hpp"
 #include "dem/rng.hpp"
+#include "dem/stress_corrosion.hpp"
 #include "rpt/friction_laws.hpp"
 
 namespace creepdem::dem {
@@ -66,6 +67,7 @@ struct EngineSettings {
   double skin = 0.0;               // Verlet skin [m]; 0 = 0.2 * smallest radius
   bool track_energy = false;       // accumulate slip, dashpot, damping and boundary work
   double density_scaling_dt = 0.0; // > 0: scale inertias so this dt is stable (quasi-static only)
+  StressCorrosionParams stress_corrosion{};  // bond degradation of flat joints (off by default)
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
@@ -120,6 +122,8 @@ class Simulation {
   [[nodiscard]] std::vector<double> pair_gaps();
   void set_friction(rpt::FrictionLaw law) { friction_ = std::move(law); }
   void set_stage(std::int32_t stage) { stage_ = stage; }
+  // Switch stress corrosion on or off between cycles (e.g. only during creep holds).
+  void set_stress_corrosion(const StressCorrosionParams& p);
 
   // --- stepping ---------------------------------------------------------------------------
   [[nodiscard]] double stable_timestep();  // from masses and current contact stiffnesses

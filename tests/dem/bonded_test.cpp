@@ -169,3 +169,36 @@ TEST(Bonded, LinearContactSlidesAtTheEyringRateInBothForms) {
     }
   }
 }
+
+TEST(Bonded, StressCorrosionBreaksAHeldBondAtThePredictedTime) {
+  // A bonded pair held at a fixed opening: constant element tension sigma < sigma_t0. The
+  // strength decays by d s/dt = -b1 exp(b2 sigma / s) (sigma >= a s), so the bond breaks when
+  // s reaches sigma, at t_f = integral from sigma to s0 of ds / (b1 exp(b2 sigma / s)).
+  auto sim = make_sim(explicit_lm(1e7, 1e7), 0.5);
+  const double R = 1e-3;
+  sim.add_particle(0.0, 0.0, R, 2700);
+  sim.add_particle(2 * R - 1e-7, 0.0, R, 2700);
+  Rng rng(1);
+  sim.install_flat_joints(fj_params(), 0.0, 1e-5, rng);
+  sim.set_fixity(0, true, true);
+  sim.set_fixity(1, true, true);
+  // Opening that gives sigma = 0.6 sigma_t0: kn = E*/L per area.
+  const double kn = 10e9 / (2 * R), s0 = 5e6, sigma = 0.6 * s0;
+  sim.mutable_particles().x[1] += sigma / kn;
+  StressCorrosionParams sc;
+  sc.enabled = true; sc.rate = 2e8; sc.exponent = 4.0; sc.activation_ratio = 0.2;
+  sim.set_stress_corrosion(sc);
+  const double dt = 1e-7;
+  sim.set_timestep(dt);
+  for (int k = 0; k < 200000 && sim.cracks().empty(); ++k) sim.step();
+  ASSERT_FALSE(sim.cracks().empty());
+  double tf = 0.0;  // midpoint quadrature, 1e5 intervals
+  const int n = 100000;
+  for (int q = 0; q < n; ++q) {
+    const double s = sigma + (s0 - sigma) * (q + 0.5) / n;
+    tf += (s0 - sigma) / n / (sc.rate * std::exp(sc.exponent * sigma / s));
+  }
+  // The break is detected in the cycle after the strength falls below sigma: one dt late.
+  EXPECT_NEAR(sim.cracks()[0].time, tf, 0.005 * tf + 2 * dt);
+  EXPECT_EQ(sim.cracks()[0].mode, CrackMode::tension);
+}
