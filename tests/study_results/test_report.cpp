@@ -1,0 +1,283 @@
+// The rate estimator against closed-form Burgers rates, the stage table, the report and its
+// figures, and gnuplot failures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <set>
+
+#include "dem/rng.hpp"
+#include "study/gnuplot.hpp"
+#include "study/report.hpp"
+#include "synthetic_record.hpp"
+
+namespace creepdem::study {
+namespace {
+
+using testing::Burgers;
+using testing::ScratchDir;
+using testing::synthetic_record;
+
+struct Curve {
+  std::vector<double> t, eps, rate;
+};
+
+// One creep stage sampled every dt from tau = 0 to 1 s.
+Curve burgers_curve(const Burgers& b, double dt, double noise, std::uint64_t seed) {
+  Curve c;
+  dem::Rng rng(seed);
+  for (int i = 0; i <= static_cast<int>(std::lround(1.0 / dt)); ++i) {
+    const double tau = i * dt;
+    c.t.push_back(5.0 + tau);  // stage starts at 5 s: the window must use time since start
+    c.eps.push_back(1e-3 + b.strain(tau) + noise * rng.normal());
+    c.rate.push_back(b.rate(tau));
+  }
+  return c;
+}
+
+// Symmetric-window bias of a least-squares slope is f''' h^2 / 10; for the Kelvin term
+// with h = 0.1 tau its relative size is (0.1 tau / tau2)^2 / 10 of the Kelvin rate, at most
+// 0.5 % of the total rate for these parameters (largest near tau = 3 tau2). Samples closer
+// than 5 dt to the start use a one-sided window and are excluded. Tolerance 1 %.
+TEST(StudyResultsRate, RecoversBurgersRateWithoutNoise) {
+  const Burgers b{2e-4, 0.1, 1e-4};
+  const double dt = 1e-3;
+  const Curve c = burgers_curve(b, dt, 0.0, 1);
+  const auto rate = local_rate(c.t, c.eps, 5.0);
+  ASSERT_EQ(rate.size(), c.t.size());
+  double worst = 0;
+  for (std::size_t i = 5; i < c.t.size(); ++i) {
+    worst = std::max(worst, std::abs(rate[i] / c.rate[i] - 1));
+  }
+  EXPECT_LT(worst, 0.01);
+  EXPECT_GT(worst, 1e-5) << "a window this wide must show some bias";
+}
+
+// With Gaussian noise sd on the strain the slope of w samples spaced dt has standard
+// deviation sd sqrt(12 / (w (w^2 - 1))) / dt. From tau = 0.05 s (w >= 11) that is at most
+// 0.75 % of the rate for sd = 1e-7, so 3 % is four standard deviations; a two-point
+// difference would have sd sqrt(2) sd / dt = 1.4e-4, larger than the steady rate itself.
+TEST(StudyResultsRate, RecoversBurgersRateWithNoise) {
+  const Burgers b{2e-4, 0.1, 1e-4};
+  const double dt = 1e-3, sd = 1e-7;
+  const Curve c = burgers_curve(b, dt, sd, 42);
+  const auto rate = local_rate(c.t, c.eps, 5.0);
+  double worst = 0;
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < c.t.size(); ++i) {
+    if (i < 50) continue;  // tau < 0.05 s
+    worst = std::max(worst, std::abs(rate[i] / c.rate[i] - 1));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 951u);
+  EXPECT_LT(worst, 0.03);
+}
+
+TEST(StudyResultsRate, LinearDataGiveTheExactSlopeEverywhere) {
+  std::vector<double> t, y;
+  for (int i = 0; i < 50; ++i) {
+    t.push_back(0.1 * i * i);  // uneven spacing
+    y.push_back(3.0 - 2.5e-3 * t.back());
+  }
+  const auto rate = local_rate(t, y, 0.0, {0.2, 0.0, 3});
+  for (double r : rate) EXPECT_NEAR(r, -2.5e-3, 1e-12);
+}
+
+TEST(StudyResultsRate, DegenerateInputs) {
+  EXPECT_TRUE(local_rate({}, {}, 0.0).empty());
+  const std::vector<double> one{1.0};
+  EXPECT_TRUE(std::isnan(local_rate(one, one, 0.0)[0]));
+  const std::vector<double> same_t{2.0, 2.0, 2.0}, y{1.0, 2.0, 3.0};
+  for (double r : local_rate(same_t, y, 0.0)) EXPECT_TRUE(std::isnan(r));
+  const std::vector<double> back{0.0, 2.0, 1.0};
+  EXPECT_THROW((void)local_rate(back, y, 0.0), std::invalid_argument);
+  EXPECT_THROW((void)local_rate(y, one, 0.0), std::invalid_argument);
+  EXPECT_THROW((void)local_rate(y, y, 0.0, {0.1, 0.0, 1}), std::invalid_argument);
+  EXPECT_EQ((RateOptions{-1.0, -1.0, 0}.validate().size()), 3u);
+}
+
+TEST(StudyResultsStages, TableFromTheSyntheticRun) {
+  const RunRecord r = synthetic_record();
+  const auto rows = summarize_stages(r);
+  ASSERT_EQ(rows.size(), 4u);
+  const Burgers creep1{2e-4, 0.1, 1e-4}, creep2{4e-4, 0.1, 3e-4};
+  EXPECT_EQ(rows[1].kind, StageKind::creep);
+  EXPECT_DOUBLE_EQ(rows[1].strain_increment, creep1.strain(1.0));
+  EXPECT_NEAR(rows[1].dem_duration, 1.0, 1e-12);
+  EXPECT_EQ(rows[1].samples, 1001u);  // both boundary rows included
+  // The smallest rate sits at the stage end where the window is one-sided: it is the rate
+  // about half a window (0.05 s) earlier; both are within 1 % of the steady rate.
+  EXPECT_NEAR(rows[1].min_rate / creep1.b, 1.0, 0.01);
+  EXPECT_NEAR(rows[3].min_rate / creep2.rate(0.8), 1.0, 0.01);
+  EXPECT_EQ(rows[1].tension_cracks, 2u);
+  EXPECT_EQ(rows[1].shear_cracks, 0u);
+  EXPECT_EQ(rows[2].shear_cracks, 1u);
+  EXPECT_EQ(rows[3].tension_cracks, 2u);
+  EXPECT_EQ(rows[3].shear_cracks, 1u);
+  EXPECT_FALSE(rows[3].completed);
+  EXPECT_NEAR(rows[0].min_rate, 10e6 / testing::kE / 0.1, 1e-9);  // loading ramp rate
+}
+
+// --- report -------------------------------------------------------------------------------
+
+bool is_png(const std::string& path) {
+  const std::string b = testing::file_bytes(path);
+  return b.size() > 8 && b.compare(0, 8, std::string("\x89PNG\r\n\x1a\n", 8)) == 0;
+}
+
+std::string first_line(const std::string& path) {
+  const std::string b = testing::file_bytes(path);
+  return b.substr(0, b.find('\n'));
+}
+
+TEST(StudyResultsReport, WritesMarkdownFiguresAndCsvs) {
+  ScratchDir dir;
+  const RunRecord r = synthetic_record();
+  ReportOptions opt;
+  opt.title = "Synthetic creep test";
+  opt.lab_youngs_modulus = 18e9;
+  opt.results_file = "run.h5";
+  opt.xdmf_file = "run.xmf";
+  const std::string out = dir.file("report");
+  write_report(out, r, opt);
+
+  const std::string md = testing::file_bytes(out + "/report.md");
+  for (const char* section : {"# Synthetic creep test", "## Summary", "## Failure", "## Stages",
+                              "## Figures", "## Limitations", "## Sample genesis",
+                              "## Provenance"}) {
+    EXPECT_NE(md.find(section), std::string::npos) << section;
+  }
+  EXPECT_EQ(md.find(dir.path().string()), std::string::npos) << "absolute path in report.md";
+  EXPECT_NE(md.find("Stage 2 (creep, 20 MPa) did not complete"), std::string::npos);
+  EXPECT_NE(md.find(r.time_scale_source), std::string::npos);
+  EXPECT_NE(md.find(r.failure.description), std::string::npos);
+  EXPECT_NE(md.find("````toml\n# synthetic"), std::string::npos) << "fence longer than ``` in the study";
+  EXPECT_NE(md.find("| 1 | creep | 10 | 3600 | 1 |"), std::string::npos);
+
+  // Every linked file exists; every PNG is one.
+  const std::regex link(R"(\]\((figures/[^)]+)\))");
+  std::set<std::string> linked;
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), link); it != std::sregex_iterator(); ++it) {
+    linked.insert((*it)[1]);
+  }
+  const std::set<std::string> pngs{
+      "figures/fig1_stress_strain_vs_time.png", "figures/fig2_stress_strain.png",
+      "figures/fig3a_rate_vs_time.png", "figures/fig3b_rate_loglog.png",
+      "figures/fig4_cracks_vs_time.png", "figures/fig5_specimen.png"};
+  for (const auto& p : pngs) {
+    EXPECT_TRUE(linked.count(p)) << p << " not linked";
+    EXPECT_TRUE(is_png(out + "/" + p)) << p;
+  }
+  for (const auto& l : linked) EXPECT_TRUE(std::filesystem::exists(out + "/" + l)) << l;
+
+  const std::map<std::string, std::string> headers{
+      {"fig1_stress_strain_vs_time.csv", "t_lab_s,t_dem_s,sigma1_Pa,eps1"},
+      {"fig2_stress_strain.csv", "eps1,sigma1_Pa"},
+      {"fig2_lab_modulus.csv", "eps1,sigma1_Pa"},
+      {"fig3a_rate_vs_time.csv", "t_dem_s,stage,kind,eps1_rate_per_s"},
+      {"fig3b_rate_loglog.csv", "stage,t_since_stage_start_s,eps1_rate_per_s"},
+      {"fig4_cracks_vs_time.csv", "t_dem_s,t_lab_s,tension_cracks,shear_cracks"},
+      {"fig5_particles.csv", "x_m,y_m,r_m"},
+      {"fig5_contacts.csv", "x_m,y_m,dx_m,dy_m,is_fj,fn_N"},
+      {"fig5_cracks.csv", "x_m,y_m,dx_m,dy_m,mode,time_s"}};
+  for (const auto& [file, header] : headers) {
+    EXPECT_EQ(first_line(out + "/figures/" + file), header) << file;
+    EXPECT_TRUE(linked.count("figures/" + file)) << file << " not linked";
+  }
+  // All cracks precede the last snapshot (t = 2 s); 90 contacts in the 5 x 10 grid.
+  const std::string cracks = testing::file_bytes(out + "/figures/fig5_cracks.csv");
+  EXPECT_EQ(std::count(cracks.begin(), cracks.end(), '\n'), 1 + 6);
+  const std::string contacts = testing::file_bytes(out + "/figures/fig5_contacts.csv");
+  EXPECT_EQ(std::count(contacts.begin(), contacts.end(), '\n'), 1 + 85);
+  EXPECT_TRUE(std::filesystem::exists(out + "/figures/figures.gp"));
+
+  // Nothing temporary is left behind.
+  for (const auto& e : std::filesystem::recursive_directory_iterator(out)) {
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+}
+
+TEST(StudyResultsReport, EmptyRecordGivesATextReportWithLimitations) {
+  ScratchDir dir;
+  write_report(dir.file("r"), RunRecord{});
+  const std::string md = testing::file_bytes(dir.file("r/report.md"));
+  EXPECT_NE(md.find("The time series is empty"), std::string::npos);
+  EXPECT_NE(md.find("No snapshot holds particles"), std::string::npos);
+  EXPECT_NE(md.find("The time scale is 0"), std::string::npos);
+  EXPECT_EQ(md.find("!["), std::string::npos);
+}
+
+TEST(StudyResultsReport, InvalidOptionsAreListed) {
+  ScratchDir dir;
+  ReportOptions opt;
+  opt.terminal = "svg";
+  opt.width_px = 5;
+  opt.rate.min_points = 1;
+  try {
+    write_report(dir.file("r"), synthetic_record(), opt);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("terminal = 'svg'"), std::string::npos) << m;
+    EXPECT_NE(m.find("width_px = 5"), std::string::npos) << m;
+    EXPECT_NE(m.find("rate.min_points = 1"), std::string::npos) << m;
+  }
+}
+
+// --- gnuplot adapter -----------------------------------------------------------------------
+
+TEST(StudyResultsGnuplot, BadScriptNamesScriptAndGnuplotMessage) {
+  ScratchDir dir;
+  const std::string good = std::string(kGnuplotTmpDefault) +
+                           "\nset terminal png size 200,100\nset output 'a.png'.tmp\nplot x\n";
+  run_gnuplot({dir.path().string(), "good.gp", good, {"a.png"}});
+  ASSERT_TRUE(is_png(dir.file("a.png")));
+  const std::string before = testing::file_bytes(dir.file("a.png"));
+
+  const std::string bad = std::string(kGnuplotTmpDefault) +
+                          "\nset terminal png size 200,100\nset output 'a.png'.tmp\n"
+                          "plot sin(x) with lnes\n";
+  try {
+    run_gnuplot({dir.path().string(), "bad.gp", bad, {"a.png"}});
+    FAIL() << "no error";
+  } catch (const GnuplotError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.script(), dir.file("bad.gp"));
+    EXPECT_NE(m.find(dir.file("bad.gp")), std::string::npos) << m;
+    EXPECT_NE(m.find("exit status 1"), std::string::npos) << m;
+    EXPECT_NE(e.gnuplot_message().find("unrecognized plot type"), std::string::npos)
+        << e.gnuplot_message();
+    EXPECT_NE(m.find("unrecognized plot type"), std::string::npos) << m;
+  }
+  EXPECT_EQ(testing::file_bytes(dir.file("a.png")), before) << "old figure must survive";
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+}
+
+TEST(StudyResultsGnuplot, MissingOutputAndMissingExecutable) {
+  ScratchDir dir;
+  try {
+    run_gnuplot({dir.path().string(), "quiet.gp", "print 1\n", {"never.png"}});
+    FAIL() << "no error";
+  } catch (const GnuplotError& e) {
+    EXPECT_NE(std::string(e.what()).find("did not produce 'never.png'"), std::string::npos) << e.what();
+  }
+  try {
+    run_gnuplot({dir.path().string(), "x.gp", "print 1\n", {}}, "/nonexistent/gnuplot");
+    FAIL() << "no error";
+  } catch (const GnuplotError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot start '/nonexistent/gnuplot'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW((void)png_terminal("/nonexistent/gnuplot"), GnuplotError);
+  const std::string t = png_terminal();
+  EXPECT_TRUE(t == "pngcairo" || t == "png") << t;
+}
+
+TEST(StudyResultsGnuplot, QuoteDoublesSingleQuotes) {
+  EXPECT_EQ(gnuplot_quote("it's"), "'it''s'");
+}
+
+}  // namespace
+}  // namespace creepdem::study
