@@ -56,21 +56,40 @@ IdentifiabilityReport analyse_identifiability(const std::vector<std::string>& pa
     rep.null_directions.push_back(d);
   }
 
-  // Slight ridge so the correlation exists when J^T J is singular; a null direction then
-  // dominates the inverse and its parameters show correlation +-1.
-  Eigen::MatrixXd A = J.transpose() * J;
-  const double lambda = 1e-10 * std::max(A.trace(), 1e-300);
-  A += lambda * Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd C = A.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
+  // Correlation from the pseudo-inverse over the resolved directions (Bates & Watts sec. 2.3);
+  // along an unresolved direction the variance is unbounded, so its participants trade off
+  // with correlation sign(v_a v_b) (covariance ~ v v^T / s^2 as s -> 0).
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double sk = sv[static_cast<std::size_t>(k)];
+    if (sk > rep.resolution) C += V.col(k) * V.col(k).transpose() / (sk * sk);
+  }
   rep.correlation.assign(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
   for (Eigen::Index a = 0; a < n; ++a)
-    for (Eigen::Index b = 0; b < n; ++b)
-      rep.correlation[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = C(a, b) / std::sqrt(C(a, a) * C(b, b));
+    for (Eigen::Index b = 0; b < n; ++b) {
+      const double d = std::sqrt(C(a, a) * C(b, b));
+      rep.correlation[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
+          d > 0.0 ? C(a, b) / d : (a == b ? 1.0 : 0.0);
+    }
+  std::vector<std::vector<bool>> flagged(static_cast<std::size_t>(n), std::vector<bool>(static_cast<std::size_t>(n), false));
+  for (const auto& d : rep.null_directions) {
+    double dmax = 0.0;
+    for (double x : d) dmax = std::max(dmax, std::abs(x));
+    for (std::size_t a = 0; a < d.size(); ++a)
+      for (std::size_t b = a + 1; b < d.size(); ++b)
+        if (std::abs(d[a]) >= 0.2 * dmax && std::abs(d[b]) >= 0.2 * dmax && !flagged[a][b]) {
+          flagged[a][b] = true;
+          const double r = d[a] * d[b] > 0.0 ? 1.0 : -1.0;
+          rep.correlation[a][b] = rep.correlation[b][a] = r;
+          rep.trade_offs.push_back({parameters[a], parameters[b], r});
+        }
+  }
   for (Eigen::Index a = 0; a < n; ++a)
     for (Eigen::Index b = a + 1; b < n; ++b) {
-      const double r = rep.correlation[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
-      if (std::abs(r) >= o.correlation_threshold)
-        rep.trade_offs.push_back({parameters[static_cast<std::size_t>(a)], parameters[static_cast<std::size_t>(b)], r});
+      const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+      if (flagged[ua][ub]) continue;
+      const double r = rep.correlation[ua][ub];
+      if (std::abs(r) >= o.correlation_threshold) rep.trade_offs.push_back({parameters[ua], parameters[ub], r});
     }
 
   rep.identifiable = rep.rank == static_cast<std::size_t>(n) && rep.trade_offs.empty();

@@ -24,7 +24,7 @@ struct IdentifiabilityReport {
   double condition_number = 0.0;                 // of J^T J = (s_max / s_min)^2; inf if singular
   std::size_t rank = 0;                          // singular values above the resolution
   double resolution = 0.0;                       // singular values below this count as zero
-  std::vector<std::vector<double>> correlation;  // of (J^T J + lambda I)^-1
+  std::vector<std::vector<double>> correlation;  // of the pseudo-inverse of J^T J; +-1 along null directions
   std::vector<std::vector<double>> null_directions;  // unit vectors in parameter space
   std::vector<TradeOff> trade_offs;
   bool identifiable = false;

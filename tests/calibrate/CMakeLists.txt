@@ -8,3 +8,31 @@ creepdem_add_test(NAME calibrate_strategy_test
   SOURCES strategy_test.cpp
   LIBS creepdem::calibrate
   LABELS verification)
+creepdem_add_test(NAME calibrate_optimizer_test
+  SOURCES optimizer_test.cpp
+  LIBS creepdem::calibrate
+  LABELS verification)
+creepdem_add_test(NAME calibrate_cache_parallel_test
+  SOURCES cache_parallel_test.cpp
+  LIBS creepdem::calibrate
+  LABELS unit verification)
+creepdem_add_test(NAME calibrate_identifiability_test
+  SOURCES identifiability_test.cpp
+  LIBS creepdem::calibrate
+  LABELS verification)
+creepdem_add_test(NAME calibrate_sweep_test
+  SOURCES sweep_test.cpp
+  LIBS creepdem::calibrate
+  LABELS unit)
+
+# MPI farm against the single-process run: plain add_test under mpirun, not gtest discovery.
+if(TARGET creepdem_calibrate_mpi AND MPIEXEC_EXECUTABLE)
+  add_executable(calibrate_mpi_farm_check mpi_farm_check.cpp)
+  target_link_libraries(calibrate_mpi_farm_check PRIVATE creepdem::calibrate_mpi)
+  creepdem_set_warnings(calibrate_mpi_farm_check)
+  add_test(NAME calibrate_mpi_farm_matches_single_process
+    COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+            $<TARGET_FILE:calibrate_mpi_farm_check>)
+  set_tests_properties(calibrate_mpi_farm_matches_single_process PROPERTIES
+    LABELS "verification" TIMEOUT 120)
+endif()
