@@ -1,0 +1,186 @@
+// creep: run a creep-test study (studies/README.md) end to end.
+//
+//   creep validate STUDY.toml
+//   creep run STUDY.toml --out DIR [--threads N] [--resume] [--cache DIR]
+//   creep ucs STUDY.toml [--threads N] [--cache DIR]
+//
+// A run works in DIR.partial/ (checkpoint.h5 every --checkpoint-interval of wall time and at
+// every stage end) and moves the finished results to DIR only at the end, so DIR's previous
+// content survives bad input, a crash or a kill. --resume continues from DIR.partial/.
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include "io/h5_archive.hpp"
+#include "study/genesis.hpp"
+#include "study/record_io.hpp"
+#include "study/study_file.hpp"
+#include "study/ucmct.hpp"
+
+namespace fs = std::filesystem;
+using namespace creepdem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string hms(double s) {
+  if (!(s >= 0.0) || s > 1e7) return "?";
+  const long t = static_cast<long>(s);
+  return fmt::format("{}h{:02}m{:02}s", t / 3600, (t / 60) % 60, t % 60);
+}
+
+void print_progress(const study::Progress& p, double elapsed, std::int64_t steps0) {
+  const double eta = p.fraction > 0.0 ? elapsed * (1.0 - p.fraction) / p.fraction : -1.0;
+  const double rate = elapsed > 0.0 ? static_cast<double>(p.steps - steps0) / elapsed : 0.0;
+  fmt::print(stderr,
+             "[stage {} {}] t_DEM {:.4e} s  sigma1 {:7.3f} MPa  eps1 {:.4e}  cracks T {} S {}  "
+             "{:.0f} steps/s  {:.0f} %  ETA {}\n",
+             p.stage, p.phase, p.t_dem, p.sigma1 / 1e6, p.eps1, p.tension_cracks, p.shear_cracks,
+             rate, 100.0 * p.fraction, hms(eta));
+}
+
+void write_checkpoint(const std::string& file, const study::UcmctRun& run) {
+  const dem::Archive sim = run.sim_archive();
+  const dem::Archive runner = run.runner_archive();
+  const dem::Archive record = study::pack_record(run.record());
+  io::write_archives(file, {{"/sim", &sim}, {"/runner", &runner}, {"/record", &record}});
+}
+
+int cmd_validate(const std::string& path) {
+  const study::Study s = study::load_study(path);
+  fmt::print("{}: valid study '{}' (seed {}, {} balls, {} stages, friction {}, time scale {})\n", path,
+             s.name, s.seed, study::genesis_particle_count(s.sample), s.test.stages.size(),
+             s.contacts.friction.law, study::to_string(s.test.time_scale.mode));
+  return 0;
+}
+
+int cmd_run(const std::string& path, const std::string& out, bool resume, std::string cache,
+            double checkpoint_interval) {
+  const study::Study s = study::load_study(path);  // before touching anything on disk
+  const fs::path out_dir = fs::absolute(out).lexically_normal();
+  const fs::path work = out_dir.string() + ".partial";
+  const fs::path ckpt = work / "checkpoint.h5";
+  if (cache.empty()) cache = (out_dir.parent_path() / ".creepdem-cache").string();
+  if (resume && !fs::exists(ckpt)) {
+    fmt::print(stderr, "creep: --resume: no checkpoint at {}\n", ckpt.string());
+    return 2;
+  }
+  const double interval = checkpoint_interval > 0.0 ? checkpoint_interval : s.output.checkpoint_interval;
+  auto log = [](const std::string& m) { fmt::print(stderr, "{}\n", m); };
+  const auto t0 = Clock::now();
+  std::unique_ptr<study::UcmctRun> run;
+  if (resume) {
+    run = std::make_unique<study::UcmctRun>(s, io::read_archive(ckpt.string(), "/sim"),
+                                            io::read_archive(ckpt.string(), "/runner"),
+                                            study::unpack_record(io::read_archive(ckpt.string(), "/record")));
+    fmt::print(stderr, "creep: resumed from {} at t_DEM = {:.6e} s\n", ckpt.string(), run->progress().t_dem);
+  } else {
+    const study::Sample sample = study::make_sample(s, {cache, log});
+    fs::remove_all(work);
+    fs::create_directories(work);
+    run = std::make_unique<study::UcmctRun>(s, sample);
+    fmt::print(stderr, "creep: genesis {:.1f} s ({} balls, {} FJ, {} LM, ratio {:.4f}, g_c {:.4e} mm)\n",
+               sample.report.seconds, sample.report.summary.particles, sample.report.summary.flat_joints,
+               sample.report.summary.linear_contacts, sample.report.summary.lm_to_fj_ratio,
+               sample.report.summary.control_gap * 1e3);
+  }
+  const auto t_run = Clock::now();
+  const std::int64_t steps0 = run->progress().steps;
+  auto last_ckpt = Clock::now(), last_print = Clock::now();
+  const double print_every = 5.0;
+  while (!run->done()) {
+    const double since = std::chrono::duration<double>(Clock::now() - last_ckpt).count();
+    const auto r = run->advance(std::max(0.1, std::min(print_every, interval - since)));
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_print).count() >= print_every || r != study::AdvanceResult::budget) {
+      print_progress(run->progress(), std::chrono::duration<double>(now - t_run).count(), steps0);
+      last_print = now;
+    }
+    if (r == study::AdvanceResult::stage_end ||
+        std::chrono::duration<double>(now - last_ckpt).count() >= interval) {
+      write_checkpoint(ckpt.string(), *run);
+      last_ckpt = Clock::now();
+    }
+  }
+  write_checkpoint(ckpt.string(), *run);
+  const study::RunRecord rec = run->finish();
+  const fs::path results = work / "results";
+  fs::remove_all(results);
+  fs::create_directories(results);
+  study::write_outputs(results.string(), rec);
+  // Swap the finished results in; the previous DIR is removed only after the rename.
+  const fs::path old = out_dir.string() + ".old";
+  fs::remove_all(old);
+  if (fs::exists(out_dir)) fs::rename(out_dir, old);
+  fs::rename(results, out_dir);
+  fs::copy_file(ckpt, out_dir / "checkpoint.h5", fs::copy_options::overwrite_existing);
+  fs::remove_all(old);
+  fs::remove_all(work);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  fmt::print(stderr, "creep: done in {} ({} steps); E = {:.2f} GPa, peak {:.2f} MPa, failure: {}\n", hms(wall),
+             rec.steps, rec.youngs_modulus / 1e9, rec.peak_stress / 1e6,
+             rec.failure.failed ? rec.failure.description : "none");
+  fmt::print("{}\n", out_dir.string());
+  return 0;
+}
+
+int cmd_ucs(const std::string& path, const std::string& cache) {
+  const study::Study s = study::load_study(path);
+  auto log = [](const std::string& m) { fmt::print(stderr, "{}\n", m); };
+  const auto r = study::run_ucs_test(s, {}, {cache.empty() ? ".creepdem-cache" : cache, log});
+  fmt::print("{{\"E_GPa\": {:.4f}, \"peak_MPa\": {:.4f}, \"strain_at_peak\": {:.6e}, \"tension_cracks\": {}, "
+             "\"shear_cracks\": {}, \"steps\": {}, \"seconds\": {:.2f}, \"flat_joints\": {}, \"linear\": {}}}\n",
+             r.youngs_modulus / 1e9, r.peak_stress / 1e6, r.strain_at_peak, r.tension_cracks, r.shear_cracks,
+             r.steps, r.wall_seconds, r.genesis.flat_joints, r.genesis.linear_contacts);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"creep: bonded-particle DEM creep tests (UCMCT) from a TOML study"};
+  app.require_subcommand(1);
+  std::string study_path, out, cache;
+  bool resume = false;
+  int threads = 0;
+  double checkpoint_interval = 0.0;
+  auto* validate = app.add_subcommand("validate", "check a study file and exit");
+  validate->add_option("study", study_path, "study TOML")->required();
+  auto* run = app.add_subcommand("run", "run a study");
+  run->add_option("study", study_path, "study TOML")->required();
+  run->add_option("--out", out, "result directory (replaced at the end)")->required();
+  run->add_option("--threads", threads, "OpenMP threads (0 = study or default)");
+  run->add_flag("--resume", resume, "continue from <out>.partial/checkpoint.h5");
+  run->add_option("--cache", cache, "genesis cache (default <out>/../.creepdem-cache)");
+  run->add_option("--checkpoint-interval", checkpoint_interval, "wall seconds between checkpoints (default: study)");
+  auto* ucs = app.add_subcommand("ucs", "plain UCS test on the study's specimen (JSON on stdout)");
+  ucs->add_option("study", study_path, "study TOML")->required();
+  ucs->add_option("--threads", threads, "OpenMP threads");
+  ucs->add_option("--cache", cache, "genesis cache (default ./.creepdem-cache)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (threads > 0) omp_set_num_threads(threads);
+    if (*validate) return cmd_validate(study_path);
+    if (threads <= 0) {
+      const study::Study s = study::load_study(study_path);
+      if (s.engine.threads > 0) omp_set_num_threads(s.engine.threads);
+    }
+    if (*run) return cmd_run(study_path, out, resume, cache, checkpoint_interval);
+    if (*ucs) return cmd_ucs(study_path, cache);
+  } catch (const creepdem::study::StudyError& e) {
+    fmt::print(stderr, "creep: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "creep: error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

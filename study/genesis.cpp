@@ -1,0 +1,525 @@
+#include "study/genesis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <stdexcept>
+
+#include "creepdem/version.hpp"
+#include "dem/hybrid_assignment.hpp"
+#include "dem/rng.hpp"
+#include "io/h5_archive.hpp"
+
+namespace creepdem::study {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::int32_t kLeftWall = 2, kRightWall = 3;  // removed at release
+
+// Canonical text of inputs for hashing: every double as hexfloat, so the key changes with any
+// bit of any input and with nothing else.
+class KeyText {
+ public:
+  KeyText& add(const char* name, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%a", v);
+    s_ += name;
+    s_ += '=';
+    s_ += buf;
+    s_ += ';';
+    return *this;
+  }
+  KeyText& add(const char* name, const std::string& v) {
+    s_ += name;
+    s_ += '=';
+    s_ += v;
+    s_ += ';';
+    return *this;
+  }
+  [[nodiscard]] const std::string& str() const { return s_; }
+
+ private:
+  std::string s_;
+};
+
+std::string hex64(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+void add_linear(KeyText& k, const char* p, const dem::LinearParams& l) {
+  k.add(p, l.effective_modulus).add(p, l.stiffness_ratio).add(p, l.normal_damping_ratio)
+      .add(p, l.shear_damping_ratio);
+}
+
+std::string packing_text(const Study& s) {
+  KeyText k;
+  k.add("algorithm", static_cast<double>(kGenesisAlgorithmVersion)).add("version", kVersion);
+  k.add("seed", static_cast<double>(s.seed));
+  k.add("damping", s.engine.local_damping).add("safety", s.engine.timestep_safety)
+      .add("skin", s.engine.skin);
+  const auto& sm = s.sample;
+  k.add("W", sm.width).add("H", sm.height).add("rmin", sm.radius_min).add("ratio", sm.radius_ratio)
+      .add("n", static_cast<double>(genesis_particle_count(sm))).add("rho", sm.density);
+  add_linear(k, "lm", s.contacts.linear);
+  add_linear(k, "wall", s.contacts.wall);
+  k.add("wall_mu", s.contacts.wall_friction);
+  // The friction law's name is part of the checkpoint (its index); its parameters are not
+  // used before bonding.
+  k.add("law", s.contacts.friction.law);
+  const auto& g = s.genesis;
+  k.add("sigma0", g.isotropic_stress).add("tol", g.stress_tolerance)
+      .add("nf", g.floater_min_contacts).add("fill", g.fill_fraction)
+      .add("inc", g.growth_increments).add("cyc", g.cycles_per_increment)
+      .add("fgrow", g.floater_growth).add("fit", g.max_floater_iterations);
+  return k.str();
+}
+
+std::string sample_text(const Study& s) {
+  KeyText k;
+  k.add("packing", packing_cache_key(s));
+  const auto& f = s.contacts.flat_joint;
+  k.add("E", f.effective_modulus).add("kappa", f.stiffness_ratio).add("st", f.tensile_strength)
+      .add("c", f.cohesion).add("phi", f.friction_angle).add("lambda", f.radius_multiplier)
+      .add("nr", f.num_elements).add("pb", f.bonded_fraction).add("pg", f.gapped_fraction)
+      .add("gi", f.initial_gap);
+  const auto& fr = s.contacts.friction;
+  k.add("mu", fr.mu).add("T", fr.eyring.temperature).add("lam", fr.eyring.jump_distance)
+      .add("dF", fr.eyring.activation_energy).add("n1", fr.eyring.bonds_per_newton)
+      .add("S", fr.eyring.rate_scale).add("form", rpt::to_string(fr.form))
+      .add("mumin", fr.mu_min).add("mumax", fr.mu_max);
+  const auto& g = s.genesis;
+  k.add("gc", g.control_gap ? *g.control_gap : NAN).add("ratio", g.target_lm_to_fj ? *g.target_lm_to_fj : NAN)
+      .add("go", g.installation_gap).add("eq", g.equilibrium_ratio)
+      .add("eqmax", g.max_equilibrium_cycles);
+  return k.str();
+}
+
+// Mean of the two principal wall stresses of the box (compression positive) [Pa].
+double mean_wall_stress(const dem::Simulation& sim, double W, double H) {
+  const auto& w = sim.walls();
+  const double syy = 0.5 * (std::fabs(w[kBottomPlaten].force_y) + std::fabs(w[kTopPlaten].force_y)) / W;
+  const double sxx = 0.5 * (std::fabs(w[kLeftWall].force_x) + std::fabs(w[kRightWall].force_x)) / H;
+  return 0.5 * (sxx + syy);
+}
+
+// Mean unbalanced force over balls / mean contact normal force (the PFC equilibrium ratio).
+double equilibrium_ratio(const dem::Simulation& sim) {
+  const auto& p = sim.particles();
+  double fu = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) fu += std::hypot(p.fx[i], p.fy[i]);
+  fu /= static_cast<double>(std::max<std::size_t>(1, p.size()));
+  double fc = 0.0;
+  std::size_t nc = 0;
+  sim.for_each_contact([&](const dem::Simulation::ContactView& v) {
+    if (v.fn != 0.0) { fc += std::fabs(v.fn); ++nc; }
+  });
+  if (nc == 0 || fc <= 0.0) return 1.0;
+  return fu / (fc / static_cast<double>(nc));
+}
+
+class Genesis {
+ public:
+  Genesis(const Study& s, const GenesisOptions& o) : s_(s), o_(o), sim_(make_simulation(s)) {}
+
+  void log(const std::string& m) const {
+    if (o_.log) o_.log(m);
+  }
+
+  // Steps 1-3: fill, expansion to sigma_0, floaters. Leaves sim_ unbonded, 4 walls.
+  void pack() {
+    const auto& sm = s_.sample;
+    const double W = sm.width, H = sm.height;
+    sim_.set_friction(rpt::ConstantFriction{0.0});  // frictionless rearrangement (P&C 2004)
+    add_walls(W, H);
+    const auto n = genesis_particle_count(sm);
+    dem::Rng rr(s_.seed, "genesis.radii");
+    std::vector<double> drawn(static_cast<std::size_t>(n));
+    for (auto& r : drawn) r = rr.uniform(sm.radius_min, sm.radius_max());
+    // Largest first: random sequential addition then reaches higher fill fractions.
+    std::vector<std::size_t> order(drawn.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return drawn[a] > drawn[b]; });
+    r_nom_.clear();
+    for (std::size_t k : order) r_nom_.push_back(drawn[k]);
+    factor_.assign(r_nom_.size(), 1.0);
+    double area = 0.0;
+    for (double r : r_nom_) area += dem::kPi * r * r;
+    scale_ = std::sqrt(s_.genesis.fill_fraction * W * H / area);
+    fill(W, H);
+    log("genesis: " + std::to_string(n) + " balls placed at radius scale " + std::to_string(scale_));
+
+    const double e_star = s_.contacts.linear.effective_modulus;
+    stiffness_ = e_star;  // sigma ~ E* dln(s) for Z ~ 4 in 2D (see reach_stress)
+    const double phi_jam = 0.84;  // random 2D jamming solid fraction, for the step size only
+    const double dmax = std::log(std::sqrt(phi_jam / s_.genesis.fill_fraction)) /
+                        s_.genesis.growth_increments;
+    reach_stress(W, H, std::max(dmax, 1e-6), 4 * s_.genesis.growth_increments + 200);
+    eliminate_floaters(W, H);
+    reach_stress(W, H, 2e-4, 200);
+    double solid = 0.0;
+    for (double r : sim_.particles().r) solid += dem::kPi * r * r;
+    report_.summary.porosity = 1.0 - solid / (W * H);
+    report_.summary.isotropic_stress = sigma_;
+    report_.summary.particles = sim_.particles().size();
+    report_.radius_scale = scale_;
+  }
+
+  // Steps 4-5: bonding, release, equilibrium.
+  void bond_and_release() {
+    const auto& g = s_.genesis;
+    const auto gaps = sim_.pair_gaps();
+    double gc;
+    if (g.control_gap) {
+      gc = *g.control_gap;
+    } else {
+      gc = dem::solve_control_gap(gaps, g.installation_gap, *g.target_lm_to_fj);
+    }
+    dem::Rng rb(s_.seed, "genesis.bonds");
+    sim_.set_friction(s_.contacts.friction.make_law());
+    const dem::HybridCounts c = sim_.install_flat_joints(s_.contacts.flat_joint, gc, g.installation_gap, rb);
+    report_.summary.control_gap = gc;
+    report_.summary.flat_joints = c.flat_joint;
+    report_.summary.linear_contacts = c.linear;
+    report_.summary.lm_to_fj_ratio = c.lm_to_fj_ratio();
+    log("genesis: bonded, " + std::to_string(c.flat_joint) + " FJ, " + std::to_string(c.linear) +
+        " LM (ratio " + std::to_string(c.lm_to_fj_ratio()) + "), g_c = " + std::to_string(gc * 1e3) + " mm");
+    sim_.remove_wall(kRightWall);
+    sim_.remove_wall(kLeftWall);
+    std::int64_t cycles = 0;
+    double ratio = 1.0;
+    const std::int64_t chunk = 100;
+    while (cycles < g.max_equilibrium_cycles) {
+      sim_.step(chunk);
+      cycles += chunk;
+      ratio = equilibrium_ratio(sim_);
+      if (ratio < g.equilibrium_ratio) break;
+    }
+    report_.equilibrium_ratio = ratio;
+    log("genesis: released, equilibrium ratio " + std::to_string(ratio) + " after " + std::to_string(cycles) + " cycles");
+    // Mean coordination of ball-ball contacts (bonded FJ count even when open).
+    std::size_t contacts = 0;
+    const auto& fj = sim_.flat_joints();
+    std::size_t k_fj = 0;
+    sim_.for_each_contact([&](const dem::Simulation::ContactView& v) {
+      if (v.flat_joint) {
+        if (v.fn != 0.0 || dem::count_bonded_elements(fj[k_fj]) > 0) ++contacts;
+        ++k_fj;
+      } else if (v.fn != 0.0) {
+        ++contacts;
+      }
+    });
+    report_.summary.mean_coordination = 2.0 * static_cast<double>(contacts) /
+                                        static_cast<double>(sim_.particles().size());
+  }
+
+  dem::Simulation& sim() { return sim_; }
+  GenesisReport& report() { return report_; }
+
+ private:
+  void add_walls(double W, double H) {
+    // Platens (bottom, top) extend a quarter width beyond each side so that the specimen
+    // cannot slide off them after release; the lateral walls span the box height.
+    dem::Wall b;
+    b.x0 = -0.25 * W; b.y0 = 0.0; b.x1 = 1.25 * W; b.y1 = 0.0;
+    sim_.add_wall(b);
+    dem::Wall t = b;
+    t.y0 = t.y1 = H;
+    sim_.add_wall(t);
+    dem::Wall l;
+    l.x0 = 0.0; l.y0 = 0.0; l.x1 = 0.0; l.y1 = H;
+    sim_.add_wall(l);
+    dem::Wall r = l;
+    r.x0 = r.x1 = W;
+    sim_.add_wall(r);
+  }
+
+  // Random sequential addition without overlap at the reduced radii, on a cell grid.
+  void fill(double W, double H) {
+    dem::Rng rp(s_.seed, "genesis.positions");
+    const double rmax = scale_ * s_.sample.radius_max();
+    const double h = 2.0 * rmax;
+    const int nx = std::max(1, static_cast<int>(W / h)), ny = std::max(1, static_cast<int>(H / h));
+    std::vector<std::vector<std::int32_t>> cells(static_cast<std::size_t>(nx * ny));
+    std::vector<double> px, py, pr;
+    auto cell = [&](double x, double y) {
+      const int cx = std::clamp(static_cast<int>(x / W * nx), 0, nx - 1);
+      const int cy = std::clamp(static_cast<int>(y / H * ny), 0, ny - 1);
+      return std::pair<int, int>{cx, cy};
+    };
+    for (std::size_t i = 0; i < r_nom_.size(); ++i) {
+      const double r = scale_ * r_nom_[i];
+      bool placed = false;
+      for (int attempt = 0; attempt < 20000 && !placed; ++attempt) {
+        const double x = rp.uniform(r, W - r), y = rp.uniform(r, H - r);
+        const auto [cx, cy] = cell(x, y);
+        bool ok = true;
+        for (int dy = -1; dy <= 1 && ok; ++dy)
+          for (int dx = -1; dx <= 1 && ok; ++dx) {
+            const int xx = cx + dx, yy = cy + dy;
+            if (xx < 0 || yy < 0 || xx >= nx || yy >= ny) continue;
+            for (std::int32_t j : cells[static_cast<std::size_t>(yy * nx + xx)]) {
+              const double ddx = px[j] - x, ddy = py[j] - y, rs = pr[j] + r;
+              if (ddx * ddx + ddy * ddy < rs * rs) { ok = false; break; }
+            }
+          }
+        if (!ok) continue;
+        cells[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<std::int32_t>(px.size()));
+        px.push_back(x); py.push_back(y); pr.push_back(r);
+        placed = true;
+      }
+      if (!placed)
+        throw std::runtime_error("genesis: could not place ball " + std::to_string(i) + " of " +
+                                 std::to_string(r_nom_.size()) + " at fill fraction " +
+                                 std::to_string(s_.genesis.fill_fraction) + " (lower genesis.fill_fraction)");
+    }
+    for (std::size_t i = 0; i < px.size(); ++i) sim_.add_particle(px[i], py[i], pr[i], s_.sample.density);
+  }
+
+  void apply_radii() {
+    for (std::size_t i = 0; i < r_nom_.size(); ++i)
+      sim_.set_radius(static_cast<std::int32_t>(i), scale_ * factor_[i] * r_nom_[i], s_.sample.density);
+  }
+
+  // Cycles at least n steps and returns the wall stress averaged over the last 50 cycles.
+  // With `equilibrate`, goes on (up to 30 n) until the equilibrium ratio is below 1e-2, so that
+  // the stress is the packing's and not a transient of the last radius change.
+  double settle(int n, bool equilibrate) {
+    const int chunk = 10, avg = 5;
+    const int n_max = equilibrate ? 30 * n : n;
+    int done = 0;
+    std::vector<double> last;
+    while (true) {
+      sim_.step(chunk);
+      done += chunk;
+      last.push_back(mean_wall_stress(sim_, s_.sample.width, s_.sample.height));
+      if (last.size() > avg) last.erase(last.begin());
+      if (done >= n && (!equilibrate || done >= n_max || (done % 50 == 0 && equilibrium_ratio(sim_) < 1e-2)))
+        break;
+    }
+    double acc = 0.0;
+    for (double v : last) acc += v;
+    return acc / static_cast<double>(last.size());
+  }
+
+  // Uniform radius scaling until the mean wall stress is within the tolerance of sigma_0
+  // (P&C 2004 step 2). Steps of at most `dmax` in ln(scale) until the target is bracketed,
+  // then regula falsi on ln(scale) with bisection whenever the low side is still loose.
+  void reach_stress(double W, double H, double dmax, int max_iter) {
+    (void)W; (void)H;
+    const double s0 = s_.genesis.isotropic_stress, tol = s_.genesis.stress_tolerance;
+    const int cyc = s_.genesis.cycles_per_increment;
+    double sigma = settle(cyc, true);
+    bool have_lo = false, have_hi = false;
+    double lo = 0, hi = 0, sig_lo = 0, sig_hi = 0;
+    for (int it = 0; it < max_iter; ++it) {
+      if (std::fabs(sigma - s0) <= 0.5 * tol * s0) break;  // aim inside half the tolerance
+      const double ls = std::log(scale_);
+      if (sigma < s0) { have_lo = true; lo = ls; sig_lo = sigma; }
+      else { have_hi = true; hi = ls; sig_hi = sigma; }
+      double next;
+      if (have_lo && have_hi) {
+        if (sig_lo > 0.05 * s0) {
+          next = lo + (hi - lo) * (s0 - sig_lo) / (sig_hi - sig_lo);
+          next = std::clamp(next, lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo));
+        } else {
+          next = 0.5 * (lo + hi);
+        }
+      } else if (!have_hi) {
+        const double d = sigma < 0.5 * s0 ? dmax : std::min(dmax, (s0 - sigma) / stiffness_);
+        next = ls + d;
+      } else {
+        next = ls + std::max(-dmax, (s0 - sigma) / stiffness_);
+      }
+      const double prev_sigma = sigma, d = next - ls;
+      scale_ = std::exp(next);
+      apply_radii();
+      sigma = settle(cyc, sigma > 0.5 * s0 || have_hi);
+      if (prev_sigma > 0.05 * s0 && sigma > 0.05 * s0 && std::fabs(d) > 0.0) {
+        const double k = (sigma - prev_sigma) / d;
+        if (k > 0.0) stiffness_ = std::clamp(k, 0.005 * s_.contacts.linear.effective_modulus,
+                                             2.0 * s_.contacts.linear.effective_modulus);
+      }
+    }
+    sigma_ = sigma;
+    if (!(std::fabs(sigma - s0) <= tol * s0))
+      throw std::runtime_error("genesis: isotropic stress " + std::to_string(sigma / 1e6) +
+                               " MPa not within " + std::to_string(tol * 100) + " % of the target " +
+                               std::to_string(s0 / 1e6) + " MPa after " + std::to_string(max_iter) +
+                               " radius increments");
+    log("genesis: isotropic stress " + std::to_string(sigma / 1e6) + " MPa at radius scale " +
+        std::to_string(scale_) + ", floaters " + std::to_string(floaters().size()));
+  }
+
+  std::vector<std::size_t> floaters() const {
+    const auto counts = sim_.contact_counts();
+    const auto& p = sim_.particles();
+    const double margin = 2.0 * scale_ * s_.sample.radius_max();
+    std::vector<std::size_t> f;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const bool boundary = p.x[i] < margin || p.x[i] > s_.sample.width - margin ||
+                            p.y[i] < margin || p.y[i] > s_.sample.height - margin;
+      if (!boundary && counts[i] < s_.genesis.floater_min_contacts) f.push_back(i);
+    }
+    return f;
+  }
+
+  // P&C 2004 step 3: enlarge balls with fewer than n_f contacts until they are held.
+  void eliminate_floaters(double W, double H) {
+    (void)W; (void)H;
+    auto f = floaters();
+    const std::size_t first = f.size();
+    for (int it = 0; it < s_.genesis.max_floater_iterations && !f.empty(); ++it) {
+      for (std::size_t i : f) factor_[i] *= 1.0 + s_.genesis.floater_growth;
+      apply_radii();
+      settle(s_.genesis.cycles_per_increment, true);
+      f = floaters();
+    }
+    report_.floaters_left = static_cast<std::int64_t>(f.size());
+    log("genesis: floaters " + std::to_string(first) + " -> " + std::to_string(f.size()));
+  }
+
+  const Study& s_;
+  const GenesisOptions& o_;
+  dem::Simulation sim_;
+  GenesisReport report_;
+  std::vector<double> r_nom_, factor_;
+  double scale_ = 1.0, stiffness_ = 1.0, sigma_ = 0.0;
+};
+
+// Outermost balls (by their outer edge) within two maximum radii of mid-height.
+void pick_gages(const dem::Simulation& sim, const Study& s, std::int32_t& left, std::int32_t& right) {
+  const auto& p = sim.particles();
+  double ymin = p.y[0], ymax = p.y[0];
+  for (double y : p.y) { ymin = std::min(ymin, y); ymax = std::max(ymax, y); }
+  const double ym = 0.5 * (ymin + ymax), band = 2.0 * s.sample.radius_max();
+  double lo = INFINITY, hi = -INFINITY;
+  left = right = -1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (std::fabs(p.y[i] - ym) > band) continue;
+    if (p.x[i] - p.r[i] < lo) { lo = p.x[i] - p.r[i]; left = static_cast<std::int32_t>(i); }
+    if (p.x[i] + p.r[i] > hi) { hi = p.x[i] + p.r[i]; right = static_cast<std::int32_t>(i); }
+  }
+  if (left < 0 || right < 0 || left == right)
+    throw std::runtime_error("genesis: no gage particles at mid-height");
+}
+
+dem::Archive report_archive(const GenesisReport& r, std::int32_t gl, std::int32_t gr) {
+  dem::Archive a;
+  const auto& s = r.summary;
+  a.texts["format"] = "creepdem-genesis-1";
+  a.texts["cache_key"] = s.cache_key;
+  a.ints["counts"] = {static_cast<std::int64_t>(s.particles), static_cast<std::int64_t>(s.flat_joints),
+                      static_cast<std::int64_t>(s.linear_contacts), r.floaters_left, r.steps, gl, gr};
+  a.reals["values"] = {s.porosity, s.mean_coordination, s.lm_to_fj_ratio, s.control_gap,
+                       s.isotropic_stress, r.radius_scale, r.equilibrium_ratio, r.seconds};
+  return a;
+}
+
+void read_report(const dem::Archive& a, GenesisReport& r, std::int32_t& gl, std::int32_t& gr) {
+  if (a.text("format") != "creepdem-genesis-1") throw std::runtime_error("genesis cache: unknown format");
+  auto& s = r.summary;
+  s.cache_key = a.text("cache_key");
+  const auto& c = a.integer("counts");
+  const auto& v = a.real("values");
+  s.particles = static_cast<std::size_t>(c.at(0));
+  s.flat_joints = static_cast<std::size_t>(c.at(1));
+  s.linear_contacts = static_cast<std::size_t>(c.at(2));
+  r.floaters_left = c.at(3);
+  r.steps = c.at(4);
+  gl = static_cast<std::int32_t>(c.at(5));
+  gr = static_cast<std::int32_t>(c.at(6));
+  s.porosity = v.at(0); s.mean_coordination = v.at(1); s.lm_to_fj_ratio = v.at(2);
+  s.control_gap = v.at(3); s.isotropic_stress = v.at(4); r.radius_scale = v.at(5);
+  r.equilibrium_ratio = v.at(6); r.seconds = v.at(7);
+}
+
+bool try_read(const std::string& file, dem::Archive& sim, dem::Archive& meta) {
+  if (file.empty() || !std::filesystem::exists(file)) return false;
+  try {
+    sim = io::read_archive(file, "/sim");
+    meta = io::read_archive(file, "/meta");
+    return true;
+  } catch (const std::exception&) {
+    return false;  // unreadable cache entry: rebuild it
+  }
+}
+
+void write_cache(const std::string& file, const dem::Archive& sim, const dem::Archive& meta) {
+  if (file.empty()) return;
+  std::filesystem::create_directories(std::filesystem::path(file).parent_path());
+  io::write_archives(file, {{"/sim", &sim}, {"/meta", &meta}});
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+std::int64_t genesis_particle_count(const SampleSpec& s) {
+  if (s.particle_count > 0) return s.particle_count;
+  // N = (1 - n) W H / (pi E[R^2]), E[R^2] = (a^2 + a b + b^2)/3 for R uniform in [a, b].
+  const double a = s.radius_min, b = s.radius_max();
+  const double er2 = (a * a + a * b + b * b) / 3.0;
+  return std::llround((1.0 - s.porosity) * s.width * s.height / (dem::kPi * er2));
+}
+
+dem::Simulation make_simulation(const Study& s) {
+  return dem::Simulation(s.engine_settings(), s.contacts.linear, s.contacts.friction.make_law(),
+                         s.contacts.wall, rpt::ConstantFriction{s.contacts.wall_friction});
+}
+
+std::string packing_cache_key(const Study& s) { return hex64(fnv1a64(packing_text(s))); }
+std::string sample_cache_key(const Study& s) { return hex64(fnv1a64(sample_text(s))); }
+
+Sample make_sample(const Study& s, const GenesisOptions& opt) {
+  const auto t0 = Clock::now();
+  const std::string pkey = packing_cache_key(s), skey = sample_cache_key(s);
+  const std::string pfile = opt.cache_dir.empty() ? "" : opt.cache_dir + "/packing-" + pkey + ".h5";
+  const std::string sfile = opt.cache_dir.empty() ? "" : opt.cache_dir + "/sample-" + skey + ".h5";
+  Sample out;
+  dem::Archive meta;
+  if (try_read(sfile, out.checkpoint, meta)) {
+    read_report(meta, out.report, out.gage_left, out.gage_right);
+    out.report.packing_from_cache = out.report.sample_from_cache = true;
+    out.report.seconds = 0.0;
+    if (opt.log) opt.log("genesis: sample " + skey + " from the cache");
+    return out;
+  }
+  Genesis g(s, opt);
+  dem::Archive pck, pmeta;
+  if (try_read(pfile, pck, pmeta)) {
+    g.sim().restore(pck);
+    std::int32_t a = 0, b = 0;
+    read_report(pmeta, g.report(), a, b);
+    g.report().packing_from_cache = true;
+    if (opt.log) opt.log("genesis: packing " + pkey + " from the cache");
+  } else {
+    g.pack();
+    g.sim().set_friction(s.contacts.friction.make_law());  // the law index is checkpointed
+    g.report().summary.cache_key = pkey;
+    write_cache(pfile, g.sim().checkpoint(), report_archive(g.report(), -1, -1));
+  }
+  g.bond_and_release();
+  pick_gages(g.sim(), s, out.gage_left, out.gage_right);
+  g.report().summary.cache_key = skey;
+  g.report().steps = g.sim().step_count();
+  g.report().seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.report = g.report();
+  out.checkpoint = g.sim().checkpoint();
+  write_cache(sfile, out.checkpoint, report_archive(out.report, out.gage_left, out.gage_right));
+  return out;
+}
+
+}  // namespace creepdem::study

@@ -1,0 +1,150 @@
+#pragma once
+// A creep-test study: the TOML file (schema: studies/README.md) as a plain, validated struct.
+// SI units inside; the TOML keys carry the unit suffixes (width_mm, stress_MPa, ...), which
+// the reader converts. Physics parameters have no defaults; the numerics keys listed as
+// optional in studies/README.md do, and those defaults are the member initialisers below.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/flat_joint.hpp"
+#include "dem/linear_model.hpp"
+#include "dem/simulation.hpp"
+#include "rpt/friction_laws.hpp"
+
+namespace creepdem::study {
+
+// Every violation of one study file, each "file:line:column: key = value: constraint".
+class StudyError : public dem::InputError {
+ public:
+  StudyError(const std::string& file, std::vector<std::string> messages);
+  [[nodiscard]] const std::vector<std::string>& messages() const noexcept { return messages_; }
+
+ private:
+  std::vector<std::string> messages_;
+};
+
+struct EngineSpec {                 // [engine], numerics only
+  double local_damping = 0.7;       // PFC default (Potyondy & Cundall 2004)
+  double timestep_safety = 0.8;
+  double skin = 0.0;                // [m]; 0 = 0.2 R_min (engine rule)
+  int threads = 0;                  // 0 = OpenMP default
+};
+
+struct SampleSpec {                 // [sample]
+  double width = 0, height = 0;     // container [m]
+  double radius_min = 0, radius_ratio = 0;  // R_max = ratio * R_min
+  int particle_count = 0;           // exactly one of particle_count / porosity is set
+  double porosity = 0;              // target 2D porosity at the nominal radii [-]
+  double density = 0;               // [kg/m^3]
+  [[nodiscard]] double radius_max() const { return radius_min * radius_ratio; }
+};
+
+struct FrictionSpec {               // [contacts.friction]
+  std::string law;                  // constant | rpt_velocity | rpt_creep
+  double mu = 0;                    // constant law only
+  rpt::EyringParams eyring;         // RPT laws
+  rpt::EyringForm form = rpt::EyringForm::kSinh;
+  double mu_min = 0, mu_max = 1;    // rpt_velocity: both; rpt_creep: mu_max
+  [[nodiscard]] rpt::FrictionLaw make_law() const;
+  [[nodiscard]] double rate_scale() const { return law == "constant" ? 1.0 : eyring.rate_scale; }
+};
+
+struct ContactsSpec {
+  dem::LinearParams linear;         // ball-ball LM (deformability method)
+  dem::LinearParams wall;           // ball-wall LM
+  double wall_friction = 0;         // walls are frictionless in the seed (vessel and platens)
+  dem::FlatJointParams flat_joint;
+  FrictionSpec friction;
+};
+
+struct GenesisSpec {                // [genesis]
+  double isotropic_stress = 0;      // sigma_0 [Pa], ~1 % of UCS (Potyondy & Cundall 2004)
+  double stress_tolerance = 0;      // relative, |sigma - sigma_0| <= tol * sigma_0
+  int floater_min_contacts = 0;     // n_f (3 in 2D)
+  std::optional<double> control_gap;       // g_c [m], or
+  std::optional<double> target_lm_to_fj;   // N_LM / N_FJ
+  double installation_gap = 0;      // g_o [m]
+  // Numerics (documented defaults).
+  double fill_fraction = 0.45;      // solid fraction of the initial random fill
+  int growth_increments = 150;      // radius increments from the fill to jamming
+  int cycles_per_increment = 150;
+  double floater_growth = 0.02;     // relative radius increase per floater iteration
+  int max_floater_iterations = 25;
+  double equilibrium_ratio = 1e-3;  // mean unbalanced force / mean contact force
+  int max_equilibrium_cycles = 40000;
+};
+
+struct StageSpec {
+  double stress = 0;                // sigma_1 target [Pa]
+  double lab_duration = 0;          // creep hold in lab time [s] (0 = no hold)
+  bool ends_in_failure = false;     // the lab sample failed in this stage (information)
+};
+
+enum class TimeScaleMode { given, friction_rate_scale, lab_stage1_creep_strain };
+
+struct TimeScaleSpec {              // [test.time_scale]
+  TimeScaleMode mode = TimeScaleMode::given;
+  double t_dem_per_t_lab = 0;       // mode given
+  double lab_stage1_creep_strain = 0;  // mode lab_stage1_creep_strain
+  double max_stage1_dem_time = 0;      // [s] search limit for that mode
+};
+
+struct FailureSpec {                // [test.failure], detection numerics
+  double peak_drop = 0.05;          // strain control: failed once sigma1 < (1 - x) peak
+  double post_peak_drop = 0.3;      // stop when sigma1 < (1 - x) peak
+  double creep_rate_factor = 10;    // creep: runaway when rate > k * stage minimum rate
+  double creep_min_strain = 2e-4;   // ... and the strain since that minimum exceeds this
+  double stress_loss = 0.1;         // creep: servo lost the stress by this fraction
+  double strain_limit = 0.03;       // any phase: eps1 beyond this is failure
+  double post_failure_strain = 2e-3;  // creep failure: extra eps1 before stopping
+};
+
+struct TestSpec {                   // [test]
+  double initial_stress = 0;        // sigma_i [Pa]
+  double loading_strain_rate = 0;   // [1/s], both platens together
+  std::vector<StageSpec> stages;
+  std::string schedule_file;        // resolved path, empty when stages are inline
+  bool continue_to_failure = false; // after the last stage, load at the rate until failure
+  double measurement_radius = 0;    // [m]
+  TimeScaleSpec time_scale;
+  FailureSpec failure;
+  double servo_gain = 0.5;          // alpha_s (physics.md 3.4)
+  double servo_max_speed_factor = 4;  // servo speed cap, multiple of the loading speed
+  int chunk_steps = 50;             // control decisions every chunk (deterministic)
+};
+
+struct OutputSpec {                 // [output]
+  double sample_interval = 0;       // [s] DEM time between rows
+  int log_samples_per_decade = 10;  // extra rows log-spaced after each stage start
+  double checkpoint_interval = 120; // [s] wall-clock
+  bool snapshots = true;            // particle/contact snapshot at each stage end
+};
+
+struct Study {
+  std::string path;                 // as given
+  std::string text;                 // the full TOML
+  std::string name;
+  std::uint64_t seed = 0;
+  EngineSpec engine;
+  SampleSpec sample;
+  ContactsSpec contacts;
+  GenesisSpec genesis;
+  TestSpec test;
+  OutputSpec output;
+
+  [[nodiscard]] dem::EngineSettings engine_settings() const;
+};
+
+// Reads, converts and validates; throws StudyError listing every violation (or a
+// toml parse error with its position).
+[[nodiscard]] Study load_study(const std::string& path);
+// The same from text; `source` names the file in messages; schedule files are resolved
+// relative to `base_dir`.
+[[nodiscard]] Study parse_study(const std::string& text, const std::string& source,
+                                const std::string& base_dir);
+
+[[nodiscard]] std::string to_string(TimeScaleMode m);
+
+}  // namespace creepdem::study

@@ -1,0 +1,560 @@
+#include "study/ucmct.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <stdexcept>
+
+#include "creepdem/version.hpp"
+
+namespace creepdem::study {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kRunnerFormat = "creepdem-ucmct-runner-1";
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+std::size_t num_stages(const Study& s) { return s.test.stages.size(); }
+
+}  // namespace
+
+double fit_slope(const std::vector<double>& x, const std::vector<double>& y, double lo, double hi) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!(y[i] >= lo && y[i] <= hi)) continue;
+    sx += x[i]; sy += y[i]; sxx += x[i] * x[i]; sxy += x[i] * y[i];
+    ++n;
+  }
+  if (n < 3) return 0.0;
+  const double dn = static_cast<double>(n);
+  const double den = sxx - sx * sx / dn;
+  return den > 0.0 ? (sxy - sx * sy / dn) / den : 0.0;
+}
+
+UcmctRun::UcmctRun(const Study& study, const Sample& sample)
+    : study_(study), sim_(make_simulation(study)) {
+  sim_.restore(sample.checkpoint);
+  record_.genesis = sample.report.summary;
+  auto& p = record_.provenance;
+  p.study_path = study.path;
+  p.study_text = study.text;
+  p.version = std::string(kVersion) + " " + kGitDescribe;
+  p.build_type = kBuildType;
+  p.seed = study.seed;
+  p.started_utc = utc_now();
+  p.host = host_name();
+  gage_left_ = sample.gage_left;
+  gage_right_ = sample.gage_right;
+  const auto& w = sim_.walls();
+  const auto& pt = sim_.particles();
+  const double cx = 0.5 * ((pt.x[gage_left_] - pt.r[gage_left_]) + (pt.x[gage_right_] + pt.r[gage_right_]));
+  const double cy = 0.5 * (w[kTopPlaten].y0 + w[kBottomPlaten].y0);
+  sim_.add_measurement_circle(cx, cy, study.test.measurement_radius);
+  h0_ = platen_gap();
+  const auto& ts = study.test.time_scale;
+  switch (ts.mode) {
+    case TimeScaleMode::given:
+      time_scale_ = ts.t_dem_per_t_lab;
+      record_.time_scale_source = "given in the study (test.time_scale.t_dem_per_t_lab)";
+      break;
+    case TimeScaleMode::friction_rate_scale:
+      time_scale_ = 1.0 / study.contacts.friction.rate_scale();
+      record_.time_scale_source = "1/S of the RPT friction law (contacts.friction.rate_scale)";
+      break;
+    case TimeScaleMode::lab_stage1_creep_strain:
+      time_scale_ = 0.0;  // known at the end of stage 1
+      record_.time_scale_source = "pending: from the stage-1 creep strain";
+      break;
+  }
+  record_.time_scale = time_scale_;
+  measure();
+  start_loading(0);
+}
+
+UcmctRun::UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archive& r, RunRecord record)
+    : study_(study), sim_(make_simulation(study)), record_(std::move(record)) {
+  sim_.restore(sim);
+  if (r.text("format") != kRunnerFormat) throw std::runtime_error("resume: unknown runner state format");
+  if (r.text("study_hash") != std::to_string(fnv1a64(study.text)))
+    throw std::runtime_error("resume: the checkpoint was written for a different study file");
+  const auto& v = r.real("values");
+  const auto& i = r.integer("ints");
+  std::size_t k = 0;
+  for (double* d : {&h0_, &target_, &hold_dem_, &t_phase_, &eps_phase_, &next_sample_, &peak_, &peak_eps_,
+                    &win_t_, &win_eps_, &min_rate_, &min_rate_eps_, &fail_eps_, &fail_t_, &time_scale_})
+    *d = v.at(k++);
+  phase_ = static_cast<Phase>(i.at(0));
+  stage_ = static_cast<std::int32_t>(i.at(1));
+  gage_left_ = static_cast<std::int32_t>(i.at(2));
+  gage_right_ = static_cast<std::int32_t>(i.at(3));
+  log_index_ = i.at(4);
+  win_count_ = i.at(5);
+  measure();
+}
+
+dem::Archive UcmctRun::runner_archive() const {
+  dem::Archive a;
+  a.texts["format"] = kRunnerFormat;
+  a.texts["study_hash"] = std::to_string(fnv1a64(study_.text));
+  a.reals["values"] = {h0_, target_, hold_dem_, t_phase_, eps_phase_, next_sample_, peak_, peak_eps_,
+                       win_t_, win_eps_, min_rate_, min_rate_eps_, fail_eps_, fail_t_, time_scale_};
+  a.ints["ints"] = {static_cast<std::int64_t>(phase_), stage_, gage_left_, gage_right_, log_index_, win_count_};
+  return a;
+}
+
+double UcmctRun::platen_gap() const {
+  const auto& w = sim_.walls();
+  return w[kTopPlaten].y0 - w[kBottomPlaten].y0;
+}
+
+void UcmctRun::measure() {
+  const auto& w = sim_.walls();
+  const auto& p = sim_.particles();
+  width_ = (p.x[gage_right_] + p.r[gage_right_]) - (p.x[gage_left_] - p.r[gage_left_]);
+  // Balls push the top platen up (+y) and the bottom one down: both halves are compressive.
+  sigma1_ = 0.5 * (w[kTopPlaten].force_y - w[kBottomPlaten].force_y) / width_;
+  const auto& c = sim_.circle(0);
+  eps1_ = c.strain[1];
+  eps3_ = c.strain[0];
+}
+
+void UcmctRun::set_platen_velocity() {
+  auto& w = sim_.walls();
+  const double v = 0.5 * study_.test.loading_strain_rate * platen_gap();
+  for (std::int32_t k : {kBottomPlaten, kTopPlaten}) {
+    w[k].motion = dem::WallMotion::velocity;
+    w[k].vx = 0.0;
+    w[k].vy = k == kTopPlaten ? -v : v;
+  }
+}
+
+void UcmctRun::set_servo(double stress) {
+  auto& w = sim_.walls();
+  const double vmax = study_.test.servo_max_speed_factor * 0.5 * study_.test.loading_strain_rate * h0_;
+  for (std::int32_t k : {kBottomPlaten, kTopPlaten}) {
+    w[k].motion = dem::WallMotion::servo;
+    w[k].servo_dir_x = 0.0;
+    w[k].servo_dir_y = k == kTopPlaten ? -1.0 : 1.0;
+    // The engine measures wall stress over the wall length; sigma_1 is over the specimen width.
+    w[k].servo_target = stress * width_ / w[k].length();
+    w[k].servo_gain = study_.test.servo_gain;
+    w[k].servo_max_speed = vmax;
+  }
+}
+
+void UcmctRun::start_loading(std::int32_t stage) {
+  const auto n = static_cast<std::int32_t>(num_stages(study_));
+  phase_ = Phase::loading;
+  stage_ = stage;
+  if (stage == 0) {
+    target_ = study_.test.initial_stress;
+  } else if (stage <= n) {
+    const auto& st = study_.test.stages[static_cast<std::size_t>(stage - 1)];
+    const bool last_open = stage == n && study_.test.continue_to_failure && st.lab_duration == 0.0;
+    target_ = last_open ? kInf : st.stress;
+  } else {
+    target_ = kInf;
+  }
+  t_phase_ = sim_.time();
+  eps_phase_ = eps1_;
+  log_index_ = 0;
+  sim_.set_stage(stage);
+  set_platen_velocity();
+  StageRecord r;
+  r.index = stage;
+  r.kind = StageKind::loading;
+  r.target_stress = std::isfinite(target_) ? target_ : 0.0;
+  r.t_dem_start = sim_.time();
+  r.eps1_start = eps1_;
+  record_.stages.push_back(r);
+  sample_row(true);
+}
+
+void UcmctRun::start_creep() {
+  phase_ = Phase::creep;
+  t_phase_ = sim_.time();
+  eps_phase_ = eps1_;
+  log_index_ = 0;
+  const auto& st = study_.test.stages[static_cast<std::size_t>(stage_ - 1)];
+  const auto& ts = study_.test.time_scale;
+  if (time_scale_ > 0.0) hold_dem_ = st.lab_duration * time_scale_;
+  else hold_dem_ = ts.max_stage1_dem_time;  // stage 1 of lab_stage1_creep_strain: search limit
+  win_t_ = t_phase_;
+  win_eps_ = eps1_;
+  win_count_ = 0;
+  min_rate_ = kInf;
+  min_rate_eps_ = eps1_;
+  set_servo(target_);
+  StageRecord r;
+  r.index = stage_;
+  r.kind = StageKind::creep;
+  r.target_stress = target_;
+  r.lab_duration = st.lab_duration;
+  r.t_dem_start = sim_.time();
+  r.eps1_start = eps1_;
+  record_.stages.push_back(r);
+  sample_row(true);
+}
+
+void UcmctRun::end_stage_record() {
+  if (record_.stages.empty()) return;
+  auto& r = record_.stages.back();
+  r.t_dem_end = sim_.time();
+  r.eps1_end = eps1_;
+  r.completed = !record_.failure.failed;
+}
+
+void UcmctRun::next_stage() {
+  sample_row(true);
+  end_stage_record();
+  const auto n = static_cast<std::int32_t>(num_stages(study_));
+  // Snapshot when a study stage is over (after its hold, or after its ramp when it has none).
+  if (stage_ >= 1) snapshot();
+  stage_end_flag_ = true;
+  const bool last_has_hold = n > 0 && study_.test.stages.back().lab_duration > 0.0;
+  if (stage_ < n) {
+    start_loading(stage_ + 1);
+  } else if (stage_ == n && study_.test.continue_to_failure && (n == 0 || last_has_hold)) {
+    start_loading(n + 1);
+  } else {
+    phase_ = Phase::done;
+  }
+}
+
+void UcmctRun::fail(StageKind during, const std::string& why) {
+  auto& f = record_.failure;
+  f.failed = true;
+  f.stage = stage_;
+  f.during = during;
+  f.t_dem = sim_.time();
+  f.t_lab = time_scale_ > 0.0 ? sim_.time() / time_scale_ : 0.0;
+  f.peak_stress = during == StageKind::loading ? peak_ : target_;
+  f.description = why;
+  fail_eps_ = eps1_;
+  fail_t_ = sim_.time();
+  phase_ = Phase::post_failure;
+  stage_end_flag_ = true;
+  sample_row(true);
+}
+
+void UcmctRun::control() {
+  measure();
+  const auto& fs = study_.test.failure;
+  const double t = sim_.time();
+  if (phase_ == Phase::loading) {
+    if (sigma1_ > peak_) { peak_ = sigma1_; peak_eps_ = eps1_; }
+    if (eps1_ > fs.strain_limit) {
+      fail(StageKind::loading, "axial strain beyond test.failure.strain_limit during loading");
+    } else if (peak_ > 0.0 && sigma1_ < (1.0 - fs.peak_drop) * peak_ && stage_ >= 1) {
+      fail(StageKind::loading, "peak passed: sigma1 fell by test.failure.peak_drop below the peak "
+                               "under strain control");
+    } else if (sigma1_ >= target_) {
+      const auto n = static_cast<std::int32_t>(num_stages(study_));
+      const bool hold = stage_ >= 1 && stage_ <= n &&
+                        study_.test.stages[static_cast<std::size_t>(stage_ - 1)].lab_duration > 0.0;
+      if (hold) {
+        sample_row(true);
+        end_stage_record();
+        start_creep();
+      } else {
+        next_stage();
+      }
+    } else {
+      set_platen_velocity();
+    }
+  } else if (phase_ == Phase::creep) {
+    set_servo(target_);
+    const double tr = t - t_phase_;
+    const double window = std::max(hold_dem_ / 50.0, 5.0 * study_.test.chunk_steps * sim_.timestep());
+    if (t - win_t_ >= window) {
+      const double rate = (eps1_ - win_eps_) / (t - win_t_);
+      ++win_count_;
+      // The first windows hold the loading transient; the minimum is taken after them.
+      if (win_count_ > 2 && rate > 0.0 && rate < min_rate_) { min_rate_ = rate; min_rate_eps_ = eps1_; }
+      win_t_ = t;
+      win_eps_ = eps1_;
+      if (std::isfinite(min_rate_) && rate > fs.creep_rate_factor * min_rate_ &&
+          eps1_ - min_rate_eps_ > fs.creep_min_strain) {
+        fail(StageKind::creep, "strain-rate runaway under constant stress (tertiary creep)");
+        return;
+      }
+    }
+    if (eps1_ > fs.strain_limit) {
+      fail(StageKind::creep, "axial strain beyond test.failure.strain_limit under constant stress");
+      return;
+    }
+    if (tr > 0.1 * hold_dem_ && sigma1_ < (1.0 - fs.stress_loss) * target_) {
+      fail(StageKind::creep, "the servo lost the creep stress (specimen collapsing)");
+      return;
+    }
+    const auto& ts = study_.test.time_scale;
+    const double lab1 = study_.test.stages.empty() ? 0.0 : study_.test.stages[0].lab_duration;
+    const bool searching = ts.mode == TimeScaleMode::lab_stage1_creep_strain && stage_ == 1 && time_scale_ == 0.0;
+    if (searching && eps1_ - eps_phase_ >= ts.lab_stage1_creep_strain) {
+      time_scale_ = tr / lab1;
+      hold_dem_ = tr;
+      record_.time_scale_source = "stage-1 creep strain of the circle reached the lab's " +
+                                  std::to_string(ts.lab_stage1_creep_strain) + " at t_DEM = " +
+                                  std::to_string(tr) + " s into the hold";
+    }
+    if (tr >= hold_dem_) {
+      if (searching && time_scale_ == 0.0) {
+        time_scale_ = hold_dem_ / lab1;
+        record_.time_scale_source = "LOWER BOUND: the stage-1 creep strain stayed below the lab's " +
+                                    std::to_string(ts.lab_stage1_creep_strain) + " within max_stage1_dem_s = " +
+                                    std::to_string(hold_dem_) + " s (reached " + std::to_string(eps1_ - eps_phase_) + ")";
+      }
+      if (record_.time_scale != time_scale_) {
+        record_.time_scale = time_scale_;
+        for (auto& row : record_.series) row.t_lab = row.t_dem / time_scale_;
+      }
+      next_stage();
+    }
+  } else if (phase_ == Phase::post_failure) {
+    bool stop;
+    if (record_.failure.during == StageKind::loading) {
+      stop = sigma1_ < (1.0 - fs.post_peak_drop) * peak_ || eps1_ > fail_eps_ + fs.post_failure_strain + fs.strain_limit;
+    } else {
+      set_servo(target_);
+      stop = eps1_ - fail_eps_ >= fs.post_failure_strain || t - fail_t_ > hold_dem_ ||
+             sigma1_ < (1.0 - fs.post_peak_drop) * target_;
+    }
+    if (stop) {
+      sample_row(true);
+      end_stage_record();
+      snapshot();
+      phase_ = Phase::done;
+    }
+  }
+  if (phase_ != Phase::done) sample_row(false);
+}
+
+void UcmctRun::sample_row(bool force) {
+  const double t = sim_.time();
+  const double dt_out = study_.output.sample_interval;
+  const double tr = t - t_phase_;
+  const int per = study_.output.log_samples_per_decade;
+  // Log-spaced points after each phase start: dt_out/1000 * 10^(i/per).
+  auto log_point = [&](std::int64_t i) { return dt_out * 1e-3 * std::pow(10.0, static_cast<double>(i) / per); };
+  bool due = force || t >= next_sample_;
+  if (per > 0 && tr >= log_point(log_index_) && log_point(log_index_) < dt_out) due = true;
+  if (!due) return;
+  if (t >= next_sample_) next_sample_ = (std::floor(t / dt_out) + 1.0) * dt_out;
+  if (per > 0)
+    while (tr >= log_point(log_index_)) ++log_index_;
+  measure();
+  SeriesRow r;
+  r.t_dem = t;
+  r.t_lab = time_scale_ > 0.0 ? t / time_scale_ : 0.0;
+  r.stage = stage_;
+  r.sigma1 = sigma1_;
+  r.eps1 = eps1_;
+  r.eps3 = eps3_;
+  r.eps1_platen = (h0_ - platen_gap()) / h0_;
+  r.width = width_;
+  r.wall_top_y = sim_.walls()[kTopPlaten].y0;
+  r.wall_bottom_y = sim_.walls()[kBottomPlaten].y0;
+  r.tension_cracks = static_cast<double>(sim_.crack_count(dem::CrackMode::tension));
+  r.shear_cracks = static_cast<double>(sim_.crack_count(dem::CrackMode::shear));
+  const dem::Energy e = sim_.energy();
+  r.kinetic = e.kinetic;
+  r.strain_energy = e.strain;
+  r.slip = e.slip;
+  r.damping = e.damping;
+  r.boundary_work = e.boundary_work;
+  record_.series.push_back(r);
+}
+
+void UcmctRun::snapshot() {
+  if (!study_.output.snapshots) return;
+  Snapshot s;
+  s.stage = stage_;
+  s.t_dem = sim_.time();
+  const auto& p = sim_.particles();
+  s.x = p.x; s.y = p.y; s.r = p.r; s.vx = p.vx; s.vy = p.vy; s.omega = p.w;
+  const auto& fj = sim_.flat_joints();
+  std::size_t k = 0;
+  sim_.for_each_contact([&](const dem::Simulation::ContactView& v) {
+    s.contact_i.push_back(v.i);
+    s.contact_j.push_back(v.j);
+    s.contact_fn.push_back(v.fn);
+    s.contact_fs.push_back(v.fs);
+    s.contact_moment.push_back(v.moment);
+    s.contact_is_fj.push_back(v.flat_joint ? 1 : 0);
+    s.contact_bonded_elements.push_back(
+        v.flat_joint ? static_cast<std::uint8_t>(dem::count_bonded_elements(fj[k++])) : 0);
+  });
+  record_.snapshots.push_back(std::move(s));
+}
+
+AdvanceResult UcmctRun::advance(double wall_seconds) {
+  const auto t0 = Clock::now();
+  stage_end_flag_ = false;
+  AdvanceResult res = AdvanceResult::done;
+  while (phase_ != Phase::done) {
+    sim_.step(study_.test.chunk_steps);
+    control();
+    if (stage_end_flag_) { res = AdvanceResult::stage_end; break; }
+    if (std::chrono::duration<double>(Clock::now() - t0).count() >= wall_seconds) {
+      res = AdvanceResult::budget;
+      break;
+    }
+  }
+  if (phase_ == Phase::done) res = AdvanceResult::done;
+  record_.wall_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  record_.steps = sim_.step_count();
+  return res;
+}
+
+double UcmctRun::planned_total() const {
+  const double rate = study_.test.loading_strain_rate;
+  const double e = study_.contacts.linear.effective_modulus;
+  double ts = time_scale_;
+  const auto& tsp = study_.test.time_scale;
+  if (!(ts > 0.0) && !study_.test.stages.empty() && study_.test.stages[0].lab_duration > 0.0)
+    ts = tsp.max_stage1_dem_time / study_.test.stages[0].lab_duration;
+  double t = 0.0, prev = study_.test.initial_stress;
+  for (const auto& st : study_.test.stages) {
+    t += std::max(0.0, st.stress - prev) / (e * rate) + st.lab_duration * ts;
+    prev = st.stress;
+  }
+  if (study_.test.continue_to_failure) t += 0.3 * std::max(prev, 1e6) / (e * rate);
+  return t;
+}
+
+Progress UcmctRun::progress() const {
+  Progress p;
+  p.stage = stage_;
+  switch (phase_) {
+    case Phase::loading: p.phase = "loading"; break;
+    case Phase::creep: p.phase = "creep"; break;
+    case Phase::post_failure: p.phase = "post-failure"; break;
+    case Phase::done: p.phase = "done"; break;
+  }
+  p.t_dem = sim_.time();
+  p.sigma1 = sigma1_;
+  p.eps1 = eps1_;
+  p.tension_cracks = sim_.crack_count(dem::CrackMode::tension);
+  p.shear_cracks = sim_.crack_count(dem::CrackMode::shear);
+  p.steps = sim_.step_count();
+  const double t_start = record_.stages.empty() ? 0.0 : record_.stages.front().t_dem_start;
+  const double total = planned_total();
+  p.fraction = phase_ == Phase::done ? 1.0 : (total > 0.0 ? std::min(0.99, (p.t_dem - t_start) / total) : 0.0);
+  return p;
+}
+
+RunRecord UcmctRun::finish() {
+  RunRecord r = record_;
+  r.cracks = sim_.cracks();
+  r.steps = sim_.step_count();
+  double peak = 0.0;
+  for (const auto& row : r.series) peak = std::max(peak, row.sigma1);
+  r.peak_stress = std::max(peak, peak_);
+  // E: median over the loading ramps below half the peak of the ramp's least-squares slope
+  // sigma1(eps1), each ramp fitted above 20 % of its stress rise (past the start transient);
+  // without such ramps (UCS), the slope over sigma1 in [0.1, 0.5] of the peak.
+  std::vector<double> slopes;
+  const auto n = static_cast<std::int32_t>(num_stages(study_));
+  for (const auto& st : r.stages) {
+    if (st.kind != StageKind::loading || st.index < 1 || st.index > n || !(st.target_stress > 0.0)) continue;
+    if (st.target_stress > 0.5 * r.peak_stress) continue;
+    std::vector<double> x, y;
+    double s0 = kInf;
+    for (const auto& row : r.series) {
+      if (row.t_dem < st.t_dem_start || row.t_dem > st.t_dem_end) continue;
+      s0 = std::min(s0, row.sigma1);
+      x.push_back(row.eps1);
+      y.push_back(row.sigma1);
+    }
+    const double k = fit_slope(x, y, s0 + 0.2 * (st.target_stress - s0), st.target_stress);
+    if (k > 0.0) slopes.push_back(k);
+  }
+  if (!slopes.empty()) {
+    r.youngs_modulus = median(slopes);
+  } else {
+    std::vector<double> x, y;
+    for (const auto& row : r.series) {
+      if (row.t_dem > (r.failure.failed ? r.failure.t_dem : kInf)) break;
+      x.push_back(row.eps1);
+      y.push_back(row.sigma1);
+    }
+    r.youngs_modulus = fit_slope(x, y, 0.1 * r.peak_stress, 0.5 * r.peak_stress);
+  }
+  return r;
+}
+
+RunRecord run_study(const Study& study, const RunOptions& opt) {
+  const Sample sample = make_sample(study, {opt.cache_dir, opt.log});
+  UcmctRun run(study, sample);
+  while (!run.done()) (void)run.advance(kInf);
+  return run.finish();
+}
+
+Study with_overrides(Study s, const ParameterOverrides& o) {
+  if (o.effective_modulus) {
+    s.contacts.linear.effective_modulus = *o.effective_modulus;
+    s.contacts.flat_joint.effective_modulus = *o.effective_modulus;
+  }
+  if (o.cohesion) s.contacts.flat_joint.cohesion = *o.cohesion;
+  if (o.tensile_strength) s.contacts.flat_joint.tensile_strength = *o.tensile_strength;
+  if (o.control_gap) {
+    s.genesis.control_gap = *o.control_gap;
+    s.genesis.target_lm_to_fj.reset();
+  }
+  return s;
+}
+
+UcsResult run_ucs_test(const Study& study, const ParameterOverrides& o, const RunOptions& opt) {
+  Study u = with_overrides(study, o);
+  u.test.stages.clear();
+  u.test.initial_stress = 0.0;
+  u.test.continue_to_failure = true;
+  u.test.time_scale = TimeScaleSpec{};
+  u.test.time_scale.mode = TimeScaleMode::given;
+  u.test.time_scale.t_dem_per_t_lab = 1.0;
+  u.output.snapshots = false;
+  const RunRecord r = run_study(u, opt);
+  UcsResult res;
+  res.youngs_modulus = r.youngs_modulus;
+  res.peak_stress = r.peak_stress;
+  for (const auto& row : r.series) {
+    res.eps1.push_back(row.eps1);
+    res.sigma1.push_back(row.sigma1);
+    if (row.sigma1 >= res.peak_stress) res.strain_at_peak = row.eps1;
+  }
+  for (const auto& c : r.cracks) (c.mode == dem::CrackMode::tension ? res.tension_cracks : res.shear_cracks) += 1;
+  res.genesis = r.genesis;
+  res.steps = r.steps;
+  res.wall_seconds = r.wall_seconds;
+  return res;
+}
+
+}  // namespace creepdem::study

@@ -1,0 +1,142 @@
+#pragma once
+// The uniaxial multistage creep test (UCMCT, seed section 5.1 steps 6-8) and a plain UCS test
+// on a genesis specimen.
+//
+// Platens are the genesis walls kBottomPlaten/kTopPlaten. Stage 0 loads to sigma_i; every
+// stage k then loads at the constant strain rate (both platens at v = rate * H / 2, H the
+// current platen gap) until sigma_1 reaches the stage stress, and holds it by the wall servo
+// (physics.md 3.4) for lab_duration * time_scale of DEM time. sigma_1 is the mean platen force
+// over the current width between the outer edges of the two gage particles; eps1 and eps3 come
+// from the measurement circle at the centre (physics.md 3.5), compression positive.
+//
+// Time scale t_DEM / t_lab (RunRecord::time_scale), by TimeScaleMode:
+//  - given: the study's value;
+//  - friction_rate_scale: 1 / S of the RPT law (t_lab = S t_DEM while inertia is negligible,
+//    docs/rpt.md section 1);
+//  - lab_stage1_creep_strain (the seed's way): stage 1 holds until the circle's creep strain
+//    (eps1 - eps1 at the start of the hold) equals the lab value; ratio = t_DEM / t_lab of
+//    stage 1, then used for every later stage. If the strain is not reached within
+//    max_stage1_dem_s, the ratio at that limit is used and the record says it is a lower bound.
+//
+// Control decisions are taken every `chunk_steps` cycles from the state at the chunk end, so
+// a run restored from a checkpoint (taken between chunks) continues bit-identically.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/archive.hpp"
+#include "dem/simulation.hpp"
+#include "study/genesis.hpp"
+#include "study/run_record.hpp"
+#include "study/study_file.hpp"
+
+namespace creepdem::study {
+
+struct Progress {
+  std::int32_t stage = 0;
+  std::string phase;            // loading | creep | post-failure | done
+  double t_dem = 0, sigma1 = 0, eps1 = 0;
+  std::int64_t tension_cracks = 0, shear_cracks = 0, steps = 0;
+  double fraction = 0;          // of the planned DEM time (estimate)
+};
+
+enum class AdvanceResult { budget, stage_end, done };
+
+class UcmctRun {
+ public:
+  // A fresh run on the specimen.
+  UcmctRun(const Study& study, const Sample& sample);
+  // A run resumed from archives written by save().
+  UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archive& runner, RunRecord record);
+
+  // Steps whole chunks until `wall_seconds` of wall time are used, a stage ends or the test is
+  // over.
+  AdvanceResult advance(double wall_seconds);
+  [[nodiscard]] bool done() const { return phase_ == Phase::done; }
+
+  // Engine checkpoint + runner state; with the record these restore the run exactly.
+  [[nodiscard]] dem::Archive sim_archive() const { return sim_.checkpoint(); }
+  [[nodiscard]] dem::Archive runner_archive() const;
+  [[nodiscard]] const RunRecord& record() const { return record_; }
+  // The record with the summary filled (E, peak, cracks, final snapshot).
+  [[nodiscard]] RunRecord finish();
+  [[nodiscard]] Progress progress() const;
+  [[nodiscard]] const dem::Simulation& simulation() const { return sim_; }
+
+ private:
+  enum class Phase : std::int32_t { loading = 0, creep = 1, post_failure = 2, done = 3 };
+  void start_loading(std::int32_t stage);
+  void start_creep();
+  void next_stage();
+  void control();
+  void measure();
+  void sample_row(bool force);
+  void snapshot();
+  void fail(StageKind during, const std::string& why);
+  void set_platen_velocity();
+  void set_servo(double stress);
+  void end_stage_record();
+  [[nodiscard]] double planned_total() const;
+  [[nodiscard]] double platen_gap() const;
+
+  const Study& study_;
+  dem::Simulation sim_;
+  RunRecord record_;
+  // Runner state (all of it goes into runner_archive()).
+  Phase phase_ = Phase::loading;
+  std::int32_t stage_ = 0;          // 0 = to sigma_i, 1..n the study stages, n+1 final loading
+  std::int32_t gage_left_ = 0, gage_right_ = 0;
+  double h0_ = 0;                   // platen gap at the start of the test
+  double target_ = 0, hold_dem_ = 0;
+  double t_phase_ = 0, eps_phase_ = 0;
+  double next_sample_ = 0;
+  std::int64_t log_index_ = 0;
+  double peak_ = 0, peak_eps_ = 0;
+  double win_t_ = 0, win_eps_ = 0, min_rate_ = 0, min_rate_eps_ = 0;
+  std::int64_t win_count_ = 0;      // creep-rate windows completed in this hold
+  double fail_eps_ = 0, fail_t_ = 0;
+  double time_scale_ = 0;           // 0 = not yet known
+  bool stage_end_flag_ = false;
+  // Measured at the last chunk end (not state: recomputed from the engine).
+  double sigma1_ = 0, eps1_ = 0, eps3_ = 0, width_ = 0;
+};
+
+// Runs a whole study on its (cached) specimen, reporting progress.
+struct RunOptions {
+  std::string cache_dir;
+  std::function<void(const std::string&)> log;
+};
+[[nodiscard]] RunRecord run_study(const Study& study, const RunOptions& opt = {});
+
+// --- plain UCS test -------------------------------------------------------------------------
+// Parameters a calibration may change without editing the study (E* applies to LM and FJ).
+struct ParameterOverrides {
+  std::optional<double> effective_modulus;  // [Pa]
+  std::optional<double> cohesion;           // [Pa]
+  std::optional<double> tensile_strength;   // [Pa]
+  std::optional<double> control_gap;        // [m] (replaces a target ratio)
+};
+[[nodiscard]] Study with_overrides(Study s, const ParameterOverrides& o);
+
+struct UcsResult {
+  double youngs_modulus = 0;   // [Pa] least-squares slope of sigma1 vs eps1 for sigma1 in
+                               // [0.1, 0.5] sigma_peak of the ramp (ISRM "average" modulus)
+  double peak_stress = 0;      // [Pa]
+  double strain_at_peak = 0;   // eps1 (circle) at the peak
+  std::int64_t tension_cracks = 0, shear_cracks = 0;
+  GenesisSummary genesis;
+  std::vector<double> eps1, sigma1;  // the sampled curve
+  std::int64_t steps = 0;
+  double wall_seconds = 0;
+};
+// Loads at the study's strain rate from the genesis state to failure (no holds).
+[[nodiscard]] UcsResult run_ucs_test(const Study& study, const ParameterOverrides& o = {},
+                                     const RunOptions& opt = {});
+
+// Slope of y(x) by least squares over the points with y in [lo, hi]; 0 if fewer than 3.
+[[nodiscard]] double fit_slope(const std::vector<double>& x, const std::vector<double>& y, double lo,
+                               double hi);
+
+}  // namespace creepdem::study
