@@ -54,7 +54,7 @@ enable_testing()
 
 # The list exists so that one part can be built while another is being rewritten.
 set(CREEPDEM_PARTS "rpt;dem;io;models;discovery;calibrate;study;apps;bench" CACHE STRING "Parts to build")
-set(CREEPDEM_TEST_AREAS "dem;fj;rpt;io;models;discovery;study;calibrate" CACHE STRING "Test areas to build")
+set(CREEPDEM_TEST_AREAS "dem;fj;rpt;io;models;discovery;study;study_results;calibrate" CACHE STRING "Test areas to build")
 foreach(part ${CREEPDEM_PARTS})
   add_subdirectory(${part})
 endforeach()

@@ -163,7 +163,11 @@ template <class Law>
   const double g_s = k.gap - s.reference_gap;  // surface gap at x_c (section 2.1)
   const double le = element_length(s);
   const double ae = le * kFlatJointThickness;
+  // Strength checks in force form (sigma > sigma_t  <=>  -F > sigma_t A): no division per element.
   const double kse = s.ks * ae;  // element shear spring K_s,e = ks*A_e (section 2.2)
+  const double kae = s.kn * ae;  // element normal spring K_n,e = kn*A_e
+  const double own = kae * le * le / 12.0 * theta;  // kn*I_e*theta, I_e = t*le^3/12
+  const double tension_cap = s.tensile_strength * ae, cohesion_cap = s.cohesion * ae;
 
   FlatJointResult r{0.0, 0.0, 0.0, 0, 0, 0};
   for (int e = 0; e < s.num_elements; ++e) {
@@ -176,13 +180,15 @@ template <class Law>
     double fs_trial = fs - kse * k.d_shear;
 
     if (s.bonded[e] != 0) {
-      const FlatJointElementLoad b = detail::segment_load(s.kn, theta, g0, xe, le);
-      const double sigma = -b.normal_force / ae;  // tension positive (section 2.5)
-      if (sigma > s.tensile_strength) {
+      // segment_load(kn, theta, g0, xe, le) with the per-contact factors hoisted.
+      const double bf = kae * (theta * xe - g0);
+      const FlatJointElementLoad b{bf, -(xe * bf + own)};
+      const double tension = -b.normal_force;  // sigma * A_e, tension positive (section 2.5)
+      if (tension > tension_cap) {
         s.bonded[e] = 0;
         r.tension_breaks |= bit;
         fs_trial = 0.0;  // the cement that carried the shear is gone (section 2.5)
-      } else if (std::abs(fs_trial) / ae > s.cohesion - sigma * s.tan_friction_angle) {
+      } else if (std::abs(fs_trial) > cohesion_cap - tension * s.tan_friction_angle) {
         s.bonded[e] = 0;
         r.shear_breaks |= bit;  // shear drops to the friction limit below
       } else {

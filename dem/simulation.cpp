@@ -443,7 +443,8 @@ void Simulation::lm_loop(const Law& law, bool fused) {
     const double rs = r[i] + r[j];
     const double d2 = dx * dx + dy * dy;
     if (d2 >= rs * rs) {  // not touching: no force, shear history released
-      fs_hist[k] = 0.0; fn_out[k] = 0.0; fs_out[k] = 0.0; dpw[k] = 0.0;
+      fs_hist[k] = 0.0; fn_out[k] = 0.0; fs_out[k] = 0.0;
+      if (energy) dpw[k] = 0.0;
       if (!fused) { sfx[k] = 0.0; sfy[k] = 0.0; st[2 * k] = 0.0; st[2 * k + 1] = 0.0; }
       continue;
     }
@@ -484,19 +485,39 @@ void Simulation::fj_loop(const Law& law, bool fused) {
   const std::size_t base = pair_i_.size();
   const double dt = dt_;
   const StressCorrosionParams corrosion = settings_.stress_corrosion;
+  const double* __restrict x = p_.x.data();
+  const double* __restrict y = p_.y.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vy = p_.vy.data();
+  const double* __restrict w = p_.w.data();
+  const double* __restrict r = p_.r.data();
+  const std::int32_t* __restrict fi = fj_i_.data();
+  const std::int32_t* __restrict fj = fj_j_.data();
+  FlatJointState* __restrict state = fj_state_.data();
+  double* __restrict fn_out = fj_fn_out_.data();
+  double* __restrict fs_out = fj_fs_out_.data();
+  double* __restrict m_out = fj_m_out_.data();
+  std::uint8_t* __restrict breaks = fj_breaks_.data();
+  double* __restrict bfx = p_.fx.data();
+  double* __restrict bfy = p_.fy.data();
+  double* __restrict btq = p_.torque.data();
+  double* __restrict sfx = slot_fx_.data();
+  double* __restrict sfy = slot_fy_.data();
+  double* __restrict st = slot_t_.data();
   bool any_break = false;
 #pragma omp parallel for schedule(static) reduction(|| : any_break) if (!fused)
   for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int32_t i = fj_i_[k], j = fj_j_[k];
-    const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+    const std::int32_t i = fi[k], j = fj[k];
+    const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double d = std::sqrt(dx * dx + dy * dy);
-    const double nx = dx / d, ny = dy / d, tx = -ny, ty = nx;
-    const double gap = d - p_.r[i] - p_.r[j];
-    const double r1c = p_.r[i] + 0.5 * gap, r2c = p_.r[j] + 0.5 * gap;
-    const double dvx = p_.vx[j] - p_.vx[i], dvy = p_.vy[j] - p_.vy[i];
-    const double ds_dot = dvx * tx + dvy * ty - (r1c * p_.w[i] + r2c * p_.w[j]);
-    const FlatJointKinematics kin{gap, ds_dot * dt, (p_.w[j] - p_.w[i]) * dt, std::fabs(ds_dot), dt};
-    FlatJointState& fst = fj_state_[k];
+    const double inv_d = 1.0 / d;
+    const double nx = dx * inv_d, ny = dy * inv_d, tx = -ny, ty = nx;
+    const double gap = d - r[i] - r[j];
+    const double r1c = r[i] + 0.5 * gap, r2c = r[j] + 0.5 * gap;
+    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
+    const double ds_dot = dvx * tx + dvy * ty - (r1c * w[i] + r2c * w[j]);
+    const FlatJointKinematics kin{gap, ds_dot * dt, (w[j] - w[i]) * dt, std::fabs(ds_dot), dt};
+    FlatJointState& fst = state[k];
     const FlatJointResult res = update_flat_joint(fst, law, kin);
     if (corrosion.enabled && count_bonded_elements(fst) > 0) {
       double sigma = 0.0;  // largest tensile stress over the bonded elements
@@ -508,20 +529,20 @@ void Simulation::fj_loop(const Law& law, bool fused) {
         fst.tensile_strength = s_new;
       }
     }
-    fj_fn_out_[k] = res.normal_force;
-    fj_fs_out_[k] = res.shear_force;
-    fj_m_out_[k] = res.moment;
-    fj_breaks_[k] = static_cast<std::uint8_t>(res.tension_breaks | (res.shear_breaks << 4));
-    any_break = any_break || fj_breaks_[k] != 0;
+    fn_out[k] = res.normal_force;
+    fs_out[k] = res.shear_force;
+    m_out[k] = res.moment;
+    breaks[k] = static_cast<std::uint8_t>(res.tension_breaks | (res.shear_breaks << 4));
+    any_break = any_break || breaks[k] != 0;
     const double Fx = res.normal_force * nx + res.shear_force * tx;
     const double Fy = res.normal_force * ny + res.shear_force * ty;
     const double t1 = -r1c * res.shear_force - res.moment, t2 = -r2c * res.shear_force + res.moment;
     if (fused) {
-      p_.fx[i] -= Fx; p_.fy[i] -= Fy; p_.torque[i] += t1;
-      p_.fx[j] += Fx; p_.fy[j] += Fy; p_.torque[j] += t2;
+      bfx[i] -= Fx; bfy[i] -= Fy; btq[i] += t1;
+      bfx[j] += Fx; bfy[j] += Fy; btq[j] += t2;
     } else {
       const std::size_t sl = base + static_cast<std::size_t>(k);
-      slot_fx_[sl] = Fx; slot_fy_[sl] = Fy; slot_t_[2 * sl] = t1; slot_t_[2 * sl + 1] = t2;
+      sfx[sl] = Fx; sfy[sl] = Fy; st[2 * sl] = t1; st[2 * sl + 1] = t2;
     }
   }
   if (any_break) record_cracks();
