@@ -18,6 +18,7 @@ add_library(creepdem_models STATIC
   lab/toml_input.cpp
   fit/goodness.cpp
   fit/ceres_fit.cpp
+  effect_burgers.cpp
   virtual_lab.cpp
   report/gnuplot.cpp
   report/reference.cpp

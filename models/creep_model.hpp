@@ -29,6 +29,7 @@ struct ModelInput {
   double stress = 0.0;       // [Pa]
   double stress_rate = 0.0;  // [Pa/s]
   double viscosity_factor = 1.0;
+  double temperature = 0.0;  // [K]; 0 when the history is isothermal (no temperature given)
 };
 
 class CreepModel {

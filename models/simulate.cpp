@@ -51,9 +51,10 @@ class ModelOde final : public OdeSystem {
     in.time = t;
     in.stress = seg_.stress0 + seg_.stress_slope * (t - seg_.t0);
     in.stress_rate = seg_.stress_slope;
-    if (thermal_ && s_.arrhenius)
-      in.viscosity_factor =
-          s_.arrhenius->viscosity_factor(seg_.temp0 + seg_.temp_slope * (t - seg_.t0));
+    if (thermal_) {
+      in.temperature = seg_.temp0 + seg_.temp_slope * (t - seg_.t0);
+      if (s_.arrhenius) in.viscosity_factor = s_.arrhenius->viscosity_factor(in.temperature);
+    }
     return in;
   }
   [[nodiscard]] std::size_t size() const override { return model_.state_size(); }
