@@ -1,0 +1,18 @@
+# discovery: the discrepancy workflow (docs/discovery.md) on top of models/. Third-party code is
+# reached only through models/ (Ceres, SUNDIALS, gnuplot) and the CLI (CLI11).
+add_library(creepdem_discovery STATIC
+  statistics.cpp
+  effects.cpp
+  base_model.cpp
+  discover.cpp
+  report.cpp
+)
+target_include_directories(creepdem_discovery PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(creepdem_discovery PUBLIC creepdem::models)
+creepdem_set_warnings(creepdem_discovery)
+add_library(creepdem::discovery ALIAS creepdem_discovery)
+
+add_executable(discovery_discover cli/discover.cpp)
+set_target_properties(discovery_discover PROPERTIES OUTPUT_NAME discover)
+target_link_libraries(discovery_discover PRIVATE creepdem::discovery CLI11::CLI11)
+creepdem_set_warnings(discovery_discover)

@@ -1,0 +1,405 @@
+#include "discovery/report.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "creepdem/version.hpp"
+#include "models/errors.hpp"
+#include "models/report/gnuplot.hpp"
+
+namespace creepdem::discovery {
+
+namespace fs = std::filesystem;
+namespace m = creepdem::models;
+
+namespace {
+
+std::string num(double v, int prec = 6) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream o;
+  o.precision(prec);
+  o << v;
+  return o.str();
+}
+
+// Minimal JSON emitter: numbers non-finite -> null, strings escaped (RFC 8259 sec. 7).
+class Json {
+ public:
+  Json& key(const std::string& k) {
+    comma();
+    str(k);
+    out_ << ":";
+    fresh_ = true;
+    return *this;
+  }
+  Json& value(double v) {
+    comma();
+    if (std::isfinite(v)) {
+      std::ostringstream o;
+      o.precision(10);
+      o << v;
+      out_ << o.str();
+    } else {
+      out_ << "null";
+    }
+    return *this;
+  }
+  Json& value(std::size_t v) {
+    comma();
+    out_ << v;
+    return *this;
+  }
+  Json& value(bool v) {
+    comma();
+    out_ << (v ? "true" : "false");
+    return *this;
+  }
+  Json& value(const std::string& s) {
+    comma();
+    str(s);
+    return *this;
+  }
+  Json& value(const char* s) { return value(std::string(s)); }
+  Json& null() {
+    comma();
+    out_ << "null";
+    return *this;
+  }
+  Json& begin_object() { return open('{'); }
+  Json& end_object() { return close('}'); }
+  Json& begin_array() { return open('['); }
+  Json& end_array() { return close(']'); }
+  [[nodiscard]] std::string str() const { return out_.str() + "\n"; }
+
+ private:
+  Json& open(char c) {
+    comma();
+    out_ << c;
+    fresh_ = true;
+    return *this;
+  }
+  Json& close(char c) {
+    out_ << c;
+    fresh_ = false;
+    return *this;
+  }
+  void comma() {
+    if (!fresh_) out_ << ",";
+    fresh_ = false;
+  }
+  void str(const std::string& s) {
+    out_ << '"';
+    for (char ch : s) {
+      const auto u = static_cast<unsigned char>(ch);
+      if (ch == '"') out_ << "\\\"";
+      else if (ch == '\\') out_ << "\\\\";
+      else if (ch == '\n') out_ << "\\n";
+      else if (u < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", u);
+        out_ << buf;
+      } else out_ << ch;
+    }
+    out_ << '"';
+  }
+  std::ostringstream out_;
+  bool fresh_ = true;
+};
+
+void fit_json(Json& j, const EffectFit& f) {
+  j.begin_object().key("model").value(f.model).key("effect");
+  if (f.effect) j.value(info(*f.effect).key);
+  else j.null();
+  j.key("sse").value(f.sse).key("points").value(f.points).key("converged").value(f.converged);
+  j.key("parameters").begin_array();
+  for (std::size_t i = 0; i < f.names.size(); ++i)
+    j.begin_object().key("name").value(f.names[i]).key("value").value(f.values[i])
+        .key("std_error").value(f.std_errors[i]).key("unit").value(f.units[i]).end_object();
+  j.end_array().end_object();
+}
+
+void localisation_json(Json& j, const Localisation& l) {
+  j.begin_object();
+  j.key("noise").begin_object().key("white").value(l.noise.white).key("total")
+      .value(l.noise.total).key("ar1").value(l.noise.ar1).key("correlation_time_s")
+      .value(l.noise.correlation_time).key("median_interval_s").value(l.noise.median_interval)
+      .end_object();
+  j.key("rmse").value(l.rmse);
+  j.key("runs_test").begin_object().key("runs").value(l.runs.runs).key("z").value(l.runs.z)
+      .key("p").value(l.runs.p).end_object();
+  j.key("ljung_box").begin_object().key("q").value(l.ljung_box.q).key("lags")
+      .value(l.ljung_box.lags).key("p").value(l.ljung_box.p).end_object();
+  j.key("covariates").begin_object().key("wald").value(l.covariates.wald).key("p")
+      .value(l.covariates.wald_p).key("terms").begin_array();
+  for (std::size_t i = 0; i < l.covariates.names.size(); ++i)
+    j.begin_object().key("name").value(l.covariates.names[i]).key("coefficient_per_sd")
+        .value(l.covariates.coefficient[i]).key("t").value(l.covariates.t[i]).key("p")
+        .value(l.covariates.p[i]).end_object();
+  j.end_array().end_object();
+  j.key("phases").begin_array();
+  for (const auto& p : l.phases)
+    j.begin_object().key("stage").value(p.stage).key("kind").value(m::to_string(p.kind))
+        .key("phase").value(p.phase).key("t_begin_h").value(p.t_begin / 3600).key("t_end_h")
+        .value(p.t_end / 3600).key("points").value(p.points).key("bias").value(p.bias)
+        .key("rmse").value(p.rmse).key("bias_z").value(p.bias_z).key("bias_p").value(p.bias_p)
+        .key("runs_z").value(p.runs.z).key("runs_p").value(p.runs.p).key("ljung_box_q")
+        .value(p.ljung_box.q).key("ljung_box_p").value(p.ljung_box.p).key("significant")
+        .value(p.significant).end_object();
+  j.end_array().end_object();
+}
+
+std::string plot_script(const std::string& term) {
+  std::ostringstream g;
+  g << "set terminal " << term << " size 1200,1100 noenhanced\n"
+    << "set output 'discovery.png'\nset multiplot layout 2,1\nset grid\n"
+    << "set xlabel 'time [h]'\nset ylabel 'axial strain [%]'\nset key left top\n"
+    << "plot 'plots/discovery.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'data', "
+       "'' using 1:3 with lines lw 1.5 lc rgb 'red' title 'base', "
+       "'' using 1:4 with lines lw 1.5 lc rgb 'blue' title 'with named effect'\n"
+    << "set ylabel 'residual model - data [%]'\nset key left bottom\n"
+    << "plot 'plots/discovery.dat' using 1:($3-$2) with lines lc rgb 'red' title 'base', "
+       "'' using 1:($4-$2) with lines lc rgb 'blue' title 'with named effect'\n"
+    << "unset multiplot\n";
+  return g.str();
+}
+
+}  // namespace
+
+std::string summary_json(const DiscoveryResult& r, const ReportInfo& ri) {
+  Json j;
+  j.begin_object();
+  j.key("creepdem").value(std::string(kGitDescribe));
+  j.key("data").value(ri.data).key("mapping").value(ri.mapping).key("description")
+      .value(ri.description);
+  j.key("base").value(r.base).key("fit_points").value(r.fit_points).key("record_points")
+      .value(r.times.size());
+  j.key("base_fit");
+  fit_json(j, r.base_fit);
+  j.key("localisation");
+  localisation_json(j, r.before);
+  j.key("candidates").begin_array();
+  for (const auto& c : r.candidates) {
+    const auto& inf = info(c.effect);
+    j.begin_object().key("effect").value(inf.key).key("title").value(inf.title)
+        .key("verdict").value(c.verdict());
+    if (c.not_applicable.empty()) {
+      j.key("delta_bic").value(c.delta_bic).key("n_eff").value(c.n_eff).key("tau_int")
+          .value(c.tau_int).key("parameter").value(inf.parameter).key("value")
+          .value(c.fit.value(inf.parameter)).key("std_error")
+          .value(c.fit.std_error(inf.parameter));
+      j.key("heldout");
+      if (c.heldout_done)
+        j.begin_object().key("sse_base").value(c.heldout_base).key("sse_candidate")
+            .value(c.heldout_candidate).end_object();
+      else j.null();
+      j.key("bootstrap");
+      if (c.bootstrap)
+        j.begin_object().key("resamples").value(c.bootstrap->resamples).key("accepted")
+            .value(c.bootstrap->accepted).key("stable").value(c.bootstrap->stable)
+            .key("parameter_median").value(c.bootstrap->parameter_median)
+            .key("parameter_p16").value(c.bootstrap->parameter_lo).key("parameter_p84")
+            .value(c.bootstrap->parameter_hi).end_object();
+      else j.null();
+      j.key("fit");
+      fit_json(j, c.fit);
+    }
+    j.end_object();
+  }
+  j.end_array();
+  j.key("named_effect");
+  if (r.named) j.value(info(*r.named).key);
+  else j.value("none");
+  j.key("final_fit");
+  fit_json(j, r.final_fit);
+  j.key("localisation_after");
+  localisation_json(j, r.after);
+  j.key("gap").begin_object().key("rmse_before").value(r.rmse_before).key("rmse_after")
+      .value(r.rmse_after).key("stages").begin_array();
+  for (const auto& g : r.gap)
+    j.begin_object().key("stage").value(g.stage).key("kind").value(m::to_string(g.kind))
+        .key("t_begin_h").value(g.t_begin / 3600).key("t_end_h").value(g.t_end / 3600)
+        .key("points").value(g.points).key("rmse_before").value(g.rmse_before)
+        .key("rmse_after").value(g.rmse_after).key("bias_before").value(g.bias_before)
+        .key("bias_after").value(g.bias_after).end_object();
+  j.end_array().end_object();
+  j.key("seconds").value(r.seconds);
+  j.end_object();
+  return j.str();
+}
+
+namespace {
+
+std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots) {
+  std::ostringstream md;
+  const double pct = 100.0;
+  md << "# Discrepancy discovery\n\ncreepdem " << kGitDescribe << "\n\n"
+     << "- data: `" << ri.data << "`\n- mapping: "
+     << (ri.mapping.empty() ? std::string("header conventions") : "`" + ri.mapping + "`")
+     << "\n- description: " << ri.description << "\n- command: `" << ri.command << "`\n"
+     << "- base model: " << r.base << "; fits on " << r.fit_points << " of " << r.times.size()
+     << " samples\n\n## Result\n\n";
+  if (r.named) {
+    const auto& inf = info(*r.named);
+    md << "**Named effect: " << inf.key << "** — " << inf.title << ". " << inf.parameter
+       << " = " << num(r.final_fit.value(inf.parameter), 5) << " ± "
+       << num(r.final_fit.std_error(inf.parameter), 3) << " " << inf.unit
+       << " (Ceres covariance). Record RMSE " << num(r.rmse_before * pct, 4) << " % → "
+       << num(r.rmse_after * pct, 4) << " % (factor " << num(r.rmse_before / r.rmse_after, 3)
+       << ").\n\n";
+  } else {
+    md << "**No significant missing effect** (no candidate passed Delta BIC > threshold, the "
+          "held-out check and the block bootstrap).\n\n";
+  }
+  const auto& n = r.before.noise;
+  md << "## Localisation (base model)\n\nNoise from the record (base residuals detrended per "
+        "hold): white " << num(n.white * pct, 3) << " %, total " << num(n.total * pct, 3)
+     << " %, AR(1) coefficient " << num(n.ar1, 3) << " at " << num(n.median_interval, 4)
+     << " s sampling (correlation time " << num(n.correlation_time / 3600, 3) << " h).\n"
+     << "Whole record: RMSE " << num(r.before.rmse * pct, 4) << " %, runs test z = "
+     << num(r.before.runs.z, 3) << " (p = " << num(r.before.runs.p, 3) << "), Ljung-Box Q("
+     << r.before.ljung_box.lags << ") = " << num(r.before.ljung_box.q, 4) << " (p = "
+     << num(r.before.ljung_box.p, 3) << "), both on AR(1)-prewhitened residuals.\n\n"
+     << "Residual (model − data) regressed on covariates over the holds (GLS, AR(1)); "
+        "coefficient per standard deviation of the covariate; joint Wald chi2 = "
+     << num(r.before.covariates.wald, 4) << ", p = " << num(r.before.covariates.wald_p, 3)
+     << ".\n\n| covariate | coefficient [%] | t | p |\n|---|---|---|---|\n";
+  for (std::size_t i = 0; i < r.before.covariates.names.size(); ++i)
+    md << "| " << r.before.covariates.names[i] << " | "
+       << num(r.before.covariates.coefficient[i] * pct, 3) << " | "
+       << num(r.before.covariates.t[i], 3) << " | " << num(r.before.covariates.p[i], 3) << " |\n";
+  md << "\nPer stage and phase (bias z against the AR(1) noise; runs and Ljung-Box on "
+        "prewhitened residuals; * = significant at family-wise "
+     << "level 0.01):\n\n| stage | phase | t0 [h] | t1 [h] | n | bias [%] | RMSE [%] | bias z | "
+        "runs z | LB p | |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& p : r.before.phases)
+    md << "| " << p.stage << " | " << p.phase << " | " << num(p.t_begin / 3600, 4) << " | "
+       << num(p.t_end / 3600, 4) << " | " << p.points << " | " << num(p.bias * pct, 3) << " | "
+       << num(p.rmse * pct, 3) << " | " << num(p.bias_z, 3) << " | " << num(p.runs.z, 3)
+       << " | " << num(p.ljung_box.p, 2) << " | " << (p.significant ? "*" : "") << " |\n";
+  md << "\n## Candidates\n\nDelta BIC = N_eff ln(SSE_base/SSE_cand) − k ln N_eff with N_eff = "
+        "N/tau_int of the candidate's residuals; held-out = summed squared error on the stage "
+        "blocks left out of a two-fold (odd/even creep-hold) fit; bootstrap = fraction of "
+        "moving-block residual resamples that accept again with a stable parameter.\n\n"
+     << "| effect | k | Delta BIC | N_eff | held-out SSE base → cand | bootstrap | parameter | "
+        "value | verdict |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : r.candidates) {
+    const auto& inf = info(c.effect);
+    md << "| " << inf.key << " | " << inf.extra_parameters << " | ";
+    if (!c.not_applicable.empty()) {
+      md << " | | | | " << inf.parameter << " | | " << c.verdict() << " |\n";
+      continue;
+    }
+    md << num(c.delta_bic, 4) << " | " << num(c.n_eff, 4) << " | "
+       << (c.heldout_done ? num(c.heldout_base, 3) + " → " + num(c.heldout_candidate, 3) : "")
+       << " | "
+       << (c.bootstrap ? std::to_string(c.bootstrap->stable) + "/" +
+                             std::to_string(c.bootstrap->resamples)
+                       : "")
+       << " | " << inf.parameter << " | " << num(c.fit.value(inf.parameter), 4) << " | "
+       << c.verdict() << " |\n";
+  }
+  md << "\n## Fitted parameters\n\n| model | parameter | value | std. error | unit |\n"
+        "|---|---|---|---|---|\n";
+  for (const EffectFit* f : {&r.base_fit, &r.final_fit}) {
+    for (std::size_t i = 0; i < f->names.size(); ++i)
+      md << "| " << f->model << " | " << f->names[i] << " | " << num(f->values[i], 5) << " | "
+         << num(f->std_errors[i], 3) << " | " << f->units[i] << " |\n";
+    if (!r.named) break;
+  }
+  md << "\n## Gap before and after\n\n| stage | kind | t0 [h] | t1 [h] | n | RMSE before [%] | "
+        "RMSE after [%] | bias before [%] | bias after [%] |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& g : r.gap)
+    md << "| " << g.stage << " | " << m::to_string(g.kind) << " | " << num(g.t_begin / 3600, 4)
+       << " | " << num(g.t_end / 3600, 4) << " | " << g.points << " | "
+       << num(g.rmse_before * pct, 3) << " | " << num(g.rmse_after * pct, 3) << " | "
+       << num(g.bias_before * pct, 3) << " | " << num(g.bias_after * pct, 3) << " |\n";
+  md << "| all | | | | " << r.times.size() << " | " << num(r.rmse_before * pct, 3) << " | "
+     << num(r.rmse_after * pct, 3) << " | | |\n\n";
+  if (plots) md << "## Figure\n\n![data, models and residuals](discovery.png)\n\n";
+  md << "Run time " << num(r.seconds, 3) << " s. Machine-readable summary: `summary.json`.\n";
+  return md.str();
+}
+
+void write_file(const fs::path& dir, const std::string& name, const std::string& text,
+                std::vector<std::string>& files) {
+  std::ofstream out(dir / name);
+  out << text;
+  out.close();
+  if (!out) throw m::InputError("cannot write " + (dir / name).string());
+  files.push_back(name);
+}
+
+}  // namespace
+
+std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo& ri,
+                                      const std::string& out_dir, bool plots) {
+  if (out_dir.empty()) throw m::InputError("discovery report: output directory must be given");
+  const fs::path out = fs::absolute(out_dir);
+  if (!out.has_parent_path() || !fs::is_directory(out.parent_path()))
+    throw m::InputError("output parent directory " + out.parent_path().string() +
+                        " does not exist");
+  if (fs::exists(out) && !fs::is_directory(out))
+    throw m::InputError(out.string() + " exists and is not a directory");
+  const fs::path tmp =
+      out.parent_path() / (out.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp / "plots");
+  std::vector<std::string> files;
+  try {
+    std::ostringstream d;
+    d.precision(10);
+    d << "# time_h data_pct base_pct final_pct\n";
+    for (std::size_t i = 0; i < r.times.size(); ++i)
+      d << r.times[i] / 3600 << " " << r.data[i] * 100 << " " << r.prediction_before[i] * 100
+        << " " << r.prediction_after[i] * 100 << "\n";
+    write_file(tmp, "plots/discovery.dat", d.str(), files);
+    std::ostringstream g;
+    g << "stage,kind,t_begin_h,t_end_h,points,rmse_before_pct,rmse_after_pct,bias_before_pct,"
+         "bias_after_pct\n";
+    for (const auto& x : r.gap)
+      g << x.stage << "," << m::to_string(x.kind) << "," << num(x.t_begin / 3600, 8) << ","
+        << num(x.t_end / 3600, 8) << "," << x.points << "," << num(x.rmse_before * 100, 8)
+        << "," << num(x.rmse_after * 100, 8) << "," << num(x.bias_before * 100, 8) << ","
+        << num(x.bias_after * 100, 8) << "\n";
+    write_file(tmp, "gap.csv", g.str(), files);
+    std::ostringstream c;
+    c << "effect,delta_bic,n_eff,heldout_sse_base,heldout_sse_candidate,bootstrap_stable,"
+         "bootstrap_resamples,parameter,value,std_error,verdict\n";
+    for (const auto& x : r.candidates) {
+      const auto& inf = info(x.effect);
+      const bool fitted = x.not_applicable.empty();
+      c << inf.key << "," << (fitted ? num(x.delta_bic, 8) : "") << ","
+        << (fitted ? num(x.n_eff, 6) : "") << ","
+        << (x.heldout_done ? num(x.heldout_base, 8) : "") << ","
+        << (x.heldout_done ? num(x.heldout_candidate, 8) : "") << ","
+        << (x.bootstrap ? std::to_string(x.bootstrap->stable) : "") << ","
+        << (x.bootstrap ? std::to_string(x.bootstrap->resamples) : "") << "," << inf.parameter
+        << "," << (fitted ? num(x.fit.value(inf.parameter), 8) : "") << ","
+        << (fitted ? num(x.fit.std_error(inf.parameter), 6) : "") << ",\"" << x.verdict()
+        << "\"\n";
+    }
+    write_file(tmp, "candidates.csv", c.str(), files);
+    if (plots) {
+      const std::string term = m::gnuplot_png_terminal();
+      if (term.empty()) throw m::SolverError("gnuplot with a png terminal is required (or --no-plots)");
+      write_file(tmp, "plots/discovery.gp", plot_script(term), files);
+      m::run_gnuplot("plots/discovery.gp", tmp.string());
+      files.push_back("discovery.png");
+    }
+    write_file(tmp, "summary.json", summary_json(r, ri), files);
+    write_file(tmp, "report.md", markdown(r, ri, plots), files);
+    fs::remove_all(out);
+    fs::rename(tmp, out);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  return files;
+}
+
+}  // namespace creepdem::discovery

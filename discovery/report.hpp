@@ -1,0 +1,28 @@
+#pragma once
+// Report of a discovery run: report.md (localisation, candidates, named effect, gap), CSV
+// tables, summary.json, and gnuplot figures (models/report/gnuplot.hpp). Everything is written
+// into a temporary sibling directory and renamed into place, so a failed run leaves an existing
+// output directory untouched.
+#include <string>
+#include <vector>
+
+#include "discovery/discover.hpp"
+
+namespace creepdem::discovery {
+
+struct ReportInfo {
+  std::string data;         // data file
+  std::string mapping;      // mapping file, "" = header conventions
+  std::string description;  // of the record
+  std::string command;      // how the run was started
+};
+
+// Machine-readable summary (schema in docs/discovery.md).
+[[nodiscard]] std::string summary_json(const DiscoveryResult& r, const ReportInfo& info);
+
+// Writes out_dir atomically; returns the files written (relative to out_dir). Throws
+// models::InputError for a bad output path, models::SolverError when gnuplot fails.
+std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo& info,
+                                      const std::string& out_dir, bool plots);
+
+}  // namespace creepdem::discovery
