@@ -459,7 +459,7 @@ void write_cache(const std::string& file, const dem::Archive& sim, const dem::Ar
 }  // namespace
 
 std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
+  std::uint64_t h = 14695981039346656037ULL;  // FNV-1a 64 offset basis
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 1099511628211ULL;

@@ -1,0 +1,75 @@
+// Genesis on a tiny specimen: bitwise deterministic from the seed, meets its targets, and the
+// cache returns the identical specimen.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "dem/hybrid_assignment.hpp"
+#include "helpers.hpp"
+#include "study/genesis.hpp"
+
+using namespace creepdem::study;
+using namespace creepdem::study::testing;
+
+TEST(StudyGenesis, SameSeedGivesBitwiseSamePacking) {
+  const Study s = tiny_study();
+  const Sample a = make_sample(s), b = make_sample(s);
+  EXPECT_TRUE(a.checkpoint.reals == b.checkpoint.reals);
+  EXPECT_TRUE(a.checkpoint.ints == b.checkpoint.ints);
+  EXPECT_EQ(a.gage_left, b.gage_left);
+  Study other = s;
+  other.seed += 1;
+  const Sample c = make_sample(other);
+  EXPECT_NE(a.checkpoint.real("particles/x"), c.checkpoint.real("particles/x"));
+  EXPECT_NE(packing_cache_key(s), packing_cache_key(other));
+}
+
+TEST(StudyGenesis, MeetsItsTargets) {
+  const Study s = tiny_study();
+  const Sample a = make_sample(s);
+  const auto& g = a.report.summary;
+  EXPECT_EQ(static_cast<std::int64_t>(g.particles), genesis_particle_count(s.sample));
+  EXPECT_LE(std::fabs(g.isotropic_stress - s.genesis.isotropic_stress),
+            s.genesis.stress_tolerance * s.genesis.isotropic_stress);
+  // Hybrid split: N_FJ is the integer nearest N / (1 + ratio) (dem/hybrid_assignment.hpp).
+  const double n = static_cast<double>(g.flat_joints + g.linear_contacts);
+  EXPECT_LE(std::fabs(static_cast<double>(g.flat_joints) - n / (1.0 + *s.genesis.target_lm_to_fj)), 1.0);
+  EXPECT_LE(a.report.floaters_left, static_cast<std::int64_t>(0.1 * static_cast<double>(g.particles)));
+  EXPECT_GT(g.porosity, 0.08);
+  EXPECT_LT(g.porosity, 0.3);
+  EXPECT_GT(g.mean_coordination, 2.5);
+  EXPECT_LT(a.report.equilibrium_ratio, s.genesis.equilibrium_ratio);
+  // The lateral walls are gone; the platens remain.
+  creepdem::dem::Simulation sim = make_simulation(s);
+  sim.restore(a.checkpoint);
+  EXPECT_EQ(sim.walls().size(), 2u);
+  EXPECT_EQ(sim.fj_count(), g.flat_joints);
+}
+
+TEST(StudyGenesis, CacheReturnsTheIdenticalSpecimen) {
+  const Study s = tiny_study();
+  const std::string dir = temp_dir("genesis-cache");
+  const Sample a = make_sample(s, {dir, {}});
+  EXPECT_FALSE(a.report.sample_from_cache);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/sample-" + sample_cache_key(s) + ".h5"));
+  const Sample b = make_sample(s, {dir, {}});
+  EXPECT_TRUE(b.report.sample_from_cache);
+  EXPECT_TRUE(a.checkpoint.reals == b.checkpoint.reals);
+  EXPECT_EQ(a.report.summary.flat_joints, b.report.summary.flat_joints);
+  // A bond parameter change reuses the packing but not the specimen.
+  Study c = s;
+  c.contacts.flat_joint.cohesion *= 1.1;
+  EXPECT_EQ(packing_cache_key(c), packing_cache_key(s));
+  EXPECT_NE(sample_cache_key(c), sample_cache_key(s));
+  const Sample d = make_sample(c, {dir, {}});
+  EXPECT_TRUE(d.report.packing_from_cache);
+  EXPECT_FALSE(d.report.sample_from_cache);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StudyGenesis, Fnv1aKnownValues) {
+  // FNV-1a 64 reference values (Fowler, Noll, Vo; offset basis 14695981039346656037).
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+}

@@ -1,0 +1,97 @@
+// The quick study end to end, and exact resume of an interrupted run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "helpers.hpp"
+#include "io/h5_archive.hpp"
+#include "study/genesis.hpp"
+#include "study/ucmct.hpp"
+
+using namespace creepdem::study;
+using namespace creepdem::study::testing;
+
+TEST(StudyRun, QuickStudyRecordIsSane) {
+  const Study s = load_study("studies/quick.toml");
+  const std::string dir = temp_dir("quick");
+  const RunRecord r = run_study(s, {dir, {}});
+  EXPECT_FALSE(r.failure.failed);
+  EXPECT_NEAR(r.time_scale, 1.0 / s.contacts.friction.eyring.rate_scale, 1e-20);
+  int creep_stages = 0;
+  for (const auto& st : r.stages) {
+    EXPECT_TRUE(st.completed) << "stage " << st.index;
+    if (st.kind != StageKind::creep) continue;
+    ++creep_stages;
+    SCOPED_TRACE("creep stage " + std::to_string(st.index));
+    EXPECT_NEAR(st.t_dem_end - st.t_dem_start, st.lab_duration * r.time_scale, 1e-3 * st.lab_duration * r.time_scale);
+    // Rows of the hold: sigma1 within the servo tolerance, creep strain >= 0, rate falling.
+    std::vector<const SeriesRow*> rows;
+    for (const auto& row : r.series)
+      if (row.t_dem > st.t_dem_start && row.t_dem <= st.t_dem_end) rows.push_back(&row);
+    ASSERT_GT(rows.size(), 20u);
+    for (std::size_t k = rows.size() / 10; k < rows.size(); ++k)
+      EXPECT_NEAR(rows[k]->sigma1, st.target_stress, 0.02 * st.target_stress);
+    EXPECT_GE(st.eps1_end - st.eps1_start, 0.0);
+    // Mean rate over the first and the last third of the hold (primary creep decelerates).
+    auto strain_at = [&](double t) {
+      const SeriesRow* best = rows.front();
+      for (const auto* q : rows) if (std::fabs(q->t_dem - t) < std::fabs(best->t_dem - t)) best = q;
+      return *best;
+    };
+    const double d = st.t_dem_end - st.t_dem_start;
+    const SeriesRow a = strain_at(st.t_dem_start + 0.02 * d), b = strain_at(st.t_dem_start + d / 3);
+    const SeriesRow c = strain_at(st.t_dem_end - d / 3), e = strain_at(st.t_dem_end);
+    const double early = (b.eps1 - a.eps1) / (b.t_dem - a.t_dem), late = (e.eps1 - c.eps1) / (e.t_dem - c.t_dem);
+    EXPECT_GT(early, late);
+  }
+  EXPECT_EQ(creep_stages, 3);
+  EXPECT_GT(r.youngs_modulus, 5e9);
+  EXPECT_LT(r.youngs_modulus, 60e9);
+  EXPECT_EQ(r.snapshots.size(), 3u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StudyRun, ResumeAfterInterruptionIsBitIdentical) {
+  const Study s = tiny_study();
+  const Sample sample = make_sample(s);
+  UcmctRun a(s, sample);
+  while (!a.done()) (void)a.advance(1e9);
+  // Interrupted run: stop at the first stage end, go through an HDF5 file, continue.
+  UcmctRun b(s, sample);
+  while (b.advance(1e9) != AdvanceResult::stage_end) {}
+  const std::string dir = temp_dir("resume");
+  const std::string file = dir + "/ckpt.h5";
+  {
+    const auto sim = b.sim_archive(), runner = b.runner_archive();
+    creepdem::io::write_archives(file, {{"/sim", &sim}, {"/runner", &runner}});
+  }
+  UcmctRun c(s, creepdem::io::read_archive(file, "/sim"), creepdem::io::read_archive(file, "/runner"), b.record());
+  while (!c.done()) (void)c.advance(1e9);
+  const auto fa = a.sim_archive(), fc = c.sim_archive();
+  EXPECT_TRUE(fa.reals == fc.reals);
+  EXPECT_TRUE(fa.ints == fc.ints);
+  const RunRecord ra = a.finish(), rc = c.finish();
+  ASSERT_EQ(ra.series.size(), rc.series.size());
+  for (std::size_t k = 0; k < ra.series.size(); ++k) {
+    EXPECT_EQ(ra.series[k].t_dem, rc.series[k].t_dem);
+    EXPECT_EQ(ra.series[k].eps1, rc.series[k].eps1);
+    EXPECT_EQ(ra.series[k].sigma1, rc.series[k].sigma1);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StudyRun, UcsTestReportsModulusAndPeak) {
+  const Study s = tiny_study();
+  const UcsResult r = run_ucs_test(s);
+  EXPECT_GT(r.peak_stress, 5e6);
+  EXPECT_GT(r.youngs_modulus, 5e9);
+  EXPECT_GT(r.strain_at_peak, 0.0);
+  EXPECT_GT(r.tension_cracks + r.shear_cracks, 0);
+  // A stronger bond raises the peak (same packing, overrides only).
+  ParameterOverrides o;
+  o.tensile_strength = 2.0 * s.contacts.flat_joint.tensile_strength;
+  o.cohesion = 2.0 * s.contacts.flat_joint.cohesion;
+  const UcsResult q = run_ucs_test(s, o);
+  EXPECT_GT(q.peak_stress, r.peak_stress);
+}
