@@ -273,7 +273,10 @@ void UcmctRun::control() {
     if (sigma1_ > peak_) { peak_ = sigma1_; peak_eps_ = eps1_; }
     if (eps1_ > fs.strain_limit) {
       fail(StageKind::loading, "axial strain beyond test.failure.strain_limit during loading");
-    } else if (peak_ > 0.0 && sigma1_ < (1.0 - fs.peak_drop) * peak_ && stage_ >= 1) {
+    } else if (stage_ >= 1 && peak_ > 10.0 * study_.genesis.isotropic_stress &&
+               sigma1_ < (1.0 - fs.peak_drop) * peak_) {
+      // The floor (10 sigma_0, ~10 % of UCS) keeps the locked-in stress after release and its
+      // fluctuation from passing for a peak.
       fail(StageKind::loading, "peak passed: sigma1 fell by test.failure.peak_drop below the peak "
                                "under strain control");
     } else if (sigma1_ >= target_) {
@@ -341,7 +344,8 @@ void UcmctRun::control() {
   } else if (phase_ == Phase::post_failure) {
     bool stop;
     if (record_.failure.during == StageKind::loading) {
-      stop = sigma1_ < (1.0 - fs.post_peak_drop) * peak_ || eps1_ > fail_eps_ + fs.post_failure_strain + fs.strain_limit;
+      stop = sigma1_ < (1.0 - fs.post_peak_drop) * peak_ || eps1_ > fail_eps_ + fs.post_failure_strain ||
+             eps1_ > fs.strain_limit;
     } else {
       set_servo(target_);
       stop = eps1_ - fail_eps_ >= fs.post_failure_strain || t - fail_t_ > hold_dem_ ||
