@@ -582,6 +582,9 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   read_genesis(top, s.genesis);
   read_test(top, s.test, base_dir);
   read_output(top, s.output);
+  // [calibration] belongs to the calibrate CLI, which reads and validates it itself
+  // (calibrate/dem/calibration_file.cpp); a creep run ignores it.
+  (void)top.table("calibration", false);
   top.finish();
   // Cross-section checks that the engine would only find later.
   if (s.genesis.installation_gap > 0.0) {
