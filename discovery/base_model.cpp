@@ -116,6 +116,9 @@ EffectFit ContinuumBase::fit(std::optional<Effect> effect, std::span<const doubl
   const std::vector<double> start = start_values(effect, warm);
   m::FitOptions fo;
   fo.max_iterations = options_.max_iterations;
+  // Ceres' parameter tolerance is relative to the whole parameter vector (log viscosities ~ 35):
+  // the drift step (~1e-10 /s) would count as converged before it is taken.
+  if (effect == Effect::drift) fo.parameter_tolerance = 1e-22;
   const bool closed = !effect && options_.base == "burgers";
   const m::FitResult r = closed ? m::fit_burgers_closed_form(history_.stress, t, y, start, fo)
                                 : m::fit_model(model, history_, t, y, start, fo, sim_);

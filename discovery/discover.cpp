@@ -247,6 +247,65 @@ std::vector<double> on_record(const BaseModel& base, const EffectFit& f, const m
 
 }  // namespace
 
+m::PiecewiseLinear ramp_fitted_history(const std::vector<double>& t, const std::vector<double>& q,
+                                       const m::SegmentationResult& seg) {
+  // Holds in order, with the record start as a pseudo-hold at its first stress.
+  struct Hold {
+    double level, t_first, t_last;
+  };
+  std::vector<Hold> holds;
+  bool first_is_hold = false;
+  for (std::size_t k = 0; k < seg.stages.size(); ++k) {
+    const auto& st = seg.stages[k];
+    if (!m::is_hold(st.kind)) continue;
+    if (st.begin == 0) first_is_hold = true;
+    holds.push_back({st.level, t[st.begin], t[st.end - 1]});
+  }
+  if (!first_is_hold) holds.insert(holds.begin(), Hold{q.front(), t.front(), t.front()});
+  std::vector<double> bt, bv;
+  const auto add = [&](double time, double value) {
+    if (bt.empty() || time > bt.back()) {
+      bt.push_back(time);
+      bv.push_back(value);
+    }
+  };
+  add(holds.front().t_first, holds.front().level);
+  for (std::size_t h = 0; h < holds.size(); ++h) {
+    add(holds[h].t_last, holds[h].level);
+    if (h + 1 == holds.size()) break;
+    const Hold& a = holds[h];
+    const Hold& b = holds[h + 1];
+    // Least-squares line through the ramp samples clear of both levels (5 % of the step).
+    const double step = b.level - a.level, band = 0.05 * std::abs(step);
+    double s0 = 0, s1 = 0, s2 = 0, sy = 0, sty = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] <= a.t_last || t[i] >= b.t_first) continue;
+      if (std::abs(q[i] - a.level) < band || std::abs(q[i] - b.level) < band) continue;
+      s0 += 1;
+      s1 += t[i];
+      s2 += t[i] * t[i];
+      sy += q[i];
+      sty += t[i] * q[i];
+    }
+    double t_up = a.t_last, t_down = b.t_first;
+    const double det = s0 * s2 - s1 * s1;
+    if (s0 >= 2 && det > 0.0) {
+      const double slope = (s0 * sty - s1 * sy) / det;
+      const double icpt = (sy - slope * s1) / s0;
+      if (slope * step > 0.0) {
+        t_up = std::clamp((a.level - icpt) / slope, a.t_last, b.t_first);
+        t_down = std::clamp((b.level - icpt) / slope, t_up, b.t_first);
+      }
+    }
+    add(t_up, a.level);
+    add(t_down, b.level);
+  }
+  // A record ending on a ramp follows it to its last sample.
+  if (!seg.stages.empty() && !m::is_hold(seg.stages.back().kind)) add(t.back(), q.back());
+  else add(t.back(), bv.back());
+  return {bt, bv};
+}
+
 DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
                               const m::SegmentationResult& seg,
                               const std::vector<m::StageSummary>& summary,
@@ -415,7 +474,7 @@ DiscoveryResult discover(const m::LabRecord& rec, const m::SegmentationSettings&
   const std::vector<double> q = rec.deviator();
   const m::SegmentationResult seg = m::segment_stress(rec.time, q, settings);
   const auto summary = m::analyse_stages(rec, seg, settings);
-  m::LoadHistory history{m::idealised_history(rec.time, q, seg), {}};
+  m::LoadHistory history{ramp_fitted_history(rec.time, q, seg), {}};
   double temp_mean = 293.15;
   if (!rec.temperature.empty()) {
     // Hourly bin means: a few breakpoints per day keep CVODE's stage count small while

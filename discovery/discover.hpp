@@ -110,8 +110,17 @@ struct DiscoveryResult {
                                             const std::vector<models::StageSummary>& stages,
                                             const DiscoveryOptions& options);
 
+// The stress history the continuum models are driven with: holds at their median levels (as
+// models::idealised_history) joined by ramps whose start and end come from a straight line
+// fitted to the ramp samples, so a ramp sampled between sparse hold samples keeps its true
+// timing (a loading jump of a few seconds between 60-s hold samples otherwise becomes a 60-s
+// ramp and a spurious misfit at every loading sample).
+[[nodiscard]] models::PiecewiseLinear ramp_fitted_history(const std::vector<double>& time,
+                                                          const std::vector<double>& stress,
+                                                          const models::SegmentationResult& seg);
+
 // Continuum front end: segments the record, drives the models with the idealised stress
-// history (models/report/compare.hpp) and the record's temperature, and runs the workflow.
+// history (ramp_fitted_history) and the record's temperature, and runs the workflow.
 [[nodiscard]] DiscoveryResult discover(const models::LabRecord& record,
                                        const models::SegmentationSettings& segmentation,
                                        const DiscoveryOptions& options);

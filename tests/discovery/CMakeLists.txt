@@ -6,3 +6,22 @@ creepdem_add_test(NAME discovery_hidden_effect_test
   LABELS verification
   TIMEOUT 120)
 target_compile_definitions(discovery_hidden_effect_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+creepdem_add_test(NAME discovery_statistics_test
+  SOURCES statistics_test.cpp
+  LIBS creepdem::discovery
+  LABELS verification)
+creepdem_add_test(NAME discovery_cli_test
+  SOURCES cli_test.cpp
+  LIBS creepdem::discovery
+  LABELS verification)
+target_compile_definitions(discovery_cli_test PRIVATE
+  CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DISCOVERY_DISCOVER_EXE="$<TARGET_FILE:discovery_discover>")
+add_dependencies(discovery_cli_test discovery_discover)
+# ~60 records: minutes, so not in CI.
+creepdem_add_test(NAME discovery_false_positive_test
+  SOURCES false_positive_test.cpp
+  LIBS creepdem::discovery
+  LABELS slow
+  TIMEOUT 3600)
+target_compile_definitions(discovery_false_positive_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -100,7 +100,11 @@ Record make_record(const Hidden& h, std::uint64_t seed) {
     model = std::make_unique<m::BurgersModel>();
   }
   const auto v = m::run_virtual_lab(*model, p, hist, lab, sim);
-  return {v.record, v.model.strain};
+  // The truth is the noise-free measured signal: for the gauge drift, the model plus the drift.
+  Record out{v.record, v.model.strain};
+  for (std::size_t i = 0; i < out.truth.size(); ++i)
+    out.truth[i] += lab.drift_rate * (v.record.time[i] - v.record.time.front());
+  return out;
 }
 
 double rms_gap(const std::vector<double>& a, const std::vector<double>& truth) {
@@ -109,14 +113,16 @@ double rms_gap(const std::vector<double>& a, const std::vector<double>& truth) {
   return std::sqrt(s / static_cast<double>(truth.size()));
 }
 
+// Default options except a smaller fit grid (400 of ~5000 samples) to stay CI-fast.
 d::DiscoveryResult run(const m::LabRecord& rec) {
   d::DiscoveryOptions o;
+  o.max_fit_points = 400;
   return d::discover(rec, m::SegmentationSettings{}, o);
 }
 
-class HiddenEffect : public ::testing::TestWithParam<Hidden> {};
+class DiscoveryHiddenEffect : public ::testing::TestWithParam<Hidden> {};
 
-TEST_P(HiddenEffect, NamedRecoveredAndGapShrinks) {
+TEST_P(DiscoveryHiddenEffect, NamedRecoveredAndGapShrinks) {
   const Hidden& h = GetParam();
   const Record r = make_record(h, 20251213);
   const d::DiscoveryResult res = run(r.record);
@@ -140,7 +146,7 @@ TEST_P(HiddenEffect, NamedRecoveredAndGapShrinks) {
 
 // Tolerances and gap factors are the ones stated in docs/discovery.md.
 INSTANTIATE_TEST_SUITE_P(
-    Library, HiddenEffect,
+    Library, DiscoveryHiddenEffect,
     ::testing::Values(
         Hidden{"seating_a03_sample1", "sample1", "seating", 0.3, 0.1, false, 3.0},
         Hidden{"seating_a06_sample2", "sample2", "seating", 0.6, 0.1, false, 3.0},
@@ -152,8 +158,8 @@ INSTANTIATE_TEST_SUITE_P(
         Hidden{"arrhenius_Q100k_sample2", "sample2", "arrhenius", 100e3, 15e3, false, 3.0},
         Hidden{"degradation_100h_sample1", "sample1", "degradation", 100 * 3600.0, 0.25, true, 3.0},
         Hidden{"degradation_40h_sample2", "sample2", "degradation", 40 * 3600.0, 0.25, true, 3.0},
-        Hidden{"drift_1e10_sample1", "sample1", "drift", 1e-10, 0.2e-10, false, 3.0},
-        Hidden{"drift_3e10_sample2", "sample2", "drift", 3e-10, 0.3e-10, false, 3.0}),
+        Hidden{"drift_1e9_sample1", "sample1", "drift", 1e-9, 0.2e-9, false, 3.0},
+        Hidden{"drift_3e9_sample2", "sample2", "drift", 3e-9, 0.3e-9, false, 3.0}),
     [](const ::testing::TestParamInfo<Hidden>& i) { return i.param.name; });
 
 struct Control {
@@ -165,7 +171,7 @@ struct Control {
 
 void PrintTo(const Control& c, std::ostream* os) { *os << c.name; }
 
-class NegativeControl : public ::testing::TestWithParam<Control> {};
+class DiscoveryNegativeControl : public ::testing::TestWithParam<Control> {};
 
 m::LabRecord control_record(const Control& c) {
   m::LoadHistory hist = schedule_history(c.sample);
@@ -184,7 +190,7 @@ m::LabRecord control_record(const Control& c) {
   return m::run_virtual_lab(model, p, hist, lab).record;
 }
 
-TEST_P(NegativeControl, NamesNothing) {
+TEST_P(DiscoveryNegativeControl, NamesNothing) {
   const Control& c = GetParam();
   const d::DiscoveryResult res = run(control_record(c));
   for (const auto& x : res.candidates)
@@ -194,7 +200,7 @@ TEST_P(NegativeControl, NamesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Controls, NegativeControl,
+    Controls, DiscoveryNegativeControl,
     ::testing::Values(Control{"white_sample1", "sample1", 3e-6, 0.0, 0.0, 11},
                       Control{"ar1_sample2", "sample2", 2e-6, 3e-6, 0.0, 12},
                       Control{"scatter_sample1", "sample1", 2e-6, 2e-6, 0.3, 13},

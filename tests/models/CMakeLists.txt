@@ -22,3 +22,7 @@ target_compile_definitions(models_cli_test PRIVATE
   MODELS_COMPARE_EXE="$<TARGET_FILE:models_compare>"
   MODELS_VIRTUAL_LAB_EXE="$<TARGET_FILE:models_virtual_lab>")
 add_dependencies(models_cli_test models_compare models_virtual_lab)
+creepdem_add_test(NAME models_effect_test
+  SOURCES effect_burgers_test.cpp
+  LIBS creepdem::models
+  LABELS verification)
