@@ -19,7 +19,7 @@ std::vector<T> from_i64(const std::vector<std::int64_t>& v) {
 }
 std::vector<double> settings_vector(const EngineSettings& s, const LinearParams& a, const LinearParams& b,
                                     double wall_mu) {
-  return {s.local_damping, s.timestep_safety, s.skin, s.track_energy ? 1.0 : 0.0, s.density_scaling_dt,
+  return {s.timestep_safety, s.skin, s.track_energy ? 1.0 : 0.0, s.density_scaling_dt,
           a.effective_modulus, a.stiffness_ratio, a.normal_stiffness, a.shear_stiffness,
           a.normal_damping_ratio, a.shear_damping_ratio, a.dashpot_no_tension ? 1.0 : 0.0,
           b.effective_modulus, b.stiffness_ratio, b.normal_stiffness, b.shear_stiffness,
@@ -35,6 +35,7 @@ Archive Simulation::checkpoint() const {
   // Stress corrosion can be switched between cycles, so it is state, not a fixed setting.
   const auto& sc = settings_.stress_corrosion;
   a.reals["state/stress_corrosion"] = {sc.enabled ? 1.0 : 0.0, sc.rate, sc.exponent, sc.activation_ratio};
+  a.reals["state/local_damping"] = {settings_.local_damping};
   a.ints["settings/friction_law_index"] = {static_cast<std::int64_t>(friction_.index())};
   a.reals["clock/time"] = {time_};
   a.reals["clock/dt"] = {dt_};
@@ -141,6 +142,7 @@ void Simulation::restore(const Archive& a) {
     StressCorrosionParams p;
     p.enabled = sc.at(0) != 0.0; p.rate = sc.at(1); p.exponent = sc.at(2); p.activation_ratio = sc.at(3);
     settings_.stress_corrosion = p;
+    settings_.local_damping = a.real("state/local_damping").at(0);
   }
   time_ = a.real("clock/time").at(0);
   dt_ = a.real("clock/dt").at(0);

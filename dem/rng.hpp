@@ -40,7 +40,7 @@ class Rng {
 
  private:
   static std::uint64_t mix(std::uint64_t seed, std::string_view name) {
-    std::uint64_t h = 1469598103934665603ULL ^ seed;  // FNV-1a over the name, seeded
+    std::uint64_t h = 14695981039346656037ULL ^ seed;  // FNV-1a over the name, seeded
     for (char c : name) {
       h ^= static_cast<unsigned char>(c);
       h *= 1099511628211ULL;

@@ -149,6 +149,12 @@ void Simulation::set_stress_corrosion(const StressCorrosionParams& p) {
   settings_.stress_corrosion = p;
 }
 
+void Simulation::set_local_damping(double alpha) {
+  if (!(alpha >= 0.0 && alpha < 1.0))
+    throw InputError("local_damping = " + num(alpha) + ": must be in [0, 1)");
+  settings_.local_damping = alpha;
+}
+
 void Simulation::set_timestep(double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("timestep = " + num(dt) + ": must be > 0");
   dt_ = dt;

@@ -124,6 +124,8 @@ class Simulation {
   void set_stage(std::int32_t stage) { stage_ = stage; }
   // Switch stress corrosion on or off between cycles (e.g. only during creep holds).
   void set_stress_corrosion(const StressCorrosionParams& p);
+  // Local damping may differ between phases (e.g. genesis and test); it is state, like above.
+  void set_local_damping(double alpha);
 
   // --- stepping ---------------------------------------------------------------------------
   [[nodiscard]] double stable_timestep();  // from masses and current contact stiffnesses
