@@ -26,6 +26,8 @@ function(creepdem_add_test)
   string(REPLACE ";" "\\;" labels_escaped "${T_LABELS}")
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-    PROPERTIES LABELS "${labels_escaped}" TIMEOUT ${T_TIMEOUT}
+    # One OpenMP thread per test: ctest runs tests side by side on the two cores, and
+    # oversubscribed OpenMP barriers cost more than they save. Thread tests set their own count.
+    PROPERTIES LABELS "${labels_escaped}" TIMEOUT ${T_TIMEOUT} ENVIRONMENT OMP_NUM_THREADS=1
     DISCOVERY_TIMEOUT 60)
 endfunction()

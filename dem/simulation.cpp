@@ -13,6 +13,10 @@
 namespace creepdem::dem {
 
 namespace {
+// Below this many items a loop runs on one thread: a parallel region costs microseconds,
+// more than a few hundred contacts take. Results do not depend on it (fixed summation order).
+constexpr std::int64_t kParallelMin = 512;
+
 std::string num(double v) {
   std::ostringstream os;
   os.precision(10);
@@ -442,7 +446,7 @@ void Simulation::lm_loop(const Law& law, bool fused) {
   double* __restrict bfx = p_.fx.data();
   double* __restrict bfy = p_.fy.data();
   double* __restrict btq = p_.torque.data();
-#pragma omp parallel for schedule(static) if (!fused)
+#pragma omp parallel for schedule(static) if (!fused && np > kParallelMin)
   for (std::int64_t k = 0; k < np; ++k) {
     const std::int32_t i = pi[k], j = pj[k];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
@@ -511,7 +515,7 @@ void Simulation::fj_loop(const Law& law, bool fused) {
   double* __restrict sfy = slot_fy_.data();
   double* __restrict st = slot_t_.data();
   bool any_break = false;
-#pragma omp parallel for schedule(static) reduction(|| : any_break) if (!fused)
+#pragma omp parallel for schedule(static) reduction(|| : any_break) if (!fused && nf > kParallelMin)
   for (std::int64_t k = 0; k < nf; ++k) {
     const std::int32_t i = fi[k], j = fj[k];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
@@ -651,7 +655,7 @@ void Simulation::gather_forces() {
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     double ax = 0.0, ay = 0.0, at = 0.0;
     for (std::int32_t q = off[i]; q < off[i + 1]; ++q) {
@@ -807,7 +811,7 @@ void Simulation::step(std::int64_t nsteps) {
     const double* __restrict r = p_.r.data();
     const double* __restrict rr = r_ref_.data();
     double max_d2 = 0.0, max_dr = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2, max_dr)
+#pragma omp parallel for schedule(static) reduction(max : max_d2, max_dr) if (n > kParallelMin)
     for (std::int64_t i = 0; i < n; ++i) {
       double Fx = fx[i] + efx[i], Fy = fy[i] + efy[i], T = tq[i] + etq[i];
       const double vx0 = vx[i], vy0 = vy[i], w0 = w[i];

@@ -82,13 +82,14 @@ Simulation cracking_block(std::uint64_t seed) {
   auto sim = make_sim(explicit_lm(1e8, 5e7), 0.5, s);
   Rng rng(seed, "block");
   const double R = 1e-3;
-  for (int k = 0; k < 200; ++k)
-    sim.add_particle((k % 10) * 2 * R * 0.99, (k / 10) * 2 * R * 0.99, R * rng.uniform(0.995, 1.0), 2700);
+  // 30 x 20 balls: more bodies and joints than kParallelMin, so the loops run threaded.
+  for (int k = 0; k < 600; ++k)
+    sim.add_particle((k % 30) * 2 * R * 0.99, (k / 30) * 2 * R * 0.99, R * rng.uniform(0.995, 1.0), 2700);
   auto p = fj_params();
   p.tensile_strength = 1e6;
   sim.install_flat_joints(p, -1e-6, 1e-5, rng);
   // Stretch the block: bottom row held, top row pulled up.
-  for (int k = 0; k < 10; ++k) { sim.set_fixity(k, true, true); sim.set_fixity(190 + k, true, true); sim.set_velocity(190 + k, 0.0, 0.05, 0.0); }
+  for (int k = 0; k < 30; ++k) { sim.set_fixity(k, true, true); sim.set_fixity(570 + k, true, true); sim.set_velocity(570 + k, 0.0, 0.05, 0.0); }
   return sim;
 }
 }  // namespace

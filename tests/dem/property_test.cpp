@@ -23,15 +23,16 @@ Simulation busy_sim() {
   lm.normal_damping_ratio = 0.05;
   lm.shear_damping_ratio = 0.05;
   auto sim = make_sim(lm, 0.5, busy_settings(), 0.3);
-  test::add_random_box(sim, 300, 0.04, 0.05, 0.6e-3, 0.9e-3, 9, 0.3);
+  // 800 balls: enough pairs and bodies that every loop runs threaded (kParallelMin = 512).
+  test::add_random_box(sim, 800, 0.08, 0.06, 0.6e-3, 0.9e-3, 9, 0.3);
   Wall top;
-  top.x0 = 0; top.y0 = 0.03; top.x1 = 0.04; top.y1 = 0.03;
+  top.x0 = 0; top.y0 = 0.045; top.x1 = 0.08; top.y1 = 0.045;
   top.motion = WallMotion::servo;
   top.servo_dir_y = -1;
   top.servo_target = 1e5;
   top.servo_max_speed = 0.2;
   sim.add_wall(top);
-  sim.add_measurement_circle(0.02, 0.01, 0.008);
+  sim.add_measurement_circle(0.04, 0.02, 0.01);
   return sim;
 }
 
