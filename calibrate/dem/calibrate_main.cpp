@@ -1,0 +1,308 @@
+// calibrate: the user's main job. `calibrate STUDY.toml [--out DIR]` calibrates the DEM
+// micro-parameters of the study (its [calibration] table) to the lab targets with the DEM as a
+// black box, reports how well-determined the answer is, then runs the full creep test (UCMCT)
+// with the calibrated parameters. With `mpirun -n K calibrate ...` the ranks form an
+// evaluation farm (same code path, same results as one process).
+//
+// Output (written in DIR.partial/, renamed to DIR at the end; bad input touches nothing):
+//   calibration.md      Table 5 analogue (lab vs DEM), calibrated Table 4, identifiability,
+//                       noise, optimiser trace summary, provenance
+//   calibration.json    the same, machine-readable
+//   trace.csv           every evaluation
+//   ucmct/              the creep test with the calibrated parameters (results.h5, report.md)
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "calibrate/calibration.hpp"
+#include "calibrate/dem/calibration_file.hpp"
+#include "calibrate/dem/dem_model.hpp"
+#include "creepdem/version.hpp"
+#include "study/record_io.hpp"
+#include "study/study_file.hpp"
+#include "study/ucmct.hpp"
+#ifdef CREEPDEM_HAVE_MPI
+#include "calibrate/mpi_farm.hpp"
+#endif
+
+namespace fs = std::filesystem;
+using namespace creepdem;
+
+namespace {
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long v = static_cast<long>(s);
+  std::ostringstream os;
+  os << v / 3600 << "h" << std::setw(2) << std::setfill('0') << (v / 60) % 60 << "m" << std::setw(2) << v % 60 << "s";
+  return os.str();
+}
+
+struct UnitOut {
+  const char* label;
+  double factor;  // SI -> report unit
+};
+UnitOut unit_of(const std::string& name) {
+  if (name == "effective_modulus" || name == "youngs_modulus") return {"GPa", 1e-9};
+  if (name == "cohesion" || name == "tensile_strength" || name == "peak_stress") return {"MPa", 1e-6};
+  if (name == "control_gap") return {"mm", 1e3};
+  return {"", 1.0};
+}
+
+std::string fmt(double v, int prec = 5) {
+  std::ostringstream os;
+  os << std::setprecision(prec) << v;
+  return os.str();
+}
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') { o += '\\'; o += c; }
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
+    else o += c;
+  }
+  return o;
+}
+
+void write_file(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw std::runtime_error(p.string() + ": write failed");
+  }
+  fs::rename(tmp, p);
+}
+
+std::string report_markdown(const study::Study& st, const calibrate::dem::CalibrationFile& cf,
+                            const calibrate::CalibrationResult& r, double wall, const std::string& started) {
+  std::ostringstream md;
+  md << "# Calibration of " << st.name << "\n\n";
+  md << "Study `" << st.path << "`, seed " << st.seed << ", creepdem " << kVersion << " (" << kGitDescribe
+     << ", " << kBuildType << "), started " << started << ", " << hms(wall) << " wall time.\n\n";
+  md << "Strategy **" << r.strategy << "**: " << (r.converged ? "**converged**" : "**not converged**")
+     << " (" << r.termination << ") after " << r.evaluations << " DEM evaluations (" << r.model_runs
+     << " run, the rest from the cache; " << r.evaluations_to_converge << " to converge incl. "
+     << r.noise_evaluations << " for the noise estimate, " << r.identifiability_evaluations
+     << " for identifiability).\n\n";
+  md << "## Lab vs DEM (seed Table 5 analogue)\n\n| target | lab | DEM | residual | tolerance | within |\n|---|---|---|---|---|---|\n";
+  for (const auto& f : r.fits) {
+    const auto u = unit_of(f.name);
+    md << "| " << f.name << (u.label[0] ? std::string(" [") + u.label + "]" : "") << " | " << fmt(f.target * u.factor)
+       << " | " << fmt(f.response * u.factor) << " | " << fmt(100 * f.residual, 3) << " % | ±" << fmt(f.tolerance * u.factor, 3)
+       << " | " << (f.within ? "yes" : "**no**") << " |\n";
+  }
+  if (r.responses.count("lm_to_fj_ratio") && st.genesis.target_lm_to_fj) {
+    const double got = r.responses.at("lm_to_fj_ratio"), want = *st.genesis.target_lm_to_fj;
+    md << "| lm_to_fj_ratio [%] (genesis solves g_c for it) | " << fmt(100 * want) << " | " << fmt(100 * got) << " | "
+       << fmt(100 * (got - want), 3) << " points | ±0.5 points | " << (std::fabs(got - want) <= 0.005 ? "yes" : "**no**") << " |\n";
+  }
+  md << "\n## Calibrated micro-parameters (seed Table 4 analogue)\n\n| parameter | initial | calibrated | bounds | free |\n|---|---|---|---|---|\n";
+  for (const auto& p : cf.problem.parameters) {
+    const auto u = unit_of(p.name);
+    const auto it = r.parameters.find(p.name);
+    md << "| " << p.name << " [" << u.label << "] | " << fmt(p.initial * u.factor) << " | "
+       << (it != r.parameters.end() ? fmt(it->second * u.factor) : "-") << " | [" << fmt(p.lower * u.factor) << ", "
+       << fmt(p.upper * u.factor) << "] | " << (p.free ? "yes" : "no") << " |\n";
+  }
+  for (const auto& t : cf.problem.ties)
+    md << "\nTied: " << t.name << " = " << t.ratio << " × " << t.reference << " (fixed ratio resolves the c/σt trade-off).\n";
+  const auto& fjp = st.contacts.flat_joint;
+  md << "\nFixed by the study: κ* = " << fjp.stiffness_ratio << ", φ = " << fjp.friction_angle * 180.0 / 3.14159265358979
+     << "°, Nr = " << fjp.num_elements << ", φ_B = " << fjp.bonded_fraction << ", φ_G = " << fjp.gapped_fraction
+     << ", g_o = " << st.genesis.installation_gap * 1e3 << " mm, ρ = " << st.sample.density << " kg/m³, R_min = "
+     << st.sample.radius_min * 1e3 << " mm, R_max/R_min = " << st.sample.radius_ratio << ".\n";
+  md << "\n## Seed-to-seed noise (" << r.noise.seeds.size() << " specimens)\n\n";
+  if (r.noise.estimated) {
+    md << "| response | mean | std. dev. | relative to target |\n|---|---|---|---|\n";
+    for (const auto& [k, sd] : r.noise.std_dev) {
+      const auto u = unit_of(k);
+      const auto rel = r.noise.relative.find(k);
+      md << "| " << k << " | " << fmt(r.noise.mean.at(k) * u.factor) << " " << u.label << " | " << fmt(sd * u.factor, 3)
+         << " " << u.label << " | " << (rel != r.noise.relative.end() ? fmt(100 * rel->second, 3) + " %" : "-") << " |\n";
+    }
+    md << "\nThe optimiser stops at this resolution; a target cannot be met more closely than the specimen scatter.\n";
+  } else {
+    md << "Not estimated (noise_seeds < 2).\n";
+  }
+  md << "\n## Identifiability\n\n";
+  const auto& id = r.identifiability;
+  if (!id.computed) {
+    md << "Not computed.\n";
+  } else {
+    md << "Condition number of JᵀJ: " << fmt(id.condition_number, 4) << "; rank " << id.rank << " of "
+       << id.parameters.size() << (id.identifiable ? " (identifiable)" : " (**not identifiable**)") << ".\n\n";
+    if (id.trade_offs.empty()) md << "No parameter trade-off detected.\n";
+  }
+  for (const auto& n : id.messages) md << "- " << n << "\n";
+  for (const auto& n : r.notes) md << "- " << n << "\n";
+  md << "\n## Optimiser trace\n\nEvery evaluation is in `trace.csv` (parameters, responses, misfit). Best misfit "
+     << fmt(r.misfit, 4) << ".\n";
+  return md.str();
+}
+
+std::string result_json(const study::Study& st, const calibrate::CalibrationResult& r, double wall) {
+  std::ostringstream js;
+  js << std::setprecision(17);
+  js << "{\n  \"study\": \"" << json_escape(st.path) << "\",\n  \"version\": \"" << json_escape(kGitDescribe)
+     << "\",\n  \"seed\": " << st.seed << ",\n  \"strategy\": \"" << r.strategy << "\",\n  \"converged\": "
+     << (r.converged ? "true" : "false") << ",\n  \"evaluations\": " << r.evaluations << ",\n  \"model_runs\": "
+     << r.model_runs << ",\n  \"wall_seconds\": " << wall << ",\n  \"misfit\": " << r.misfit << ",\n  \"parameters\": {";
+  bool first = true;
+  for (const auto& [k, v] : r.parameters) { js << (first ? "" : ",") << "\n    \"" << k << "\": " << v; first = false; }
+  js << "\n  },\n  \"targets\": [";
+  first = true;
+  for (const auto& f : r.fits) {
+    js << (first ? "" : ",") << "\n    {\"name\": \"" << f.name << "\", \"target\": " << f.target << ", \"response\": " << f.response
+       << ", \"residual\": " << f.residual << ", \"within\": " << (f.within ? "true" : "false") << "}";
+    first = false;
+  }
+  js << "\n  ],\n  \"study_text\": \"" << json_escape(st.text) << "\"\n}\n";
+  return js.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef CREEPDEM_HAVE_MPI
+  calibrate::MpiSession mpi(argc, argv);
+  const bool root = mpi.rank() == 0;
+#else
+  const bool root = true;
+#endif
+  CLI::App app{"calibrate: DEM micro-parameters of a study to its lab targets, then the creep test"};
+  std::string study_path, out, cache;
+  std::size_t workers = 0, max_evals = 0;
+  int threads = 0;
+  std::string strategy;
+  bool no_ucmct = false, validate_only = false;
+  app.add_option("study", study_path, "study TOML with a [calibration] table")->required();
+  app.add_option("--out", out, "output folder (default out/<study name>)");
+  app.add_option("--cache", cache, "evaluation and specimen cache folder (default .creepdem-cache)");
+  app.add_option("--workers", workers, "parallel DEM evaluations on this machine (default: the study's)");
+  app.add_option("--threads", threads, "OpenMP threads per evaluation (default: cores / workers)");
+  app.add_option("--max-evaluations", max_evals, "evaluation budget (default: the study's)");
+  app.add_option("--strategy", strategy, "staged | joint | nlopt (default: the study's)")
+      ->check(CLI::IsMember({"staged", "joint", "nlopt"}));
+  app.add_flag("--no-ucmct", no_ucmct, "skip the creep test after calibration");
+  app.add_flag("--validate", validate_only, "check the study and its [calibration] table, run nothing");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return root ? app.exit(e) : 2;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string started = utc_now();
+  try {
+    const study::Study st = study::load_study(study_path);
+    calibrate::dem::CalibrationFile cf = calibrate::dem::read_calibration(st.text, study_path);
+    auto& opt = cf.options;
+    if (workers) opt.workers = workers;
+    if (max_evals) opt.max_evaluations = max_evals;
+    if (!strategy.empty()) opt.strategy = strategy;
+    if (cache.empty()) cache = ".creepdem-cache";
+    if (out.empty()) out = "out/" + st.name;
+    const int cores = std::max(1, omp_get_num_procs());
+    const int per_eval = threads > 0 ? threads : std::max(1, cores / static_cast<int>(std::max<std::size_t>(1, opt.workers)));
+    calibrate::dem::DemUcsModel model(st, (fs::path(cache) / "specimens").string(), per_eval);
+    cf.problem.check(model);  // every violation, before any DEM run
+    {
+      const calibrate::ParameterSpace space(cf.problem);
+      const auto e = opt.validate(cf.problem, space);
+      if (!e.empty()) throw calibrate::dem::CalibrationFileError(study_path, e);
+    }
+    if (validate_only) {
+      if (root) std::fprintf(stderr, "calibrate: %s is valid (%zu parameters, %zu targets)\n", study_path.c_str(),
+                             cf.problem.parameters.size(), cf.problem.targets.size());
+      return 0;
+    }
+#ifdef CREEPDEM_HAVE_MPI
+    std::unique_ptr<calibrate::MpiFarm> farm;
+    if (mpi.size() > 1) {
+      farm = std::make_unique<calibrate::MpiFarm>(model);
+      if (!farm->is_root()) { farm->serve(); return 0; }
+      opt.executor = farm.get();
+    }
+#endif
+    fs::create_directories(cache);
+    opt.cache_path = (fs::path(cache) / "evaluations.jsonl").string();
+    const fs::path final_dir(out), work(out + ".partial");
+    fs::remove_all(work);
+    fs::create_directories(work);
+    std::fprintf(stderr, "calibrate: %s, strategy %s, budget %zu, %zu worker(s) x %d thread(s)\n", st.name.c_str(),
+                 opt.strategy.c_str(), opt.max_evaluations, opt.workers, per_eval);
+    auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
+    const auto progress = [&](const calibrate::ProgressReport& p) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::seconds(2) && p.evaluations < p.budget) return;
+      last = now;
+      std::fprintf(stderr, "calibrate: [%s] evaluation %zu/%zu (%zu run), best misfit %.4g, elapsed %s, ETA <= %s\n",
+                   p.stage.c_str(), p.evaluations, p.budget, p.model_runs, p.best_misfit, hms(p.elapsed_seconds).c_str(),
+                   hms(p.eta_seconds).c_str());
+    };
+    const calibrate::CalibrationResult r = calibrate::run_calibration(cf.problem, model, opt, progress);
+#ifdef CREEPDEM_HAVE_MPI
+    if (farm) farm->shutdown();
+#endif
+    calibrate::write_trace_csv((work / "trace.csv").string(), r);
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_file(work / "calibration.md", report_markdown(st, cf, r, wall, started));
+    write_file(work / "calibration.json", result_json(st, r, wall));
+    std::fprintf(stderr, "calibrate: %s after %zu evaluations, misfit %.4g\n", r.converged ? "converged" : "NOT converged",
+                 r.evaluations, r.misfit);
+    if (cf.run_ucmct && !no_ucmct) {
+      study::ParameterOverrides o;
+      for (const auto& [k, v] : r.parameters) {
+        if (k == "effective_modulus") o.effective_modulus = v;
+        else if (k == "cohesion") o.cohesion = v;
+        else if (k == "tensile_strength") o.tensile_strength = v;
+        else if (k == "control_gap") o.control_gap = v;
+      }
+      study::Study calibrated = study::with_overrides(st, o);
+      calibrated.seed = opt.specimen_seed;
+      omp_set_num_threads(cores);
+      study::RunOptions ro;
+      ro.cache_dir = (fs::path(cache) / "specimens").string();
+      ro.log = [](const std::string& m) { std::fprintf(stderr, "creep test: %s\n", m.c_str()); };
+      std::fprintf(stderr, "calibrate: running the creep test with the calibrated parameters\n");
+      const study::RunRecord rec = study::run_study(calibrated, ro);
+      study::write_outputs((work / "ucmct").string(), rec);
+    }
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_file(work / "calibration.md", report_markdown(st, cf, r, wall, started));
+    // Replace the previous results only now that the new ones are complete.
+    if (fs::exists(final_dir)) fs::remove_all(final_dir);
+    fs::rename(work, final_dir);
+    std::fprintf(stderr, "calibrate: wrote %s (%s)\n", final_dir.c_str(), hms(wall).c_str());
+    return r.converged ? 0 : 3;
+  } catch (const study::StudyError& e) {
+    if (root) std::fprintf(stderr, "calibrate: %s\n", e.what());
+    return 2;
+  } catch (const calibrate::dem::CalibrationFileError& e) {
+    if (root) std::fprintf(stderr, "calibrate: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    if (root) std::fprintf(stderr, "calibrate: error: %s\n", e.what());
+    return 1;
+  }
+}
