@@ -36,3 +36,9 @@ if(TARGET creepdem_calibrate_mpi AND MPIEXEC_EXECUTABLE)
   set_tests_properties(calibrate_mpi_farm_matches_single_process PROPERTIES
     LABELS "verification" TIMEOUT 120)
 endif()
+
+# The DEM side: the [calibration] table reader (no DEM run).
+creepdem_add_test(NAME calibrate_file_test
+  SOURCES calibration_file_test.cpp
+  LIBS creepdem::calibrate_dem
+  LABELS unit)

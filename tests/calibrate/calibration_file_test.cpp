@@ -1,0 +1,101 @@
+// The [calibration] table of a study: bad input is reported (file:line, key, value,
+// constraint), all at once, before any DEM run; the sample studies' tables are valid.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "calibrate/dem/calibration_file.hpp"
+
+using namespace creepdem::calibrate;
+
+namespace {
+std::string errors_of(const std::string& text) {
+  try {
+    (void)dem::read_calibration(text, "t.toml");
+  } catch (const dem::CalibrationFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string read(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST(CalibrationFile, ReadsAndConvertsToSi) {
+  const auto f = dem::read_calibration(R"(
+[calibration]
+strategy = "joint"
+max_evaluations = 40
+[calibration.targets]
+youngs_modulus_GPa = 37.23
+peak_stress_MPa = 36.3
+[calibration.parameters.effective_modulus_GPa]
+initial = 34.15
+lower = 10
+upper = 80
+[calibration.parameters.control_gap_mm]
+initial = -0.03
+lower = -0.06
+upper = 0.01
+)", "t.toml");
+  EXPECT_EQ(f.options.strategy, "joint");
+  EXPECT_EQ(f.options.max_evaluations, 40u);
+  ASSERT_EQ(f.problem.targets.size(), 2u);
+  ASSERT_EQ(f.problem.parameters.size(), 2u);
+  auto target = [&](const std::string& n) { for (const auto& t : f.problem.targets) if (t.name == n) return t; return TargetSpec{}; };
+  auto param = [&](const std::string& n) { for (const auto& p : f.problem.parameters) if (p.name == n) return p; return ParameterSpec{}; };
+  EXPECT_DOUBLE_EQ(target("youngs_modulus").value, 37.23e9);
+  EXPECT_DOUBLE_EQ(target("peak_stress").value, 36.3e6);
+  EXPECT_DOUBLE_EQ(param("effective_modulus").upper, 80e9);
+  EXPECT_TRUE(param("effective_modulus").log_scale);
+  EXPECT_DOUBLE_EQ(param("control_gap").lower, -0.06e-3);
+  EXPECT_FALSE(param("control_gap").log_scale);  // signed: a gap may be an overlap
+}
+
+TEST(CalibrationFile, BadInputIsReportedAllAtOnceWithLines) {
+  const std::string e = errors_of(R"(
+[calibration]
+strategy = "simplex"
+[calibration.targets]
+youngs_modulus_GPa = -3
+porosity = 0.1
+[calibration.parameters.effective_modulus_GPa]
+initial = 30
+lower = -5
+upper = 80
+[calibration.parameters.cohesion_MPa]
+initial = 50
+lower = 90
+upper = 60
+[calibration.parameters.friction_deg]
+initial = 30
+)");
+  EXPECT_NE(e.find("t.toml:3: key 'calibration.strategy' must be one of staged, joint, nlopt"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:5: target 'calibration.targets.youngs_modulus_GPa' = -3: must be > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown target 'calibration.targets.porosity'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'calibration.parameters.effective_modulus_GPa.lower' = -5: must be >= 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("'calibration.parameters.cohesion_MPa.lower' = 90 > 'upper' = 60"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown parameter 'calibration.parameters.friction_deg'"), std::string::npos) << e;
+}
+
+TEST(CalibrationFile, MissingTablesAreNamed) {
+  EXPECT_NE(errors_of("name = 'x'\n").find("no [calibration] table"), std::string::npos);
+  const std::string e = errors_of("[calibration]\nworkers = 0\n");
+  EXPECT_NE(e.find("[calibration.targets] is required"), std::string::npos) << e;
+  EXPECT_NE(e.find("[calibration.parameters.*] is required"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:2: key 'calibration.workers' must be an integer >= 1"), std::string::npos) << e;
+}
+
+TEST(CalibrationFile, SampleStudiesAreValid) {
+  for (const char* p : {"studies/sample1.toml", "studies/sample2.toml"}) {
+    const auto f = dem::read_calibration(read(p), p);
+    EXPECT_EQ(f.problem.targets.size(), 2u) << p;
+    EXPECT_EQ(f.problem.ties.size(), 1u) << p;
+  }
+}
