@@ -10,6 +10,7 @@
 // COMPRESSION POSITIVE and acts on ball 2 along +n; shear force F_s is a scalar along t acting
 // on ball 2; ball 1 receives the opposite force and the opposite contact moment.
 // Reported stresses and strains are COMPRESSION POSITIVE (rock mechanics).
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +26,14 @@ class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A value as it appears in messages (10 significant digits).
+inline std::string format_value(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
 
 // Joins validation messages into one InputError (thrown only when there are any).
 inline void throw_if_invalid(const std::string& what, const std::vector<std::string>& errors) {

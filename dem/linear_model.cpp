@@ -6,12 +6,7 @@
 namespace creepdem::dem {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return format_value(v); }
 }  // namespace
 
 std::vector<std::string> LinearParams::validate(const std::string& prefix) const {

@@ -17,12 +17,7 @@ namespace {
 // more than a few hundred contacts take. Results do not depend on it (fixed summation order).
 constexpr std::int64_t kParallelMin = 512;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return format_value(v); }
 
 // Closest point of segment (x0,y0)-(x1,y1) to (px,py).
 inline void closest_on_segment(const Wall& w, double px, double py, double& qx, double& qy) {
@@ -352,32 +347,13 @@ void Simulation::build_adjacency() {
   slot_fx_.assign(nslots, 0.0); slot_fy_.assign(nslots, 0.0); slot_t_.assign(2 * nslots, 0.0);
 }
 
-// Density scaling (PFC "scaled" mode, physics.md 3.3): inertia raised so that the requested dt
-// is stable for each body. Destroys physical time; for quasi-static stages only.
-void Simulation::recompute_inertias() {
+// Translational and rotational stiffness each body sees from its contacts (linear pairs in the
+// Verlet list, walls, flat joints with bending and the shear spring on the lever arm): the
+// single-body oscillator bound of physics.md 3.1, used by the timestep and density scaling.
+void Simulation::body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const {
   const std::size_t n = p_.size();
-  std::vector<double> kt(n, 0.0), kr(n, 0.0);
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    const double s = pair_kn_[k] + pair_ks_[k];
-    kt[pair_i_[k]] += s; kt[pair_j_[k]] += s;
-    kr[pair_i_[k]] += pair_ks_[k] * p_.r[pair_i_[k]] * p_.r[pair_i_[k]];
-    kr[pair_j_[k]] += pair_ks_[k] * p_.r[pair_j_[k]] * p_.r[pair_j_[k]];
-  }
-  for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
-    kt[wc_ball_[k]] += wc_kn_[k] + wc_ks_[k];
-    kr[wc_ball_[k]] += wc_ks_[k] * p_.r[wc_ball_[k]] * p_.r[wc_ball_[k]];
-  }
-  const double f = settings_.density_scaling_dt / settings_.timestep_safety;
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.inv_mass[i] = (p_.fixity[i] & 1) ? 0.0 : 1.0 / std::max(p_.mass[i], kt[i] * f * f);
-    p_.inv_inertia[i] = (p_.fixity[i] & 2) ? 0.0 : 1.0 / std::max(p_.inertia[i], kr[i] * f * f);
-  }
-}
-
-double Simulation::stable_timestep() {
-  if (!neighbors_valid_) rebuild_neighbors();
-  const std::size_t n = p_.size();
-  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+  kt.assign(n, 0.0);
+  kr.assign(n, 0.0);
   for (std::size_t k = 0; k < pair_i_.size(); ++k) {
     const double s = pair_kn_[k] + pair_ks_[k];
     kt[pair_i_[k]] += s; kt[pair_j_[k]] += s;
@@ -391,17 +367,33 @@ double Simulation::stable_timestep() {
   for (std::size_t k = 0; k < fj_i_.size(); ++k) {
     const auto st = flat_joint_stiffness(fj_state_[k]);
     kt[fj_i_[k]] += st.translational; kt[fj_j_[k]] += st.translational;
-    // Bending stiffness plus the shear spring acting on each ball's lever arm.
     const double ri = p_.r[fj_i_[k]], rj = p_.r[fj_j_[k]];
     kr[fj_i_[k]] += st.rotational + st.shear * ri * ri;
     kr[fj_j_[k]] += st.rotational + st.shear * rj * rj;
   }
+}
+
+// Density scaling (PFC "scaled" mode, physics.md 3.3): inertia raised so that the requested dt
+// is stable for each body. Destroys physical time; for quasi-static stages only.
+void Simulation::recompute_inertias() {
+  std::vector<double> kt, kr;
+  body_stiffness(kt, kr);
+  const double f = settings_.density_scaling_dt / settings_.timestep_safety;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    p_.inv_mass[i] = (p_.fixity[i] & 1) ? 0.0 : 1.0 / std::max(p_.mass[i], kt[i] * f * f);
+    p_.inv_inertia[i] = (p_.fixity[i] & 2) ? 0.0 : 1.0 / std::max(p_.inertia[i], kr[i] * f * f);
+  }
+}
+
+double Simulation::stable_timestep() {
+  if (!neighbors_valid_) rebuild_neighbors();
+  const std::size_t n = p_.size();
+  std::vector<double> kt, kr;
+  body_stiffness(kt, kr);
   double best = std::numeric_limits<double>::max();
-  double kmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (kt[i] > 0.0 && p_.inv_mass[i] > 0.0) best = std::min(best, std::sqrt(1.0 / (p_.inv_mass[i] * kt[i])));
     if (kr[i] > 0.0 && p_.inv_inertia[i] > 0.0) best = std::min(best, std::sqrt(1.0 / (p_.inv_inertia[i] * kr[i])));
-    kmax = std::max(kmax, kt[i]);
   }
   if (best == std::numeric_limits<double>::max()) {
     // No contact within the skin yet: assume six neighbours of the ball-ball stiffness (the

@@ -184,6 +184,7 @@ class Simulation {
   void update_servos();
   void update_circles();
   void recompute_inertias();
+  void body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const;
   void build_adjacency();
   void flush_dropped_pair(std::size_t k);
   // `fused`: one thread, so contact forces are added to the bodies directly in slot order;

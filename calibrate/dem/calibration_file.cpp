@@ -11,12 +11,7 @@
 namespace creepdem::calibrate::dem {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return format_number(v); }
 
 std::string joined(const std::vector<std::string>& e) {
   std::string s;
