@@ -39,6 +39,7 @@ std::vector<std::string> DiscoveryOptions::validate() const {
     e.push_back("discovery.relative_tolerance must be in (0, 1e-3)");
   if (max_iterations <= 0) e.push_back("discovery.max_iterations must be > 0");
   if (!(damage_exponent > 0.0)) e.push_back("discovery.damage_exponent must be > 0");
+  if (!(temperature_bin > 0.0)) e.push_back("discovery.temperature_bin must be > 0");
   return e;
 }
 
@@ -435,6 +436,16 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
     }
   }
 
+  if (res.named) {
+    double named_bic = 0.0;
+    for (const auto& c : res.candidates)
+      if (c.effect == *res.named) named_bic = c.delta_bic;
+    for (const auto& c : res.candidates)
+      if (c.effect != *res.named && c.pass_bic && c.pass_heldout &&
+          named_bic - c.delta_bic < o.bic_threshold)
+        res.competing.push_back(c.effect);
+  }
+
   // 3. Re-fit with the named effect (the candidate fit is that re-calibration) and the gap.
   res.final_fit = res.base_fit;
   if (res.named)
@@ -477,13 +488,13 @@ DiscoveryResult discover(const m::LabRecord& rec, const m::SegmentationSettings&
   m::LoadHistory history{ramp_fitted_history(rec.time, q, seg), {}};
   double temp_mean = 293.15;
   if (!rec.temperature.empty()) {
-    // Hourly bin means: a few breakpoints per day keep CVODE's stage count small while
-    // following lab-temperature cycles.
+    // Bin means (default 2 h): every breakpoint ends a CVODE stage, so a few per day keep the
+    // integration cheap while following daily lab-temperature cycles.
     std::vector<double> bt, bv;
     double sum = 0.0;
     for (double v : rec.temperature) sum += v;
     temp_mean = sum / static_cast<double>(rec.size());
-    const double bin = 3600.0;
+    const double bin = o.temperature_bin;
     std::size_t i = 0;
     while (i < rec.size()) {
       const double t0 = rec.time[i];

@@ -30,6 +30,7 @@ struct DiscoveryOptions {
   double relative_tolerance = 1e-8;    // CVODE
   int max_iterations = 60;             // Ceres, per fit
   double damage_exponent = 4.0;        // fixed r of the damage effect
+  double temperature_bin = 2.0 * 3600; // [s] bin of the temperature history's breakpoints
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
@@ -97,6 +98,9 @@ struct DiscoveryResult {
   Localisation before, after;
   std::vector<CandidateScore> candidates;
   std::optional<Effect> named;
+  // Candidates that also passed Delta BIC and the held-out check with a Delta BIC within
+  // bic_threshold of the named one: the record does not discriminate between them.
+  std::vector<Effect> competing;
   EffectFit final_fit;                         // the base fit when nothing is named
   std::vector<double> times, data, prediction_before, prediction_after;  // full record
   std::vector<GapRow> gap;

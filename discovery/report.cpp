@@ -213,6 +213,9 @@ std::string summary_json(const DiscoveryResult& r, const ReportInfo& ri) {
   j.key("named_effect");
   if (r.named) j.value(info(*r.named).key);
   else j.value("none");
+  j.key("competing").begin_array();
+  for (Effect e : r.competing) j.value(info(e).key);
+  j.end_array();
   j.key("final_fit");
   fit_json(j, r.final_fit);
   j.key("localisation_after");
@@ -250,6 +253,16 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
        << " (Ceres covariance). Record RMSE " << num(r.rmse_before * pct, 4) << " % → "
        << num(r.rmse_after * pct, 4) << " % (factor " << num(r.rmse_before / r.rmse_after, 3)
        << ").\n\n";
+    for (Effect e : r.competing) {
+      double a = 0.0, b = 0.0;
+      for (const auto& c : r.candidates) {
+        if (c.effect == *r.named) a = c.delta_bic;
+        if (c.effect == e) b = c.delta_bic;
+      }
+      md << "Not discriminated: **" << info(e).key << "** also passes Delta BIC and the "
+         << "held-out check with Delta BIC " << num(b, 4) << " against " << num(a, 4)
+         << " (difference below the threshold); this record cannot tell the two apart.\n\n";
+    }
   } else {
     md << "**No significant missing effect** (no candidate passed Delta BIC > threshold, the "
           "held-out check and the block bootstrap).\n\n";

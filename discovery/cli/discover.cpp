@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", o.max_iterations, "Ceres iterations per fit")
       ->capture_default_str();
   app.add_option("--rtol", o.relative_tolerance, "CVODE relative tolerance")->capture_default_str();
+  app.add_option("--temperature-bin-s", o.temperature_bin,
+                 "bin of the temperature history's breakpoints [s]")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip the gnuplot figure");
   try {
     app.parse(argc, argv);
