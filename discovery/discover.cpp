@@ -90,9 +90,10 @@ double sum_sq(std::span<const double> r) {
 struct Score {
   double delta_bic = 0.0, n_eff = 0.0, tau = 1.0;
 };
-Score score(double sse_base, double sse_cand, std::span<const double> cand_residual, int k) {
+Score score(double sse_base, double sse_cand, std::span<const double> cand_residual, int k,
+            bool correlated) {
   Score s;
-  s.tau = integrated_autocorrelation_time(cand_residual);
+  s.tau = correlated ? integrated_autocorrelation_time(cand_residual) : 1.0;
   s.n_eff = static_cast<double>(cand_residual.size()) / s.tau;
   const double ratio = sse_cand > 0.0 ? sse_base / sse_cand : 1.0;
   s.delta_bic = s.n_eff * std::log(std::max(ratio, 1e-300)) - k * std::log(std::max(s.n_eff, 2.0));
@@ -375,7 +376,8 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
     if (why.empty()) {
       c.fit = base.fit(effect, g.t, g.y, &res.base_fit);
       const auto cr = residuals(base.predict(c.fit, g.t), g.y);
-      const Score s = score(res.base_fit.sse, c.fit.sse, cr, info(effect).extra_parameters);
+      const Score s = score(res.base_fit.sse, c.fit.sse, cr, info(effect).extra_parameters,
+                            o.correlated_noise);
       c.delta_bic = s.delta_bic;
       c.n_eff = s.n_eff;
       c.tau_int = s.tau;
@@ -416,7 +418,7 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
       const EffectFit fb = base.fit(std::nullopt, g.t, ys, &res.base_fit);
       const EffectFit fc = base.fit(c.effect, g.t, ys, &c.fit);
       const auto rc = residuals(base.predict(fc, g.t), ys);
-      const Score s = score(fb.sse, fc.sse, rc, inf.extra_parameters);
+      const Score s = score(fb.sse, fc.sse, rc, inf.extra_parameters, o.correlated_noise);
       const double v = fc.value(inf.parameter);
       values.push_back(v);
       ++b.resamples;

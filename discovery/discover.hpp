@@ -31,6 +31,8 @@ struct DiscoveryOptions {
   int max_iterations = 60;             // Ceres, per fit
   double damage_exponent = 4.0;        // fixed r of the damage effect
   double temperature_bin = 2.0 * 3600; // [s] bin of the temperature history's breakpoints
+  bool correlated_noise = true;        // N_eff = N/tau_int in the BIC; false = plain N (the
+                                       // uncorrected criterion, kept to show what it does)
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };

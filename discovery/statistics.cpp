@@ -259,8 +259,8 @@ Regression gls_regression(std::span<const double> y, const std::vector<std::vect
     ss += (yw[i] - f) * (yw[i] - f);
   }
   const double s2 = ss / static_cast<double>(n - k);
-  // Covariance s^2 (X^T X)^-1, column by column; Wald statistic b^T V^-1 b over the slopes
-  // equals b^T (X^T X)_slopes... computed from the inverse block by a second solve.
+  // Covariance V = s^2 (X^T X)^-1, column by column; the joint Wald statistic is
+  // b^T V_ss^-1 b over the slope block V_ss (a second solve).
   std::vector<double> inv(k * k);
   for (std::size_t c = 0; c < k; ++c) {
     std::vector<double> e(k, 0.0);

@@ -16,10 +16,12 @@ int main(int argc, char** argv) {
   namespace m = creepdem::models;
   namespace d = creepdem::discovery;
   CLI::App app{"Discrepancy discovery: localise, name and add the missing effect"};
-  std::string data, mapping, out;
+  std::string kind = "lab", data, mapping, out;
   d::DiscoveryOptions o;
   bool no_plots = false;
-  app.add_option("--data", data, "lab CSV; optional if the mapping names it");
+  app.add_option("--reference-kind", kind, "record reader (models' make_reference_reader)")
+      ->capture_default_str();
+  app.add_option("--data", data, "record file (lab CSV); optional if the mapping names it");
   app.add_option("--mapping", mapping, "lab mapping TOML (columns, units, segmentation)");
   app.add_option("--base", o.base, "base model: burgers or norton_burgers")->capture_default_str();
   app.add_option("--out", out, "output directory (replaced atomically)")->required();
@@ -44,8 +46,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (data.empty() && mapping.empty()) throw m::InputError("give --data and/or --mapping");
-    const m::LabCsvReader reader(data, mapping);
-    const m::ReferenceRecord ref = reader.read();
+    const auto reader = m::make_reference_reader(kind, data, mapping);
+    const m::ReferenceRecord ref = reader->read();
     const d::DiscoveryResult r = d::discover(ref.record, ref.segmentation, o);
     d::ReportInfo info{ref.source, ref.mapping, ref.description, ""};
     for (int i = 0; i < argc; ++i) info.command += (i ? " " : "") + std::string(argv[i]);
