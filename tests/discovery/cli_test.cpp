@@ -116,9 +116,9 @@ const std::string kSrc = CREEPDEM_SOURCE_DIR;
 TEST(DiscoveryCli, SaltTestReportAndJson) {
   const fs::path out = fs::temp_directory_path() / ("discover_salt_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  // Fewer fit points and resamples than the documented run keep this CI-fast.
+  // Fewer fit points, resamples and candidates than the documented run keep this CI-fast.
   const int rc = run(kExe + " --mapping " + kSrc + "/studies/lab/z3leine.toml --base burgers" +
-                     " --max-fit-points 300 --bootstrap 5 --out " + out.string());
+                     " --max-fit-points 200 --bootstrap 4 --effects norton arrhenius drift --out " + out.string());
   ASSERT_EQ(rc, 0);
   for (const char* f : {"report.md", "summary.json", "gap.csv", "candidates.csv", "discovery.png",
                         "plots/discovery.dat", "plots/discovery.gp"})
