@@ -22,12 +22,13 @@ add_library(creepdem_models STATIC
   virtual_lab.cpp
   report/gnuplot.cpp
   report/reference.cpp
+  report/dem_reference.cpp
   report/compare.cpp
 )
 target_include_directories(creepdem_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_models
   PUBLIC creepdem_version
-  PRIVATE Ceres::ceres tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  PRIVATE creepdem::io Ceres::ceres tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 creepdem_set_warnings(creepdem_models)
 add_library(creepdem::models ALIAS creepdem_models)
 

@@ -18,9 +18,9 @@ int main(int argc, char** argv) {
   std::string kind = "lab", data, mapping, loss = "none";
   m::CompareOptions o;
   bool no_plots = false;
-  app.add_option("--reference-kind", kind, "reference reader (available: lab)")
+  app.add_option("--reference-kind", kind, "reference reader: lab (CSV + mapping) or dem (a creepdem results.h5)")
       ->capture_default_str();
-  app.add_option("--data", data, "reference data file (lab CSV); optional if the mapping names it");
+  app.add_option("--data", data, "reference data file (lab CSV, or results.h5 with --reference-kind dem); optional if a lab mapping names it");
   app.add_option("--mapping", mapping, "lab mapping TOML (columns, units, segmentation)");
   app.add_option("--out", o.out_dir, "output directory (replaced atomically)")->required();
   app.add_option("--models", o.models, "models to fit")->capture_default_str();

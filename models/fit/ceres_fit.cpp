@@ -95,7 +95,8 @@ struct Space {
     return specs[i].log_scale ? std::log(p) : p;
   }
   [[nodiscard]] double to_p(std::size_t i, double u) const {
-    return specs[i].log_scale ? std::exp(u) : u;
+    // exp(log(b)) can land one ulp outside a bound that the fit reached: keep it inside.
+    return specs[i].log_scale ? std::clamp(std::exp(u), specs[i].lower, specs[i].upper) : u;
   }
 };
 

@@ -19,13 +19,17 @@ ReferenceRecord LabCsvReader::read() const {
   return r;
 }
 
-std::vector<std::string> reference_kinds() { return {"lab"}; }
+std::vector<std::string> reference_kinds() { return {"lab", "dem"}; }
 
 std::unique_ptr<ReferenceReader> make_reference_reader(const std::string& kind,
                                                        const std::string& data,
                                                        const std::string& mapping) {
   if (kind == "lab") return std::make_unique<LabCsvReader>(data, mapping);
-  throw InputError("no reader for reference kind '" + kind + "' (available: lab)");
+  if (kind == "dem") {
+    if (data.empty()) throw InputError("reference kind 'dem' needs --data RESULTS.h5");
+    return std::make_unique<DemResultReader>(data);
+  }
+  throw InputError("no reader for reference kind '" + kind + "' (available: lab, dem)");
 }
 
 }  // namespace creepdem::models

@@ -1,8 +1,7 @@
 #pragma once
 // Reference records for `compare`: anything that yields an axial stress/strain time series.
-// Extension point: a DEM result reader (HDF5, io/) implements ReferenceReader, returning the
-// sample's axial stress and strain histories as a LabRecord, and registers its kind in
-// make_reference_reader(). Only the lab-CSV reader exists today.
+// Kinds: "lab" (CSV + mapping) and "dem" (a creepdem results.h5 of a creep test; lab time
+// axis). A new kind implements ReferenceReader and registers in make_reference_reader().
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +37,17 @@ class LabCsvReader final : public ReferenceReader {
 
  private:
   std::string csv_, mapping_;
+};
+
+// A DEM creep-test result written by study::write_results (HDF5).
+class DemResultReader final : public ReferenceReader {
+ public:
+  explicit DemResultReader(std::string h5_file) : file_(std::move(h5_file)) {}
+  [[nodiscard]] std::string kind() const override { return "dem"; }
+  [[nodiscard]] ReferenceRecord read() const override;
+
+ private:
+  std::string file_;
 };
 
 [[nodiscard]] std::vector<std::string> reference_kinds();

@@ -26,3 +26,7 @@ creepdem_add_test(NAME models_effect_test
   SOURCES effect_burgers_test.cpp
   LIBS creepdem::models
   LABELS verification)
+creepdem_add_test(NAME models_dem_reference_test
+  SOURCES dem_reference_test.cpp
+  LIBS creepdem::models creepdem::io
+  LABELS unit)

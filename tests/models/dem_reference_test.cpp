@@ -1,0 +1,52 @@
+// The DEM-result reference reader: a results.h5 in the study/results layout becomes a lab-like
+// record on the lab time axis; malformed files are refused with the file named.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/h5_archive.hpp"
+#include "models/errors.hpp"
+#include "models/report/reference.hpp"
+
+using namespace creepdem;
+
+TEST(DemReference, ReadsTheTimeSeriesOnTheLabClock) {
+  const auto dir = std::filesystem::temp_directory_path() / "creepdem_dem_reference_test";
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "results.h5").string();
+  dem::Archive a;
+  std::vector<double> t, s, e1, e3;
+  for (int k = 0; k < 50; ++k) {
+    const double tl = 100.0 * k;  // repeated time at k = 10 (a stage switch) must be merged
+    t.push_back(k == 11 ? 100.0 * 10 : tl);
+    s.push_back(3.3e6);
+    e1.push_back(1e-4 + 1e-6 * std::log1p(tl));
+    e3.push_back(-0.25 * e1.back());
+  }
+  a.reals["time_series/t_lab"] = t;
+  a.reals["time_series/sigma1"] = s;
+  a.reals["time_series/eps1"] = e1;
+  a.reals["time_series/eps3"] = e3;
+  io::write_archive(file, a);
+  const auto r = models::make_reference_reader("dem", file, "")->read();
+  EXPECT_EQ(r.kind, "dem");
+  ASSERT_EQ(r.record.size(), 49u);
+  EXPECT_EQ(r.record.dropped_duplicates, 1u);
+  EXPECT_DOUBLE_EQ(r.record.axial_stress[3], 3.3e6);
+  EXPECT_DOUBLE_EQ(r.record.axial_strain[5], e1[5]);
+  EXPECT_DOUBLE_EQ(r.record.lateral_strain[5], -e3[5]);  // lab convention: extension negative
+  for (std::size_t k = 1; k < r.record.size(); ++k) EXPECT_GT(r.record.time[k], r.record.time[k - 1]);
+
+  dem::Archive bad;
+  bad.reals["time_series/t_lab"] = t;
+  io::write_archive(file, bad);
+  try {
+    (void)models::make_reference_reader("dem", file, "")->read();
+    FAIL() << "a result without sigma1 was accepted";
+  } catch (const models::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/time_series/sigma1 is missing"), std::string::npos);
+  }
+  EXPECT_THROW((void)models::make_reference_reader("dem", "", ""), models::InputError);
+  std::filesystem::remove_all(dir);
+}
