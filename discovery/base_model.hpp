@@ -50,7 +50,7 @@ struct ContinuumBaseOptions {
   std::string base = "burgers";        // or "norton_burgers"
   models::EffectSettings effects;      // reference stress/temperature, time origin, r
   double relative_tolerance = 1e-8;    // CVODE
-  int max_iterations = 60;             // Ceres, per fit
+  int max_iterations = 300;            // Ceres, per fit
   double min_temperature_range = 0.5;  // [K] below which the Arrhenius effect is not testable
 
   [[nodiscard]] std::vector<std::string> validate() const;

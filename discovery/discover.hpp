@@ -28,7 +28,7 @@ struct DiscoveryOptions {
   double significance = 0.01;          // family-wise level of the localisation flags
   std::uint64_t seed = 1;              // block-bootstrap draws (models/random.hpp)
   double relative_tolerance = 1e-8;    // CVODE
-  int max_iterations = 60;             // Ceres, per fit
+  int max_iterations = 300;            // Ceres, per fit (60 left some fits short of convergence)
   double damage_exponent = 4.0;        // fixed r of the damage effect
   double temperature_bin = 2.0 * 3600; // [s] bin of the temperature history's breakpoints
   bool correlated_noise = true;        // N_eff = N/tau_int in the BIC; false = plain N (the
