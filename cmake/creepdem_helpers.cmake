@@ -21,13 +21,20 @@ function(creepdem_add_test)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   creepdem_set_warnings(${T_NAME})
   include(GoogleTest)
-  # gtest_discover_tests flattens PROPERTIES into one list: escape the label separators so a
-  # test with several labels keeps all of them (and the TIMEOUT after them).
-  string(REPLACE ";" "\\;" labels_escaped "${T_LABELS}")
+  # One OpenMP thread per test: ctest runs tests side by side on the two cores, and
+  # oversubscribed OpenMP barriers cost more than they save. Thread tests set their own count.
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-    # One OpenMP thread per test: ctest runs tests side by side on the two cores, and
-    # oversubscribed OpenMP barriers cost more than they save. Thread tests set their own count.
-    PROPERTIES LABELS "${labels_escaped}" TIMEOUT ${T_TIMEOUT} ENVIRONMENT OMP_NUM_THREADS=1
+    PROPERTIES TIMEOUT ${T_TIMEOUT} ENVIRONMENT OMP_NUM_THREADS=1
+    TEST_LIST ${T_NAME}_TESTS
     DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests splits a list value of PROPERTIES into separate words, so a second
+  # label would be lost (and the words after it misread). Label the discovered tests from an
+  # include file that ctest runs after the discovery one.
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}_labels.cmake)
+  file(WRITE ${labels_file}
+    "if(DEFINED ${T_NAME}_TESTS)\n"
+    "  set_tests_properties(\${${T_NAME}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()

@@ -4,7 +4,7 @@ creepdem_add_test(NAME discovery_hidden_effect_test
   SOURCES hidden_effect_test.cpp
   LIBS creepdem::discovery
   LABELS verification
-  TIMEOUT 120)
+  TIMEOUT 900)  # 20-60 s each on an idle 2-core machine; a loaded one needs more
 target_compile_definitions(discovery_hidden_effect_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 creepdem_add_test(NAME discovery_statistics_test
   SOURCES statistics_test.cpp
