@@ -13,6 +13,32 @@
 namespace creepdem::dem {
 
 namespace {
+// Contact frame and relative motion at the contact point x_c (physics.md section 0), shared by
+// the linear and flat-joint loops.
+struct ContactFrame {
+  double nx, ny, gap, r1c, r2c, dn_dot, ds_dot;  // r1c, r2c: lever arms from the centres to x_c
+};
+inline ContactFrame contact_frame(double dx, double dy, double d, double ri, double rj, double dvx,
+                                  double dvy, double wi, double wj) noexcept {
+  ContactFrame f;
+  const double inv_d = 1.0 / d;
+  f.nx = dx * inv_d;
+  f.ny = dy * inv_d;
+  f.gap = d - (ri + rj);
+  f.r1c = ri + 0.5 * f.gap;
+  f.r2c = rj + 0.5 * f.gap;
+  f.dn_dot = dvx * f.nx + dvy * f.ny;
+  f.ds_dot = dvx * (-f.ny) + dvy * f.nx - (f.r1c * wi + f.r2c * wj);  // along t = (-n_y, n_x)
+  return f;
+}
+
+// Ball 2 gets the force (Fx, Fy) and torque t2, ball 1 the opposite force and torque t1.
+inline void add_pair_force(double* fx, double* fy, double* tq, std::int32_t i, std::int32_t j,
+                           double Fx, double Fy, double t1, double t2) noexcept {
+  fx[i] -= Fx; fy[i] -= Fy; tq[i] += t1;
+  fx[j] += Fx; fy[j] += Fy; tq[j] += t2;
+}
+
 // Below this many items a loop runs on one thread: a parallel region costs microseconds,
 // more than a few hundred contacts take. Results do not depend on it (fixed summation order).
 constexpr std::int64_t kParallelMin = 512;
@@ -450,18 +476,10 @@ void Simulation::lm_loop(const Law& law, bool fused) {
       if (!fused) { sfx[k] = 0.0; sfy[k] = 0.0; st[2 * k] = 0.0; st[2 * k + 1] = 0.0; }
       continue;
     }
-    const double d = std::sqrt(d2);
-    const double inv_d = 1.0 / d;
-    const double nx = dx * inv_d, ny = dy * inv_d;
-    const double tx = -ny, ty = nx;
-    const double gap = d - rs;
-    const double r1c = r[i] + 0.5 * gap, r2c = r[j] + 0.5 * gap;  // lever arms to x_c
-    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
-    LinearKinematics kin;
-    kin.gap = gap;
-    kin.dn_dot = dvx * nx + dvy * ny;
-    kin.ds_dot = dvx * tx + dvy * ty - (r1c * w[i] + r2c * w[j]);
-    kin.dt = dt;
+    const ContactFrame cf = contact_frame(dx, dy, std::sqrt(d2), r[i], r[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j]);
+    const double nx = cf.nx, ny = cf.ny, tx = -ny, ty = nx;
+    const double r1c = cf.r1c, r2c = cf.r2c;
+    const LinearKinematics kin{cf.gap, cf.dn_dot, cf.ds_dot, dt};
     const double mc = dashpots ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
     const LinearResult res = update_linear(fs_hist[k], kn[k], ks[k], lp, law, kin, mc, energy);
     fs_hist[k] = res.spring_shear;
@@ -472,12 +490,8 @@ void Simulation::lm_loop(const Law& law, bool fused) {
     const double Fy = res.normal_force * ny + res.shear_force * ty;
     const double t1 = -r1c * res.shear_force;  // (x_c - x1) x (-F)
     const double t2 = -r2c * res.shear_force;  // (x_c - x2) x F
-    if (fused) {
-      bfx[i] -= Fx; bfy[i] -= Fy; btq[i] += t1;
-      bfx[j] += Fx; bfy[j] += Fy; btq[j] += t2;
-    } else {
-      sfx[k] = Fx; sfy[k] = Fy; st[2 * k] = t1; st[2 * k + 1] = t2;
-    }
+    if (fused) add_pair_force(bfx, bfy, btq, i, j, Fx, Fy, t1, t2);
+    else { sfx[k] = Fx; sfy[k] = Fy; st[2 * k] = t1; st[2 * k + 1] = t2; }
   }
 }
 
@@ -511,14 +525,10 @@ void Simulation::fj_loop(const Law& law, bool fused) {
   for (std::int64_t k = 0; k < nf; ++k) {
     const std::int32_t i = fi[k], j = fj[k];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
-    const double d = std::sqrt(dx * dx + dy * dy);
-    const double inv_d = 1.0 / d;
-    const double nx = dx * inv_d, ny = dy * inv_d, tx = -ny, ty = nx;
-    const double gap = d - r[i] - r[j];
-    const double r1c = r[i] + 0.5 * gap, r2c = r[j] + 0.5 * gap;
-    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
-    const double ds_dot = dvx * tx + dvy * ty - (r1c * w[i] + r2c * w[j]);
-    const FlatJointKinematics kin{gap, ds_dot * dt, (w[j] - w[i]) * dt, std::fabs(ds_dot), dt};
+    const ContactFrame cf = contact_frame(dx, dy, std::sqrt(dx * dx + dy * dy), r[i], r[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j]);
+    const double nx = cf.nx, ny = cf.ny, tx = -ny, ty = nx;
+    const double gap = cf.gap, r1c = cf.r1c, r2c = cf.r2c;
+    const FlatJointKinematics kin{gap, cf.ds_dot * dt, (w[j] - w[i]) * dt, std::fabs(cf.ds_dot), dt};
     FlatJointState& fst = state[k];
     const FlatJointResult res = update_flat_joint(fst, law, kin);
     if (corrosion.enabled && count_bonded_elements(fst) > 0) {
@@ -540,8 +550,7 @@ void Simulation::fj_loop(const Law& law, bool fused) {
     const double Fy = res.normal_force * ny + res.shear_force * ty;
     const double t1 = -r1c * res.shear_force - res.moment, t2 = -r2c * res.shear_force + res.moment;
     if (fused) {
-      bfx[i] -= Fx; bfy[i] -= Fy; btq[i] += t1;
-      bfx[j] += Fx; bfy[j] += Fy; btq[j] += t2;
+      add_pair_force(bfx, bfy, btq, i, j, Fx, Fy, t1, t2);
     } else {
       const std::size_t sl = base + static_cast<std::size_t>(k);
       sfx[sl] = Fx; sfy[sl] = Fy; st[2 * sl] = t1; st[2 * sl + 1] = t2;
