@@ -281,11 +281,24 @@ int main(int argc, char** argv) {
       study::Study calibrated = study::with_overrides(st, o);
       calibrated.seed = opt.specimen_seed;
       omp_set_num_threads(cores);
-      study::RunOptions ro;
-      ro.cache_dir = (fs::path(cache) / "specimens").string();
-      ro.log = [](const std::string& m) { std::fprintf(stderr, "creep test: %s\n", m.c_str()); };
+      const study::Sample sample = study::make_sample(
+          calibrated, {(fs::path(cache) / "specimens").string(),
+                       [](const std::string& m) { std::fprintf(stderr, "creep test: %s\n", m.c_str()); }});
       std::fprintf(stderr, "calibrate: running the creep test with the calibrated parameters\n");
-      const study::RunRecord rec = study::run_study(calibrated, ro);
+      // A kill here loses only this run: every calibration evaluation is in the cache, so the
+      // same command resumes at the creep test without a DEM evaluation.
+      study::UcmctRun run(calibrated, sample);
+      const auto t_run = std::chrono::steady_clock::now();
+      while (!run.done()) {
+        (void)run.advance(10.0);
+        const study::Progress p = run.progress();
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+        const double eta = p.fraction > 0.0 ? el * (1.0 - p.fraction) / p.fraction : -1.0;
+        std::fprintf(stderr, "creep test: [stage %d %s] t_DEM %.4e s  sigma1 %.3f MPa  eps1 %.4e  cracks T %lld S %lld  %.0f %%  ETA %s\n",
+                     p.stage, p.phase.c_str(), p.t_dem, p.sigma1 / 1e6, p.eps1, static_cast<long long>(p.tension_cracks),
+                     static_cast<long long>(p.shear_cracks), 100.0 * p.fraction, hms(eta).c_str());
+      }
+      const study::RunRecord rec = run.finish();
       study::write_outputs((work / "ucmct").string(), rec);
     }
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
