@@ -120,6 +120,9 @@ struct ParameterOverrides {
 };
 [[nodiscard]] Study with_overrides(Study s, const ParameterOverrides& o);
 
+// The current time as ISO 8601 UTC, for provenance.
+[[nodiscard]] std::string utc_now();
+
 struct UcsResult {
   double youngs_modulus = 0;   // [Pa] least-squares slope of sigma1 vs eps1 for sigma1 in
                                // [0.1, 0.5] sigma_peak of the ramp (ISRM "average" modulus)

@@ -39,15 +39,6 @@ using namespace creepdem;
 
 namespace {
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const long v = static_cast<long>(s);
@@ -212,7 +203,7 @@ int main(int argc, char** argv) {
     return root ? app.exit(e) : 2;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string started = utc_now();
+  const std::string started = study::utc_now();
   try {
     const study::Study st = study::load_study(study_path);
     calibrate::dem::CalibrationFile cf = calibrate::dem::read_calibration(st.text, study_path);
