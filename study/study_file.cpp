@@ -336,6 +336,16 @@ void read_contacts(Reader& top, ContactsSpec& c) {
         fr.error_here("law", m);
     }
   }
+  // Optional: absent = no stress corrosion. When present every key is physics (no defaults).
+  if (const toml::table* st = r.table("stress_corrosion", false)) {
+    Reader sr(*st, "contacts.stress_corrosion", top.file(), top.errors());
+    auto& p = c.stress_corrosion;
+    p.enabled = true;
+    p.rate = sr.required("rate_MPa_per_s", 1e6, kNonNegative);
+    p.exponent = sr.required("exponent", 1.0, kNonNegative);
+    p.activation_ratio = sr.required("activation_ratio", 1.0, Range{0.0, 1.0, false, true});
+    sr.finish();
+  }
   r.finish();
 }
 
@@ -353,6 +363,7 @@ void read_genesis(Reader& top, GenesisSpec& g) {
   g.control_gap = r.number("control_gap_mm", 1e-3, kAny, false);
   g.target_lm_to_fj = r.number("target_lm_to_fj_ratio", 1.0, kNonNegative, false);
   g.installation_gap = r.required("installation_gap_mm", 1e-3, kNonNegative);
+  g.packing_modulus = r.number("packing_modulus_GPa", 1e9, kPositive, false);
   if (g.control_gap && *g.control_gap > g.installation_gap)
     r.error_here("control_gap_mm", "control gap " + fmt_num(*g.control_gap * 1e3) +
                                        " mm must not exceed installation_gap_mm = " +

@@ -11,6 +11,7 @@
 #include "dem/flat_joint.hpp"
 #include "dem/linear_model.hpp"
 #include "dem/simulation.hpp"
+#include "dem/stress_corrosion.hpp"
 #include "rpt/friction_laws.hpp"
 
 namespace creepdem::study {
@@ -57,6 +58,9 @@ struct ContactsSpec {
   double wall_friction = 0;         // walls are frictionless in the seed (vessel and platens)
   dem::FlatJointParams flat_joint;
   FrictionSpec friction;
+  // [contacts.stress_corrosion]: FJ bond corrosion (Potyondy 2007 PSC analogue), applied to
+  // the test after genesis; enabled only when the table is present. rate is per DEM second.
+  dem::StressCorrosionParams stress_corrosion;
 };
 
 struct GenesisSpec {                // [genesis]
@@ -65,7 +69,10 @@ struct GenesisSpec {                // [genesis]
   int floater_min_contacts = 0;     // n_f (3 in 2D)
   std::optional<double> control_gap;       // g_c [m], or
   std::optional<double> target_lm_to_fj;   // N_LM / N_FJ
-  double installation_gap = 0;      // g_o [m]
+  double installation_gap = 0;      // g_i [m]
+  // E* of the linear contacts while packing (steps 1-3); unset = contacts.linear's. Bonding
+  // switches to contacts.linear, so a calibration that varies E* keeps one packing.
+  std::optional<double> packing_modulus;  // [Pa]
   // Numerics (documented defaults).
   double fill_fraction = 0.45;      // solid fraction of the initial random fill
   int growth_increments = 150;      // radius increments from the fill to jamming

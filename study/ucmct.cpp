@@ -54,6 +54,8 @@ double fit_slope(const std::vector<double>& x, const std::vector<double>& y, dou
 UcmctRun::UcmctRun(const Study& study, const Sample& sample)
     : study_(study), sim_(make_simulation(study)) {
   sim_.restore(sample.checkpoint);
+  // Genesis runs without stress corrosion; the test applies the study's (off when absent).
+  sim_.set_stress_corrosion(study.contacts.stress_corrosion);
   record_.genesis = sample.report.summary;
   auto& p = record_.provenance;
   p.study_path = study.path;
@@ -516,6 +518,9 @@ RunRecord run_study(const Study& study, const RunOptions& opt) {
 
 Study with_overrides(Study s, const ParameterOverrides& o) {
   if (o.effective_modulus) {
+    // The packing keeps the study's stiffness: E* is a property of the bonded material here,
+    // so every evaluation of a calibration shares one specimen geometry (no packing noise).
+    if (!s.genesis.packing_modulus) s.genesis.packing_modulus = s.contacts.linear.effective_modulus;
     s.contacts.linear.effective_modulus = *o.effective_modulus;
     s.contacts.flat_joint.effective_modulus = *o.effective_modulus;
   }
@@ -525,6 +530,8 @@ Study with_overrides(Study s, const ParameterOverrides& o) {
     s.genesis.control_gap = *o.control_gap;
     s.genesis.target_lm_to_fj.reset();
   }
+  if (o.stress_corrosion) s.contacts.stress_corrosion = *o.stress_corrosion;
+  if (o.temperature) s.contacts.friction.eyring.temperature = *o.temperature;
   return s;
 }
 

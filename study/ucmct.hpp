@@ -117,6 +117,9 @@ struct ParameterOverrides {
   std::optional<double> cohesion;           // [Pa]
   std::optional<double> tensile_strength;   // [Pa]
   std::optional<double> control_gap;        // [m] (replaces a target ratio)
+  // Test physics a discrepancy fit varies (discovery/dem_base.hpp); genesis does not use them.
+  std::optional<dem::StressCorrosionParams> stress_corrosion;  // replaces the study's table
+  std::optional<double> temperature;        // [K] of the RPT friction law
 };
 [[nodiscard]] Study with_overrides(Study s, const ParameterOverrides& o);
 
