@@ -429,6 +429,7 @@ void write_curve_figure(const std::string& dir, const SweepPlan& plan, const Swe
   gp << "set terminal " << term << " size 900,600" << (term == "pngcairo" ? " noenhanced font ',11'" : "") << "\n";
   gp << "set output 'creep_curves.png'." << study::kGnuplotTmpVariable << "\n";
   gp << "set datafile separator comma\nset grid\nset key left top noenhanced\n";
+  gp << "set xrange [0:1]\n";  // t is normalised by the planned hold
   gp << "set xlabel 't / stage duration'\nset ylabel 'creep strain (eps1 - eps1 at hold start)'\n";
   gp << "set title " << study::gnuplot_quote("creep strain in the stage " + std::to_string(plan.curve_stage) + " hold (seed Fig. 8 analogue)") << " noenhanced\n";
   std::string plot;

@@ -42,3 +42,23 @@ creepdem_add_test(NAME calibrate_file_test
   SOURCES calibration_file_test.cpp
   LIBS creepdem::calibrate_dem
   LABELS unit)
+
+# sweep (calibrate/dem/lm_ratio_sweep.hpp, apps/sweep.cpp): input checks (no DEM run, CLI
+# included), and the LM-ratio sweep on the quick specimen with the mpirun -n 2 comparison.
+if(TARGET creepdem::sweep AND TARGET sweep)
+  creepdem_add_test(NAME calibrate_sweep_input_test
+    SOURCES lm_ratio_sweep_input_test.cpp
+    LIBS creepdem::sweep
+    LABELS unit)
+  target_compile_definitions(calibrate_sweep_input_test PRIVATE SWEEP_EXE="$<TARGET_FILE:sweep>")
+  add_dependencies(calibrate_sweep_input_test sweep)
+  creepdem_add_test(NAME calibrate_lm_ratio_sweep_test
+    SOURCES lm_ratio_sweep_test.cpp
+    LIBS creepdem::sweep
+    LABELS verification)
+  target_compile_definitions(calibrate_lm_ratio_sweep_test PRIVATE SWEEP_EXE="$<TARGET_FILE:sweep>")
+  if(TARGET creepdem_calibrate_mpi AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(calibrate_lm_ratio_sweep_test PRIVATE SWEEP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
+  add_dependencies(calibrate_lm_ratio_sweep_test sweep)
+endif()
