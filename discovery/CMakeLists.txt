@@ -9,6 +9,12 @@ add_library(creepdem_discovery STATIC
 )
 target_include_directories(creepdem_discovery PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_discovery PUBLIC creepdem::models)
+# The DEM base (dem_base.*) runs creep studies: built when study/ is part of the build.
+if("study" IN_LIST CREEPDEM_PARTS)
+  target_sources(creepdem_discovery PRIVATE dem_base.cpp)
+  target_link_libraries(creepdem_discovery PUBLIC creepdem::study)
+  target_compile_definitions(creepdem_discovery PUBLIC CREEPDEM_HAVE_DEM_BASE)
+endif()
 creepdem_set_warnings(creepdem_discovery)
 add_library(creepdem::discovery ALIAS creepdem_discovery)
 

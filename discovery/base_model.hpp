@@ -37,6 +37,10 @@ class BaseModel {
   // Candidate effects this base can switch on, and why the others cannot be (e.g. no
   // temperature signal): pairs of effect and reason, empty reason = applicable.
   [[nodiscard]] virtual std::vector<std::pair<Effect, std::string>> effects() const = 0;
+  // How this base realises an effect: title, reported parameter and its neutral value. The
+  // continuum base uses the library's (effects.hpp); the DEM base maps e.g. degradation onto
+  // flat-joint stress corrosion, whose parameter is the corrosion rate.
+  [[nodiscard]] virtual EffectInfo effect_info(Effect e) const { return info(e); }
   // Fit to (t, y). `warm` is a previous fit used as the start: of the same configuration, or
   // of the base model when the effect is new (the effect then starts from its library start).
   [[nodiscard]] virtual EffectFit fit(std::optional<Effect> effect, std::span<const double> t,

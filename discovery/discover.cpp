@@ -17,8 +17,8 @@ namespace m = creepdem::models;
 
 std::vector<std::string> DiscoveryOptions::validate() const {
   std::vector<std::string> e;
-  if (base != "burgers" && base != "norton_burgers")
-    e.push_back("discovery.base = '" + base + "' must be burgers or norton_burgers");
+  if (base != "burgers" && base != "norton_burgers" && base != "dem")
+    e.push_back("discovery.base = '" + base + "' must be burgers, norton_burgers or dem");
   for (const auto& k : effects) {
     try {
       (void)parse_effect(k);
@@ -41,6 +41,12 @@ std::vector<std::string> DiscoveryOptions::validate() const {
   if (!(damage_exponent > 0.0)) e.push_back("discovery.damage_exponent must be > 0");
   if (!(temperature_bin > 0.0)) e.push_back("discovery.temperature_bin must be > 0");
   return e;
+}
+
+const EffectInfo& DiscoveryResult::info_of(Effect e) const {
+  for (const auto& i : effect_infos)
+    if (i.effect == e) return i;
+  return info(e);
 }
 
 std::string CandidateScore::verdict() const {
@@ -323,6 +329,7 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
   res.base = base.name();
   res.segmentation = seg;
   res.stages = summary;
+  for (const auto& i : effect_library()) res.effect_infos.push_back(base.effect_info(i.effect));
   const auto& stages = seg.stages;
   const Grid g = make_grid(rec, o.max_fit_points);
   res.fit_points = g.t.size();
@@ -376,7 +383,7 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
     if (why.empty()) {
       c.fit = base.fit(effect, g.t, g.y, &res.base_fit);
       const auto cr = residuals(base.predict(c.fit, g.t), g.y);
-      const Score s = score(res.base_fit.sse, c.fit.sse, cr, info(effect).extra_parameters,
+      const Score s = score(res.base_fit.sse, c.fit.sse, cr, res.info_of(effect).extra_parameters,
                             o.correlated_noise);
       c.delta_bic = s.delta_bic;
       c.n_eff = s.n_eff;
@@ -402,7 +409,7 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
   });
   for (std::size_t ci : order) {
     CandidateScore& c = res.candidates[ci];
-    const EffectInfo& inf = info(c.effect);
+    const EffectInfo& inf = res.info_of(c.effect);
     const auto pred = base.predict(c.fit, g.t);
     const auto cr = residuals(pred, g.y);
     const auto block = static_cast<std::size_t>(
@@ -476,8 +483,18 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
   return res;
 }
 
+DiscoveryResult discover_with(const BaseModel& base, const m::LabRecord& rec,
+                              const m::SegmentationSettings& settings, const DiscoveryOptions& o) {
+  if (rec.size() < 20) throw m::InputError("discovery: the record has fewer than 20 samples");
+  const m::SegmentationResult seg = m::segment_stress(rec.time, rec.deviator(), settings);
+  const auto summary = m::analyse_stages(rec, seg, settings);
+  return run_discovery(base, rec, seg, summary, o);
+}
+
 DiscoveryResult discover(const m::LabRecord& rec, const m::SegmentationSettings& settings,
                          const DiscoveryOptions& o) {
+  if (o.base == "dem")
+    throw m::InputError("discovery: base 'dem' needs a study (discover_with and a DemBase)");
   if (const auto e = o.validate(); !e.empty()) {
     std::string msg = "invalid discovery options:";
     for (const auto& x : e) msg += "\n  " + x;

@@ -16,7 +16,7 @@
 namespace creepdem::discovery {
 
 struct DiscoveryOptions {
-  std::string base = "burgers";        // continuum base model
+  std::string base = "burgers";        // burgers | norton_burgers (discover), dem (DemBase)
   std::vector<std::string> effects;    // candidate keys; empty = the whole library
   std::size_t max_fit_points = 600;    // uniform subsample of the record used by every fit
   double bic_threshold = 10.0;         // accept only if Delta BIC > this (Kass & Raftery 1995)
@@ -108,6 +108,9 @@ struct DiscoveryResult {
   std::vector<GapRow> gap;
   double rmse_before = 0.0, rmse_after = 0.0;  // [-] whole record
   double seconds = 0.0;
+  std::vector<EffectInfo> effect_infos;        // the base's realisation of each effect
+  // The base's EffectInfo of e (the library's if the base gave none).
+  [[nodiscard]] const EffectInfo& info_of(Effect e) const;
 };
 
 // The workflow against any base model. `stages` index the record samples.
@@ -124,6 +127,12 @@ struct DiscoveryResult {
 [[nodiscard]] models::PiecewiseLinear ramp_fitted_history(const std::vector<double>& time,
                                                           const std::vector<double>& stress,
                                                           const models::SegmentationResult& seg);
+
+// Any base on a record: segments its stress (deviator) and runs the workflow. The DEM base
+// (dem_base.hpp) is driven this way; its own study gives the stress history.
+[[nodiscard]] DiscoveryResult discover_with(const BaseModel& base, const models::LabRecord& record,
+                                            const models::SegmentationSettings& segmentation,
+                                            const DiscoveryOptions& options);
 
 // Continuum front end: segments the record, drives the models with the idealised stress
 // history (ramp_fitted_history) and the record's temperature, and runs the workflow.

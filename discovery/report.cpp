@@ -183,7 +183,7 @@ std::string summary_json(const DiscoveryResult& r, const ReportInfo& ri) {
   localisation_json(j, r.before);
   j.key("candidates").begin_array();
   for (const auto& c : r.candidates) {
-    const auto& inf = info(c.effect);
+    const auto& inf = r.info_of(c.effect);
     j.begin_object().key("effect").value(inf.key).key("title").value(inf.title)
         .key("verdict").value(c.verdict());
     if (c.not_applicable.empty()) {
@@ -211,10 +211,10 @@ std::string summary_json(const DiscoveryResult& r, const ReportInfo& ri) {
   }
   j.end_array();
   j.key("named_effect");
-  if (r.named) j.value(info(*r.named).key);
+  if (r.named) j.value(r.info_of(*r.named).key);
   else j.value("none");
   j.key("competing").begin_array();
-  for (Effect e : r.competing) j.value(info(e).key);
+  for (Effect e : r.competing) j.value(r.info_of(e).key);
   j.end_array();
   j.key("final_fit");
   fit_json(j, r.final_fit);
@@ -246,7 +246,7 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
      << "- base model: " << r.base << "; fits on " << r.fit_points << " of " << r.times.size()
      << " samples\n\n## Result\n\n";
   if (r.named) {
-    const auto& inf = info(*r.named);
+    const auto& inf = r.info_of(*r.named);
     md << "**Named effect: " << inf.key << "** — " << inf.title << ". " << inf.parameter
        << " = " << num(r.final_fit.value(inf.parameter), 5) << " ± "
        << num(r.final_fit.std_error(inf.parameter), 3) << " " << inf.unit
@@ -259,7 +259,7 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
         if (c.effect == *r.named) a = c.delta_bic;
         if (c.effect == e) b = c.delta_bic;
       }
-      md << "Not discriminated: **" << info(e).key << "** also passes Delta BIC and the "
+      md << "Not discriminated: **" << r.info_of(e).key << "** also passes Delta BIC and the "
          << "held-out check with Delta BIC " << num(b, 4) << " against " << num(a, 4)
          << " (difference below the threshold); this record cannot tell the two apart.\n\n";
     }
@@ -300,7 +300,7 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
      << "| effect | k | Delta BIC | N_eff | held-out SSE base → cand | bootstrap | parameter | "
         "value | verdict |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.candidates) {
-    const auto& inf = info(c.effect);
+    const auto& inf = r.info_of(c.effect);
     md << "| " << inf.key << " | " << inf.extra_parameters << " | ";
     if (!c.not_applicable.empty()) {
       md << " | | | | " << inf.parameter << " | | " << c.verdict() << " |\n";
@@ -383,7 +383,7 @@ std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo
     c << "effect,delta_bic,n_eff,heldout_sse_base,heldout_sse_candidate,bootstrap_stable,"
          "bootstrap_resamples,parameter,value,std_error,verdict\n";
     for (const auto& x : r.candidates) {
-      const auto& inf = info(x.effect);
+      const auto& inf = r.info_of(x.effect);
       const bool fitted = x.not_applicable.empty();
       c << inf.key << "," << (fitted ? num(x.delta_bic, 8) : "") << ","
         << (fitted ? num(x.n_eff, 6) : "") << ","

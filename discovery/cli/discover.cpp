@@ -1,6 +1,8 @@
 // discover: find where the calibrated base model and a creep record disagree, name the missing
 // effect, re-fit with it and report the gap before and after (docs/discovery.md).
 //   discover --data LAB.csv --mapping MAP.toml [--base burgers] --out DIR
+//   discover --study STUDY.toml --data LAB.csv [--mapping MAP.toml] [--base dem] --out DIR
+//            (DEM base: the study's specimen and schedule, discovery/dem_base.hpp)
 // Exit codes: 0 ok, 1 bad input, 2 solver/tool failure, 3 unexpected error.
 #include <CLI/CLI.hpp>
 
@@ -8,6 +10,10 @@
 #include <iostream>
 
 #include "discovery/discover.hpp"
+#ifdef CREEPDEM_HAVE_DEM_BASE
+#include "discovery/dem_base.hpp"
+#include "study/study_file.hpp"
+#endif
 #include "discovery/report.hpp"
 #include "models/errors.hpp"
 #include "models/report/reference.hpp"
@@ -19,11 +25,23 @@ int main(int argc, char** argv) {
   std::string kind = "lab", data, mapping, out;
   d::DiscoveryOptions o;
   bool no_plots = false;
+  std::string study_file, cache_dir;
+  double rate_lower = 0.0, rate_upper = 0.0;
+  bool quiet = false;
   app.add_option("--reference-kind", kind, "record reader (models' make_reference_reader)")
       ->capture_default_str();
   app.add_option("--data", data, "record file (lab CSV); optional if the mapping names it");
   app.add_option("--mapping", mapping, "lab mapping TOML (columns, units, segmentation)");
-  app.add_option("--base", o.base, "base model: burgers or norton_burgers")->capture_default_str();
+  app.add_option("--base", o.base, "base model: burgers, norton_burgers or dem (with --study)")
+      ->capture_default_str();
+  app.add_option("--study", study_file,
+                 "DEM base: the creep study (specimen, schedule) whose UCMCT run is the base");
+  app.add_option("--cache", cache_dir, "DEM base: genesis cache directory");
+  app.add_option("--rate-lower", rate_lower,
+                 "DEM base: lower bound of the stress-corrosion rate [Pa per DEM second]");
+  app.add_option("--rate-upper", rate_upper,
+                 "DEM base: upper bound of the stress-corrosion rate [Pa per DEM second]");
+  app.add_flag("--quiet", quiet, "DEM base: no line per DEM run on stderr");
   app.add_option("--out", out, "output directory (replaced atomically)")->required();
   app.add_option("--effects", o.effects, "candidate effects (default: the whole library)");
   app.add_option("--max-fit-points", o.max_fit_points, "samples used by the fits")
@@ -48,7 +66,28 @@ int main(int argc, char** argv) {
     if (data.empty() && mapping.empty()) throw m::InputError("give --data and/or --mapping");
     const auto reader = m::make_reference_reader(kind, data, mapping);
     const m::ReferenceRecord ref = reader->read();
-    const d::DiscoveryResult r = d::discover(ref.record, ref.segmentation, o);
+    if (!study_file.empty() && o.base == "burgers") o.base = "dem";  // --study implies dem
+    if (o.base == "dem" && study_file.empty()) throw m::InputError("--base dem needs --study");
+    if (o.base != "dem" && !study_file.empty())
+      throw m::InputError("--study is the DEM base: use it with --base dem (or no --base)");
+    d::DiscoveryResult r;
+    if (o.base == "dem") {
+#ifdef CREEPDEM_HAVE_DEM_BASE
+      d::DemBaseOptions bo = d::dem_base_options_for(creepdem::study::load_study(study_file));
+      bo.cache_dir = cache_dir;
+      if (rate_lower > 0.0) bo.rate_lower = rate_lower;
+      if (rate_upper > 0.0) bo.rate_upper = rate_upper;
+      if (!quiet) bo.log = [](const std::string& line) { std::cerr << line << "\n"; };
+      const d::DemBase base(creepdem::study::load_study(study_file), bo);
+      r = d::discover_with(base, ref.record, ref.segmentation, o);
+      std::cerr << "discover: " << base.dem_runs() << " DEM runs, " << base.dem_seconds()
+                << " s\n";
+#else
+      throw m::InputError("this build has no DEM base (study/ not built)");
+#endif
+    } else {
+      r = d::discover(ref.record, ref.segmentation, o);
+    }
     d::ReportInfo info{ref.source, ref.mapping, ref.description, ""};
     for (int i = 0; i < argc; ++i) info.command += (i ? " " : "") + std::string(argv[i]);
     const auto files = d::write_report(r, info, out, !no_plots);
@@ -65,6 +104,11 @@ int main(int argc, char** argv) {
   } catch (const m::InputError& e) {
     std::cerr << "discover: error: " << e.what() << "\n";
     return 1;
+#ifdef CREEPDEM_HAVE_DEM_BASE
+  } catch (const creepdem::dem::InputError& e) {  // study file errors (StudyError)
+    std::cerr << "discover: error: " << e.what() << "\n";
+    return 1;
+#endif
   } catch (const m::SolverError& e) {
     std::cerr << "discover: solver error: " << e.what() << "\n";
     return 2;

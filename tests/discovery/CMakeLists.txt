@@ -25,3 +25,18 @@ creepdem_add_test(NAME discovery_false_positive_test
   LABELS slow
   TIMEOUT 3600)
 target_compile_definitions(discovery_false_positive_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# DEM path (docs/discovery.md "DEM path"): needs study/ in the build.
+if(TARGET creepdem::study)
+  creepdem_add_test(NAME discovery_dem_schema_test
+    SOURCES dem_schema_test.cpp
+    LIBS creepdem::discovery
+    LABELS unit)
+  target_compile_definitions(discovery_dem_schema_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # ~40 DEM runs of the quick study (10-15 s each): minutes, so not in CI.
+  creepdem_add_test(NAME discovery_dem_hidden_effect_test
+    SOURCES dem_hidden_effect_test.cpp
+    LIBS creepdem::discovery
+    LABELS slow
+    TIMEOUT 3600)
+  target_compile_definitions(discovery_dem_hidden_effect_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,403 @@
+#include "discovery/dem_base.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "models/creep_model.hpp"
+#include "models/errors.hpp"
+#include "study/ucmct.hpp"
+
+namespace creepdem::discovery {
+
+namespace m = creepdem::models;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+// (t_lab, value) of a run with strictly increasing time: rows sampled at one lab time (stage
+// switches) keep the last, as models' DEM reference reader does.
+void lab_columns(const study::RunRecord& r, std::vector<double>& t, std::vector<double>& eps,
+                 std::vector<double>* sigma) {
+  for (const auto& row : r.series) {
+    if (!std::isfinite(row.t_lab) || !std::isfinite(row.eps1) || !std::isfinite(row.sigma1)) continue;
+    if (!t.empty() && !(row.t_lab > t.back())) {
+      eps.back() = row.eps1;
+      if (sigma) sigma->back() = row.sigma1;
+      continue;
+    }
+    t.push_back(row.t_lab);
+    eps.push_back(row.eps1);
+    if (sigma) sigma->push_back(row.sigma1);
+  }
+}
+
+// Linear interpolation; constant beyond the ends (a run stopped by failure keeps its last
+// strain, which is already far off any record that did not fail).
+double interpolate(const std::vector<double>& t, const std::vector<double>& v, double x) {
+  if (x <= t.front()) return v.front();
+  if (x >= t.back()) return v.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), x);
+  const std::size_t i = static_cast<std::size_t>(it - t.begin());
+  const double w = (x - t[i - 1]) / (t[i] - t[i - 1]);
+  return v[i - 1] + w * (v[i] - v[i - 1]);
+}
+
+// A CreepModel whose strain is a tabulated DEM curve, so that models' virtual lab can sample
+// and perturb a DEM run exactly as it does a continuum model. One dummy state (CVODE needs
+// one), constant.
+class TabulatedStrain final : public m::CreepModel {
+ public:
+  TabulatedStrain(std::vector<double> t, std::vector<double> eps)
+      : t_(std::move(t)), eps_(std::move(eps)) {}
+  [[nodiscard]] std::string name() const override { return "dem"; }
+  [[nodiscard]] std::vector<m::ParameterSpec> parameters() const override { return {}; }
+  [[nodiscard]] std::size_t state_size() const override { return 1; }
+  [[nodiscard]] std::vector<std::string> state_names() const override { return {"unused"}; }
+  void rhs(const m::ModelInput&, std::span<const double>, std::span<const double>,
+           std::span<double> ydot) const override {
+    ydot[0] = 0.0;
+  }
+  [[nodiscard]] double strain(const m::ModelInput& in, std::span<const double>,
+                              std::span<const double>) const override {
+    return interpolate(t_, eps_, in.time);
+  }
+  [[nodiscard]] double strain_rate(const m::ModelInput& in, std::span<const double>,
+                                   std::span<const double>, std::span<const double>) const override {
+    const double h = 1e-6 * (t_.back() - t_.front());
+    return (interpolate(t_, eps_, in.time + h) - interpolate(t_, eps_, in.time - h)) / (2.0 * h);
+  }
+
+ private:
+  std::vector<double> t_, eps_;
+};
+
+}  // namespace
+
+std::vector<std::string> DemBaseOptions::validate() const {
+  std::vector<std::string> e;
+  if (!(corrosion_exponent >= 0.0) || !std::isfinite(corrosion_exponent))
+    e.push_back("dem_base.corrosion_exponent = " + num(corrosion_exponent) + ": must be finite and >= 0");
+  if (!(corrosion_activation_ratio >= 0.0 && corrosion_activation_ratio < 1.0))
+    e.push_back("dem_base.corrosion_activation_ratio = " + num(corrosion_activation_ratio) +
+                ": must be in [0, 1)");
+  if (!(rate_lower > 0.0 && rate_upper > rate_lower && std::isfinite(rate_upper)))
+    e.push_back("dem_base.rate_lower = " + num(rate_lower) + ", rate_upper = " + num(rate_upper) +
+                ": need 0 < lower < upper < inf");
+  if (rate_coarse_points < 3) e.push_back("dem_base.rate_coarse_points must be >= 3");
+  if (rate_refine_levels < 0 || rate_refine_levels > 10)
+    e.push_back("dem_base.rate_refine_levels must be in [0, 10]");
+  if (!(temperature_span > 0.0)) e.push_back("dem_base.temperature_span must be > 0");
+  if (temperature_coarse_points < 3) e.push_back("dem_base.temperature_coarse_points must be >= 3");
+  if (temperature_refine_levels < 0 || temperature_refine_levels > 10)
+    e.push_back("dem_base.temperature_refine_levels must be in [0, 10]");
+  return e;
+}
+
+DemBaseOptions dem_base_options_for(const study::Study& s, DemBaseOptions o) {
+  if (s.contacts.stress_corrosion.enabled) {
+    o.corrosion_exponent = s.contacts.stress_corrosion.exponent;
+    o.corrosion_activation_ratio = s.contacts.stress_corrosion.activation_ratio;
+  }
+  return o;
+}
+
+DemBase::DemBase(study::Study study, DemBaseOptions options)
+    : study_(std::move(study)), options_(std::move(options)) {
+  if (const auto e = options_.validate(); !e.empty()) {
+    std::string msg = "invalid DEM base options:";
+    for (const auto& x : e) msg += "\n  " + x;
+    throw m::InputError(msg);
+  }
+  study_.contacts.stress_corrosion = dem::StressCorrosionParams{};  // the base has none
+  study_.output.snapshots = false;  // only the time series is used
+  temperature0_ = study_.contacts.friction.eyring.temperature;
+  const auto t0 = std::chrono::steady_clock::now();
+  // One specimen for every run: the candidates change the test, not the genesis.
+  sample_ = study::make_sample(study_, {options_.cache_dir, options_.log});
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::vector<std::pair<Effect, std::string>> DemBase::effects() const {
+  std::vector<std::pair<Effect, std::string>> out;
+  for (const auto& i : effect_library()) {
+    std::string why;
+    switch (i.effect) {
+      case Effect::seating:
+        why = "no DEM switch: the specimen's stiffness comes from its calibrated contacts";
+        break;
+      case Effect::norton:
+        why = "no DEM switch: the stress dependence of DEM creep is the RPT law's own";
+        break;
+      case Effect::damage:
+        why = "no DEM switch: bond breakage is part of the DEM; its time-dependent form is the "
+              "stress-corrosion candidate (degradation)";
+        break;
+      case Effect::arrhenius:
+        if (study_.contacts.friction.law == "constant")
+          why = "the friction law is constant: no temperature in the DEM";
+        break;
+      case Effect::degradation:
+      case Effect::drift: break;
+    }
+    out.emplace_back(i.effect, why);
+  }
+  return out;
+}
+
+EffectInfo DemBase::effect_info(Effect e) const {
+  switch (e) {
+    case Effect::degradation:
+      return {e, "degradation",
+              "stress corrosion of flat-joint bonds, dsigma_t/dt = -beta_1 exp(beta_2 sigma/sigma_t) "
+              "(Potyondy 2007 PSC analogue)",
+              "stress_corrosion_rate", "Pa/s", true, 0.0, 1};
+    case Effect::arrhenius:
+      return {e, "arrhenius", "test temperature T of the RPT friction law", "temperature", "K",
+              false, temperature0_, 1};
+    default: return info(e);
+  }
+}
+
+DemBase::Knob DemBase::knob_of(std::optional<Effect> e) {
+  if (e == Effect::degradation) return Knob::corrosion;
+  if (e == Effect::arrhenius) return Knob::temperature;
+  return Knob::none;
+}
+
+double DemBase::corrosion_rate_at(int k) const {
+  const int n = (options_.rate_coarse_points - 1) << options_.rate_refine_levels;
+  const double a = std::log(options_.rate_lower), b = std::log(options_.rate_upper);
+  return std::exp(a + (b - a) * static_cast<double>(k) / static_cast<double>(n));
+}
+
+double DemBase::temperature_at(int k) const {
+  const int n = (options_.temperature_coarse_points - 1) << options_.temperature_refine_levels;
+  return temperature0_ - options_.temperature_span +
+         2.0 * options_.temperature_span * static_cast<double>(k) / static_cast<double>(n);
+}
+
+int DemBase::index_of(Knob k, double v) const {
+  if (k == Knob::corrosion) {
+    const int n = (options_.rate_coarse_points - 1) << options_.rate_refine_levels;
+    const double a = std::log(options_.rate_lower), b = std::log(options_.rate_upper);
+    return static_cast<int>(std::lround((std::log(v) - a) / (b - a) * n));
+  }
+  if (k == Knob::temperature) {
+    const int n = (options_.temperature_coarse_points - 1) << options_.temperature_refine_levels;
+    return static_cast<int>(std::lround((v - temperature0_ + options_.temperature_span) /
+                                        (2.0 * options_.temperature_span) * n));
+  }
+  return 0;
+}
+
+const DemBase::Curve& DemBase::curve(Knob k, int index) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  // The study's own temperature is the base run.
+  if (k == Knob::temperature && temperature_at(index) == temperature0_) k = Knob::none;
+  const auto key = std::make_pair(static_cast<int>(k), k == Knob::none ? 0 : index);
+  if (auto it = cache_.find(key); it != cache_.end()) return *it->second;
+  study::Study s = study_;
+  std::string what = "base";
+  if (k == Knob::corrosion) {
+    dem::StressCorrosionParams p;
+    p.enabled = true;
+    p.rate = corrosion_rate_at(index);
+    p.exponent = options_.corrosion_exponent;
+    p.activation_ratio = options_.corrosion_activation_ratio;
+    s.contacts.stress_corrosion = p;
+    what = "stress corrosion rate " + num(p.rate) + " Pa/s";
+  } else if (k == Knob::temperature) {
+    s.contacts.friction.eyring.temperature = temperature_at(index);
+    what = "T = " + num(temperature_at(index)) + " K";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto c = std::make_unique<Curve>();
+  {
+    study::UcmctRun run(s, sample_);
+    while (!run.done()) (void)run.advance(std::numeric_limits<double>::infinity());
+    c->record = run.finish();
+  }
+  lab_columns(c->record, c->t, c->eps, nullptr);
+  if (c->t.size() < 2) throw m::SolverError("DEM base: the creep run produced fewer than 2 rows");
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++runs_;
+  seconds_ += dt;
+  if (options_.log)
+    options_.log("dem base: run " + std::to_string(runs_) + " (" + what + "): " + num(dt) + " s" +
+                 (c->record.failure.failed ? ", failed: " + c->record.failure.description : ""));
+  return *cache_.emplace(key, std::move(c)).first->second;
+}
+
+std::vector<double> DemBase::curve_at(const Curve& c, std::span<const double> t) const {
+  std::vector<double> out(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) out[i] = interpolate(c.t, c.eps, t[i]);
+  return out;
+}
+
+EffectFit DemBase::fit(std::optional<Effect> effect, std::span<const double> t,
+                       std::span<const double> y, const EffectFit* /*warm*/) const {
+  // Every fit is a deterministic lattice search whose runs are cached, so a warm start would
+  // not save a run: the coarse grid is shared by all fits.
+  if (t.size() != y.size() || t.empty()) throw m::InputError("DEM base fit: bad record");
+  const auto sse_of = [&](const std::vector<double>& p) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < y.size(); ++i) s += (p[i] - y[i]) * (p[i] - y[i]);
+    return s;
+  };
+  EffectFit f;
+  f.effect = effect;
+  f.points = t.size();
+  f.converged = true;
+  const Knob knob = knob_of(effect);
+  if (effect && knob == Knob::none && *effect != Effect::drift)
+    throw m::InputError(std::string("DEM base: effect '") + info(*effect).key +
+                        "' is not applicable to the DEM");
+  if (!effect) {
+    f.model = "dem";
+    f.sse = sse_of(curve_at(curve(Knob::none, 0), t));
+    f.message = "calibrated study, no free parameter";
+    return f;
+  }
+  if (*effect == Effect::drift) {
+    // y - base = d (t - t0) + offset with t0 = 0, the test start on the DEM clock: linear
+    // least squares in closed form.
+    const auto b = curve_at(curve(Knob::none, 0), t);
+    double s0 = 0, s1 = 0, s2 = 0, sr = 0, str = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double r = y[i] - b[i];
+      s0 += 1; s1 += t[i]; s2 += t[i] * t[i]; sr += r; str += t[i] * r;
+    }
+    const double det = s0 * s2 - s1 * s1;
+    const double d = det > 0.0 ? (s0 * str - s1 * sr) / det : 0.0;
+    const double c = (sr - d * s1) / s0;
+    // Standard errors of the linear fit with sigma^2 = SSE/(N-2).
+    f.model = "dem+drift";
+    f.names = {"drift_rate", "strain_offset"};
+    f.units = {"1/s", "-"};
+    f.values = {d, c};
+    f.free_parameters = 2;
+    std::vector<double> p(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) p[i] = b[i] + d * t[i] + c;
+    f.sse = sse_of(p);
+    const double s2hat = t.size() > 2 ? f.sse / static_cast<double>(t.size() - 2) : kNaN;
+    f.std_errors = {det > 0.0 ? std::sqrt(s2hat * s0 / det) : kNaN,
+                    det > 0.0 ? std::sqrt(s2hat * s2 / det) : kNaN};
+    f.message = "linear least squares";
+    return f;
+  }
+  // Lattice search on the knob's parameter.
+  const bool corr = knob == Knob::corrosion;
+  const int levels = corr ? options_.rate_refine_levels : options_.temperature_refine_levels;
+  const int coarse = corr ? options_.rate_coarse_points : options_.temperature_coarse_points;
+  const int n = (coarse - 1) << levels;
+  std::map<int, double> sse;
+  const auto eval = [&](int k) {
+    k = std::clamp(k, 0, n);
+    if (auto it = sse.find(k); it == sse.end()) sse[k] = sse_of(curve_at(curve(knob, k), t));
+    return k;
+  };
+  int best = 0;
+  for (int k = 0; k <= n; k += 1 << levels) {
+    eval(k);
+    if (sse[k] < sse[best]) best = k;
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const auto& [k, v] : sse) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  const bool flat = !(hi - lo > 1e-9 * hi);
+  if (flat) {
+    // The record does not see the knob: report its neutral value and do not refine.
+    best = corr ? 0 : n / 2;
+    eval(best);
+    f.message = "the record does not depend on this parameter over the bracket";
+  } else {
+    for (int step = (1 << levels) / 2; step >= 1; step /= 2) {
+      const int a = eval(best - step), b = eval(best + step);
+      int nb = best;
+      if (sse[a] < sse[nb]) nb = a;
+      if (sse[b] < sse[nb]) nb = b;
+      best = nb;
+    }
+    f.message = "lattice search, step " +
+                (corr ? "x" + num(std::exp((std::log(options_.rate_upper) - std::log(options_.rate_lower)) / n))
+                      : num(2.0 * options_.temperature_span / n) + " K");
+    if (best == 0 || best == n) {
+      f.message += "; at the bracket bound";
+      f.converged = false;
+    }
+  }
+  const double value = corr ? corrosion_rate_at(best) : temperature_at(best);
+  // Standard error from the curvature of SSE at the lattice minimum (Laplace approximation,
+  // sigma^2 = SSE/N): var(x) = 2 sigma^2 / SSE''(x), x = ln(rate) or T.
+  double se = kNaN;
+  if (!flat && best > 0 && best < n) {
+    const int a = eval(best - 1), b = eval(best + 1);
+    const double h = corr ? (std::log(options_.rate_upper) - std::log(options_.rate_lower)) / n
+                          : 2.0 * options_.temperature_span / n;
+    const double curv = (sse[a] - 2.0 * sse[best] + sse[b]) / (h * h);
+    if (curv > 0.0) {
+      const double sx = std::sqrt(2.0 * sse[best] / static_cast<double>(t.size()) / curv);
+      se = corr ? value * sx : sx;
+    }
+  }
+  f.model = corr ? "dem+stress_corrosion(beta_2=" + num(options_.corrosion_exponent) +
+                       ", sigma_a/sigma_t=" + num(options_.corrosion_activation_ratio) + ")"
+                 : "dem+temperature";
+  f.names = {corr ? "stress_corrosion_rate" : "temperature"};
+  f.units = {corr ? "Pa/s" : "K"};
+  f.values = {value};
+  f.std_errors = {se};
+  f.free_parameters = 1;
+  f.sse = sse[best];
+  return f;
+}
+
+std::vector<double> DemBase::predict(const EffectFit& f, std::span<const double> t) const {
+  const Knob knob = knob_of(f.effect);
+  if (knob != Knob::none) return curve_at(curve(knob, index_of(knob, f.values.at(0))), t);
+  std::vector<double> p = curve_at(curve(Knob::none, 0), t);
+  if (f.effect == Effect::drift)
+    for (std::size_t i = 0; i < t.size(); ++i) p[i] += f.values.at(0) * t[i] + f.values.at(1);
+  return p;
+}
+
+const study::RunRecord& DemBase::run_for(const EffectFit& f) const {
+  const Knob knob = knob_of(f.effect);
+  return curve(knob, knob == Knob::none ? 0 : index_of(knob, f.values.at(0))).record;
+}
+
+std::size_t DemBase::dem_runs() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return runs_;
+}
+
+double DemBase::dem_seconds() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return seconds_;
+}
+
+m::VirtualLabResult dem_virtual_lab(const study::RunRecord& run, const m::VirtualLabSettings& lab) {
+  std::vector<double> t, eps, sigma;
+  lab_columns(run, t, eps, &sigma);
+  if (t.size() < 2) throw m::InputError("dem_virtual_lab: the run has fewer than 2 rows");
+  const TabulatedStrain model(t, eps);
+  const m::LoadHistory history{m::PiecewiseLinear(t, sigma), {}};
+  m::VirtualLabResult r = m::run_virtual_lab(model, {}, history, lab);
+  r.record.source = "virtual-lab:dem:" + run.provenance.study_path;
+  return r;
+}
+
+}  // namespace creepdem::discovery

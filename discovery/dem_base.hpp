@@ -1,0 +1,104 @@
+#pragma once
+// The DEM base model of the discrepancy workflow (docs/discovery.md "DEM path"): the UCMCT
+// creep study (study/) on one genesis specimen, read on the record's clock (t_lab, eps1).
+//
+// The study's micro-parameters are the calibration (calibrate/'s job) and stay fixed; a fit
+// frees only the parameter of the candidate effect, which acts on the test, not the specimen:
+//   degradation -> stress corrosion of the flat-joint bonds (dem/stress_corrosion.hpp,
+//                  Potyondy 2007 PSC analogue): rate beta_1 free, exponent and activation
+//                  ratio fixed;
+//   arrhenius   -> the test temperature T of the RPT friction law (constant over the test);
+//   drift       -> measured strain + d (t - t0) + offset on the DEM prediction, a linear
+//                  least-squares fit with no extra DEM run.
+// Each DEM-free parameter is searched on a fixed lattice (log of the rate, T in kelvin): a
+// coarse grid, then halvings of the step around the best point. Every run is cached by its
+// lattice index, so the held-out and bootstrap fits, which revisit the same neighbourhood,
+// cost few new runs.
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "discovery/base_model.hpp"
+#include "models/virtual_lab.hpp"
+#include "study/genesis.hpp"
+#include "study/run_record.hpp"
+#include "study/study_file.hpp"
+
+namespace creepdem::discovery {
+
+struct DemBaseOptions {
+  std::string cache_dir;                 // genesis cache ("" = genesis in memory, once)
+  // Stress-corrosion candidate (Potyondy 2007 Eq. 3 form). The exponent and activation ratio
+  // are held fixed: one record of a few stages cannot separate them from the rate.
+  double corrosion_exponent = 10.0;      // beta_2 [-]
+  double corrosion_activation_ratio = 0.3;  // sigma_a / sigma_t
+  double rate_lower = 1e4, rate_upper = 1e8;  // [Pa per DEM second] bracket of beta_1
+  int rate_coarse_points = 7;            // log-spaced over the bracket
+  int rate_refine_levels = 4;            // lattice step = coarse step / 2^levels
+  // Temperature candidate: T of the RPT law within +- span of the study's temperature.
+  double temperature_span = 30.0;        // [K]
+  int temperature_coarse_points = 5;
+  int temperature_refine_levels = 2;
+  std::function<void(const std::string&)> log;  // one line per DEM run (may be empty)
+
+  [[nodiscard]] std::vector<std::string> validate() const;
+};
+
+// The study's stress-corrosion table, if any, sets the candidate's fixed exponent and
+// activation ratio; the rate bracket stays the options'.
+[[nodiscard]] DemBaseOptions dem_base_options_for(const study::Study& s, DemBaseOptions o = {});
+
+class DemBase final : public BaseModel {
+ public:
+  // The study as the base: stress corrosion is switched off in the base whatever its table
+  // says (the table only fixes the candidate's exponent and activation ratio).
+  DemBase(study::Study study, DemBaseOptions options);
+  [[nodiscard]] std::string name() const override { return "dem"; }
+  [[nodiscard]] std::vector<std::pair<Effect, std::string>> effects() const override;
+  [[nodiscard]] EffectInfo effect_info(Effect e) const override;
+  [[nodiscard]] EffectFit fit(std::optional<Effect> effect, std::span<const double> t,
+                              std::span<const double> y, const EffectFit* warm) const override;
+  [[nodiscard]] std::vector<double> predict(const EffectFit& fit,
+                                            std::span<const double> t) const override;
+
+  // The DEM run behind a fit (cached): the whole record of the creep test.
+  [[nodiscard]] const study::RunRecord& run_for(const EffectFit& fit) const;
+  [[nodiscard]] std::size_t dem_runs() const;        // runs made so far (cache misses)
+  [[nodiscard]] double dem_seconds() const;          // their wall time
+  [[nodiscard]] const study::Study& study() const { return study_; }
+  [[nodiscard]] double corrosion_rate_at(int index) const;   // lattice -> beta_1 [Pa/s]
+  [[nodiscard]] double temperature_at(int index) const;      // lattice -> T [K]
+
+ private:
+  enum class Knob { none, corrosion, temperature };
+  struct Curve {
+    std::vector<double> t, eps;  // t_lab strictly increasing
+    study::RunRecord record;
+  };
+  const Curve& curve(Knob k, int index) const;
+  [[nodiscard]] std::vector<double> curve_at(const Curve& c, std::span<const double> t) const;
+  [[nodiscard]] int index_of(Knob k, double value) const;
+  [[nodiscard]] static Knob knob_of(std::optional<Effect> e);
+
+  study::Study study_;
+  DemBaseOptions options_;
+  study::Sample sample_;
+  double temperature0_ = 0.0;
+  mutable std::mutex mutex_;
+  mutable std::map<std::pair<int, int>, std::unique_ptr<Curve>> cache_;
+  mutable std::size_t runs_ = 0;
+  mutable double seconds_ = 0.0;
+};
+
+// A lab-like record from a DEM creep run: the run's (t_lab, sigma1, eps1), linearly
+// interpolated, sampled and perturbed by models' virtual lab (logger interval, white and
+// AR(1) strain noise, drift, stress noise). record.model holds the noise-free curve.
+[[nodiscard]] models::VirtualLabResult dem_virtual_lab(const study::RunRecord& run,
+                                                       const models::VirtualLabSettings& lab);
+
+}  // namespace creepdem::discovery
