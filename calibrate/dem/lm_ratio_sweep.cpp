@@ -104,6 +104,7 @@ const std::vector<SweepParameter>& sweep_parameters() {
       {"tensile_strength_MPa", "tensile_strength", "Pa", 1e6, false, true},
       {"control_gap_mm", "control_gap", "m", 1e-3, false, false},
       {kRatioKey, "target_lm_to_fj_ratio", "", 1.0, false, true},
+      {"temperature_K", "temperature", "K", 1.0, true, false},
   };
   return k;
 }
@@ -195,6 +196,8 @@ std::vector<std::string> SweepPlan::validate(const study::Study& study) const {
     if (p && p->key == kRatioKey)
       e.push_back("--parameter = " + std::string(kRatioKey) +
                   ": not available with --test ucs (the UCS model takes control_gap_mm instead)");
+    if (p && p->key == "temperature_K")
+      e.push_back("--parameter = temperature_K: not available with --test ucs (the UCS model has no such parameter)");
     if (through_stage) e.push_back("--through-stage: only with --test creep");
   } else {
     const int n = static_cast<int>(study.test.stages.size());
@@ -231,6 +234,7 @@ study::Study DemCreepModel::study_for(const std::map<std::string, double>& param
     else if (k == "tensile_strength") o.tensile_strength = v;
     else if (k == "control_gap") o.control_gap = v;
     else if (k == "target_lm_to_fj_ratio") ratio = v;
+    else if (k == "temperature") o.temperature = v;
     else throw InputError("DemCreepModel: unknown parameter '" + k + "'");
   }
   study::Study s = study::with_overrides(study_, o);
@@ -338,7 +342,7 @@ std::vector<ParameterInfo> DemCreepModel::parameters() const {
   const double inf = std::numeric_limits<double>::infinity();
   return {{"effective_modulus", "Pa", 0.0, inf}, {"cohesion", "Pa", 0.0, inf},
           {"tensile_strength", "Pa", 0.0, inf},  {"control_gap", "m", -inf, inf},
-          {"target_lm_to_fj_ratio", "", 0.0, inf}};
+          {"target_lm_to_fj_ratio", "", 0.0, inf}, {"temperature", "K", 0.0, inf}};
 }
 
 std::vector<ResponseInfo> DemCreepModel::responses() const {

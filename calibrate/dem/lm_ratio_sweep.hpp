@@ -6,7 +6,8 @@
 //
 // The swept parameter is named as in a study file, with its unit suffix
 // (`effective_modulus_GPa`, `cohesion_MPa`, `tensile_strength_MPa`, `control_gap_mm`,
-// `target_lm_to_fj_ratio`); inside everything is SI. A ratio of 0 means g_c = g_i (every pair
+// `target_lm_to_fj_ratio`, `temperature_K` of the RPT law, creep test only); inside
+// everything is SI. A ratio of 0 means g_c = g_i (every pair
 // within the installation gap is a flat joint, studies/README.md), since a solved g_c cannot
 // reach an empty LM set.
 #include <cstdint>

@@ -104,6 +104,11 @@ TEST(SweepInput, EveryViolationNamesKeyValueAndConstraint) {
   ucs.test = SweepTest::ucs;
   ucs.values = {0.1};
   EXPECT_TRUE(has(ucs.validate(quick()), "not available with --test ucs"));
+
+  SweepPlan t;
+  t.parameter = "temperature_K";
+  t.values = {293.0, -10.0};
+  EXPECT_TRUE(has(t.validate(quick()), "--values[1] = -10: temperature_K must be > 0")) << dump(t.validate(quick()));
 }
 
 TEST(SweepInput, ListReaderNamesTheBadItem) {
@@ -141,6 +146,7 @@ TEST(SweepInput, RatioZeroMeansControlGapEqualsInstallationGap) {
   const study::Study s2 = m.study_for({{"cohesion", 12e6}}, 11);
   EXPECT_EQ(s2.contacts.flat_joint.cohesion, 12e6);
   EXPECT_EQ(s2.genesis.target_lm_to_fj, q.genesis.target_lm_to_fj);  // untouched
+  EXPECT_EQ(m.study_for({{"temperature", 333.0}}, 1).contacts.friction.eyring.temperature, 333.0);
   EXPECT_THROW((void)m.study_for({{"porosity", 0.1}}, 1), std::invalid_argument);
   // Every model response but the curve and wall time reaches the summary.
   calibrate::SweepResult r;
