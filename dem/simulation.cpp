@@ -174,6 +174,14 @@ void Simulation::set_stress_corrosion(const StressCorrosionParams& p) {
   settings_.stress_corrosion = p;
 }
 
+void Simulation::set_linear_model(const LinearParams& p) {
+  throw_if_invalid("ball-ball linear contact", p.validate("contact.linear"));
+  lm_ = p;
+  neighbors_valid_ = false;  // the pair stiffnesses are cached at the rebuild
+  forces_valid_ = false;
+  if (!dt_fixed_) dt_ = 0.0;
+}
+
 void Simulation::set_local_damping(double alpha) {
   if (!(alpha >= 0.0 && alpha < 1.0))
     throw InputError("local_damping = " + num(alpha) + ": must be in [0, 1)");

@@ -126,6 +126,11 @@ class Simulation {
   void set_stress_corrosion(const StressCorrosionParams& p);
   // Local damping may differ between phases (e.g. genesis and test); it is state, like above.
   void set_local_damping(double alpha);
+  // Replaces the ball-ball linear model between cycles (genesis packs with one stiffness and
+  // bonds with another, so a calibration that varies E* keeps its packing). Stiffnesses are
+  // recomputed at the next cycle; the normal force is absolute (kn x overlap), the shear force
+  // keeps its value. Part of the checkpoint settings like the constructor argument.
+  void set_linear_model(const LinearParams& p);
 
   // --- stepping ---------------------------------------------------------------------------
   [[nodiscard]] double stable_timestep();  // from masses and current contact stiffnesses

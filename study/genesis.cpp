@@ -57,6 +57,18 @@ void add_linear(KeyText& k, const char* p, const dem::LinearParams& l) {
       .add(p, l.shear_damping_ratio);
 }
 
+// The linear model of the packing steps (genesis.packing_modulus, else contacts.linear).
+dem::LinearParams packing_linear(const Study& s) {
+  dem::LinearParams l = s.contacts.linear;
+  if (s.genesis.packing_modulus) l.effective_modulus = *s.genesis.packing_modulus;
+  return l;
+}
+
+dem::Simulation make_packing_simulation(const Study& s) {
+  return dem::Simulation(s.engine_settings(), packing_linear(s), s.contacts.friction.make_law(),
+                         s.contacts.wall, rpt::ConstantFriction{s.contacts.wall_friction});
+}
+
 std::string packing_text(const Study& s) {
   KeyText k;
   k.add("algorithm", static_cast<double>(kGenesisAlgorithmVersion)).add("version", kVersion);
@@ -66,7 +78,7 @@ std::string packing_text(const Study& s) {
   const auto& sm = s.sample;
   k.add("W", sm.width).add("H", sm.height).add("rmin", sm.radius_min).add("ratio", sm.radius_ratio)
       .add("n", static_cast<double>(genesis_particle_count(sm))).add("rho", sm.density);
-  add_linear(k, "lm", s.contacts.linear);
+  add_linear(k, "lm", packing_linear(s));
   add_linear(k, "wall", s.contacts.wall);
   k.add("wall_mu", s.contacts.wall_friction);
   // The friction law's name is part of the checkpoint (its index); its parameters are not
@@ -83,6 +95,7 @@ std::string packing_text(const Study& s) {
 std::string sample_text(const Study& s) {
   KeyText k;
   k.add("packing", packing_cache_key(s));
+  add_linear(k, "lm", s.contacts.linear);  // bonding switches to it (packing_modulus)
   const auto& f = s.contacts.flat_joint;
   k.add("E", f.effective_modulus).add("kappa", f.stiffness_ratio).add("st", f.tensile_strength)
       .add("c", f.cohesion).add("phi", f.friction_angle).add("lambda", f.radius_multiplier)
@@ -125,7 +138,7 @@ double equilibrium_ratio(const dem::Simulation& sim) {
 
 class Genesis {
  public:
-  Genesis(const Study& s, const GenesisOptions& o) : s_(s), o_(o), sim_(make_simulation(s)) {}
+  Genesis(const Study& s, const GenesisOptions& o) : s_(s), o_(o), sim_(make_packing_simulation(s)) {}
 
   void log(const std::string& m) const {
     if (o_.log) o_.log(m);
@@ -154,7 +167,7 @@ class Genesis {
     fill(W, H);
     log("genesis: " + std::to_string(n) + " balls placed at radius scale " + std::to_string(scale_));
 
-    const double e_star = s_.contacts.linear.effective_modulus;
+    const double e_star = packing_linear(s_).effective_modulus;
     stiffness_ = e_star;  // sigma ~ E* dln(s) for Z ~ 4 in 2D (see reach_stress)
     const double phi_jam = 0.84;  // random 2D jamming solid fraction, for the step size only
     const double dmax = std::log(std::sqrt(phi_jam / s_.genesis.fill_fraction)) /
@@ -180,6 +193,7 @@ class Genesis {
     } else {
       gc = dem::solve_control_gap(gaps, g.installation_gap, *g.target_lm_to_fj);
     }
+    sim_.set_linear_model(s_.contacts.linear);  // packing_modulus applies to steps 1-3 only
     dem::Rng rb(s_.seed, "genesis.bonds");
     sim_.set_friction(s_.contacts.friction.make_law());
     const dem::HybridCounts c = sim_.install_flat_joints(s_.contacts.flat_joint, gc, g.installation_gap, rb);

@@ -8,6 +8,7 @@
 #include "dem/hybrid_assignment.hpp"
 #include "helpers.hpp"
 #include "study/genesis.hpp"
+#include "study/ucmct.hpp"
 
 using namespace creepdem::study;
 using namespace creepdem::study::testing;
@@ -72,4 +73,30 @@ TEST(StudyGenesis, Fnv1aKnownValues) {
   // FNV-1a 64 reference values (Fowler, Noll, Vo; offset basis 14695981039346656037).
   EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
   EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+}
+
+// A calibration that varies E* keeps the packing (genesis.packing_modulus): the same packing
+// key, the same hybrid assignment (same gaps), a different specimen that restores under the
+// new contact settings and whose ball-ball stiffness is the new one.
+TEST(StudyGenesis, EffectiveModulusOverrideKeepsThePacking) {
+  const Study s = tiny_study();
+  ParameterOverrides o;
+  o.effective_modulus = 1.5 * s.contacts.linear.effective_modulus;
+  const Study t = with_overrides(s, o);
+  ASSERT_TRUE(t.genesis.packing_modulus.has_value());
+  EXPECT_EQ(*t.genesis.packing_modulus, s.contacts.linear.effective_modulus);
+  EXPECT_EQ(packing_cache_key(t), packing_cache_key(s));
+  EXPECT_NE(sample_cache_key(t), sample_cache_key(s));
+  const std::string dir = temp_dir("genesis-pkmod");
+  const Sample a = make_sample(s, {dir, {}});
+  const Sample b = make_sample(t, {dir, {}});
+  EXPECT_TRUE(b.report.packing_from_cache);
+  EXPECT_EQ(a.report.summary.flat_joints, b.report.summary.flat_joints);
+  EXPECT_EQ(a.report.summary.linear_contacts, b.report.summary.linear_contacts);
+  EXPECT_EQ(a.report.summary.control_gap, b.report.summary.control_gap);
+  creepdem::dem::Simulation sim = make_simulation(t);
+  sim.restore(b.checkpoint);  // throws if the checkpoint carried the packing stiffness
+  creepdem::dem::Simulation old = make_simulation(s);
+  EXPECT_THROW(old.restore(b.checkpoint), std::exception);
+  std::filesystem::remove_all(dir);
 }

@@ -50,7 +50,8 @@ TEST(StudyFile, UnitsAreConvertedToSi) {
   EXPECT_DOUBLE_EQ(s.contacts.flat_joint.cohesion, 49.48e6);
   EXPECT_NEAR(s.contacts.flat_joint.friction_angle, 30.0 * 3.14159265358979323846 / 180.0, 1e-15);
   EXPECT_DOUBLE_EQ(s.test.stages.at(0).lab_duration, 100.0 * 3600.0);
-  EXPECT_DOUBLE_EQ(s.genesis.installation_gap, 0.05e-3);
+  EXPECT_DOUBLE_EQ(s.genesis.isotropic_stress, 0.363e6);
+  EXPECT_DOUBLE_EQ(s.contacts.friction.eyring.jump_distance, 0.3e-9);
 }
 
 TEST(StudyFile, ScheduleFileSuppliesTheStages) {
@@ -97,7 +98,7 @@ TEST(StudyFile, MissingPhysicsKeyHasNoDefault) {
 
 TEST(StudyFile, ExactlyOneOfControlGapAndRatio) {
   std::string t = read_text("studies/quick.toml");
-  replace(t, "target_lm_to_fj_ratio = 0.1751", "target_lm_to_fj_ratio = 0.1751\ncontrol_gap_mm = 0.001");
+  replace(t, "target_lm_to_fj_ratio = 0.1751", "target_lm_to_fj_ratio = 0.1751\ncontrol_gap_mm = -0.001");
   const auto errs = errors_of(t);
   ASSERT_EQ(errs.size(), 1u);
   EXPECT_NE(errs[0].find("exactly one of control_gap_mm and target_lm_to_fj_ratio"), std::string::npos);
@@ -107,4 +108,16 @@ TEST(StudyFile, SyntaxErrorHasPosition) {
   const auto errs = errors_of("schema_version = 1\nname = \"x\nseed = 3\n");
   ASSERT_EQ(errs.size(), 1u);
   EXPECT_EQ(errs[0].rfind("bad.toml:2:", 0), 0u) << errs[0];
+}
+
+TEST(StudyFile, PackingModulusIsOptionalAndPositive) {
+  std::string t = read_text("studies/quick.toml");
+  EXPECT_FALSE(parse_study(t, "quick.toml", "studies").genesis.packing_modulus.has_value());
+  std::string u = t;
+  replace(u, "installation_gap_mm = 0.0", "packing_modulus_GPa = 20\ninstallation_gap_mm = 0.0");
+  EXPECT_DOUBLE_EQ(*parse_study(u, "quick.toml", "studies").genesis.packing_modulus, 20e9);
+  replace(t, "installation_gap_mm = 0.0", "packing_modulus_GPa = -1\ninstallation_gap_mm = 0.0");
+  const auto errs = errors_of(t);
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_NE(errs[0].find("packing_modulus_GPa"), std::string::npos) << errs[0];
 }
