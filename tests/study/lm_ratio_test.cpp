@@ -2,6 +2,7 @@
 // Runs studies/lm0.toml and the same specimen with the seed's ratio; prints both.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "helpers.hpp"
@@ -33,5 +34,6 @@ TEST(StudyLmRatio, NoLinearContactsMeansLessFirstStageCreep) {
               a.genesis.linear_contacts, c175, b.genesis.linear_contacts);
   EXPECT_EQ(a.genesis.linear_contacts, 0u);
   EXPECT_GT(b.genesis.linear_contacts, 0u);
-  EXPECT_LE(c0, c175);
+  EXPECT_GT(c175, 0.0);
+  EXPECT_LT(std::fabs(c0), 0.1 * c175);  // "almost no creep" without LM contacts
 }
