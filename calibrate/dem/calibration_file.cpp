@@ -68,7 +68,8 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
     else dst = static_cast<std::size_t>(*v);
   };
   const std::set<std::string> top_keys{"strategy", "nlopt_algorithm", "max_evaluations", "noise_seeds", "workers",
-                                       "specimen_seed", "run_ucmct", "targets", "parameters", "ties"};
+                                       "specimen_seed", "run_ucmct", "targets", "parameters", "ties",
+                                       "noise_tolerance_factor"};
   for (const auto& [k, v] : *cal)
     if (!top_keys.count(std::string(k.str())))
       err.push_back(at(src, v) + ": unknown key 'calibration." + std::string(k.str()) + "'");
@@ -92,6 +93,12 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
     std::size_t seed = o.specimen_seed;
     integer(*cal, "calibration.", "specimen_seed", seed, 0);
     o.specimen_seed = seed;
+  }
+  if (const toml::node* n = cal->get("noise_tolerance_factor")) {
+    const auto v = n->value<double>();
+    if (!v || !(*v >= 0.0) || !std::isfinite(*v))
+      err.push_back(at(src, *n) + ": key 'calibration.noise_tolerance_factor' must be a number >= 0");
+    else o.noise_tolerance_factor = *v;
   }
   if (const toml::node* n = cal->get("run_ucmct")) {
     const auto v = n->value<bool>();

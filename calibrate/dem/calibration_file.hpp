@@ -9,6 +9,7 @@
 //   workers = 2                    # evaluations in parallel on this machine
 //   specimen_seed = 1
 //   run_ucmct = true               # afterwards, the full creep test with the result
+//   noise_tolerance_factor = 0.5   # tolerance >= factor x seed-to-seed noise (0: the targets' own)
 //   [calibration.targets]          # lab values (seed Table 5)
 //   youngs_modulus_GPa = 37.23
 //   peak_stress_MPa = 36.30

@@ -32,6 +32,7 @@ TEST(CalibrationFile, ReadsAndConvertsToSi) {
 [calibration]
 strategy = "joint"
 max_evaluations = 40
+noise_tolerance_factor = 0
 [calibration.targets]
 youngs_modulus_GPa = 37.23
 peak_stress_MPa = 36.3
@@ -46,6 +47,7 @@ upper = 0.01
 )", "t.toml");
   EXPECT_EQ(f.options.strategy, "joint");
   EXPECT_EQ(f.options.max_evaluations, 40u);
+  EXPECT_EQ(f.options.noise_tolerance_factor, 0.0);
   ASSERT_EQ(f.problem.targets.size(), 2u);
   ASSERT_EQ(f.problem.parameters.size(), 2u);
   auto target = [&](const std::string& n) { for (const auto& t : f.problem.targets) if (t.name == n) return t; return TargetSpec{}; };
@@ -98,4 +100,19 @@ TEST(CalibrationFile, SampleStudiesAreValid) {
     EXPECT_EQ(f.problem.targets.size(), 2u) << p;
     EXPECT_EQ(f.problem.ties.size(), 1u) << p;
   }
+}
+
+TEST(CalibrationFile, NoiseToleranceFactorMustBeNonNegative) {
+  const std::string e = errors_of(R"(
+[calibration]
+noise_tolerance_factor = -1
+[calibration.targets]
+peak_stress_MPa = 36.3
+[calibration.parameters.cohesion_MPa]
+initial = 49
+lower = 5
+upper = 150
+)");
+  EXPECT_NE(e.find("t.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("noise_tolerance_factor"), std::string::npos) << e;
 }
