@@ -12,6 +12,7 @@ add_library(creepdem_calibrate STATIC
   nlopt_adapter.cpp
   ceres_adapter.cpp
   staged.cpp
+  newton.cpp
   identifiability.cpp
   calibration.cpp
   sweep.cpp

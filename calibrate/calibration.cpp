@@ -1,4 +1,5 @@
 #include "calibrate/calibration.hpp"
+#include "calibrate/newton.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,8 +17,8 @@ namespace creepdem::calibrate {
 std::vector<std::string> CalibrationOptions::validate(const CalibrationProblem& problem,
                                                       const ParameterSpace& space) const {
   std::vector<std::string> e;
-  if (strategy != "staged" && strategy != "joint" && strategy != "nlopt")
-    e.push_back("calibration.strategy = '" + strategy + "' is unknown (known: staged, joint, nlopt)");
+  if (strategy != "staged" && strategy != "newton" && strategy != "joint" && strategy != "nlopt")
+    e.push_back("calibration.strategy = '" + strategy + "' is unknown (known: staged, newton, joint, nlopt)");
   if (max_evaluations == 0) e.push_back("calibration.max_evaluations = 0 violates > 0");
   if (noise_seeds >= max_evaluations)
     e.push_back("calibration.noise_seeds = " + std::to_string(noise_seeds) +
@@ -29,7 +30,7 @@ std::vector<std::string> CalibrationOptions::validate(const CalibrationProblem& 
   if (!(identifiability_step > 0.0 && identifiability_step <= 0.25))
     e.push_back("calibration.identifiability_step = " + format_number(identifiability_step) +
                 " violates 0 < step <= 0.25");
-  if (strategy == "staged") {
+  if (strategy == "staged" || strategy == "newton") {  // newton solves the staged pairs jointly
     for (auto& x : staged.validate(problem, space)) e.push_back(x);
     const auto stages = staged.stages.empty() ? default_stages(problem, space) : staged.stages;
     std::set<std::string> covered;
@@ -177,6 +178,17 @@ CalibrationResult run_calibration(const CalibrationProblem& problem, Model& mode
     res.termination = so.converged ? "all targets within tolerance after " + std::to_string(so.sweeps) + " sweep(s)"
                                    : "stopped after " + std::to_string(so.sweeps) + " sweep(s) without meeting every target";
     for (const auto& n : so.notes) res.notes.push_back(n);
+  } else if (options.strategy == "newton") {
+    const NewtonOutcome no = run_newton(ev, u, seed, options.staged, tol);
+    res.termination = no.converged ? "all targets within tolerance after " + std::to_string(no.iterations) + " quasi-Newton step(s)"
+                                   : "stopped after " + std::to_string(no.iterations) + " quasi-Newton step(s) without meeting every target";
+    for (const auto& n : no.notes) res.notes.push_back(n);
+    if (no.stalled && ev.remaining() > 0) {
+      const StagedOutcome so = run_staged(ev, u, seed, options.staged, tol);
+      res.termination += "; staged fallback: " + std::string(so.converged ? "all targets within tolerance" : "targets not met") +
+                         " after " + std::to_string(so.sweeps) + " sweep(s)";
+      for (const auto& n : so.notes) res.notes.push_back(n);
+    }
   } else if (options.strategy == "joint") {
     std::vector<double> sqrt_w(m);
     for (std::size_t i = 0; i < m; ++i) sqrt_w[i] = std::sqrt(problem.targets[i].weight);

@@ -19,7 +19,7 @@
 namespace creepdem::calibrate {
 
 struct CalibrationOptions {
-  std::string strategy = "staged";  // "staged" | "joint" (Ceres least squares) | "nlopt"
+  std::string strategy = "staged";  // "staged" | "newton" (staged pairs, quasi-Newton) | "joint" (Ceres) | "nlopt"
   std::uint64_t specimen_seed = 1;
   std::size_t max_evaluations = 60;  // includes the noise estimate; identifiability comes on top
   std::size_t noise_seeds = 4;       // specimens for the noise estimate (incl. the calibration one); < 2 = none

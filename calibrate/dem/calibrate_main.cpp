@@ -193,8 +193,8 @@ int main(int argc, char** argv) {
   app.add_option("--workers", workers, "parallel DEM evaluations on this machine (default: the study's)");
   app.add_option("--threads", threads, "OpenMP threads per evaluation (default: cores / workers)");
   app.add_option("--max-evaluations", max_evals, "evaluation budget (default: the study's)");
-  app.add_option("--strategy", strategy, "staged | joint | nlopt (default: the study's)")
-      ->check(CLI::IsMember({"staged", "joint", "nlopt"}));
+  app.add_option("--strategy", strategy, "staged | newton | joint | nlopt (default: the study's)")
+      ->check(CLI::IsMember({"staged", "newton", "joint", "nlopt"}));
   app.add_flag("--no-ucmct", no_ucmct, "skip the creep test after calibration");
   app.add_flag("--validate", validate_only, "check the study and its [calibration] table, run nothing");
   try {

@@ -77,8 +77,8 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
   auto& o = out.options;
   if (const toml::node* n = cal->get("strategy")) {
     const auto v = n->value<std::string>();
-    if (!v || (*v != "staged" && *v != "joint" && *v != "nlopt"))
-      err.push_back(at(src, *n) + ": key 'calibration.strategy' must be one of staged, joint, nlopt");
+    if (!v || (*v != "staged" && *v != "newton" && *v != "joint" && *v != "nlopt"))
+      err.push_back(at(src, *n) + ": key 'calibration.strategy' must be one of staged, newton, joint, nlopt");
     else o.strategy = *v;
   }
   if (const toml::node* n = cal->get("nlopt_algorithm")) {

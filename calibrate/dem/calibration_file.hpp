@@ -2,7 +2,7 @@
 // The [calibration] table of a study file (read here; the study reader ignores it):
 //
 //   [calibration]
-//   strategy = "staged"            # staged | joint (Ceres) | nlopt
+//   strategy = "staged"            # staged | newton (staged pairs solved jointly) | joint (Ceres) | nlopt
 //   nlopt_algorithm = "bobyqa"     # with strategy = "nlopt"
 //   max_evaluations = 60
 //   noise_seeds = 3                # specimens for the seed-to-seed noise estimate

@@ -1,4 +1,4 @@
-// Acceptance on the noisy synthetic model: staged and joint strategies bring E and sigma_peak
+// Acceptance on the noisy synthetic model: staged, newton and joint strategies bring E and sigma_peak
 // within 1 % and the LM ratio within 0.5 points in at most 60 evaluations, on two problems
 // with different targets and the same settings. Responses are checked directly, not through
 // the result's own flags.
@@ -54,7 +54,7 @@ TEST_P(Strategies, ExtraTargetFreesBothStrengths) {
   EXPECT_TRUE(r.identifiability.identifiable);
 }
 
-INSTANTIATE_TEST_SUITE_P(CalibrateStrategy, Strategies, ::testing::Values("staged", "joint"));
+INSTANTIATE_TEST_SUITE_P(CalibrateStrategy, Strategies, ::testing::Values("staged", "newton", "joint"));
 
 TEST(CalibrateStrategy, NoiseEstimateMatchesTheModelsNoise) {
   SyntheticRockModel model;  // 1 % relative noise by construction
