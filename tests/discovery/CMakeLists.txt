@@ -32,7 +32,15 @@ if(TARGET creepdem::study)
     LIBS creepdem::discovery
     LABELS unit)
   target_compile_definitions(discovery_dem_schema_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # ~40 DEM runs of the quick study (10-15 s each): minutes, so not in CI.
+  creepdem_add_test(NAME discovery_dem_cli_test
+    SOURCES dem_cli_test.cpp
+    LIBS creepdem::discovery
+    LABELS unit)
+  target_compile_definitions(discovery_dem_cli_test PRIVATE
+    CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DISCOVERY_DISCOVER_EXE="$<TARGET_FILE:discovery_discover>")
+  add_dependencies(discovery_dem_cli_test discovery_discover)
+  # ~30 DEM runs of the 4-stage quick study (8-15 s each): ~6 min, so not in CI.
   creepdem_add_test(NAME discovery_dem_hidden_effect_test
     SOURCES dem_hidden_effect_test.cpp
     LIBS creepdem::discovery

@@ -1,5 +1,5 @@
 // Hidden-effect test of the DEM path (docs/discovery.md "DEM path"): a 'measured' record from
-// the quick study (375 balls, phi_B = 1, three creep holds) with flat-joint stress corrosion
+// the quick study (375 balls, phi_B = 1) with four creep holds with flat-joint stress corrosion
 // switched on through the study file's [contacts.stress_corrosion] table, sampled and perturbed
 // by models' virtual lab. The workflow runs with the DEM base without stress corrosion and is
 // not told what is hidden: it must localise the gap in the last creep stage, name the
@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "discovery/dem_base.hpp"
@@ -48,6 +49,17 @@ double rms_distance(const std::vector<double>& a, const std::vector<double>& b) 
   return std::sqrt(s / static_cast<double>(a.size()));
 }
 
+// quick.toml with a fourth creep stage at 11.55 MPa. The hidden corrosion shows from the
+// 9.9-MPa hold on (the lower holds stay below its activation), and the held-out check needs
+// the effect in both folds (odd and even holds): holds 3 and 4 carry it.
+st::Study four_stage_quick() {
+  std::string text = st::load_study(source("studies/quick.toml")).text;
+  const auto pos = text.find("\n[test.time_scale]");
+  if (pos == std::string::npos) throw std::runtime_error("quick.toml has no [test.time_scale]");
+  text.insert(pos, "\n[[test.stage]]\nstress_MPa = 11.55\nduration_h = 100.0\n");
+  return st::parse_study(text, "quick4.toml", source("studies"));
+}
+
 d::DiscoveryOptions options() {
   d::DiscoveryOptions o;
   o.base = "dem";
@@ -66,7 +78,7 @@ class DemDiscovery : public ::testing::Test {
     bo.rate_lower = 1e5;
     bo.rate_upper = 1e9;
     bo.log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
-    base_ = std::make_unique<d::DemBase>(st::load_study(source("studies/quick.toml")), bo);
+    base_ = std::make_unique<d::DemBase>(four_stage_quick(), bo);
   }
   static void TearDownTestSuite() { base_.reset(); }
   static std::unique_ptr<d::DemBase> base_;
@@ -115,6 +127,19 @@ TEST_F(DemDiscovery, HiddenStressCorrosionIsNamedAndRecovered) {
       worst = g.stage;
     }
   }
+  for (const auto& c : r.candidates) {
+    std::printf("  %s: Delta BIC %.1f, held-out %.3g -> %.3g, %s", d::info(c.effect).key,
+                c.delta_bic, c.heldout_base, c.heldout_candidate, c.verdict().c_str());
+    if (c.bootstrap)
+      std::printf("; bootstrap %zu/%zu stable, parameter 16-84 %% %.4g-%.4g",
+                  c.bootstrap->stable, c.bootstrap->resamples, c.bootstrap->parameter_lo,
+                  c.bootstrap->parameter_hi);
+    std::printf("\n");
+  }
+  for (const auto& g : r.gap)
+    std::printf("  stage %zu (%s, %.1f-%.1f h): RMSE %.3g -> %.3g\n", g.stage,
+                g.kind == m::StageKind::creep_hold ? "creep" : "other", g.t_begin / 3600.0,
+                g.t_end / 3600.0, g.rmse_before, g.rmse_after);
   const double gap_before = rms_distance(r.prediction_before, truth);
   const double gap_after = rms_distance(r.prediction_after, truth);
   double fitted = NAN, dbic_sc = NAN, dbic_t = NAN, dbic_drift = NAN;
@@ -157,6 +182,9 @@ TEST_F(DemDiscovery, NegativeControlNamesNothing) {
   double max_bic = -1e300;
   for (const auto& c : r.candidates)
     if (c.not_applicable.empty()) max_bic = std::max(max_bic, c.delta_bic);
+  for (const auto& c : r.candidates)
+    std::printf("  %s: Delta BIC %.1f, %s\n", d::info(c.effect).key, c.delta_bic,
+                c.verdict().c_str());
   std::printf("DEM negative control: named %s; largest Delta BIC %.1f; %zu DEM runs so far\n",
               r.named ? d::info(*r.named).key : "none", max_bic, base_->dem_runs());
   EXPECT_FALSE(r.named.has_value());
