@@ -88,13 +88,6 @@ NoiseEstimate estimate_noise(Evaluator& ev, const std::vector<double>& u, std::u
   return ne;
 }
 
-bool entry_within(const std::vector<double>& tol, const TraceEntry& e) {
-  if (!e.usable) return false;
-  for (std::size_t i = 0; i < tol.size(); ++i)
-    if (std::abs(e.residuals[i]) > tol[i]) return false;
-  return true;
-}
-
 long pick_best(const Evaluator& ev, std::uint64_t seed, const std::vector<double>& tol, std::size_t end) {
   long best = -1;
   bool best_within = false;

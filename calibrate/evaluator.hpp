@@ -40,6 +40,14 @@ struct ProgressReport {
 };
 using ProgressCallback = std::function<void(const ProgressReport&)>;
 
+// Every target of a usable entry within its tolerance (normalised units, target order).
+[[nodiscard]] inline bool entry_within(const std::vector<double>& tolerance, const TraceEntry& e) {
+  if (!e.usable) return false;
+  for (std::size_t i = 0; i < tolerance.size(); ++i)
+    if (!(e.residuals[i] <= tolerance[i] && e.residuals[i] >= -tolerance[i])) return false;
+  return true;
+}
+
 class Evaluator {
  public:
   Evaluator(const CalibrationProblem& problem, const ParameterSpace& space, Model& model,

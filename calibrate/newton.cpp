@@ -49,12 +49,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     tj[k] = problem.target_index(stages[k].target);
   }
   NewtonOutcome out;
-  auto all_within = [&](const TraceEntry& e) {
-    if (!e.usable) return false;
-    for (std::size_t i = 0; i < tol.size(); ++i)
-      if (std::abs(e.residuals[i]) > tol[i]) return false;
-    return true;
-  };
+  auto all_within = [&](const TraceEntry& e) { return entry_within(tol, e); };
   // Merit: worst target in units of its tolerance (the stopping rule's own measure).
   auto merit = [&](const TraceEntry& e) {
     if (!e.usable) return std::numeric_limits<double>::infinity();

@@ -112,12 +112,7 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
   StagedOutcome out;
   std::map<std::string, double> slope;  // d g / d u per stage parameter, kept across sweeps
 
-  auto all_within = [&](const TraceEntry& e) {
-    if (!e.usable) return false;
-    for (std::size_t i = 0; i < tol.size(); ++i)
-      if (std::abs(e.residuals[i]) > tol[i]) return false;
-    return true;
-  };
+  auto all_within = [&](const TraceEntry& e) { return entry_within(tol, e); };
 
   TraceEntry cur = ev.evaluate_one(u, seed, "staged:start");
   for (std::size_t sweep = 0; sweep < o.max_sweeps; ++sweep) {

@@ -2,12 +2,14 @@
 // Shared by the study tests: studies/quick.toml shrunk to a tiny specimen.
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "study/run_record.hpp"
 #include "study/study_file.hpp"
 
 namespace creepdem::study::testing {
@@ -43,6 +45,13 @@ inline std::string temp_dir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p.string();
+}
+
+// Creep strain of the first creep stage of a run (NaN if it has none).
+inline double first_creep(const RunRecord& r) {
+  for (const auto& st : r.stages)
+    if (st.kind == StageKind::creep) return st.eps1_end - st.eps1_start;
+  return NAN;
 }
 
 }  // namespace creepdem::study::testing

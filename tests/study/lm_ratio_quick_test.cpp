@@ -15,14 +15,6 @@
 using namespace creepdem::study;
 using namespace creepdem::study::testing;
 
-namespace {
-double first_creep(const RunRecord& r) {
-  for (const auto& st : r.stages)
-    if (st.kind == StageKind::creep) return st.eps1_end - st.eps1_start;
-  return NAN;
-}
-}  // namespace
-
 TEST(StudyLmRatioQuick, NoLinearContactsMeansNoFirstStageCreep) {
   Study lm175 = load_study("studies/quick.toml");
   ASSERT_EQ(lm175.contacts.flat_joint.bonded_fraction, 1.0);  // creep only through LM contacts

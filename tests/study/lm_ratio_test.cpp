@@ -11,14 +11,6 @@
 using namespace creepdem::study;
 using namespace creepdem::study::testing;
 
-namespace {
-double first_creep(const RunRecord& r) {
-  for (const auto& st : r.stages)
-    if (st.kind == StageKind::creep) return st.eps1_end - st.eps1_start;
-  return NAN;
-}
-}  // namespace
-
 TEST(StudyLmRatio, NoLinearContactsMeansLessFirstStageCreep) {
   Study lm0 = load_study("studies/lm0.toml");
   lm0.test.stages.resize(1);
