@@ -250,7 +250,8 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
     md << "**Named effect: " << inf.key << "** — " << inf.title << ". " << inf.parameter
        << " = " << num(r.final_fit.value(inf.parameter), 5) << " ± "
        << num(r.final_fit.std_error(inf.parameter), 3) << " " << inf.unit
-       << " (Ceres covariance). Record RMSE " << num(r.rmse_before * pct, 4) << " % → "
+       << (r.base == "dem" ? " (SSE curvature at the lattice minimum)" : " (Ceres covariance)")
+       << ". Record RMSE " << num(r.rmse_before * pct, 4) << " % → "
        << num(r.rmse_after * pct, 4) << " % (factor " << num(r.rmse_before / r.rmse_after, 3)
        << ").\n\n";
     for (Effect e : r.competing) {
