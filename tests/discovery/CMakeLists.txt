@@ -32,6 +32,11 @@ if(TARGET creepdem::study)
     LIBS creepdem::discovery
     LABELS unit)
   target_compile_definitions(discovery_dem_schema_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Four DEM runs of the tiny study (~90 balls): seconds.
+  creepdem_add_test(NAME discovery_dem_base_test
+    SOURCES dem_base_test.cpp
+    LIBS creepdem::discovery
+    LABELS studies)
   creepdem_add_test(NAME discovery_dem_cli_test
     SOURCES dem_cli_test.cpp
     LIBS creepdem::discovery
