@@ -117,7 +117,10 @@ struct ParameterOverrides {
   std::optional<double> cohesion;           // [Pa]
   std::optional<double> tensile_strength;   // [Pa]
   std::optional<double> control_gap;        // [m] (replaces a target ratio)
-  // Test physics a discrepancy fit varies (discovery/dem_base.hpp); genesis does not use them.
+  // Test physics a discrepancy fit varies (discovery/dem_base.hpp). Stress corrosion acts on
+  // the test only. The temperature is part of the specimen's cache key (the release runs with
+  // the friction law), so run_study re-makes the specimen at a new T; DemBase instead runs
+  // every temperature on one specimen (UcmctRun on its Sample).
   std::optional<dem::StressCorrosionParams> stress_corrosion;  // replaces the study's table
   std::optional<double> temperature;        // [K] of the RPT friction law
 };
