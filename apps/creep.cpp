@@ -21,6 +21,7 @@
 #include "io/h5_archive.hpp"
 #include "study/genesis.hpp"
 #include "study/record_io.hpp"
+#include "study/run_driver.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
 
@@ -37,21 +38,13 @@ std::string hms(double s) {
   return fmt::format("{}h{:02}m{:02}s", t / 3600, (t / 60) % 60, t % 60);
 }
 
-void print_progress(const study::Progress& p, double elapsed, std::int64_t steps0) {
-  const double eta = p.fraction > 0.0 ? elapsed * (1.0 - p.fraction) / p.fraction : -1.0;
-  const double rate = elapsed > 0.0 ? static_cast<double>(p.steps - steps0) / elapsed : 0.0;
+void print_progress(const study::Progress& p, double elapsed, std::int64_t cycles, double eta) {
+  const double rate = elapsed > 0.0 ? static_cast<double>(cycles) / elapsed : 0.0;
   fmt::print(stderr,
              "[stage {} {}] t_DEM {:.4e} s  sigma1 {:7.3f} MPa  eps1 {:.4e}  cracks T {} S {}  "
              "{:.0f} steps/s  {:.0f} %  ETA {}\n",
              p.stage, p.phase, p.t_dem, p.sigma1 / 1e6, p.eps1, p.tension_cracks, p.shear_cracks,
              rate, 100.0 * p.fraction, hms(eta));
-}
-
-void write_checkpoint(const std::string& file, const study::UcmctRun& run) {
-  const dem::Archive sim = run.sim_archive();
-  const dem::Archive runner = run.runner_archive();
-  const dem::Archive record = study::pack_record(run.record());
-  io::write_archives(file, {{"/sim", &sim}, {"/runner", &runner}, {"/record", &record}});
 }
 
 int cmd_validate(const std::string& path) {
@@ -78,9 +71,7 @@ int cmd_run(const std::string& path, const std::string& out, bool resume, std::s
   const auto t0 = Clock::now();
   std::unique_ptr<study::UcmctRun> run;
   if (resume) {
-    run = std::make_unique<study::UcmctRun>(s, io::read_archive(ckpt.string(), "/sim"),
-                                            io::read_archive(ckpt.string(), "/runner"),
-                                            study::unpack_record(io::read_archive(ckpt.string(), "/record")));
+    run = study::read_run_checkpoint(s, ckpt.string());
     fmt::print(stderr, "creep: resumed from {} at t_DEM = {:.6e} s\n", ckpt.string(), run->progress().t_dem);
   } else {
     const study::Sample sample = study::make_sample(s, {cache, log});
@@ -92,25 +83,13 @@ int cmd_run(const std::string& path, const std::string& out, bool resume, std::s
                sample.report.summary.linear_contacts, sample.report.summary.lm_to_fj_ratio,
                sample.report.summary.control_gap * 1e3);
   }
-  const auto t_run = Clock::now();
-  const std::int64_t steps0 = run->progress().steps;
-  auto last_ckpt = Clock::now(), last_print = Clock::now();
-  const double print_every = 5.0;
-  while (!run->done()) {
-    const double since = std::chrono::duration<double>(Clock::now() - last_ckpt).count();
-    const auto r = run->advance(std::max(0.1, std::min(print_every, interval - since)));
-    const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_print).count() >= print_every || r != study::AdvanceResult::budget) {
-      print_progress(run->progress(), std::chrono::duration<double>(now - t_run).count(), steps0);
-      last_print = now;
-    }
-    if (r == study::AdvanceResult::stage_end ||
-        std::chrono::duration<double>(now - last_ckpt).count() >= interval) {
-      write_checkpoint(ckpt.string(), *run);
-      last_ckpt = Clock::now();
-    }
-  }
-  write_checkpoint(ckpt.string(), *run);
+  study::DriveOptions d;
+  d.checkpoint_file = ckpt.string();
+  d.checkpoint_interval = interval;
+  d.progress = [](const study::Progress& p, double elapsed, std::int64_t cycles, double eta) {
+    print_progress(p, elapsed, cycles, eta);
+  };
+  study::drive_run(*run, d);
   const study::RunRecord rec = run->finish();
   const fs::path results = work / "results";
   fs::remove_all(results);

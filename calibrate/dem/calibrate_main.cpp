@@ -27,8 +27,10 @@
 #include "calibrate/dem/calibration_file.hpp"
 #include "calibrate/dem/dem_model.hpp"
 #include "creepdem/version.hpp"
+#include "study/genesis.hpp"
 #include "study/record_io.hpp"
 #include "study/study_file.hpp"
+#include "study/run_driver.hpp"
 #include "study/ucmct.hpp"
 #ifdef CREEPDEM_HAVE_MPI
 #include "calibrate/mpi_farm.hpp"
@@ -271,26 +273,41 @@ int main(int argc, char** argv) {
       }
       study::Study calibrated = study::with_overrides(st, o);
       calibrated.seed = opt.specimen_seed;
-      omp_set_num_threads(cores);
+      // One thread unless asked: two OpenMP threads were slower than one on the 4k specimen on
+      // this 2-core machine (docs/performance.md).
+      omp_set_num_threads(threads > 0 ? threads : 1);
       const study::Sample sample = study::make_sample(
           calibrated, {(fs::path(cache) / "specimens").string(),
                        [](const std::string& m) { std::fprintf(stderr, "creep test: %s\n", m.c_str()); }});
-      std::fprintf(stderr, "calibrate: running the creep test with the calibrated parameters\n");
-      // A kill here loses only this run: every calibration evaluation is in the cache, so the
-      // same command resumes at the creep test without a DEM evaluation.
-      study::UcmctRun run(calibrated, sample);
-      const auto t_run = std::chrono::steady_clock::now();
-      while (!run.done()) {
-        (void)run.advance(10.0);
-        const study::Progress p = run.progress();
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
-        const double eta = p.fraction > 0.0 ? el * (1.0 - p.fraction) / p.fraction : -1.0;
-        std::fprintf(stderr, "creep test: [stage %d %s] t_DEM %.4e s  sigma1 %.3f MPa  eps1 %.4e  cracks T %lld S %lld  %.0f %%  ETA %s\n",
-                     p.stage, p.phase.c_str(), p.t_dem, p.sigma1 / 1e6, p.eps1, static_cast<long long>(p.tension_cracks),
-                     static_cast<long long>(p.shear_cracks), 100.0 * p.fraction, hms(eta).c_str());
+      // The checkpoint lives in the cache (work/ is cleared at every start) and is named by the
+      // study text and the calibrated specimen (seed, packing, every bond parameter), so a
+      // rerun after a kill continues this creep test and never another one's.
+      fs::create_directories(fs::path(cache) / "ucmct");
+      char key[17];
+      std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(
+                        study::fnv1a64(st.text + "|" + study::sample_cache_key(calibrated))));
+      const fs::path ckpt = fs::path(cache) / "ucmct" / (std::string("ucmct-") + key + ".h5");
+      std::unique_ptr<study::UcmctRun> run;
+      if (fs::exists(ckpt)) {
+        run = study::read_run_checkpoint(calibrated, ckpt.string());
+        std::fprintf(stderr, "calibrate: creep test resumed from %s at t_DEM = %.6e s\n", ckpt.c_str(), run->progress().t_dem);
+      } else {
+        std::fprintf(stderr, "calibrate: running the creep test with the calibrated parameters\n");
+        run = std::make_unique<study::UcmctRun>(calibrated, sample);
       }
-      const study::RunRecord rec = run.finish();
+      study::DriveOptions d;
+      d.checkpoint_file = ckpt.string();
+      d.checkpoint_interval = calibrated.output.checkpoint_interval;
+      d.progress = [](const study::Progress& p, double elapsed, std::int64_t cycles, double eta) {
+        std::fprintf(stderr, "creep test: [stage %d %s] t_DEM %.4e s  sigma1 %.3f MPa  eps1 %.4e  cracks T %lld S %lld  %.0f steps/s  %.0f %%  ETA %s\n",
+                     p.stage, p.phase.c_str(), p.t_dem, p.sigma1 / 1e6, p.eps1, static_cast<long long>(p.tension_cracks),
+                     static_cast<long long>(p.shear_cracks), elapsed > 0.0 ? static_cast<double>(cycles) / elapsed : 0.0,
+                     100.0 * p.fraction, hms(eta).c_str());
+      };
+      study::drive_run(*run, d);
+      const study::RunRecord rec = run->finish();
       study::write_outputs((work / "ucmct").string(), rec);
+      fs::remove(ckpt);
     }
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_file(work / "calibration.md", report_markdown(st, cf, r, wall, started));

@@ -7,6 +7,7 @@
 #include "helpers.hpp"
 #include "io/h5_archive.hpp"
 #include "study/genesis.hpp"
+#include "study/run_driver.hpp"
 #include "study/ucmct.hpp"
 
 using namespace creepdem::study;
@@ -94,4 +95,35 @@ TEST(StudyRun, UcsTestReportsModulusAndPeak) {
   o.cohesion = 2.0 * s.contacts.flat_joint.cohesion;
   const UcsResult q = run_ucs_test(s, o);
   EXPECT_GT(q.peak_stress, r.peak_stress);
+}
+
+// The shared driver (creep run, calibrate's creep test): a run checkpointed at its first stage
+// end, read back and driven to the end equals the uninterrupted run bit for bit; the final
+// checkpoint is written; progress is reported.
+TEST(StudyRun, DriverResumesFromItsCheckpointBitIdentical) {
+  const Study s = tiny_study();
+  const Sample sample = make_sample(s);
+  UcmctRun a(s, sample);
+  drive_run(a, {});
+  const std::string dir = temp_dir("driver");
+  const std::string file = dir + "/ckpt.h5";
+  UcmctRun b(s, sample);
+  while (b.advance(1e9) != AdvanceResult::stage_end) {}
+  write_run_checkpoint(file, b);
+  auto c = read_run_checkpoint(s, file);
+  int calls = 0;
+  DriveOptions o;
+  o.checkpoint_file = file;
+  o.print_every = 0.0;
+  o.progress = [&](const Progress&, double, std::int64_t cycles, double) { ++calls; EXPECT_GE(cycles, 0); };
+  drive_run(*c, o);
+  EXPECT_GT(calls, 0);
+  EXPECT_TRUE(a.sim_archive().reals == c->sim_archive().reals);
+  const auto d = read_run_checkpoint(s, file);  // the final checkpoint is the finished run
+  EXPECT_TRUE(d->done());
+  EXPECT_TRUE(d->sim_archive().reals == c->sim_archive().reals);
+  Study other = s;
+  other.contacts.linear.effective_modulus *= 2.0;
+  EXPECT_THROW((void)read_run_checkpoint(other, file), std::exception);  // another study's run
+  std::filesystem::remove_all(dir);
 }

@@ -1,0 +1,33 @@
+#pragma once
+// Drives a UCMCT run to its end with periodic checkpoints, so that a kill loses at most one
+// checkpoint interval: the one loop behind `creep run` and the creep test after `calibrate`.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "study/genesis.hpp"
+#include "study/ucmct.hpp"
+
+namespace creepdem::study {
+
+// Engine, runner and record of a run in one HDF5 file (groups /sim, /runner, /record),
+// written atomically by io::write_archives.
+void write_run_checkpoint(const std::string& file, const UcmctRun& run);
+// The run restored from such a file; throws (io or InputError) if it does not belong to the
+// study (engine and contact settings are checked by the engine's restore).
+[[nodiscard]] std::unique_ptr<UcmctRun> read_run_checkpoint(const Study& study, const std::string& file);
+
+struct DriveOptions {
+  std::string checkpoint_file;       // empty: no checkpoints
+  double checkpoint_interval = 120;  // wall seconds (and at every stage end)
+  double print_every = 5;            // wall seconds between progress callbacks
+  // Progress with the wall time since driving started, the cycles run since then and the
+  // estimated wall time left (from the progress made since driving started; < 0 unknown).
+  std::function<void(const Progress&, double elapsed_s, std::int64_t cycles, double eta_s)> progress;
+};
+
+// Advances `run` until done; writes a final checkpoint too.
+void drive_run(UcmctRun& run, const DriveOptions& options);
+
+}  // namespace creepdem::study
