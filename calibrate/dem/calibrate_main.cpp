@@ -92,7 +92,7 @@ std::string report_markdown(const study::Study& st, const calibrate::dem::Calibr
   std::ostringstream md;
   md << "# Calibration of " << st.name << "\n\n";
   md << "Study `" << st.path << "`, seed " << st.seed << ", creepdem " << kVersion << " (" << kGitDescribe
-     << ", " << kBuildType << "), started " << started << ", " << hms(wall) << " wall time.\n\n";
+     << ", " << kBuildType << "), started " << started << ", " << hms(wall) << " wall time of this invocation (cached evaluations and a resumed creep test cost none).\n\n";
   md << "Strategy **" << r.strategy << "**: " << (r.converged ? "**converged**" : "**not converged**")
      << " (" << r.termination << ") after " << r.evaluations << " DEM evaluations (" << r.model_runs
      << " run, the rest from the cache; " << r.evaluations_to_converge << " to converge incl. "
@@ -123,7 +123,8 @@ std::string report_markdown(const study::Study& st, const calibrate::dem::Calibr
   const auto& fjp = st.contacts.flat_joint;
   md << "\nFixed by the study: κ* = " << fjp.stiffness_ratio << ", φ = " << fjp.friction_angle * 180.0 / 3.14159265358979
      << "°, Nr = " << fjp.num_elements << ", φ_B = " << fjp.bonded_fraction << ", φ_G = " << fjp.gapped_fraction
-     << ", g_o = " << st.genesis.installation_gap * 1e3 << " mm, ρ = " << st.sample.density << " kg/m³, R_min = "
+     << ", g_o (gapped initial gap) = " << fjp.initial_gap * 1e3 << " mm, g_i (installation gap) = "
+     << st.genesis.installation_gap * 1e3 << " mm, ρ = " << st.sample.density << " kg/m³, R_min = "
      << st.sample.radius_min * 1e3 << " mm, R_max/R_min = " << st.sample.radius_ratio << ".\n";
   md << "\n## Seed-to-seed noise (" << r.noise.seeds.size() << " specimens)\n\n";
   if (r.noise.estimated) {
@@ -134,7 +135,12 @@ std::string report_markdown(const study::Study& st, const calibrate::dem::Calibr
       md << "| " << k << " | " << fmt(r.noise.mean.at(k) * u.factor) << " " << u.label << " | " << fmt(sd * u.factor, 3)
          << " " << u.label << " | " << (rel != r.noise.relative.end() ? fmt(100 * rel->second, 3) + " %" : "-") << " |\n";
     }
-    md << "\nThe optimiser stops at this resolution; a target cannot be met more closely than the specimen scatter.\n";
+    if (cf.options.noise_tolerance_factor > 0.0)
+      md << "\nNo target is aimed closer than " << cf.options.noise_tolerance_factor
+         << " × this scatter (noise_tolerance_factor): tighter is not reproducible on another specimen.\n";
+    else
+      md << "\nThe targets' own tolerances apply to the calibration specimen (noise_tolerance_factor = 0: one packing, "
+            "deterministic responses); this scatter is the uncertainty of carrying the calibrated values to another specimen.\n";
   } else {
     md << "Not estimated (noise_seeds < 2).\n";
   }
@@ -193,7 +199,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output folder (default out/<study name>)");
   app.add_option("--cache", cache, "evaluation and specimen cache folder (default .creepdem-cache)");
   app.add_option("--workers", workers, "parallel DEM evaluations on this machine (default: the study's)");
-  app.add_option("--threads", threads, "OpenMP threads per evaluation (default: cores / workers)");
+  app.add_option("--threads", threads, "OpenMP threads per evaluation and for the creep test (default 1)");
   app.add_option("--max-evaluations", max_evals, "evaluation budget (default: the study's)");
   app.add_option("--strategy", strategy, "staged | newton | joint | nlopt (default: the study's)")
       ->check(CLI::IsMember({"staged", "newton", "joint", "nlopt"}));
@@ -215,8 +221,9 @@ int main(int argc, char** argv) {
     if (!strategy.empty()) opt.strategy = strategy;
     if (cache.empty()) cache = ".creepdem-cache";
     if (out.empty()) out = "out/" + st.name;
-    const int cores = std::max(1, omp_get_num_procs());
-    const int per_eval = threads > 0 ? threads : std::max(1, cores / static_cast<int>(std::max<std::size_t>(1, opt.workers)));
+    // One OpenMP thread per evaluation unless asked: parallelism comes from the workers (two
+    // threads were slower than one for the 4k specimen, docs/performance.md).
+    const int per_eval = threads > 0 ? threads : 1;
     calibrate::dem::DemUcsModel model(st, (fs::path(cache) / "specimens").string(), per_eval);
     cf.problem.check(model);  // every violation, before any DEM run
     {
@@ -280,12 +287,13 @@ int main(int argc, char** argv) {
           calibrated, {(fs::path(cache) / "specimens").string(),
                        [](const std::string& m) { std::fprintf(stderr, "creep test: %s\n", m.c_str()); }});
       // The checkpoint lives in the cache (work/ is cleared at every start) and is named by the
-      // study text and the calibrated specimen (seed, packing, every bond parameter), so a
-      // rerun after a kill continues this creep test and never another one's.
+      // study text, the calibrated specimen (seed, packing, every bond parameter) and the code
+      // version, so a rerun after a kill continues this creep test and never another one's;
+      // the final checkpoint stays, so rerunning a finished job only rewrites the reports.
       fs::create_directories(fs::path(cache) / "ucmct");
       char key[17];
       std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(
-                        study::fnv1a64(st.text + "|" + study::sample_cache_key(calibrated))));
+                        study::fnv1a64(st.text + "|" + study::sample_cache_key(calibrated) + "|" + kGitDescribe)));
       const fs::path ckpt = fs::path(cache) / "ucmct" / (std::string("ucmct-") + key + ".h5");
       std::unique_ptr<study::UcmctRun> run;
       if (fs::exists(ckpt)) {
@@ -306,8 +314,8 @@ int main(int argc, char** argv) {
       };
       study::drive_run(*run, d);
       const study::RunRecord rec = run->finish();
+      fs::create_directories(work / "ucmct");
       study::write_outputs((work / "ucmct").string(), rec);
-      fs::remove(ckpt);
     }
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_file(work / "calibration.md", report_markdown(st, cf, r, wall, started));

@@ -78,7 +78,7 @@ upper = 60
 [calibration.parameters.friction_deg]
 initial = 30
 )");
-  EXPECT_NE(e.find("t.toml:3: key 'calibration.strategy' must be one of staged, joint, nlopt"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:3: key 'calibration.strategy' must be one of staged, newton, joint, nlopt"), std::string::npos) << e;
   EXPECT_NE(e.find("t.toml:5: target 'calibration.targets.youngs_modulus_GPa' = -3: must be > 0"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown target 'calibration.targets.porosity'"), std::string::npos) << e;
   EXPECT_NE(e.find("'calibration.parameters.effective_modulus_GPa.lower' = -5: must be >= 0"), std::string::npos) << e;
