@@ -1,4 +1,5 @@
 #include "calibrate/cache.hpp"
+#include "calibrate/csv.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -41,26 +42,6 @@ void fnv_str(std::uint64_t& h, const std::string& s) {
   fnv(h, s.data(), s.size());
 }
 
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          o += buf;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o;
-}
 
 // Minimal reader for the lines this file writes: objects of strings, numbers, bools, objects.
 class LineParser {
@@ -163,7 +144,7 @@ class LineParser {
 
 std::string number_map_json(const std::map<std::string, double>& m) {
   std::string o = "{";
-  for (const auto& [k, v] : m) o += (o.size() > 1 ? "," : "") + ("\"" + escape(k) + "\":" + encode_double(v));
+  for (const auto& [k, v] : m) o += (o.size() > 1 ? "," : "") + ("\"" + json_escape(k) + "\":" + encode_double(v));
   return o + "}";
 }
 
@@ -295,10 +276,10 @@ void EvaluationCache::store(const std::string& identity, const EvaluationRequest
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(k));
   const std::string line = std::string("{\"key\":\"") + hex + "\",\"identity\":\"" +
-                           escape(identity) + "\",\"seed\":" + std::to_string(r.specimen_seed) +
+                           json_escape(identity) + "\",\"seed\":" + std::to_string(r.specimen_seed) +
                            ",\"parameters\":" + number_map_json(r.parameters) +
                            ",\"feasible\":" + (ev.feasible ? "true" : "false") + ",\"note\":\"" +
-                           escape(ev.note) + "\",\"responses\":" + number_map_json(ev.responses) +
+                           json_escape(ev.note) + "\",\"responses\":" + number_map_json(ev.responses) +
                            "}\n";
   // One write per entry: with O_APPEND the line lands whole at the end or (if killed) as a
   // truncated tail that the next open drops.

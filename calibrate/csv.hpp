@@ -1,5 +1,5 @@
 #pragma once
-// Small CSV helpers shared by traces and sweeps.
+// Small CSV and JSON text helpers shared by the cache, traces, sweeps and the CLIs.
 #include <string>
 
 namespace creepdem::calibrate {
@@ -10,5 +10,7 @@ void write_text_atomically(const std::string& path, const std::string& text);
 std::string header_with_unit(const std::string& name, const std::string& unit);
 std::string csv_field(const std::string& s);  // quoted when needed
 std::string csv_number(double v);             // %.17g, exact round trip
+// The body of a JSON string (RFC 8259 section 7): quote, backslash and control characters escaped.
+std::string json_escape(const std::string& s);
 
 }  // namespace creepdem::calibrate

@@ -24,6 +24,7 @@
 #include <sstream>
 
 #include "calibrate/calibration.hpp"
+#include "calibrate/csv.hpp"
 #include "calibrate/dem/calibration_file.hpp"
 #include "calibrate/dem/dem_model.hpp"
 #include "creepdem/version.hpp"
@@ -38,6 +39,7 @@
 
 namespace fs = std::filesystem;
 using namespace creepdem;
+using calibrate::json_escape;
 
 namespace {
 
@@ -66,16 +68,6 @@ std::string fmt(double v, int prec = 5) {
   return os.str();
 }
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') { o += '\\'; o += c; }
-    else if (c == '\n') o += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
-    else o += c;
-  }
-  return o;
-}
 
 void write_file(const fs::path& p, const std::string& text) {
   const fs::path tmp = p.string() + ".tmp";

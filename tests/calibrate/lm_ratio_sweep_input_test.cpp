@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "test_files.hpp"
 #include "calibrate/dem/lm_ratio_sweep.hpp"
 #include "study/study_file.hpp"
 
@@ -33,19 +34,8 @@ std::string dump(const std::vector<std::string>& e) {
   return s;
 }
 
-fs::path temp_dir(const std::string& name) {
-  const auto p = fs::temp_directory_path() / ("creepdem-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using creepdem::calibrate::testing::read;
+using creepdem::calibrate::testing::temp_dir;
 
 }  // namespace
 

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "test_files.hpp"
 #include "calibrate/dem/lm_ratio_sweep.hpp"
 #include "calibrate/executor.hpp"
 #include "study/study_file.hpp"
@@ -26,19 +27,8 @@ using namespace creepdem::calibrate::dem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const auto p = fs::temp_directory_path() / ("creepdem-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using creepdem::calibrate::testing::read;
+using creepdem::calibrate::testing::temp_dir;
 
 double get(const calibrate::Evaluation& e, const std::string& k) {
   const auto it = e.responses.find(k);
