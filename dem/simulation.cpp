@@ -42,6 +42,7 @@ inline void add_pair_force(double* fx, double* fy, double* tq, std::int32_t i, s
 // Below this many items a loop runs on one thread: a parallel region costs microseconds,
 // more than a few hundred contacts take. Results do not depend on it (fixed summation order).
 constexpr std::int64_t kParallelMin = 512;
+constexpr std::size_t kMaxPad = 8;  // per-thread partial maxima one cache line apart
 
 std::string num(double v) { return format_value(v); }
 
@@ -446,6 +447,7 @@ double Simulation::stable_timestep() {
 template <class Law>
 void Simulation::lm_loop(const Law& law, bool fused) {
   const std::int64_t np = static_cast<std::int64_t>(pair_i_.size());
+  split_lm_.run(np, fused || np <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
@@ -472,8 +474,7 @@ void Simulation::lm_loop(const Law& law, bool fused) {
   double* __restrict bfx = p_.fx.data();
   double* __restrict bfy = p_.fy.data();
   double* __restrict btq = p_.torque.data();
-#pragma omp parallel for schedule(static) if (!fused && np > kParallelMin)
-  for (std::int64_t k = 0; k < np; ++k) {
+  for (std::int64_t k = lo; k < hi; ++k) {
     const std::int32_t i = pi[k], j = pj[k];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double rs = r[i] + r[j];
@@ -501,11 +502,14 @@ void Simulation::lm_loop(const Law& law, bool fused) {
     if (fused) add_pair_force(bfx, bfy, btq, i, j, Fx, Fy, t1, t2);
     else { sfx[k] = Fx; sfy[k] = Fy; st[2 * k] = t1; st[2 * k + 1] = t2; }
   }
+  });
 }
 
 template <class Law>
 void Simulation::fj_loop(const Law& law, bool fused) {
   const std::int64_t nf = static_cast<std::int64_t>(fj_i_.size());
+  bool any_break = false;
+  split_fj_.run(nf, fused || nf <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
   const std::size_t base = pair_i_.size();
   const double dt = dt_;
   const StressCorrosionParams corrosion = settings_.stress_corrosion;
@@ -528,9 +532,8 @@ void Simulation::fj_loop(const Law& law, bool fused) {
   double* __restrict sfx = slot_fx_.data();
   double* __restrict sfy = slot_fy_.data();
   double* __restrict st = slot_t_.data();
-  bool any_break = false;
-#pragma omp parallel for schedule(static) reduction(|| : any_break) if (!fused && nf > kParallelMin)
-  for (std::int64_t k = 0; k < nf; ++k) {
+  bool broke = false;
+  for (std::int64_t k = lo; k < hi; ++k) {
     const std::int32_t i = fi[k], j = fj[k];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const ContactFrame cf = contact_frame(dx, dy, std::sqrt(dx * dx + dy * dy), r[i], r[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j]);
@@ -553,7 +556,7 @@ void Simulation::fj_loop(const Law& law, bool fused) {
     fs_out[k] = res.shear_force;
     m_out[k] = res.moment;
     breaks[k] = static_cast<std::uint8_t>(res.tension_breaks | (res.shear_breaks << 4));
-    any_break = any_break || breaks[k] != 0;
+    broke = broke || breaks[k] != 0;
     const double Fx = res.normal_force * nx + res.shear_force * tx;
     const double Fy = res.normal_force * ny + res.shear_force * ty;
     const double t1 = -r1c * res.shear_force - res.moment, t2 = -r2c * res.shear_force + res.moment;
@@ -564,6 +567,11 @@ void Simulation::fj_loop(const Law& law, bool fused) {
       sfx[sl] = Fx; sfy[sl] = Fy; st[2 * sl] = t1; st[2 * sl + 1] = t2;
     }
   }
+  if (broke) {
+#pragma omp atomic write
+    any_break = true;
+  }
+  });
   if (any_break) record_cracks();
 }
 
@@ -664,8 +672,8 @@ void Simulation::gather_forces() {
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) {
+  split_gather_.run(n, n <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
+  for (std::int64_t i = lo; i < hi; ++i) {
     double ax = 0.0, ay = 0.0, at = 0.0;
     for (std::int32_t q = off[i]; q < off[i + 1]; ++q) {
       const std::int32_t e = ent[q];
@@ -677,6 +685,7 @@ void Simulation::gather_forces() {
     }
     fx[i] = ax; fy[i] = ay; tq[i] = at;
   }
+  });
 }
 
 void Simulation::finish_forces() {
@@ -819,9 +828,12 @@ void Simulation::step(std::int64_t nsteps) {
     const double* __restrict yr = y_ref_.data();
     const double* __restrict r = p_.r.data();
     const double* __restrict rr = r_ref_.data();
+    const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
+    if (step_max_.size() != nt * kMaxPad) step_max_.assign(nt * kMaxPad, 0.0);
+    double* part = step_max_.data();
+    split_step_.run(n, n <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int t) {
     double max_d2 = 0.0, max_dr = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2, max_dr) if (n > kParallelMin)
-    for (std::int64_t i = 0; i < n; ++i) {
+    for (std::int64_t i = lo; i < hi; ++i) {
       double Fx = fx[i] + efx[i], Fy = fy[i] + efy[i], T = tq[i] + etq[i];
       const double vx0 = vx[i], vy0 = vy[i], w0 = w[i];
       double Dx = 0.0, Dy = 0.0, Dt = 0.0;
@@ -845,6 +857,14 @@ void Simulation::step(std::int64_t nsteps) {
       max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
       max_dr = std::max(max_dr, r[i] - rr[i]);
     }
+    part[t * kMaxPad] = max_d2;
+    part[t * kMaxPad + 1] = max_dr;
+    });
+    double max_d2 = 0.0, max_dr = 0.0;
+    for (std::size_t t = 0; t < nt; ++t) {
+      max_d2 = std::max(max_d2, part[t * kMaxPad]);
+      max_dr = std::max(max_dr, part[t * kMaxPad + 1]);
+    }
     double max_wall = 0.0;
     for (auto& wl : walls_) {
       const double ddx = wl.vx * dt, ddy = wl.vy * dt;
@@ -860,6 +880,10 @@ void Simulation::step(std::int64_t nsteps) {
     compute_forces();
     update_servos();
     update_circles();
+    split_lm_.rebalance();
+    split_fj_.rebalance();
+    split_gather_.rebalance();
+    split_step_.rebalance();
   }
 }
 

@@ -20,6 +20,7 @@
 #include "dem/flat_joint.hpp"
 #include "dem/hybrid_assignment.hpp"
 #include "dem/linear_model.hpp"
+#include "dem/load_split.hpp"
 #include "dem/rng.hpp"
 #include "dem/stress_corrosion.hpp"
 #include "rpt/friction_laws.hpp"
@@ -228,6 +229,9 @@ class Simulation {
   std::vector<double> wc_fn_out_, wc_fs_out_;
 
   std::vector<MeasurementCircle> circles_;
+  // Per-loop thread ranges sized by measured thread speed (dem/load_split.hpp); speed only.
+  LoadSplit split_lm_, split_fj_, split_gather_, split_step_;
+  std::vector<double> step_max_;  // per-thread partial maxima of step()
 
   double dt_ = 0.0, time_ = 0.0;
   std::int64_t steps_ = 0, rebuilds_ = 0;

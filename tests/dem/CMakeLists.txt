@@ -1,4 +1,4 @@
-creepdem_add_test(NAME dem_unit_test SOURCES linear_model_test.cpp packing_io_test.cpp rng_test.cpp
+creepdem_add_test(NAME dem_unit_test SOURCES linear_model_test.cpp packing_io_test.cpp rng_test.cpp load_split_test.cpp
                   LIBS creepdem::dem LABELS unit)
 creepdem_add_test(NAME dem_verification_test SOURCES verification_test.cpp
                   LIBS creepdem::dem LABELS verification)
