@@ -170,6 +170,44 @@ void Simulation::remove_wall(std::int32_t w) {
   forces_valid_ = false;
 }
 
+void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
+  const std::size_t n = p_.size();
+  if (order.size() != n)
+    throw InputError("permute_particles: order has " + std::to_string(order.size()) + " entries for " +
+                     std::to_string(n) + " balls");
+  std::vector<std::uint8_t> seen(n, 0);
+  for (std::int32_t o : order) {
+    if (o < 0 || static_cast<std::size_t>(o) >= n || seen[static_cast<std::size_t>(o)])
+      throw InputError("permute_particles: order is not a permutation of 0.." + std::to_string(n - 1) +
+                       " (entry " + std::to_string(o) + ")");
+    seen[static_cast<std::size_t>(o)] = 1;
+  }
+  if (!fj_i_.empty() || !cracks_.empty())
+    throw InputError("permute_particles: the packing has flat joints or cracks (contact history)");
+  for (double v : pair_fs_)
+    if (v != 0.0) throw InputError("permute_particles: a ball-ball shear spring carries force (contact history)");
+  for (double v : wc_fs_)
+    if (v != 0.0) throw InputError("permute_particles: a ball-wall shear spring carries force (contact history)");
+  auto apply = [&](auto& v) {
+    auto old = v;
+    for (std::size_t q = 0; q < n; ++q) v[q] = old[static_cast<std::size_t>(order[q])];
+  };
+  for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.w, &p_.theta, &p_.r, &p_.mass, &p_.inertia, &p_.inv_mass,
+                  &p_.inv_inertia, &p_.fx, &p_.fy, &p_.torque, &p_.damping_work, &p_.ext_fx, &p_.ext_fy,
+                  &p_.ext_torque, &x_ref_, &y_ref_, &r_ref_})
+    apply(*v);
+  apply(p_.fixity);
+  // The contact lists are rebuilt from the new numbering; their slip work stays in the total.
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) flush_dropped_pair(k);
+  for (double v : wc_slip_work_) dropped_slip_work_ += v;
+  for (auto* v : {&pair_i_, &pair_j_, &wc_wall_, &wc_ball_}) v->clear();
+  for (auto* v : {&pair_kn_, &pair_ks_, &pair_fs_, &pair_slip_work_, &pair_fn_out_, &pair_fs_out_,
+                  &pair_dashpot_work_, &wc_kn_, &wc_ks_, &wc_fs_, &wc_slip_work_, &wc_fn_out_, &wc_fs_out_})
+    v->clear();
+  neighbors_valid_ = false;
+  forces_valid_ = false;
+}
+
 void Simulation::set_stress_corrosion(const StressCorrosionParams& p) {
   throw_if_invalid("stress corrosion", p.validate());
   settings_.stress_corrosion = p;

@@ -113,6 +113,11 @@ class Simulation {
   // A fixed degree of freedom keeps its current velocity (zero unless set) whatever the forces.
   void set_fixity(std::int32_t i, bool translation, bool rotation);
   void remove_wall(std::int32_t w);
+  // Renumbers the balls: new ball q is old ball order[q]. Only for a packing whose contacts
+  // carry no history (no flat joints, no cracks, zero shear springs: a frictionless genesis),
+  // so the contact lists are simply rebuilt; throws InputError otherwise. Genesis uses it to
+  // index balls in space, which keeps each thread's contacts on its own balls.
+  void permute_particles(const std::vector<std::int32_t>& order);
   // Hybrid assignment (seed section 5.1 step 4; dem/hybrid_assignment.hpp): every ball-ball pair
   // present now with gap g < control_gap becomes a flat joint (type drawn from `rng` with
   // phi_B, phi_G); control_gap <= g <= installation_gap stays a linear contact, as does every

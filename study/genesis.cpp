@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -89,6 +90,7 @@ std::string packing_text(const Study& s) {
       .add("nf", g.floater_min_contacts).add("fill", g.fill_fraction)
       .add("inc", g.growth_increments).add("cyc", g.cycles_per_increment)
       .add("fgrow", g.floater_growth).add("fit", g.max_floater_iterations);
+  k.add("index_order", "rows");  // balls renumbered in space before bonding (index_in_space)
   return k.str();
 }
 
@@ -186,6 +188,7 @@ class Genesis {
   // Steps 4-5: bonding, release, equilibrium.
   void bond_and_release() {
     const auto& g = s_.genesis;
+    index_in_space();
     const auto gaps = sim_.pair_gaps();
     double gc;
     if (g.control_gap) {
@@ -293,6 +296,37 @@ class Genesis {
                                  std::to_string(s_.genesis.fill_fraction) + " (lower genesis.fill_fraction)");
     }
     for (std::size_t i = 0; i < px.size(); ++i) sim_.add_particle(px[i], py[i], pr[i], s_.sample.density);
+  }
+
+  // Renumbers the balls in rows (height 2 R_max, alternate rows reversed) before bonding, when
+  // no contact carries history yet. The fill's random placement order put a contact's balls
+  // anywhere in memory, and two threads then ran the sample1 creep test slower than one
+  // (cache lines moving between the cores every cycle, docs/performance.md). Done after the
+  // stress search so that the packing itself is the one the placement order gives.
+  void index_in_space() {
+    const auto& p = sim_.particles();
+    const std::size_t n = p.size();
+    double rmax = 0.0, ymin = std::numeric_limits<double>::max();
+    for (std::size_t i = 0; i < n; ++i) { rmax = std::max(rmax, p.r[i]); ymin = std::min(ymin, p.y[i]); }
+    const double h = 2.0 * rmax;
+    std::vector<std::int32_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    auto row = [&](std::int32_t k) { return static_cast<std::int64_t>((p.y[static_cast<std::size_t>(k)] - ymin) / h); };
+    std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+      const auto ra = row(a), rb = row(b);
+      if (ra != rb) return ra < rb;
+      const double xa = p.x[static_cast<std::size_t>(a)], xb = p.x[static_cast<std::size_t>(b)];
+      if (xa != xb) return (ra % 2 == 0) ? xa < xb : xa > xb;
+      return a < b;
+    });
+    sim_.permute_particles(order);
+    std::vector<double> r_nom(n), factor(n);
+    for (std::size_t q = 0; q < n; ++q) {
+      r_nom[q] = r_nom_[static_cast<std::size_t>(order[q])];
+      factor[q] = factor_[static_cast<std::size_t>(order[q])];
+    }
+    r_nom_ = std::move(r_nom);
+    factor_ = std::move(factor);
   }
 
   void apply_radii() {

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "test_util.hpp"
 
 using namespace creepdem::dem;
@@ -104,4 +107,45 @@ TEST(Property, EnergyBalanceWithFrictionDampingAndMovingWall) {
   EXPECT_GT(e.damping, 0.0);
   EXPECT_GT(e.dashpot, 0.0);
   EXPECT_NEAR(e.balance_error(), e0, 0.02 * scale);
+}
+
+// Renumbering a history-free packing (what genesis does before bonding) changes only the order
+// of the floating-point sums: after 300 cycles every ball is where its old number's twin is,
+// to round-off. Packings with history are refused.
+TEST(Property, PermutedFrictionlessPackingEvolvesTheSame) {
+  auto make = [] {
+    auto sim = make_sim(explicit_lm(1e7, 5e6), 0.0, busy_settings(), 0.0);
+    test::add_random_box(sim, 800, 0.08, 0.06, 0.6e-3, 0.9e-3, 9, 0.3);
+    sim.set_timestep(2e-6);
+    sim.step(500);  // balls have met (0.3 m/s over 1 ms) when it is renumbered
+    return sim;
+  };
+  Simulation a = make(), b = make();
+  const std::size_t n = a.particles().size();
+  std::vector<std::int32_t> order(n);
+  for (std::size_t q = 0; q < n; ++q) order[q] = static_cast<std::int32_t>((q * 7919) % n);  // 7919 prime, n = 800
+  ASSERT_GT(a.lm_active_count(), 0u);
+  b.permute_particles(order);
+  a.step(300);
+  b.step(300);
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t q = 0; q < n; ++q) {
+    const auto o = static_cast<std::size_t>(order[q]);
+    worst = std::max({worst, std::fabs(b.particles().x[q] - a.particles().x[o]),
+                      std::fabs(b.particles().y[q] - a.particles().y[o])});
+    scale = std::max(scale, std::hypot(a.particles().vx[o], a.particles().vy[o]) * a.time());
+    EXPECT_EQ(b.particles().r[q], a.particles().r[o]);
+  }
+  EXPECT_GT(scale, 1e-6);            // the balls did move
+  EXPECT_LT(worst, 1e-9 * 0.08);     // positions agree to ~1e-9 of the box
+  EXPECT_NEAR(b.energy().kinetic, a.energy().kinetic, 1e-9 * a.energy().kinetic + 1e-30);
+
+  std::vector<std::int32_t> bad = order;
+  bad[0] = bad[1];
+  EXPECT_THROW(b.permute_particles(bad), InputError);
+  auto frictional = make_sim(explicit_lm(1e7, 5e6), 0.5, busy_settings(), 0.0);
+  test::add_random_box(frictional, 800, 0.08, 0.06, 0.6e-3, 0.9e-3, 9, 0.3);
+  frictional.set_timestep(2e-6);
+  frictional.step(500);
+  EXPECT_THROW(frictional.permute_particles(order), InputError);  // shear springs loaded
 }
