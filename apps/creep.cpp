@@ -136,23 +136,24 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a study");
   run->add_option("study", study_path, "study TOML")->required();
   run->add_option("--out", out, "result directory (replaced at the end)")->required();
-  run->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else 1)");
+  run->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else OMP_NUM_THREADS or all cores)");
   run->add_flag("--resume", resume, "continue from <out>.partial/checkpoint.h5");
   run->add_option("--cache", cache, "genesis cache (default <out>/../.creepdem-cache)");
   run->add_option("--checkpoint-interval", checkpoint_interval, "wall seconds between checkpoints (default: study)");
   auto* ucs = app.add_subcommand("ucs", "plain UCS test on the study's specimen (JSON on stdout)");
   ucs->add_option("study", study_path, "study TOML")->required();
-  ucs->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else 1)");
+  ucs->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else OMP_NUM_THREADS or all cores)");
   ucs->add_option("--cache", cache, "genesis cache (default ./.creepdem-cache)");
   CLI11_PARSE(app, argc, argv);
   try {
     if (threads > 0) omp_set_num_threads(threads);
     if (*validate) return cmd_validate(study_path);
     if (threads <= 0) {
-      // Neither flag nor study: one thread; two were slower than one for the seed's 4k
-      // specimen on the 2-core machine (docs/performance.md).
+      // Neither flag nor study: OpenMP's default (OMP_NUM_THREADS, else all cores; two threads
+      // run the seed's 4k specimen 1.8x faster than one on an idle 2-core machine,
+      // docs/performance.md).
       const study::Study s = study::load_study(study_path);
-      omp_set_num_threads(s.engine.threads > 0 ? s.engine.threads : 1);
+      if (s.engine.threads > 0) omp_set_num_threads(s.engine.threads);
     }
     if (*run) return cmd_run(study_path, out, resume, cache, checkpoint_interval);
     if (*ucs) return cmd_ucs(study_path, cache);

@@ -33,6 +33,7 @@ std::vector<Evaluation> ThreadPoolExecutor::evaluate(Model& model,
     }
   };
   const std::size_t n = std::min(workers_, batch.size());
+  model.set_concurrent_evaluations(std::max<std::size_t>(n, 1));
   if (n <= 1) {
     work();
   } else {

@@ -2,6 +2,7 @@
 // The black-box objective every calibration talks to. The DEM evaluation (build a specimen, run
 // the compression test, measure E, sigma_peak and the LM-to-FJ ratio) implements Model; the
 // optimisers only ever see normalised parameters and normalised residuals.
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -63,6 +64,10 @@ class Model {
   [[nodiscard]] virtual std::string cache_identity() const = 0;
   [[nodiscard]] virtual std::vector<ParameterInfo> parameters() const = 0;
   [[nodiscard]] virtual std::vector<ResponseInfo> responses() const = 0;
+  // Hint from a local executor before a batch: this many evaluations run at once on this
+  // machine, so a model that parallelises inside an evaluation can share the cores out.
+  // Results must not depend on it.
+  virtual void set_concurrent_evaluations(std::size_t /*n*/) {}
 };
 
 struct EvaluationRequest {

@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output folder (default out/<study name>)");
   app.add_option("--cache", cache, "evaluation and specimen cache folder (default .creepdem-cache)");
   app.add_option("--workers", workers, "parallel DEM evaluations on this machine (default: the study's)");
-  app.add_option("--threads", threads, "OpenMP threads per evaluation and for the creep test (default 1)");
+  app.add_option("--threads", threads, "OpenMP threads per evaluation and for the creep test (default: OMP_NUM_THREADS or all cores, shared among the evaluations running at once; all of them for the creep test; 1 per MPI rank)");
   app.add_option("--max-evaluations", max_evals, "evaluation budget (default: the study's)");
   app.add_option("--strategy", strategy, "staged | newton | joint | nlopt (default: the study's)")
       ->check(CLI::IsMember({"staged", "newton", "joint", "nlopt"}));
@@ -202,6 +202,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return root ? app.exit(e) : 2;
   }
+  const int default_threads = omp_get_max_threads();  // before anything sets it
   const auto t0 = std::chrono::steady_clock::now();
   const std::string started = study::utc_now();
   try {
@@ -213,9 +214,10 @@ int main(int argc, char** argv) {
     if (!strategy.empty()) opt.strategy = strategy;
     if (cache.empty()) cache = ".creepdem-cache";
     if (out.empty()) out = "out/" + st.name;
-    // One OpenMP thread per evaluation unless asked: parallelism comes from the workers (two
-    // threads were slower than one for the 4k specimen, docs/performance.md).
-    const int per_eval = threads > 0 ? threads : 1;
+    // Unless asked, each evaluation gets the cores the executor leaves it: one when two
+    // workers run side by side, both for a lone evaluation (two threads run the 4k specimen
+    // 1.8x faster than one on an idle 2-core machine, docs/performance.md).
+    const int per_eval = threads > 0 ? threads : 0;
     calibrate::dem::DemUcsModel model(st, (fs::path(cache) / "specimens").string(), per_eval);
     cf.problem.check(model);  // every violation, before any DEM run
     {
@@ -241,8 +243,10 @@ int main(int argc, char** argv) {
     const fs::path final_dir(out), work(out + ".partial");
     fs::remove_all(work);
     fs::create_directories(work);
-    std::fprintf(stderr, "calibrate: %s, strategy %s, budget %zu, %zu worker(s) x %d thread(s)\n", st.name.c_str(),
-                 opt.strategy.c_str(), opt.max_evaluations, opt.workers, per_eval);
+    const std::string per_eval_text = per_eval > 0 ? std::to_string(per_eval) : "auto";
+    std::fprintf(stderr, "calibrate: %s, strategy %s, budget %zu, %zu worker(s) x %s thread(s) of %d\n",
+                 st.name.c_str(), opt.strategy.c_str(), opt.max_evaluations, opt.workers, per_eval_text.c_str(),
+                 default_threads);
     auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
     const auto progress = [&](const calibrate::ProgressReport& p) {
       const auto now = std::chrono::steady_clock::now();
@@ -272,9 +276,8 @@ int main(int argc, char** argv) {
       }
       study::Study calibrated = study::with_overrides(st, o);
       calibrated.seed = opt.specimen_seed;
-      // One thread unless asked: two OpenMP threads were slower than one on the 4k specimen on
-      // this 2-core machine (docs/performance.md).
-      omp_set_num_threads(threads > 0 ? threads : 1);
+      // OpenMP's default unless asked (OMP_NUM_THREADS, else all cores): the creep test is one run.
+      omp_set_num_threads(threads > 0 ? threads : default_threads);
       const study::Sample sample = study::make_sample(
           calibrated, {(fs::path(cache) / "specimens").string(),
                        [](const std::string& m) { std::fprintf(stderr, "creep test: %s\n", m.c_str()); }});

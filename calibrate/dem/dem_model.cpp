@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,10 +13,19 @@
 namespace creepdem::calibrate::dem {
 
 DemUcsModel::DemUcsModel(study::Study study, std::string cache_dir, int omp_threads)
-    : study_(std::move(study)), cache_dir_(std::move(cache_dir)), omp_threads_(omp_threads) {}
+    : study_(std::move(study)), cache_dir_(std::move(cache_dir)), omp_threads_(omp_threads), cores_(omp_get_max_threads()) {}
+
+int DemUcsModel::threads_per_evaluation() const {
+  if (omp_threads_ > 0) return omp_threads_;
+  const std::size_t n = concurrent_.load();
+  if (n == 0) return 1;
+  return std::max(1, cores_ / static_cast<int>(n));
+}
 
 Evaluation DemUcsModel::evaluate(const std::map<std::string, double>& params, std::uint64_t seed) {
-  omp_set_num_threads(omp_threads_);  // per calling thread: workers do not oversubscribe
+  // Per calling thread: side-by-side workers do not oversubscribe the cores, and a lone
+  // evaluation (a Newton step) gets them all. Results are bit-identical for any count.
+  omp_set_num_threads(threads_per_evaluation());
   study::Study s = study_;
   s.seed = seed;
   study::ParameterOverrides o;

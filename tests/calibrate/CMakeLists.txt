@@ -40,7 +40,7 @@ endif()
 # The DEM side: the [calibration] table reader (no DEM run).
 creepdem_add_test(NAME calibrate_file_test
   SOURCES calibration_file_test.cpp
-  LIBS creepdem::calibrate_dem
+  LIBS creepdem::calibrate_dem OpenMP::OpenMP_CXX
   LABELS unit)
 
 # sweep (calibrate/dem/lm_ratio_sweep.hpp, apps/sweep.cpp): input checks (no DEM run, CLI

@@ -1,6 +1,8 @@
 // Disk cache (restart reuse, truncated last line) and worker-count independence.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <filesystem>
@@ -127,6 +129,38 @@ TEST(CalibrateParallel, ModelExceptionsReachTheCaller) {
   const auto out = pool.evaluate(m, batch);
   ASSERT_EQ(out.size(), 3u);
   EXPECT_EQ(out[2].responses.at("y"), 0.3);  // result i belongs to request i
+}
+
+// Records the executor's concurrency hint and the hint in force during each evaluation.
+class HintModel final : public Model {
+ public:
+  Evaluation evaluate(const std::map<std::string, double>& p, std::uint64_t) override {
+    seen_max = std::max(seen_max.load(), hint.load());
+    return {{{"y", p.at("x")}}, true, ""};
+  }
+  void set_concurrent_evaluations(std::size_t n) override { hint = n; }
+  std::string cache_identity() const override { return "hint"; }
+  std::vector<ParameterInfo> parameters() const override { return {{"x", "", 0.0}}; }
+  std::vector<ResponseInfo> responses() const override { return {{"y", ""}}; }
+  std::atomic<std::size_t> hint{0}, seen_max{0};
+};
+
+// A lone evaluation (a Newton step) is told it runs alone, so the DEM model can give it every
+// core; a full batch is told the worker count.
+TEST(CalibrateParallel, ExecutorTellsTheModelHowManyEvaluationsRunAtOnce) {
+  HintModel m;
+  ThreadPoolExecutor pool(2);
+  (void)pool.evaluate(m, {{{{"x", 0.1}}, 1}});
+  EXPECT_EQ(m.hint.load(), 1u);
+  EXPECT_EQ(m.seen_max.load(), 1u);
+  std::vector<EvaluationRequest> batch;
+  for (double x : {0.1, 0.2, 0.3}) batch.push_back({{{"x", x}}, 1});
+  (void)pool.evaluate(m, batch);
+  EXPECT_EQ(m.hint.load(), 2u);
+  EXPECT_EQ(m.seen_max.load(), 2u);
+  ThreadPoolExecutor big(5);
+  (void)big.evaluate(m, batch);
+  EXPECT_EQ(m.hint.load(), 3u);  // never more than the batch
 }
 
 }  // namespace

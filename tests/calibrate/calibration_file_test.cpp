@@ -2,11 +2,15 @@
 // constraint), all at once, before any DEM run; the sample studies' tables are valid.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <omp.h>
 
 #include "calibrate/dem/calibration_file.hpp"
+#include "calibrate/dem/dem_model.hpp"
+#include "study/study_file.hpp"
 
 using namespace creepdem::calibrate;
 
@@ -115,4 +119,25 @@ upper = 150
 )");
   EXPECT_NE(e.find("t.toml:3"), std::string::npos) << e;
   EXPECT_NE(e.find("noise_tolerance_factor"), std::string::npos) << e;
+}
+
+// Thread share of the DEM model (no DEM run): a lone evaluation gets every core, side-by-side
+// evaluations split them, MPI ranks (never told) and an explicit --threads keep their count.
+TEST(DemUcsModelThreads, CoresAreSharedAmongConcurrentEvaluations) {
+  const creepdem::study::Study q = creepdem::study::load_study("studies/quick.toml");
+  omp_set_num_threads(4);  // OpenMP's default as the model sees it (ctest sets 1)
+  dem::DemUcsModel autom(q, "unused", 0);
+  EXPECT_EQ(autom.threads_per_evaluation(), 1);  // not told: one (MPI ranks)
+  autom.set_concurrent_evaluations(1);
+  EXPECT_EQ(autom.threads_per_evaluation(), 4);
+  autom.set_concurrent_evaluations(2);
+  EXPECT_EQ(autom.threads_per_evaluation(), 2);
+  autom.set_concurrent_evaluations(3);
+  EXPECT_EQ(autom.threads_per_evaluation(), 1);
+  autom.set_concurrent_evaluations(16);
+  EXPECT_EQ(autom.threads_per_evaluation(), 1);
+  dem::DemUcsModel fixed(q, "unused", 3);
+  fixed.set_concurrent_evaluations(1);
+  EXPECT_EQ(fixed.threads_per_evaluation(), 3);
+  omp_set_num_threads(1);
 }
