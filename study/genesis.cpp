@@ -320,6 +320,7 @@ class Genesis {
       return a < b;
     });
     sim_.permute_particles(order);
+    if (r_nom_.size() != n || factor_.size() != n) return;  // packing from the cache: not kept
     std::vector<double> r_nom(n), factor(n);
     for (std::size_t q = 0; q < n; ++q) {
       r_nom[q] = r_nom_[static_cast<std::size_t>(order[q])];
