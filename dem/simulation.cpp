@@ -867,7 +867,7 @@ void Simulation::step(std::int64_t nsteps) {
     const double* __restrict r = p_.r.data();
     const double* __restrict rr = r_ref_.data();
     const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
-    if (step_max_.size() != nt * kMaxPad) step_max_.assign(nt * kMaxPad, 0.0);
+    step_max_.assign(nt * kMaxPad, 0.0);  // a serial run (few balls) writes only slot 0
     double* part = step_max_.data();
     split_step_.run(n, n <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int t) {
     double max_d2 = 0.0, max_dr = 0.0;
