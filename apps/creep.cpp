@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
     if (*validate) return cmd_validate(study_path);
     if (threads <= 0) {
       // Neither flag nor study: OpenMP's default (OMP_NUM_THREADS, else all cores; two threads
-      // run the seed's 4k specimen 1.8x faster than one on an idle 2-core machine,
+      // run the renumbered sample1 specimen 1.26-1.51x faster than one on the 2-core machine,
       // docs/performance.md).
       const study::Study s = study::load_study(study_path);
       if (s.engine.threads > 0) omp_set_num_threads(s.engine.threads);

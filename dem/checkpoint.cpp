@@ -48,13 +48,7 @@ Archive Simulation::checkpoint() const {
   a.ints["clock/flags"] = {neighbors_valid_ ? 1 : 0, forces_valid_ ? 1 : 0, dt_fixed_ ? 1 : 0};
   a.units["clock/time"] = "s"; a.units["clock/dt"] = "s"; a.units["clock/skin"] = "m";
 
-  const std::pair<const char*, const std::vector<double>*> parts[] = {
-      {"x", &p_.x}, {"y", &p_.y}, {"vx", &p_.vx}, {"vy", &p_.vy}, {"omega", &p_.w},
-      {"theta", &p_.theta}, {"r", &p_.r}, {"mass", &p_.mass}, {"inertia", &p_.inertia},
-      {"inv_mass", &p_.inv_mass}, {"inv_inertia", &p_.inv_inertia}, {"fx", &p_.fx},
-      {"fy", &p_.fy}, {"torque", &p_.torque}, {"damping_work", &p_.damping_work},
-      {"ext_fx", &p_.ext_fx}, {"ext_fy", &p_.ext_fy}, {"ext_torque", &p_.ext_torque}};
-  for (const auto& [k, v] : parts) a.reals[std::string("particles/") + k] = *v;
+  Particles::each_real(p_, [&](const char* k, const std::vector<double>& v) { a.reals[std::string("particles/") + k] = v; });
   a.units["particles/x"] = "m"; a.units["particles/y"] = "m"; a.units["particles/r"] = "m";
   a.units["particles/vx"] = "m/s"; a.units["particles/vy"] = "m/s"; a.units["particles/omega"] = "rad/s";
   a.units["particles/mass"] = "kg"; a.units["particles/fx"] = "N"; a.units["particles/fy"] = "N";
@@ -154,13 +148,7 @@ void Simulation::restore(const Archive& a) {
   stage_ = static_cast<std::int32_t>(a.integer("clock/stage").at(0));
   const auto& flags = a.integer("clock/flags");
 
-  std::pair<const char*, std::vector<double>*> parts[] = {
-      {"x", &p_.x}, {"y", &p_.y}, {"vx", &p_.vx}, {"vy", &p_.vy}, {"omega", &p_.w},
-      {"theta", &p_.theta}, {"r", &p_.r}, {"mass", &p_.mass}, {"inertia", &p_.inertia},
-      {"inv_mass", &p_.inv_mass}, {"inv_inertia", &p_.inv_inertia}, {"fx", &p_.fx},
-      {"fy", &p_.fy}, {"torque", &p_.torque}, {"damping_work", &p_.damping_work},
-      {"ext_fx", &p_.ext_fx}, {"ext_fy", &p_.ext_fy}, {"ext_torque", &p_.ext_torque}};
-  for (auto& [k, v] : parts) *v = a.real(std::string("particles/") + k);
+  Particles::each_real(p_, [&](const char* k, std::vector<double>& v) { v = a.real(std::string("particles/") + k); });
   p_.fixity = from_i64<std::uint8_t>(a.integer("particles/fixity"));
   x_ref_ = a.real("reference/x"); y_ref_ = a.real("reference/y"); r_ref_ = a.real("reference/r");
 

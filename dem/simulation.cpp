@@ -192,10 +192,8 @@ void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
     auto old = v;
     for (std::size_t q = 0; q < n; ++q) v[q] = old[static_cast<std::size_t>(order[q])];
   };
-  for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.w, &p_.theta, &p_.r, &p_.mass, &p_.inertia, &p_.inv_mass,
-                  &p_.inv_inertia, &p_.fx, &p_.fy, &p_.torque, &p_.damping_work, &p_.ext_fx, &p_.ext_fy,
-                  &p_.ext_torque, &x_ref_, &y_ref_, &r_ref_})
-    apply(*v);
+  Particles::each_real(p_, [&](const char*, std::vector<double>& v) { apply(v); });
+  for (auto* v : {&x_ref_, &y_ref_, &r_ref_}) apply(*v);
   apply(p_.fixity);
   // The contact lists are rebuilt from the new numbering; their slip work stays in the total.
   for (std::size_t k = 0; k < pair_i_.size(); ++k) flush_dropped_pair(k);

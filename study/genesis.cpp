@@ -90,7 +90,6 @@ std::string packing_text(const Study& s) {
       .add("nf", g.floater_min_contacts).add("fill", g.fill_fraction)
       .add("inc", g.growth_increments).add("cyc", g.cycles_per_increment)
       .add("fgrow", g.floater_growth).add("fit", g.max_floater_iterations);
-  k.add("index_order", "rows");  // balls renumbered in space before bonding (index_in_space)
   return k.str();
 }
 
@@ -112,6 +111,7 @@ std::string sample_text(const Study& s) {
   k.add("gc", g.control_gap ? *g.control_gap : NAN).add("ratio", g.target_lm_to_fj ? *g.target_lm_to_fj : NAN)
       .add("go", g.installation_gap).add("eq", g.equilibrium_ratio)
       .add("eqmax", g.max_equilibrium_cycles);
+  k.add("index_order", "rows");  // balls renumbered in space before bonding (index_in_space)
   return k.str();
 }
 
@@ -320,14 +320,10 @@ class Genesis {
       return a < b;
     });
     sim_.permute_particles(order);
-    if (r_nom_.size() != n || factor_.size() != n) return;  // packing from the cache: not kept
-    std::vector<double> r_nom(n), factor(n);
-    for (std::size_t q = 0; q < n; ++q) {
-      r_nom[q] = r_nom_[static_cast<std::size_t>(order[q])];
-      factor[q] = factor_[static_cast<std::size_t>(order[q])];
-    }
-    r_nom_ = std::move(r_nom);
-    factor_ = std::move(factor);
+    // The nominal radii and growth factors serve steps 1-3 only; drop them rather than keep
+    // them in the old numbering.
+    r_nom_.clear();
+    factor_.clear();
   }
 
   void apply_radii() {

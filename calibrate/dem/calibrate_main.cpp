@@ -215,8 +215,8 @@ int main(int argc, char** argv) {
     if (cache.empty()) cache = ".creepdem-cache";
     if (out.empty()) out = "out/" + st.name;
     // Unless asked, each evaluation gets the cores the executor leaves it: one when two
-    // workers run side by side, both for a lone evaluation (two threads run the 4k specimen
-    // 1.8x faster than one on an idle 2-core machine, docs/performance.md).
+    // workers run side by side, both for a lone evaluation (two threads run the renumbered
+    // sample1 specimen 1.26-1.51x faster than one, docs/performance.md).
     const int per_eval = threads > 0 ? threads : 0;
     calibrate::dem::DemUcsModel model(st, (fs::path(cache) / "specimens").string(), per_eval);
     cf.problem.check(model);  // every violation, before any DEM run
