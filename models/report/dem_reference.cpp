@@ -37,14 +37,14 @@ ReferenceRecord DemResultReader::read() const {
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (!std::isfinite(t[k]) || !std::isfinite(s[k]) || !std::isfinite(e1[k])) continue;
     if (!rec.time.empty() && !(t[k] > rec.time.back())) {
-      rec.axial_stress.back() = s[k]; rec.axial_strain.back() = e1[k]; rec.lateral_strain.back() = -e3[k];
+      rec.axial_stress.back() = s[k]; rec.axial_strain.back() = e1[k]; rec.lateral_strain.back() = e3[k];
       ++rec.dropped_duplicates;
       continue;
     }
     rec.time.push_back(t[k]);
     rec.axial_stress.push_back(s[k]);
     rec.axial_strain.push_back(e1[k]);
-    rec.lateral_strain.push_back(-e3[k]);  // DEM eps3 is compression positive; lab lateral strain is extension negative
+    rec.lateral_strain.push_back(e3[k]);  // both compression positive: lateral extension is negative
     rec.line.push_back(k + 1);
   }
   if (rec.time.size() < 3) throw InputError(file_ + ": fewer than 3 usable rows in /time_series");
