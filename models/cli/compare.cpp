@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Fit Burgers-family creep models to a reference creep record and report"};
   std::string kind = "lab", data, mapping, loss = "none";
   m::CompareOptions o;
-  bool no_plots = false;
+  bool no_plots = false, no_per_hold = false, no_lateral = false;
   app.add_option("--reference-kind", kind, "reference reader: lab (CSV + mapping) or dem (a creepdem results.h5)")
       ->capture_default_str();
   app.add_option("--data", data, "reference data file (lab CSV, or results.h5 with --reference-kind dem); optional if a lab mapping names it");
@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rtol", o.relative_tolerance, "CVODE relative tolerance")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip gnuplot figures");
+  app.add_flag("--no-per-hold", no_per_hold, "skip the per-hold Burgers and damage fits");
+  app.add_flag("--no-lateral", no_lateral, "do not fit the lateral strain");
+  app.add_option("--max-hold-points", o.max_hold_points, "samples per hold for the per-hold fits")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -41,6 +45,8 @@ int main(int argc, char** argv) {
       throw m::InputError("give --data and/or --mapping");
     o.loss = m::parse_robust_loss(loss);
     o.plots = !no_plots;
+    o.per_hold = !no_per_hold;
+    o.lateral = !no_lateral;
     const auto reader = m::make_reference_reader(kind, data, mapping);
     const auto s = m::run_compare(*reader, o);
     std::cout << "compare: reference " << s.reference.source << " (" << s.reference.record.size()
@@ -49,6 +55,12 @@ int main(int argc, char** argv) {
     for (const auto& mc : s.models)
       std::cout << "  " << mc.fit.model << ": RMSE " << mc.overall.rmse * 100 << " %, R^2 "
                 << mc.overall.r2 << (mc.failed ? ", fails" : "") << "\n";
+    for (const auto& mc : s.lateral_models)
+      std::cout << "  " << mc.fit.model << ": RMSE " << mc.overall.rmse * 100 << " %, R^2 "
+                << mc.overall.r2 << "\n";
+    if (!s.holds.empty())
+      std::cout << "  per-hold fits: " << s.holds.size() << " (hold_fits.csv), Norton exponent "
+                << s.hold_norton_exponent << "\n";
     return 0;
   } catch (const m::InputError& e) {
     std::cerr << "compare: error: " << e.what() << "\n";

@@ -299,6 +299,58 @@ class CvodeRecordCost final : public ceres::CostFunction {
   double post_failure_rate_;
 };
 
+// The hold forms of fit.hpp, shared by the fit (Jet) and the reports (double).
+// v = {eta, A, tau_K[, t_r, r]} without eps_0.
+template <HoldForm F, class T>
+T hold_creep(double sigma, const T* v, double tau) {
+  using std::expm1;
+  using std::pow;
+  const T e = -v[1] * expm1(-tau / v[2]);
+  if constexpr (F == HoldForm::burgers) {
+    return e + sigma * tau / v[0];
+  } else {
+    const T q = v[4] / (v[4] + 1.0);
+    return e + sigma * v[3] / (v[0] * q) * (1.0 - pow(1.0 - tau / v[3], q));
+  }
+}
+
+template <HoldForm F>
+struct HoldResidual {
+  static constexpr int kSize = F == HoldForm::burgers ? 4 : 6;
+  double sigma, tau, y_scaled, scale;
+  template <class T>
+  bool operator()(const T* const u, T* r) const {
+    using std::exp;
+    T v[kSize - 1];
+    for (int i = 0; i < 3; ++i) v[i] = exp(u[i + 1]);
+    if constexpr (F == HoldForm::damage_burgers) {
+      v[3] = exp(u[4]);
+      v[4] = u[5];
+    }
+    r[0] = u[0] + hold_creep<F>(sigma, v, tau) / scale - y_scaled;
+    return true;
+  }
+};
+
+std::vector<ParameterSpec> hold_specs(HoldForm f, double duration, double scale) {
+  // eps_0 is fitted as the offset from the hold's first sample in units of the creep-strain
+  // scale, so all free parameters are O(1); fit_hold maps it back.
+  std::vector<ParameterSpec> s{
+      {"eps_0", "-", -10.0, 10.0, false, 0.0},
+      {f == HoldForm::burgers ? "eta_M" : "eta_eff", "Pa s", 1e6, 1e30, true, 1e18},
+      {"kelvin_amplitude", "-", 1e-6 * scale, 100.0 * scale, true, scale},
+      {"tau_K", "s", 1e-4 * duration, 100.0 * duration, true, 0.1 * duration}};
+  if (f == HoldForm::damage_burgers) {
+    s.push_back({"remaining_life", "s", 1.001 * duration, 1e6 * duration, true, 10 * duration});
+    s.push_back({"damage_exponent", "-", 0.2, 30.0, false, 3.0});
+  }
+  return s;
+}
+
+std::vector<double> hold_values_without_offset(std::span<const double> values) {
+  return {values.begin() + 1, values.end()};
+}
+
 void check_data(std::span<const double> t, std::span<const double> y) {
   if (t.size() != y.size()) throw InputError("fit: times and strains differ in length");
   if (t.size() < 5) throw InputError("fit: need at least 5 data points");
@@ -368,6 +420,131 @@ FitResult fit_model(const CreepModel& model, const LoadHistory& history,
   r.model = model.name();
   r.method = "cvode_numeric";
   return r;
+}
+
+const char* to_string(HoldForm f) {
+  return f == HoldForm::burgers ? "burgers" : "damage_burgers";
+}
+
+double hold_strain(HoldForm form, double sigma, std::span<const double> values, double tau) {
+  const auto v = hold_values_without_offset(values);
+  return values[0] + (form == HoldForm::burgers ? hold_creep<HoldForm::burgers>(sigma, v.data(), tau)
+                                                : hold_creep<HoldForm::damage_burgers>(sigma, v.data(), tau));
+}
+
+double hold_strain_rate(HoldForm form, double sigma, std::span<const double> values, double tau) {
+  const double eta = values[1], a = values[2], tk = values[3];
+  const double kelvin = a / tk * std::exp(-tau / tk);
+  if (form == HoldForm::burgers) return kelvin + sigma / eta;
+  const double tr = values[4], r = values[5];
+  return kelvin + sigma / eta * std::pow(1.0 - tau / tr, -1.0 / (r + 1.0));
+}
+
+namespace {
+
+HoldFit fit_hold_from(HoldForm form, double sigma, std::span<const double> tau,
+                      std::span<const double> strain, const FitOptions& o,
+                      const std::vector<double>& start) {
+  const double duration = tau.back();
+  const double y0 = strain.front();
+  double scale = 0.0;
+  for (double y : strain) scale = std::max(scale, std::abs(y - y0));
+  if (!(scale > 0.0)) scale = std::max(1e-12, std::abs(y0) * 1e-9);
+  const auto specs = hold_specs(form, duration, scale);
+  std::vector<double> p0 = start;
+  p0[0] = (p0[0] - y0) / scale;
+  for (std::size_t i = 0; i < p0.size(); ++i) p0[i] = std::clamp(p0[i], specs[i].lower, specs[i].upper);
+  FitOptions oo = o;
+  oo.fixed.clear();
+  const Space space = make_space(specs, p0, oo, std::string("hold_") + to_string(form));
+  std::vector<double> u(p0.size());
+  for (std::size_t i = 0; i < u.size(); ++i) u[i] = space.to_u(i, p0[i]);
+  std::vector<double> rel(strain.size());
+  for (std::size_t i = 0; i < strain.size(); ++i) rel[i] = strain[i] - y0;
+  const double a = loss_scale(o, rel, scale);
+  ceres::Problem problem;
+  const auto add = [&]<HoldForm F>() {
+    using R = HoldResidual<F>;
+    for (std::size_t i = 0; i < tau.size(); ++i)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<R, 1, R::kSize>(
+                                   new R{sigma, tau[i], rel[i] / scale, scale}),
+                               make_loss(o, a).release(), u.data());
+  };
+  if (form == HoldForm::burgers) add.template operator()<HoldForm::burgers>();
+  else add.template operator()<HoldForm::damage_burgers>();
+  const FitResult r = solve(problem, u, space, oo, scale, tau.size());
+  HoldFit h;
+  h.form = form;
+  h.names = r.names;
+  h.units = r.units;
+  h.values = r.values;
+  h.std_errors = r.std_errors;
+  h.values[0] = y0 + r.values[0] * scale;
+  h.std_errors[0] *= scale;
+  h.units[0] = "-";
+  h.points = tau.size();
+  h.converged = r.converged;
+  h.covariance_ok = r.covariance_ok;
+  double mean = 0.0;
+  for (double y : strain) mean += y;
+  mean /= static_cast<double>(strain.size());
+  double ss_res = 0.0, ss_tot = 0.0;
+  h.rate_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < tau.size(); ++i) {
+    const double d = hold_strain(form, sigma, h.values, tau[i]) - strain[i];
+    ss_res += d * d;
+    ss_tot += (strain[i] - mean) * (strain[i] - mean);
+    h.rate_min = std::min(h.rate_min, hold_strain_rate(form, sigma, h.values, tau[i]));
+  }
+  h.rmse = std::sqrt(ss_res / static_cast<double>(tau.size()));
+  h.r2 = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : std::numeric_limits<double>::quiet_NaN();
+  h.rate_end = hold_strain_rate(form, sigma, h.values, tau.back());
+  return h;
+}
+
+}  // namespace
+
+HoldFit fit_hold(HoldForm form, double sigma, std::span<const double> tau,
+                 std::span<const double> strain, const FitOptions& o) {
+  require(o.validate(), "fit options");
+  check_data(tau, strain);
+  if (tau.size() < 6) throw InputError("fit_hold: need at least 6 points in the hold");
+  if (!(tau.front() == 0.0) || !(tau.back() > 0.0))
+    throw InputError("fit_hold: time must start at 0 (the hold's first sample) and increase");
+  if (!(sigma > 0.0) || !std::isfinite(sigma))
+    throw InputError("fit_hold: hold stress " + std::to_string(sigma) + " Pa must be > 0");
+  const double duration = tau.back();
+  // Steady rate of the last quarter by least squares; creep strain of the whole hold.
+  const std::size_t k0 = tau.size() - std::max<std::size_t>(3, tau.size() / 4);
+  double st = 0, sy = 0, stt = 0, sty = 0;
+  const double n = static_cast<double>(tau.size() - k0);
+  for (std::size_t i = k0; i < tau.size(); ++i) {
+    st += tau[i];
+    sy += strain[i];
+    stt += tau[i] * tau[i];
+    sty += tau[i] * strain[i];
+  }
+  const double den = n * stt - st * st;
+  const double rate = den > 0.0 ? (n * sty - st * sy) / den : 0.0;
+  const double creep = strain.back() - strain.front();
+  const double steady = rate > 0.0 ? rate : std::max(std::abs(creep), 1e-12) / (100.0 * duration);
+  const double amp = std::max(creep - steady * duration, 0.2 * std::abs(creep));
+  std::vector<double> b{strain.front(), sigma / steady, std::max(amp, 1e-12), 0.1 * duration};
+  const HoldFit burgers = fit_hold_from(HoldForm::burgers, sigma, tau, strain, o, b);
+  if (form == HoldForm::burgers) return burgers;
+  HoldFit best;
+  bool have = false;
+  for (const double life : {1.5, 100.0}) {
+    std::vector<double> d = burgers.values;
+    d.push_back(life * duration);
+    d.push_back(3.0);
+    HoldFit h = fit_hold_from(HoldForm::damage_burgers, sigma, tau, strain, o, d);
+    if (!have || h.rmse < best.rmse) {
+      best = std::move(h);
+      have = true;
+    }
+  }
+  return best;
 }
 
 }  // namespace creepdem::models

@@ -68,6 +68,46 @@ struct FitResult {
                                   const std::vector<double>& start, const FitOptions& options,
                                   const SimulationSettings& simulation);
 
+// One creep hold fitted on its own: tau = time since the hold's first sample, sigma = the hold's
+// (constant) stress. Both forms are exact inside a hold whatever the earlier history, because
+// the earlier stages only set the initial state of the elements (docs/models.md "Per-hold fits"):
+//   burgers:        eps = eps_0 + sigma tau / eta_M + A (1 - exp(-tau / tau_K)),
+//                   A = sigma / E_K - eps_K(0) (Kelvin strain still to come);
+//   damage_burgers: eps = eps_0 + A (1 - exp(-tau / tau_K))
+//                         + sigma t_r (r+1) / (eta' r) [1 - (1 - tau / t_r)^(r/(r+1))],
+//                   eta' = eta_M (1 - D_0), t_r = (1 - D_0)^(r+1) / ((r+1) A_D (sigma/s_u)^r)
+//                   the remaining life (integral of the Kachanov law from D_0, physics.md 6.4).
+// The Burgers rate sigma/eta_M + (A/tau_K) exp(-tau/tau_K) never rises: that form cannot follow
+// tertiary creep, the damage form can (its rate diverges at t_r).
+enum class HoldForm { burgers, damage_burgers };
+[[nodiscard]] const char* to_string(HoldForm f);
+
+struct HoldFit {
+  HoldForm form = HoldForm::burgers;
+  std::vector<std::string> names, units;  // eps_0, eta, A, tau_K [, t_r, r]
+  std::vector<double> values, std_errors;  // SI; std_errors NaN without a covariance
+  std::size_t points = 0;
+  double rmse = 0.0;      // [-]
+  double r2 = 0.0;        // about the hold's mean strain
+  double rate_end = 0.0;  // [1/s] model strain rate at the hold's last sample
+  double rate_min = 0.0;  // [1/s] smallest model rate over the hold's samples
+  bool converged = false;
+  bool covariance_ok = false;
+};
+
+// Strain and strain rate of a hold form at tau for the parameter values of a HoldFit.
+[[nodiscard]] double hold_strain(HoldForm form, double sigma, std::span<const double> values,
+                                 double tau);
+[[nodiscard]] double hold_strain_rate(HoldForm form, double sigma,
+                                      std::span<const double> values, double tau);
+
+// Fits one hold (tau increasing from 0, at least 6 points, sigma > 0). Starts from the data
+// (steady rate of the last quarter, a tenth of the hold for tau_K); the damage form starts from
+// the Burgers hold fit, with two remaining lives (1.5 and 100 hold durations), and keeps the
+// better. t_r is bounded below by 1.001 x the hold duration.
+[[nodiscard]] HoldFit fit_hold(HoldForm form, double sigma, std::span<const double> tau,
+                               std::span<const double> strain, const FitOptions& options);
+
 // Robust noise estimate of a sampled signal: 1.4826 MAD(first differences)/sqrt(2).
 [[nodiscard]] double robust_noise(std::span<const double> y);
 

@@ -31,6 +31,7 @@ std::vector<std::string> CompareOptions::validate() const {
       e.push_back("compare.models: unknown model '" + m + "'");
   if (max_fit_points < 10) e.push_back("compare.max_fit_points must be >= 10");
   if (max_iterations <= 0) e.push_back("compare.max_iterations must be > 0");
+  if (max_hold_points < 6) e.push_back("compare.max_hold_points must be >= 6");
   if (!(relative_tolerance > 0.0 && relative_tolerance < 1e-3))
     e.push_back("compare.relative_tolerance must be in (0, 1e-3)");
   return e;
@@ -171,6 +172,100 @@ std::string plot_script(const std::string& terminal, const std::vector<ModelComp
   return g.str();
 }
 
+
+// Per-hold fits of one signal (axial strain, or the lateral extension -eps_3) on every creep
+// hold with enough samples; at most max_points per hold (uniform subsample, last kept).
+std::vector<HoldComparison> fit_holds(const std::string& signal, const LabRecord& rec,
+                                      const std::vector<double>& y,
+                                      const std::vector<Stage>& stages,
+                                      const std::vector<StageSummary>& summaries,
+                                      const FitOptions& fo, std::size_t max_points) {
+  std::vector<HoldComparison> out;
+  double previous = stages.empty() ? 0.0 : rec.deviator().front();
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const Stage& st = stages[k];
+    if (!is_hold(st.kind)) continue;
+    const double step = st.level - previous;
+    previous = st.level;
+    if (st.kind != StageKind::creep_hold || st.end - st.begin < 6 || !(st.level > 0.0)) continue;
+    const std::size_t n = st.end - st.begin;
+    const std::size_t stride = std::max<std::size_t>(1, n / max_points);
+    std::vector<double> tau, e;
+    for (std::size_t i = st.begin; i < st.end; i += stride) {
+      tau.push_back(rec.time[i] - rec.time[st.begin]);
+      e.push_back(y[i]);
+    }
+    if (tau.back() != rec.time[st.end - 1] - rec.time[st.begin]) {
+      tau.push_back(rec.time[st.end - 1] - rec.time[st.begin]);
+      e.push_back(y[st.end - 1]);
+    }
+    HoldComparison h;
+    h.signal = signal;
+    h.stage = k + 1;
+    h.stress = st.level;
+    h.step = step;
+    h.t_begin = rec.time[st.begin];
+    h.duration = tau.back();
+    h.creep_strain = e.back() - e.front();
+    h.data_accelerates = k < summaries.size() && summaries[k].accelerating;
+    h.burgers = fit_hold(HoldForm::burgers, st.level, tau, e, fo);
+    h.damage = fit_hold(HoldForm::damage_burgers, st.level, tau, e, fo);
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+// Least-squares slope of log(sigma/eta_M) on log(sigma) over the axial holds.
+double norton_exponent(const std::vector<HoldComparison>& holds) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+  for (const auto& h : holds) {
+    if (h.signal != "axial") continue;
+    const double x = std::log(h.stress), yv = std::log(h.stress / h.burgers.values[1]);
+    sx += x; sy += yv; sxx += x * x; sxy += x * yv; n += 1;
+  }
+  const double den = n * sxx - sx * sx;
+  if (n < 2 || !(den > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  return (n * sxy - sx * sy) / den;
+}
+
+std::string holds_table_csv(const std::vector<HoldComparison>& holds) {
+  std::ostringstream c;
+  c.precision(10);
+  c << "signal,stage,stress_MPa,step_MPa,t_begin_h,duration_h,creep_strain,data_accelerates,"
+       "form,parameter,value,std_error,unit,rmse,r2,rate_end_per_s,rate_min_per_s,converged\n";
+  for (const auto& h : holds)
+    for (const HoldFit* f : {&h.burgers, &h.damage})
+      for (std::size_t i = 0; i < f->names.size(); ++i)
+        c << h.signal << "," << h.stage << "," << h.stress / 1e6 << "," << h.step / 1e6 << ","
+          << h.t_begin / 3600 << "," << h.duration / 3600 << "," << h.creep_strain << ","
+          << (h.data_accelerates ? "yes" : "no") << "," << to_string(f->form) << ","
+          << f->names[i] << "," << f->values[i] << "," << fmt(f->std_errors[i], 10) << ","
+          << f->units[i] << "," << f->rmse << "," << fmt(f->r2, 10) << "," << f->rate_end << ","
+          << f->rate_min << "," << (f->converged ? "yes" : "no") << "\n";
+  return c.str();
+}
+
+std::string holds_table_markdown(const std::vector<HoldComparison>& holds, const std::string& signal) {
+  std::ostringstream m;
+  m << "| stage | sigma [MPa] | hold [h] | creep strain | data accel. | Burgers eta_M [Pa s] | "
+       "Burgers tau_K [h] | Burgers RMSE / creep | Burgers R^2 | damage t_r [h] | damage r | "
+       "damage RMSE / creep | damage R^2 | damage rate end / min |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& h : holds) {
+    if (h.signal != signal) continue;
+    const double c = std::abs(h.creep_strain) > 0 ? std::abs(h.creep_strain) : 1.0;
+    const auto& b = h.burgers;
+    const auto& d = h.damage;
+    m << "| " << h.stage << " | " << fmt(h.stress / 1e6, 4) << " | " << fmt(h.duration / 3600, 4)
+      << " | " << fmt(h.creep_strain, 3) << " | " << (h.data_accelerates ? "yes" : "no") << " | "
+      << fmt(b.values[1], 3) << " | " << fmt(b.values[3] / 3600, 3) << " | "
+      << fmt(b.rmse / c, 3) << " | " << fmt(b.r2, 4) << " | " << fmt(d.values[4] / 3600, 4)
+      << " | " << fmt(d.values[5], 3) << " | " << fmt(d.rmse / c, 3) << " | " << fmt(d.r2, 4)
+      << " | " << fmt(d.rate_min > 0 ? d.rate_end / d.rate_min : std::nan(""), 3) << " |\n";
+  }
+  return m.str();
+}
+
 }  // namespace
 
 CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& o) {
@@ -258,6 +353,39 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     }
     sum.models.push_back(std::move(mc));
     if (name == "burgers") burgers_fit = &sum.models.back().fit;
+  }
+
+  // Lateral extension -eps_3 (positive as the specimen bulges): whole-record Burgers and the
+  // per-hold forms, driven by the same stress history.
+  std::vector<double> lateral;
+  if (o.lateral && rec.lateral_strain.size() == rec.size()) {
+    lateral.resize(rec.size());
+    for (std::size_t i = 0; i < rec.size(); ++i) lateral[i] = -rec.lateral_strain[i];
+    LabRecord lat = rec;
+    lat.axial_strain = lateral;
+    const auto lat_stages = analyse_stages(lat, sum.segmentation, sum.reference.segmentation);
+    std::vector<double> ly;
+    for (std::size_t i = 0; i < rec.size(); i += stride) ly.push_back(lateral[i]);
+    if (ly.size() < ft.size()) ly.push_back(lateral.back());
+    ModelComparison mc;
+    mc.fit = fit_burgers_closed_form(history.stress, ft, ly, burgers_start_values(lat, lat_stages), fo);
+    mc.fit.model = "burgers_lateral";
+    std::vector<double> p(rec.size());
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      const auto& v = mc.fit.values;
+      p[i] = burgers_strain(v[0], v[1], v[2], v[3], history.stress, rec.time[i]);
+    }
+    mc.stages = stage_errors(stages, lateral, p);
+    mc.overall = overall_error(lateral, p);
+    sum.lateral_models.push_back(std::move(mc));
+  }
+  if (o.per_hold) {
+    sum.holds = fit_holds("axial", rec, rec.axial_strain, stages, sum.stages, fo, o.max_hold_points);
+    if (!lateral.empty()) {
+      auto l = fit_holds("lateral", rec, lateral, stages, sum.stages, fo, o.max_hold_points);
+      sum.holds.insert(sum.holds.end(), l.begin(), l.end());
+    }
+    sum.hold_norton_exponent = norton_exponent(sum.holds);
   }
 
   // ---- write everything into a temporary sibling, then rename ----
@@ -350,6 +478,40 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
       }
       write_file(tmp, "plots/rates.dat", r.str(), sum.files);
     }
+    if (!sum.holds.empty()) {
+      write_file(tmp, "hold_fits.csv", holds_table_csv(sum.holds), sum.files);
+      // Per-hold curves on the hold's own samples; a blank line separates holds (gnuplot).
+      for (const std::string signal : {"axial", "lateral"}) {
+        std::ostringstream d;
+        d.precision(9);
+        d << "# time_h data_pct burgers_hold_pct damage_hold_pct (" << signal << ")\n";
+        bool any = false;
+        for (const auto& h : sum.holds) {
+          if (h.signal != signal) continue;
+          any = true;
+          const Stage& st = stages[h.stage - 1];
+          const auto& y = signal == "axial" ? rec.axial_strain : lateral;
+          for (std::size_t i = st.begin; i < st.end; ++i) {
+            const double tau = rec.time[i] - rec.time[st.begin];
+            d << rec.time[i] / 3600 << " " << y[i] * 100 << " "
+              << hold_strain(HoldForm::burgers, h.stress, h.burgers.values, tau) * 100 << " "
+              << hold_strain(HoldForm::damage_burgers, h.stress, h.damage.values, tau) * 100 << "\n";
+          }
+          d << "\n";
+        }
+        if (any) write_file(tmp, "plots/holds_" + signal + ".dat", d.str(), sum.files);
+      }
+    }
+    if (!sum.lateral_models.empty()) {
+      std::ostringstream d;
+      d.precision(9);
+      d << "# time_h lateral_extension_pct burgers_lateral_pct\n";
+      const auto& v = sum.lateral_models.front().fit.values;
+      for (std::size_t i = 0; i < rec.size(); ++i)
+        d << rec.time[i] / 3600 << " " << lateral[i] * 100 << " "
+          << burgers_strain(v[0], v[1], v[2], v[3], history.stress, rec.time[i]) * 100 << "\n";
+      write_file(tmp, "plots/lateral.dat", d.str(), sum.files);
+    }
     std::string plot_note;
     if (o.plots) {
       const std::string term = gnuplot_png_terminal();
@@ -361,6 +523,36 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
       run_gnuplot("plots/log_rate_vs_log_time.gp", tmp.string());
       sum.files.push_back("strain_vs_time.png");
       sum.files.push_back("log_rate_vs_log_time.png");
+      const auto has = [&](const std::string& f) {
+        return std::find(sum.files.begin(), sum.files.end(), f) != sum.files.end();
+      };
+      for (const std::string signal : {"axial", "lateral"}) {
+        if (!has("plots/holds_" + signal + ".dat")) continue;
+        std::ostringstream g;
+        g << "set terminal " << term << " size 1200,800 noenhanced\nset output 'hold_fits_" << signal
+          << ".png'\nset xlabel 'time [h]'\nset ylabel '"
+          << (signal == "axial" ? "axial strain" : "lateral extension -eps3")
+          << " [%]'\nset key left top\nset grid\n"
+             "plot 'plots/holds_" << signal << ".dat' using 1:2 with lines lw 2 lc rgb 'black' "
+             "title 'reference (creep holds)', '' using 1:3 with lines lw 1.5 lc rgb 'red' "
+             "title 'Burgers, fitted per hold', '' using 1:4 with lines lw 1.5 dt 2 lc rgb 'blue' "
+             "title 'damage-Burgers, fitted per hold'\n";
+        const std::string gp = "plots/hold_fits_" + signal + ".gp";
+        write_file(tmp, gp, g.str(), sum.files);
+        run_gnuplot(gp, tmp.string());
+        sum.files.push_back("hold_fits_" + signal + ".png");
+      }
+      if (has("plots/lateral.dat")) {
+        std::ostringstream g;
+        g << "set terminal " << term << " size 1200,800 noenhanced\nset output "
+             "'lateral_vs_time.png'\nset xlabel 'time [h]'\nset ylabel 'lateral extension "
+             "-eps3 [%]'\nset key left top\nset grid\nplot 'plots/lateral.dat' using 1:2 with "
+             "lines lw 2 lc rgb 'black' title 'reference', '' using 1:3 with lines lw 1.5 "
+             "title 'burgers (lateral compliances)'\n";
+        write_file(tmp, "plots/lateral_vs_time.gp", g.str(), sum.files);
+        run_gnuplot("plots/lateral_vs_time.gp", tmp.string());
+        sum.files.push_back("lateral_vs_time.png");
+      }
       plot_note = "gnuplot terminal `" + term + "`";
     }
 
@@ -413,10 +605,72 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
              : m.accelerates ? std::string("strain rate accelerates in a creep hold")
                              : std::string("no tertiary creep over this record"))
          << "\n";
+    if (!sum.holds.empty()) {
+      md << "\n## Per-hold fits\n\nEvery creep hold fitted on its own (time since the hold "
+            "start, at most " << o.max_hold_points << " samples per hold; `hold_fits.csv` has every "
+            "parameter with its standard error). Within a hold both forms are exact for their model "
+            "whatever the earlier history: Burgers eps_0 + sigma tau/eta_M + A(1 - exp(-tau/tau_K)), "
+            "whose rate can only fall, and damage-Burgers, whose Maxwell dashpot carries Kachanov "
+            "damage with remaining life t_r and exponent r (rate diverges at t_r). RMSE is given "
+            "relative to the hold's creep strain.\n\n### Axial strain\n\n"
+         << holds_table_markdown(sum.holds, "axial");
+      md << "\nNorton exponent implied by the per-hold Burgers viscosities (slope of "
+            "log(sigma/eta_M) on log sigma): " << fmt(sum.hold_norton_exponent, 3)
+         << " (1 for a linear dashpot).\n";
+      int acc = 0, damage_better = 0;
+      double worst = 0.0;
+      for (const auto& h : sum.holds) {
+        if (h.signal != "axial" || !h.data_accelerates) continue;
+        ++acc;
+        if (h.damage.rmse < h.burgers.rmse) ++damage_better;
+        if (h.damage.rmse > 0) worst = std::max(worst, h.burgers.rmse / h.damage.rmse);
+      }
+      if (acc > 0)
+        md << "\nIn the " << acc << " accelerating hold(s) the damage form fits better in "
+           << damage_better << "; the Burgers hold RMSE is up to " << fmt(worst, 3)
+           << " x the damage form's, as the Burgers rate cannot rise.\n";
+      else
+        md << "\nNo hold of the reference accelerates, so the per-hold fits cannot separate "
+              "the two forms by tertiary creep.\n";
+      if (std::any_of(sum.holds.begin(), sum.holds.end(),
+                      [](const HoldComparison& h) { return h.signal == "lateral"; }))
+        md << "\n### Lateral extension -eps_3\n\n" << holds_table_markdown(sum.holds, "lateral");
+    }
+    if (!sum.lateral_models.empty()) {
+      const auto& l = sum.lateral_models.front();
+      md << "\n## Lateral strain\n\nBurgers with its own (lateral) compliances fitted to the "
+            "lateral extension -eps_3 under the same stress history: ";
+      for (std::size_t i = 0; i < l.fit.names.size(); ++i)
+        md << (i ? ", " : "") << l.fit.names[i] << " " << fmt(l.fit.values[i], 4) << " "
+           << l.fit.units[i] << " (+- " << fmt(l.fit.std_errors[i], 2) << ")";
+      md << "; overall RMSE " << fmt(l.overall.rmse * 100, 4) << " %, R^2 " << fmt(l.overall.r2, 4)
+         << ".";
+      const auto ax = std::find_if(sum.models.begin(), sum.models.end(),
+                                   [](const ModelComparison& m) { return m.fit.model == "burgers"; });
+      if (ax != sum.models.end()) {
+        // A ratio of parameters sitting on a fit bound is the ratio of the bounds, not a result.
+        const auto specs = BurgersModel{}.parameters();
+        const auto on_bound = [&](const FitResult& f, std::size_t i) {
+          return f.values[i] >= specs[i].upper * (1 - 1e-6) || f.values[i] <= specs[i].lower * (1 + 1e-6);
+        };
+        const auto ratio = [&](std::size_t i) {
+          return on_bound(ax->fit, i) || on_bound(l.fit, i)
+                     ? std::string("not determined (a value is on its fit bound)")
+                     : fmt(ax->fit.values[i] / l.fit.values[i], 4);
+        };
+        md << " Apparent Poisson ratio E_M(axial)/E_M(lateral) = " << ratio(0)
+           << "; steady creep-rate ratio eta_M(axial)/eta_M(lateral) = " << ratio(1) << ".";
+      }
+      md << "\n";
+    }
     md << "\n## Figures\n\n";
     if (o.plots)
       md << "![strain vs time](strain_vs_time.png)\n\n![log rate vs log time]"
-            "(log_rate_vs_log_time.png)\n\n(" << plot_note << ")\n";
+            "(log_rate_vs_log_time.png)\n\n";
+    for (const std::string f : {"hold_fits_axial.png", "hold_fits_lateral.png", "lateral_vs_time.png"})
+      if (o.plots && std::find(sum.files.begin(), sum.files.end(), f) != sum.files.end())
+        md << "![" << f << "](" << f << ")\n\n";
+    if (o.plots) md << "(" << plot_note << ")\n";
     else
       md << "Plots disabled (--no-plots); data in plots/*.dat.\n";
     md << "\nRun time " << fmt(sum.seconds, 3) << " s.\n";

@@ -22,6 +22,9 @@ struct CompareOptions {
   bool plots = true;
   double relative_tolerance = 1e-8;   // CVODE, for fits and predictions
   int max_iterations = 100;           // per fit (Ceres)
+  bool per_hold = true;               // fit every creep hold on its own (Burgers, damage forms)
+  bool lateral = true;                // also fit the lateral strain when the record has one
+  std::size_t max_hold_points = 400;  // uniform subsample of each hold for the per-hold fits
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
@@ -35,11 +38,29 @@ struct ModelComparison {
   bool accelerates = false;   // strain rate rises inside a creep hold (tertiary creep)
 };
 
+// One creep hold fitted on its own (fit_hold), for one signal: axial strain, or the lateral
+// extension -eps_3 (positive when the specimen bulges, so the same positive parameters apply).
+struct HoldComparison {
+  std::string signal;  // "axial" or "lateral"
+  std::size_t stage = 0;   // 1-based index into the segmentation's stages
+  double stress = 0.0;     // [Pa] hold level
+  double step = 0.0;       // [Pa] stress change from the previous hold level (or the start)
+  double t_begin = 0.0, duration = 0.0;  // [s]
+  double creep_strain = 0.0;             // [-] data, last minus first sample of the hold
+  bool data_accelerates = false;         // segmentation's tertiary flag (axial signal)
+  HoldFit burgers, damage;
+};
+
 struct CompareSummary {
   ReferenceRecord reference;
   SegmentationResult segmentation;
   std::vector<StageSummary> stages;
   std::vector<ModelComparison> models;
+  std::vector<HoldComparison> holds;             // axial holds, then lateral ones
+  std::vector<ModelComparison> lateral_models;   // whole-record Burgers on -eps_3
+  // Norton exponent implied by the per-hold Burgers fits: slope of log(sigma/eta_M) against
+  // log(sigma) over the axial creep holds (1 for a linear material); NaN with < 2 holds.
+  double hold_norton_exponent = 0.0;
   double history_rms_error = 0.0;   // [Pa] idealised vs measured stress
   double closed_form_vs_cvode = 0.0;  // max |closed form - CVODE| for fitted Burgers [-]
   std::vector<std::string> files;   // written, relative to out_dir

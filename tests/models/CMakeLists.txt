@@ -30,3 +30,7 @@ creepdem_add_test(NAME models_dem_reference_test
   SOURCES dem_reference_test.cpp
   LIBS creepdem::models creepdem::io
   LABELS unit)
+creepdem_add_test(NAME models_hold_fit_test
+  SOURCES hold_fit_test.cpp
+  LIBS creepdem::models
+  LABELS verification)

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "models/damage_burgers.hpp"
 #include "models/lab/schedule.hpp"
@@ -151,6 +152,27 @@ TEST(ModelsCli, CompareOnSaltWritesFiniteReport) {
   const std::string report((std::istreambuf_iterator<char>(r)), std::istreambuf_iterator<char>());
   EXPECT_NE(report.find("data_processed.csv"), std::string::npos);
   EXPECT_NE(report.find("z3leine.toml"), std::string::npos);
+  // Per-hold fits: the five creep holds for the axial strain and for the lateral extension,
+  // each followed by the Burgers hold form (R^2 > 0.95 on this record; measured 0.96-0.997).
+  for (const char* f : {"hold_fits.csv", "hold_fits_axial.png", "hold_fits_lateral.png",
+                        "lateral_vs_time.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream h(out / "hold_fits.csv");
+  std::getline(h, line);
+  int axial = 0, lateral = 0;
+  while (std::getline(h, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
+    ASSERT_EQ(c.size(), 18u) << line;
+    if (c[8] != "burgers" || c[9] != "eta_M") continue;
+    (c[0] == "axial" ? axial : lateral) += 1;
+    EXPECT_GT(std::stod(c[10]), 0.0) << line;
+    EXPECT_GT(std::stod(c[14]), 0.95) << line;
+  }
+  EXPECT_EQ(axial, 5);
+  EXPECT_EQ(lateral, 5);
+  EXPECT_NE(report.find("## Lateral strain"), std::string::npos);
   fs::remove_all(dir);
 }
 
