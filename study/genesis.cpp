@@ -362,8 +362,22 @@ class Genesis {
     double sigma = settle(cyc, true);
     bool have_lo = false, have_hi = false;
     double lo = 0, hi = 0, sig_lo = 0, sig_hi = 0;
+    int remeasured = 0;
     for (int it = 0; it < max_iter; ++it) {
       if (std::fabs(sigma - s0) <= 0.5 * tol * s0) break;  // aim inside half the tolerance
+      // A bracket that has shrunk to nothing while the low side stays loose means the high
+      // reading was a transient (a reading taken without equilibrating, while balls still fly
+      // after a radius change): measured on the quick specimen, seed 1, 531 kPa at a scale whose
+      // settled packing carries no stress. Re-measure the high side in equilibrium and drop it
+      // if it is not high. Only packings that would otherwise fail take this path.
+      if (have_lo && have_hi && hi - lo < 1e-6 && remeasured < 20) {
+        ++remeasured;
+        have_hi = false;
+        scale_ = std::exp(hi);
+        apply_radii();
+        sigma = settle(cyc, true);
+        continue;
+      }
       const double ls = std::log(scale_);
       if (sigma < s0) { have_lo = true; lo = ls; sig_lo = sigma; }
       else { have_hi = true; hi = ls; sig_hi = sigma; }

@@ -8,6 +8,7 @@
 #include "dem/hybrid_assignment.hpp"
 #include "helpers.hpp"
 #include "study/genesis.hpp"
+#include "study/study_file.hpp"
 #include "study/ucmct.hpp"
 
 using namespace creepdem::study;
@@ -99,4 +100,17 @@ TEST(StudyGenesis, EffectiveModulusOverrideKeepsThePacking) {
   creepdem::dem::Simulation old = make_simulation(s);
   EXPECT_THROW(old.restore(b.checkpoint), std::exception);
   std::filesystem::remove_all(dir);
+}
+
+// Regression: on the quick specimen with seed 1 the radius search once bracketed the target
+// with a transient reading (531 kPa while balls still flew after a radius change, the settled
+// packing carrying none) and bisected onto it for 600 increments, failing at 0 MPa. Now the
+// collapsed bracket is re-measured in equilibrium and the search meets the tolerance.
+TEST(StudyGenesis, TransientHighReadingDoesNotTrapTheStressSearch) {
+  Study s = load_study("studies/quick.toml");
+  s.seed = 1;
+  const Sample a = make_sample(s);
+  EXPECT_LE(std::fabs(a.report.summary.isotropic_stress - s.genesis.isotropic_stress),
+            s.genesis.stress_tolerance * s.genesis.isotropic_stress);
+  EXPECT_GT(a.report.summary.linear_contacts, 0u);
 }
