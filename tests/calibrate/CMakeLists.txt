@@ -62,3 +62,14 @@ if(TARGET creepdem::sweep AND TARGET sweep)
   endif()
   add_dependencies(calibrate_lm_ratio_sweep_test sweep)
 endif()
+
+# `calibrate` itself on the real DEM: one process against mpirun -n 2 (studies/quick_calibrate.toml).
+if(TARGET calibrate_cli AND TARGET creepdem_calibrate_mpi AND MPIEXEC_EXECUTABLE)
+  creepdem_add_test(NAME calibrate_dem_mpi_test
+    SOURCES dem_calibrate_mpi_test.cpp
+    LABELS verification
+    TIMEOUT 900)
+  target_compile_definitions(calibrate_dem_mpi_test PRIVATE
+    CALIBRATE_EXE="$<TARGET_FILE:calibrate_cli>" CALIBRATE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(calibrate_dem_mpi_test calibrate_cli)
+endif()
