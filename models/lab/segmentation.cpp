@@ -310,8 +310,14 @@ std::vector<StageSummary> analyse_stages(const LabRecord& rec, const Segmentatio
       if (st.kind == StageKind::creep_hold) {
         m.modulus = last_loading_modulus;
         m.modulus_r2 = last_loading_r2;
+        // A negative minimum is rate noise (a DEM circle strain drifting either way): its size
+        // is then the floor the final rate must clear, and the final rate must also beat the
+        // initial (primary) rate, so a run-away after a noisy hold counts and noise does not.
+        const bool noisy = m.rate_min <= 0.0;
+        const double floor = std::abs(m.rate_min);
         m.accelerating = std::isfinite(m.rate_final) && std::isfinite(m.rate_min) &&
-                         m.rate_min > 0.0 && m.rate_final > 3.0 * m.rate_min &&
+                         floor > 0.0 && m.rate_final > 3.0 * floor &&
+                         (!noisy || m.rate_final > m.rate_initial) &&
                          t_at_min < t_last - 2.0 * hw;
       }
     }

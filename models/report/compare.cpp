@@ -138,7 +138,9 @@ bool accelerates(const SimulationResult& sim, const std::vector<Stage>& stages) 
   for (const auto& st : stages) {
     if (st.kind != StageKind::creep_hold) continue;
     double rmin = std::numeric_limits<double>::infinity();
-    for (std::size_t i = st.begin; i < st.end && i < sim.strain_rate.size(); ++i) {
+    // The hold's last sample is the idealised history's next breakpoint, where the model rate
+    // already includes the following ramp's elastic rate: it is left out.
+    for (std::size_t i = st.begin; i + 1 < st.end && i < sim.strain_rate.size(); ++i) {
       const double r = sim.strain_rate[i];
       rmin = std::min(rmin, r);
       if (rmin > 0 && r > 1.01 * rmin) return true;
@@ -285,7 +287,9 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
   sum.reference = reader.read();
   const LabRecord& rec = sum.reference.record;
   const std::vector<double> q = rec.deviator();
-  sum.segmentation = segment_stress(rec.time, q, sum.reference.segmentation);
+  sum.segmentation = sum.reference.known_stages
+                         ? *sum.reference.known_stages
+                         : segment_stress(rec.time, q, sum.reference.segmentation);
   sum.stages = analyse_stages(rec, sum.segmentation, sum.reference.segmentation);
   const auto& stages = sum.segmentation.stages;
 
@@ -569,10 +573,15 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
        << rec.dropped_duplicates << ", conflicting timestamps averaged: " << rec.merged_conflicts
        << ")\n- fitted signal: axial strain vs "
        << (rec.has_confining() ? "deviator stress sigma1 - sigma3" : "axial stress") << "\n\n"
-       << "## Segmentation\n\nwindow " << fmt(sum.segmentation.window / 3600, 4)
-       << " h, hold threshold " << fmt(sum.segmentation.rate_threshold * 3600 / 1e6, 4)
-       << " MPa/h, min hold " << fmt(sum.segmentation.min_hold / 3600, 4) << " h, stress noise "
-       << fmt(sum.segmentation.noise / 1e6, 3) << " MPa. Models are driven by the idealised "
+       << "## Segmentation\n\n"
+       << (sum.reference.known_stages
+               ? "Stages from the reference's own stage records (a DEM run's loading ramps and creep "
+                 "holds at their target stress), not segmented from the stress signal. "
+               : "window " + fmt(sum.segmentation.window / 3600, 4) + " h, hold threshold " +
+                     fmt(sum.segmentation.rate_threshold * 3600 / 1e6, 4) + " MPa/h, min hold " +
+                     fmt(sum.segmentation.min_hold / 3600, 4) + " h, stress noise " +
+                     fmt(sum.segmentation.noise / 1e6, 3) + " MPa. ")
+       << "Models are driven by the idealised "
        << "history (ramps between median hold levels); its RMS deviation from the measured "
        << "stress is " << fmt(sum.history_rms_error / 1e6, 3) << " MPa.\n\n"
        << stage_table_markdown(sum.stages) << "\n(`stages.csv` has every column.)\n\n"

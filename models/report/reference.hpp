@@ -3,10 +3,12 @@
 // Kinds: "lab" (CSV + mapping) and "dem" (a creepdem results.h5 of a creep test; lab time
 // axis). A new kind implements ReferenceReader and registers in make_reference_reader().
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "models/lab/lab_record.hpp"
+#include "models/lab/segmentation.hpp"
 
 namespace creepdem::models {
 
@@ -17,6 +19,9 @@ struct ReferenceRecord {
   std::string mapping;      // mapping file ("" when header conventions were used)
   LabRecord record;
   SegmentationSettings segmentation;
+  // Stages known from the source (a DEM run records its own loading and creep stages); compare
+  // uses them instead of segmenting the stress signal. Empty for lab records.
+  std::optional<SegmentationResult> known_stages;
 };
 
 class ReferenceReader {
@@ -47,6 +52,8 @@ class DemResultReader final : public ReferenceReader {
   [[nodiscard]] ReferenceRecord read() const override;
 
  private:
+  [[nodiscard]] SegmentationResult read_stages(const std::vector<double>& t_dem,
+                                               const std::vector<double>& t_lab) const;
   std::string file_;
 };
 

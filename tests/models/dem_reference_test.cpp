@@ -28,6 +28,13 @@ TEST(DemReference, ReadsTheTimeSeriesOnTheLabClock) {
   a.reals["time_series/sigma1"] = s;
   a.reals["time_series/eps1"] = e1;
   a.reals["time_series/eps3"] = e3;
+  std::vector<double> td;
+  for (double x : t) td.push_back(x / 1e6);  // t_DEM = t_lab / S, S = 1e6
+  a.reals["time_series/t_dem"] = td;
+  // Two stages: loading from t_DEM 0, the creep hold from row 10 on (t_lab 1000 s).
+  a.ints["stages/kind"] = {0, 1};
+  a.reals["stages/target_stress"] = {3.3e6, 3.3e6};
+  a.reals["stages/t_dem_start"] = {0.0, 1e-3};
   io::write_archive(file, a);
   const auto r = models::make_reference_reader("dem", file, "")->read();
   EXPECT_EQ(r.kind, "dem");
@@ -37,6 +44,16 @@ TEST(DemReference, ReadsTheTimeSeriesOnTheLabClock) {
   EXPECT_DOUBLE_EQ(r.record.axial_strain[5], e1[5]);
   EXPECT_DOUBLE_EQ(r.record.lateral_strain[5], e3[5]);  // one convention: extension negative
   for (std::size_t k = 1; k < r.record.size(); ++k) EXPECT_GT(r.record.time[k], r.record.time[k - 1]);
+  // The run's own stages replace stress segmentation: rows [0, 10) loading, [10, 49) the hold.
+  ASSERT_TRUE(r.known_stages.has_value());
+  ASSERT_EQ(r.known_stages->stages.size(), 2u);
+  EXPECT_EQ(r.known_stages->stages[0].kind, models::StageKind::loading);
+  EXPECT_EQ(r.known_stages->stages[0].end, 10u);
+  EXPECT_EQ(r.known_stages->stages[1].kind, models::StageKind::creep_hold);
+  EXPECT_EQ(r.known_stages->stages[1].begin, 10u);
+  EXPECT_EQ(r.known_stages->stages[1].end, 49u);
+  EXPECT_DOUBLE_EQ(r.known_stages->stages[1].level, 3.3e6);
+  EXPECT_DOUBLE_EQ(r.known_stages->stages[1].t_begin, 1000.0);
 
   dem::Archive bad;
   bad.reals["time_series/t_lab"] = t;
