@@ -1,8 +1,9 @@
 // LM-to-FJ ratio 0 % against 17.5 %: first-stage creep strain (seed: no creep without LM).
 // Runs studies/lm0.toml and the same specimen with the seed's ratio, with the same DEM hold,
-// and compares the platen creep strain. Measured (session 5, 0.02 s hold): 1.6e-7 at 0 % against
-// 1.33e-6 at 17.5 %. The 0 % specimen is not free of LM contacts: the 118 contacts that form
-// during loading are LM contacts with RPT friction (docs/creep_test.md), hence the 20 % bound.
+// and compares the platen creep strain. Measured (session 5, this test's 0.01 s hold, 161 s):
+// 6.86e-8 at 0 % against 1.278e-6 at 17.5 % (5.4 %; circle strain: 1.66e-6 and 2.77e-6). The
+// 0 % specimen is not free of LM contacts: the contacts that form during loading are LM
+// contacts with RPT friction (docs/creep_test.md), which is the residual creep.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,5 +59,5 @@ TEST(StudyLmRatio, NoLinearContactsMeansLessFirstStageCreep) {
   EXPECT_EQ(a.genesis.linear_contacts, 0u);
   EXPECT_GT(b.genesis.linear_contacts, 0u);
   EXPECT_GT(c175, 0.0);
-  EXPECT_LT(std::fabs(c0), 0.2 * c175);  // "almost no creep" without LM contacts
+  EXPECT_LT(std::fabs(c0), 0.1 * c175);  // "almost no creep" without LM contacts
 }
