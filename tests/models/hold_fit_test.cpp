@@ -31,12 +31,19 @@ std::vector<double> hold_times(double duration, int n) {
   return v;
 }
 
-TEST(ModelsHoldFit, BurgersSecondHoldRecoversViscosityAndKelvinAmplitude) {
-  const double s1 = 5e6, s2 = 9e6, t1 = 4e4, hold = 30 * kH;
-  const auto hist = two_jumps(s1, s2, t1, t1 + hold);
-  const auto tau = hold_times(hold, 300);
+// The second hold (s2 from t1 on, after s1 over [0, t1)) of the closed-form Burgers record.
+constexpr double kS1 = 5e6, kS2 = 9e6, kT1 = 4e4, kHold = 30 * kH;
+std::vector<double> burgers_second_hold(const std::vector<double>& tau) {
+  const auto hist = two_jumps(kS1, kS2, kT1, kT1 + kHold);
   std::vector<double> y;
-  for (double x : tau) y.push_back(burgers_strain(kEM, kEtaM, kEK, kEtaK, hist, t1 + x));
+  for (double x : tau) y.push_back(burgers_strain(kEM, kEtaM, kEK, kEtaK, hist, kT1 + x));
+  return y;
+}
+
+TEST(ModelsHoldFit, BurgersSecondHoldRecoversViscosityAndKelvinAmplitude) {
+  const double s1 = kS1, s2 = kS2, t1 = kT1, hold = kHold;
+  const auto tau = hold_times(hold, 300);
+  const auto y = burgers_second_hold(tau);
   const HoldFit f = fit_hold(HoldForm::burgers, s2, tau, y, FitOptions{});
   ASSERT_TRUE(f.converged);
   // Kelvin strain at the second hold's start: sigma1/E_K (1 - exp(-t1/tau_K)).
@@ -91,11 +98,9 @@ TEST(ModelsHoldFit, DamageHoldRecoversRemainingLifeAndBurgersCannotFollowIt) {
 }
 
 TEST(ModelsHoldFit, OnePercentNoiseWithinThreeStandardErrors) {
-  const double s1 = 5e6, s2 = 9e6, t1 = 4e4, hold = 30 * kH;
-  const auto hist = two_jumps(s1, s2, t1, t1 + hold);
-  const auto tau = hold_times(hold, 400);
-  std::vector<double> y;
-  for (double x : tau) y.push_back(burgers_strain(kEM, kEtaM, kEK, kEtaK, hist, t1 + x));
+  const double s2 = kS2;
+  const auto tau = hold_times(kHold, 400);
+  auto y = burgers_second_hold(tau);
   const double creep = y.back() - y.front();
   Rng rng(7);
   for (auto& v : y) v += 0.01 * creep * rng.normal();
