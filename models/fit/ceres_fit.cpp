@@ -12,6 +12,7 @@
 #include "models/burgers_closed_form.hpp"
 #include "models/errors.hpp"
 #include "models/fit/fit.hpp"
+#include "models/fit/goodness.hpp"
 
 namespace creepdem::models {
 
@@ -485,19 +486,15 @@ HoldFit fit_hold_from(HoldForm form, double sigma, std::span<const double> tau,
   h.points = tau.size();
   h.converged = r.converged;
   h.covariance_ok = r.covariance_ok;
-  double mean = 0.0;
-  for (double y : strain) mean += y;
-  mean /= static_cast<double>(strain.size());
-  double ss_res = 0.0, ss_tot = 0.0;
+  std::vector<double> pred(tau.size());
   h.rate_min = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < tau.size(); ++i) {
-    const double d = hold_strain(form, sigma, h.values, tau[i]) - strain[i];
-    ss_res += d * d;
-    ss_tot += (strain[i] - mean) * (strain[i] - mean);
+    pred[i] = hold_strain(form, sigma, h.values, tau[i]);
     h.rate_min = std::min(h.rate_min, hold_strain_rate(form, sigma, h.values, tau[i]));
   }
-  h.rmse = std::sqrt(ss_res / static_cast<double>(tau.size()));
-  h.r2 = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : std::numeric_limits<double>::quiet_NaN();
+  const StageFitError e = overall_error(strain, pred);  // RMSE, R^2 about the hold's mean
+  h.rmse = e.rmse;
+  h.r2 = e.r2;
   h.rate_end = hold_strain_rate(form, sigma, h.values, tau.back());
   return h;
 }

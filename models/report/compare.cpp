@@ -175,6 +175,16 @@ std::string plot_script(const std::string& terminal, const std::vector<ModelComp
 }
 
 
+// Uniform subsample of the sample indices [begin, end) to about max_points, always keeping the
+// last one (the fits' data).
+std::vector<std::size_t> subsample(std::size_t begin, std::size_t end, std::size_t max_points) {
+  const std::size_t stride = std::max<std::size_t>(1, (end - begin) / max_points);
+  std::vector<std::size_t> idx;
+  for (std::size_t i = begin; i < end; i += stride) idx.push_back(i);
+  if (idx.back() != end - 1) idx.push_back(end - 1);
+  return idx;
+}
+
 // Per-hold fits of one signal (axial strain, or the lateral extension -eps_3) on every creep
 // hold with enough samples; at most max_points per hold (uniform subsample, last kept).
 std::vector<HoldComparison> fit_holds(const std::string& signal, const LabRecord& rec,
@@ -190,16 +200,10 @@ std::vector<HoldComparison> fit_holds(const std::string& signal, const LabRecord
     const double step = st.level - previous;
     previous = st.level;
     if (st.kind != StageKind::creep_hold || st.end - st.begin < 6 || !(st.level > 0.0)) continue;
-    const std::size_t n = st.end - st.begin;
-    const std::size_t stride = std::max<std::size_t>(1, n / max_points);
     std::vector<double> tau, e;
-    for (std::size_t i = st.begin; i < st.end; i += stride) {
+    for (std::size_t i : subsample(st.begin, st.end, max_points)) {
       tau.push_back(rec.time[i] - rec.time[st.begin]);
       e.push_back(y[i]);
-    }
-    if (tau.back() != rec.time[st.end - 1] - rec.time[st.begin]) {
-      tau.push_back(rec.time[st.end - 1] - rec.time[st.begin]);
-      e.push_back(y[st.end - 1]);
     }
     HoldComparison h;
     h.signal = signal;
@@ -303,15 +307,11 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     sum.history_rms_error = std::sqrt(ss / static_cast<double>(rec.size()));
   }
   // Uniform subsample for the fits, always keeping the last sample.
+  const std::vector<std::size_t> fit_idx = subsample(0, rec.size(), o.max_fit_points);
   std::vector<double> ft, fy;
-  const std::size_t stride = std::max<std::size_t>(1, rec.size() / o.max_fit_points);
-  for (std::size_t i = 0; i < rec.size(); i += stride) {
+  for (std::size_t i : fit_idx) {
     ft.push_back(rec.time[i]);
     fy.push_back(rec.axial_strain[i]);
-  }
-  if (ft.back() != rec.time.back()) {
-    ft.push_back(rec.time.back());
-    fy.push_back(rec.axial_strain.back());
   }
 
   double peak = 0.0;
@@ -369,8 +369,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     lat.axial_strain = lateral;
     const auto lat_stages = analyse_stages(lat, sum.segmentation, sum.reference.segmentation);
     std::vector<double> ly;
-    for (std::size_t i = 0; i < rec.size(); i += stride) ly.push_back(lateral[i]);
-    if (ly.size() < ft.size()) ly.push_back(lateral.back());
+    for (std::size_t i : fit_idx) ly.push_back(lateral[i]);
     ModelComparison mc;
     mc.fit = fit_burgers_closed_form(history.stress, ft, ly, burgers_start_values(lat, lat_stages), fo);
     mc.fit.model = "burgers_lateral";
