@@ -503,7 +503,7 @@ void Simulation::lm_loop(const Law& law, bool fused) {
   double* __restrict sfx = slot_fx_.data();
   double* __restrict sfy = slot_fy_.data();
   double* __restrict st = slot_t_.data();
-  const double dt = dt_;
+  const double dt = incr_dt_;  // 0 in a refresh (ensure_ready)
   const bool energy = settings_.track_energy;
   const LinearParams lp = lm_;
   const bool dashpots = lp.has_dashpots();
@@ -547,7 +547,7 @@ void Simulation::fj_loop(const Law& law, bool fused) {
   bool any_break = false;
   split_fj_.run(nf, fused || nf <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
   const std::size_t base = pair_i_.size();
-  const double dt = dt_;
+  const double dt = incr_dt_;  // 0 in a refresh (ensure_ready)
   const StressCorrosionParams corrosion = settings_.stress_corrosion;
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
@@ -686,7 +686,8 @@ HybridCounts Simulation::install_flat_joints(const FlatJointParams& fp, double c
   return counts;
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double increment_dt) {
+  incr_dt_ = increment_dt;
   const bool fused = omp_get_max_threads() == 1;
   if (fused) {
     std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
@@ -743,7 +744,7 @@ void Simulation::finish_forces() {
     const double nx = dx / d, ny = dy / d, tx = -ny, ty = nx;
     const double rc = p_.r[i] + 0.5 * gap;
     const double dvx = wl.vx - p_.vx[i], dvy = wl.vy - p_.vy[i];
-    LinearKinematics kin{gap, dvx * nx + dvy * ny, dvx * tx + dvy * ty - rc * p_.w[i], dt_};
+    LinearKinematics kin{gap, dvx * nx + dvy * ny, dvx * tx + dvy * ty - rc * p_.w[i], incr_dt_};
     const LinearResult res = update_linear(wc_fs_[k], wc_kn_[k], wc_ks_[k], wp, wall_friction_, kin, p_.mass[i]);
     wc_fs_[k] = res.spring_shear;
     wc_fn_out_[k] = res.normal_force;
@@ -834,7 +835,9 @@ std::array<double, 3> Simulation::circle_stress(std::size_t k) const {
 void Simulation::ensure_ready() {
   if (!neighbors_valid_) rebuild_neighbors();
   if (!(dt_ > 0.0)) dt_ = stable_timestep();
-  if (!forces_valid_) compute_forces();
+  // A refresh after the state was edited (install, radii, walls, restore) must not advance any
+  // history: there was no motion since the last cycle, so increments use dt = 0.
+  if (!forces_valid_) compute_forces(0.0);
 }
 
 void Simulation::step(std::int64_t nsteps) {
@@ -913,7 +916,7 @@ void Simulation::step(std::int64_t nsteps) {
     if (2.0 * (max_d + max_dr) >= skin_ || max_d + max_dr + max_wall >= skin_) rebuild_neighbors();
     time_ += dt;
     ++steps_;
-    compute_forces();
+    compute_forces(dt);
     update_servos();
     update_circles();
     split_lm_.rebalance();

@@ -199,7 +199,9 @@ class Simulation {
  private:
   void ensure_ready();
   void rebuild_neighbors();
-  void compute_forces();
+  // increment_dt: the time over which shear springs, bend rotations, friction relaxation and
+  // corrosion advance; dt_ in a cycle, 0 when forces are only refreshed.
+  void compute_forces(double increment_dt);
   void gather_forces();
   void finish_forces();
   void update_servos();
@@ -249,6 +251,7 @@ class Simulation {
   std::vector<double> step_max_;  // per-thread partial maxima of step()
 
   double dt_ = 0.0, time_ = 0.0;
+  double incr_dt_ = 0.0;  // see compute_forces
   std::int64_t steps_ = 0, rebuilds_ = 0;
   std::int32_t stage_ = 0;
   double skin_ = 0.0;

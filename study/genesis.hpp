@@ -18,7 +18,7 @@
 namespace creepdem::study {
 
 // Bump when the genesis algorithm changes, so that stale cached samples are not reused.
-inline constexpr int kGenesisAlgorithmVersion = 1;
+inline constexpr int kGenesisAlgorithmVersion = 2;  // 2: forces refreshed without advancing history
 
 // Wall indices in every genesis checkpoint after release: the two platens.
 inline constexpr std::int32_t kBottomPlaten = 0;

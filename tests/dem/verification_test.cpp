@@ -245,3 +245,66 @@ TEST(Verification, MeasurementCircleStressOfUniformSquareLattice) {
   EXPECT_NEAR(s[1], exact, 0.05 * exact);
   EXPECT_NEAR(s[2], 0.0, 1e-6 * exact);
 }
+
+// Bonded triangular lattice of equal disks under an affine strain: the closed-form elastic
+// constants of a lattice with normal and shear springs. Why: it pins the chain from E* to the
+// macroscopic modulus (deformability method, FJ area, stress measure) on a packing whose answer
+// is known, so the E/E* of random packings (docs/creep_test.md) is a property of the network,
+// not of the contact law. Derivation: per node area A0 = (sqrt3/2) d^2 and three bonds per node;
+// the strain energy (1/A0) sum_3 [Kn d^2 (n.e.n)^2 + Ks d^2 (t.e.n)^2]/2 gives
+//   C11 = (sqrt3/4)(3 Kn + Ks)/t,   C12 = (sqrt3/4)(Kn - Ks)/t,
+// with Kn = E* 2R t/(2R) = E* t (A = 2 R_fj t, L = 2R, lambda = 1) and Ks = Kn/kappa*. For
+// kappa* = 1.8 this is a uniaxial-stress modulus E = C11 - C12^2/C11 = 1.516 E*.
+TEST(Verification, BondedTriangularLatticeElasticConstants) {
+  const double R = 1e-3, d = 2 * R, Estar = 30e9, kappa = 1.8;
+  auto sim = make_sim(explicit_lm(1e8, 1e8), 0.5);
+  const int nx = 30, ny = 30;
+  std::vector<std::int32_t> interior;
+  for (int r = 0; r < ny; ++r)
+    for (int c = 0; c < nx; ++c) {
+      const int id = sim.add_particle((c + 0.5 * (r % 2)) * d, r * d * std::sqrt(3.0) / 2, R, kRho);
+      if (r >= 3 && r < ny - 3 && c >= 3 && c < nx - 3) interior.push_back(id);
+    }
+  FlatJointParams fp;
+  fp.effective_modulus = Estar;
+  fp.stiffness_ratio = kappa;
+  fp.tensile_strength = 1e12;  // elastic: nothing may break
+  fp.cohesion = 1e12;
+  fp.friction_angle = 0.5;
+  fp.num_elements = 2;
+  Rng rng(1, "lattice");
+  const double gi = 1e-9 * R;  // the lattice pairs touch (gap ~ round-off)
+  const auto counts = sim.install_flat_joints(fp, gi, gi, rng);
+  ASSERT_EQ(counts.flat_joint, static_cast<std::size_t>(3 * nx * ny - 2 * nx - 2 * ny + 1)) << "every lattice bond";
+  ASSERT_EQ(counts.linear, 0u);
+  const double dt = 1e-9, e = 1e-7;  // compressive strain along x, tiny so geometry stays linear
+  for (std::int32_t i = 0; i < static_cast<std::int32_t>(sim.particles().size()); ++i)
+    sim.set_velocity(i, -e / dt * sim.particles().x[i], 0.0, 0.0);
+  sim.set_timestep(dt);
+  sim.step(1);  // forces are zero before the step, so the move is exactly x -> (1 - e) x
+  // Stress from the six bonds of each interior ball: sigma = (1/(2 A0)) sum F (x) l (every bond
+  // is shared by two nodes); exact for an affine field, no boundary sampling.
+  std::vector<char> in(sim.particles().size(), 0);
+  for (auto i : interior) in[i] = 1;
+  const auto& p = sim.particles();
+  double sxx = 0, syy = 0, sxy = 0;
+  sim.for_each_contact([&](const Simulation::ContactView& v) {
+    const double w = 0.5 * (in[v.i] + in[v.j]);
+    if (w == 0) return;
+    const double dx = p.x[v.j] - p.x[v.i], dy = p.y[v.j] - p.y[v.i], l = std::hypot(dx, dy);
+    const double nxv = dx / l, nyv = dy / l;
+    const double Fx = v.fn * nxv - v.fs * nyv, Fy = v.fn * nyv + v.fs * nxv;
+    sxx += w * Fx * dx; syy += w * Fy * dy; sxy += w * 0.5 * (Fx * dy + Fy * dx);
+  });
+  const double A = interior.size() * std::sqrt(3.0) / 2 * d * d;  // t = 1 m
+  sxx /= A; syy /= A; sxy /= A;
+  const double Kn = Estar, Ks = Estar / kappa;
+  const double C11 = std::sqrt(3.0) / 4 * (3 * Kn + Ks), C12 = std::sqrt(3.0) / 4 * (Kn - Ks);
+  // Tolerance 1e-5: the strain is 1e-7, so geometric nonlinearity is ~1e-7 relative; the rest
+  // is round-off of the 1e-9 R gaps at installation.
+  EXPECT_NEAR(sxx / e, C11, 1e-5 * C11);
+  EXPECT_NEAR(syy / e, C12, 1e-5 * C11);
+  EXPECT_NEAR(sxy / e, 0.0, 1e-5 * C11);
+  const double E = C11 - C12 * C12 / C11;
+  EXPECT_NEAR(E / Estar, 1.516, 1e-3);  // the number quoted in docs/creep_test.md
+}
