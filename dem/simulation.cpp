@@ -790,15 +790,40 @@ void Simulation::update_servos() {
 }
 
 void Simulation::update_circles() {
+  const std::size_t base = pair_i_.size();
+  // A ball with no active contact (a floater in its pore) is not part of the deforming solid:
+  // it keeps its velocity, since local damping needs a force, and one such ball bouncing in its
+  // cage drove the sample1 circle strain at a constant +2.6e-4 /s and then -1.0e-4 /s in a hold
+  // with no creep mechanism (docs/creep_test.md). The fit uses the balls with at least one
+  // active ball-ball contact; a cloud with fewer than 3 such balls (no skeleton) uses them all.
+  auto carries = [&](std::int32_t i) {
+    for (std::int32_t q = adj_offset_[i]; q < adj_offset_[i + 1]; ++q) {
+      const std::size_t sl = static_cast<std::size_t>(adj_entry_[q] >> 1);
+      if (sl < base ? pair_fn_out_[sl] != 0.0
+                    : fj_fn_out_[sl - base] != 0.0 || count_bonded_elements(fj_state_[sl - base]) > 0)
+        return true;
+    }
+    return false;
+  };
   for (auto& c : circles_) {
-    const std::size_t m = c.members.size();
+    auto& use = circle_use_;
+    use.assign(c.members.size(), 1);
+    std::size_t m = 0;
+    for (std::size_t q = 0; q < c.members.size(); ++q) { use[q] = carries(c.members[q]) ? 1 : 0; m += use[q]; }
+    if (m < 3) { std::fill(use.begin(), use.end(), 1); m = c.members.size(); }
     if (m < 3) { c.strain_rate = {0, 0, 0}; continue; }
     double mx = 0, my = 0, mvx = 0, mvy = 0;
-    for (std::int32_t i : c.members) { mx += p_.x[i]; my += p_.y[i]; mvx += p_.vx[i]; mvy += p_.vy[i]; }
+    for (std::size_t q = 0; q < c.members.size(); ++q) {
+      if (!use[q]) continue;
+      const std::int32_t i = c.members[q];
+      mx += p_.x[i]; my += p_.y[i]; mvx += p_.vx[i]; mvy += p_.vy[i];
+    }
     const double inv = 1.0 / static_cast<double>(m);
     mx *= inv; my *= inv; mvx *= inv; mvy *= inv;
     Eigen::Matrix2d A = Eigen::Matrix2d::Zero(), B = Eigen::Matrix2d::Zero();
-    for (std::int32_t i : c.members) {
+    for (std::size_t q = 0; q < c.members.size(); ++q) {
+      if (!use[q]) continue;
+      const std::int32_t i = c.members[q];
       const Eigen::Vector2d xt(p_.x[i] - mx, p_.y[i] - my), vt(p_.vx[i] - mvx, p_.vy[i] - mvy);
       A.noalias() += xt * xt.transpose();
       B.noalias() += vt * xt.transpose();

@@ -249,6 +249,7 @@ class Simulation {
   // Per-loop thread ranges sized by measured thread speed (dem/load_split.hpp); speed only.
   LoadSplit split_lm_, split_fj_, split_gather_, split_step_;
   std::vector<double> step_max_;  // per-thread partial maxima of step()
+  std::vector<char> circle_use_;  // scratch of update_circles: member in the fit (no state)
 
   double dt_ = 0.0, time_ = 0.0;
   double incr_dt_ = 0.0;  // see compute_forces

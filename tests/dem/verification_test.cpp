@@ -255,16 +255,16 @@ TEST(Verification, MeasurementCircleStressOfUniformSquareLattice) {
 //   C11 = (sqrt3/4)(3 Kn + Ks)/t,   C12 = (sqrt3/4)(Kn - Ks)/t,
 // with Kn = E* 2R t/(2R) = E* t (A = 2 R_fj t, L = 2R, lambda = 1) and Ks = Kn/kappa*. For
 // kappa* = 1.8 this is a uniaxial-stress modulus E = C11 - C12^2/C11 = 1.516 E*.
-TEST(Verification, BondedTriangularLatticeElasticConstants) {
-  const double R = 1e-3, d = 2 * R, Estar = 30e9, kappa = 1.8;
-  auto sim = make_sim(explicit_lm(1e8, 1e8), 0.5);
-  const int nx = 30, ny = 30;
-  std::vector<std::int32_t> interior;
+namespace {
+// Triangular lattice of equal touching disks (spacing 2R), every pair a bonded flat joint that
+// cannot break; ball (skip_col, skip_row) is left out when given. Returns the FJ count.
+std::size_t add_bonded_lattice(Simulation& sim, int nx, int ny, double R, double Estar, double kappa,
+                               int skip_col = -1, int skip_row = -1) {
+  const double d = 2 * R;
   for (int r = 0; r < ny; ++r)
-    for (int c = 0; c < nx; ++c) {
-      const int id = sim.add_particle((c + 0.5 * (r % 2)) * d, r * d * std::sqrt(3.0) / 2, R, kRho);
-      if (r >= 3 && r < ny - 3 && c >= 3 && c < nx - 3) interior.push_back(id);
-    }
+    for (int c = 0; c < nx; ++c)
+      if (c != skip_col || r != skip_row)
+        sim.add_particle((c + 0.5 * (r % 2)) * d, r * d * std::sqrt(3.0) / 2, R, kRho);
   FlatJointParams fp;
   fp.effective_modulus = Estar;
   fp.stiffness_ratio = kappa;
@@ -274,9 +274,19 @@ TEST(Verification, BondedTriangularLatticeElasticConstants) {
   fp.num_elements = 2;
   Rng rng(1, "lattice");
   const double gi = 1e-9 * R;  // the lattice pairs touch (gap ~ round-off)
-  const auto counts = sim.install_flat_joints(fp, gi, gi, rng);
-  ASSERT_EQ(counts.flat_joint, static_cast<std::size_t>(3 * nx * ny - 2 * nx - 2 * ny + 1)) << "every lattice bond";
-  ASSERT_EQ(counts.linear, 0u);
+  return sim.install_flat_joints(fp, gi, gi, rng).flat_joint;
+}
+}  // namespace
+
+TEST(Verification, BondedTriangularLatticeElasticConstants) {
+  const double R = 1e-3, d = 2 * R, Estar = 30e9, kappa = 1.8;
+  auto sim = make_sim(explicit_lm(1e8, 1e8), 0.5);
+  const int nx = 30, ny = 30;
+  ASSERT_EQ(add_bonded_lattice(sim, nx, ny, R, Estar, kappa), static_cast<std::size_t>(3 * nx * ny - 2 * nx - 2 * ny + 1))
+      << "every lattice bond";
+  std::vector<std::int32_t> interior;  // balls 3 rows/columns away from the edge
+  for (int r = 3; r < ny - 3; ++r)
+    for (int c = 3; c < nx - 3; ++c) interior.push_back(r * nx + c);
   const double dt = 1e-9, e = 1e-7;  // compressive strain along x, tiny so geometry stays linear
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(sim.particles().size()); ++i)
     sim.set_velocity(i, -e / dt * sim.particles().x[i], 0.0, 0.0);
@@ -307,4 +317,31 @@ TEST(Verification, BondedTriangularLatticeElasticConstants) {
   EXPECT_NEAR(sxy / e, 0.0, 1e-5 * C11);
   const double E = C11 - C12 * C12 / C11;
   EXPECT_NEAR(E / Estar, 1.516, 1e-3);  // the number quoted in docs/creep_test.md
+}
+
+// A floater (no contact) inside the circle must not bias the strain rate of the solid around
+// it. Why: local damping needs a force, so a floater keeps its speed; in a sample1 hold one
+// such ball made the circle strain drift at 2.6e-4 /s with nothing creeping.
+TEST(Verification, MeasurementCircleIgnoresAFloaterInItsPore) {
+  const double R = 1e-3, d = 2 * R;
+  const int nx = 20, ny = 20, hole_c = 10, hole_r = 10;
+  auto sim = make_sim(explicit_lm(1e8, 1e8), 0.5);
+  add_bonded_lattice(sim, nx, ny, R, 30e9, 1.8, hole_c, hole_r);
+  const double hx = (hole_c + 0.5 * (hole_r % 2)) * d, hy = hole_r * d * std::sqrt(3.0) / 2;
+  const std::int32_t floater = sim.add_particle(hx, hy, 0.5 * R, kRho);  // free in the hole
+  const double L00 = -2e-3, L11 = 1e-3;  // affine field of the lattice [1/s]
+  const auto& p = sim.particles();
+  for (std::int32_t i = 0; i < floater; ++i)
+    sim.set_velocity(i, L00 * (p.x[i] - hx), L11 * (p.y[i] - hy), 0.0);
+  sim.set_velocity(floater, 0.05, -0.03, 0.0);  // fast, as a floater bouncing in its cage
+  const auto c = sim.add_measurement_circle(hx, hy, 8 * R);
+  sim.set_timestep(1e-10);
+  sim.step(1);
+  const auto& m = sim.circle(c);
+  ASSERT_GT(m.members.size(), 40u);
+  // Exact for the affine skeleton up to |L| dt ~ 1e-13 relative motion; tolerance 1e-8
+  // relative. With the floater in the fit the yy rate read -8.9e-3 /s instead of -1e-3 /s.
+  EXPECT_NEAR(m.strain_rate[0], -L00, 1e-8 * std::fabs(L00));
+  EXPECT_NEAR(m.strain_rate[1], -L11, 1e-8 * std::fabs(L11));
+  EXPECT_NEAR(m.strain_rate[2], 0.0, 1e-8 * std::fabs(L00));
 }
