@@ -807,7 +807,7 @@ void Simulation::update_circles() {
   };
   for (auto& c : circles_) {
     auto& use = circle_use_;
-    use.assign(c.members.size(), 1);
+    use.resize(c.members.size());
     std::size_t m = 0;
     for (std::size_t q = 0; q < c.members.size(); ++q) { use[q] = carries(c.members[q]) ? 1 : 0; m += use[q]; }
     if (m < 3) { std::fill(use.begin(), use.end(), 1); m = c.members.size(); }
