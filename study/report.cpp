@@ -252,6 +252,18 @@ std::vector<StageSummary> summarize_stages(const RunRecord& rec, const RateOptio
     for (double v : r.rate) {
       if (v > 0 && !(row.min_rate <= v)) row.min_rate = v;
     }
+    row.late_rate_exponent = kNaN;
+    if (s.kind == StageKind::creep && row.dem_duration > 0) {
+      double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (std::size_t q = 0; q < r.rows.size(); ++q) {
+        const double dt = rec.series[r.rows[q]].t_dem - s.t_dem_start;
+        if (!(dt >= 0.5 * row.dem_duration) || !(r.rate[q] > 0)) continue;
+        const double x = std::log(dt), y = std::log(r.rate[q]);
+        n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
+      }
+      const double den = n * sxx - sx * sx;
+      if (n >= 5 && den > 0) row.late_rate_exponent = (n * sxy - sx * sy) / den;
+    }
     for (const dem::Crack& c : rec.cracks) {
       if (c.time < s.t_dem_start || c.time > end) continue;
       (c.mode == dem::CrackMode::tension ? row.tension_cracks : row.shear_cracks)++;
@@ -392,7 +404,7 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
       gp.end();
       figures.push_back({"fig3b_rate_loglog.png",
                          "Strain rate against time since the start of each creep stage, log-log: "
-                         "primary creep falls, secondary creep is flat (cf. seed Figs. 13-14).",
+                         "primary creep falls, a secondary stage would be flat (late exponent n in the stage table; cf. seed Figs. 13-14).",
                          {"fig3b_rate_loglog.csv"}});
     } else {
       limitations.push_back("No creep stage has positive rates to plot: the log-log rate figure "
@@ -571,15 +583,19 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
   md += "## Stages\n\n";
   md += "Rows belong to a stage by DEM time; Δε1 is ε1 at the stage end minus at its start (the "
         "creep strain of a creep stage); the minimum rate is the smallest positive local rate "
-        "in DEM time.\n\n";
+        "in DEM time. The late exponent n of a creep stage is the log-log slope of the rate over "
+        "its second half (rate ∝ t^n): about 0 is a steady, secondary rate; about -1 is "
+        "logarithmic primary creep that has not reached a secondary stage; n > 0 accelerates.\n\n";
   md += "| stage | kind | σ target [MPa] | lab duration [s] | DEM duration [s] | Δε1 [-] | "
-        "min dε1/dt [1/s] | tension cracks | shear cracks | samples | completed |\n";
-  md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        "min dε1/dt [1/s] | late exponent n | tension cracks | shear cracks | samples | completed |\n";
+  md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const StageSummary& s : summarize_stages(rec, opt.rate)) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s.index,
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s.index,
                       kind_name(s.kind), mpa(s.target_stress),
                       s.kind == StageKind::creep ? g4(s.lab_duration) : "—", g4(s.dem_duration),
-                      g4(s.strain_increment), g4(s.min_rate), s.tension_cracks, s.shear_cracks,
+                      g4(s.strain_increment), g4(s.min_rate),
+                      std::isnan(s.late_rate_exponent) ? std::string("—") : fmt::format("{:.2f}", s.late_rate_exponent),
+                      s.tension_cracks, s.shear_cracks,
                       s.samples, s.completed ? "yes" : "no");
   }
   md += "\n## Figures\n\n";

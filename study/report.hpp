@@ -52,6 +52,10 @@ struct StageSummary {
   double dem_duration = 0;   // [s]
   double strain_increment = 0;  // eps1_end - eps1_start (the creep strain of a creep stage)
   double min_rate = 0;       // [1/s] smallest positive local rate; NaN if none
+  // Creep stages: least-squares slope of ln(rate) against ln(t - t_start) over the second half
+  // of the stage (positive rates only). About 0 is a steady (secondary) rate, about -1
+  // logarithmic primary creep, > 0 acceleration. NaN for loading stages or < 5 usable rows.
+  double late_rate_exponent = 0;
   std::size_t samples = 0;
   std::size_t tension_cracks = 0, shear_cracks = 0;
   bool completed = false;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <regex>
 #include <set>
 
@@ -116,6 +117,42 @@ TEST(StudyResultsStages, TableFromTheSyntheticRun) {
   EXPECT_EQ(rows[3].shear_cracks, 1u);
   EXPECT_FALSE(rows[3].completed);
   EXPECT_NEAR(rows[0].min_rate, 10e6 / testing::kE / 0.1, 1e-9);  // loading ramp rate
+}
+
+// The late exponent tells a steady rate from logarithmic creep. Expected values are the
+// least-squares slope of the *exact* rates at the same sample times: Burgers over tau 0.5-1 s
+// (tau2 = 0.1 s, 88-100 % steady) gives a small negative n; logarithmic creep
+// eps = c ln(1 + tau/tau0), tau0 = 1 ms, gives -0.998. Tolerance 0.05: the windowed rate is
+// one-sided over the last tenth of the stage (measured: 0.03 for the logarithmic case), while
+// the two kinds of creep differ by 0.8.
+double exact_late_exponent(const std::vector<double>& tau, const std::function<double(double)>& rate) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (double t : tau) {
+    if (t < 0.5) continue;
+    const double x = std::log(t), y = std::log(rate(t));
+    n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+TEST(StudyResultsStages, LateRateExponentSeparatesSecondaryFromLogarithmicCreep) {
+  RunRecord r = synthetic_record();
+  std::vector<double> tau;
+  for (const auto& row : r.series)
+    if (row.t_dem > 0.1 + 1e-12 && row.t_dem <= 1.1 + 1e-12) tau.push_back(row.t_dem - 0.1);
+  auto rows = summarize_stages(r);
+  EXPECT_TRUE(std::isnan(rows[0].late_rate_exponent)) << "loading stage";
+  const Burgers creep1{2e-4, 0.1, 1e-4};
+  const double burgers = exact_late_exponent(tau, [&](double t) { return creep1.rate(t); });
+  EXPECT_LT(burgers, -0.1);  // the Kelvin remnant is visible
+  EXPECT_NEAR(rows[1].late_rate_exponent, burgers, 0.05);
+  const double e1 = r.stages[1].eps1_start, c = 2e-5, tau0 = 1e-3;
+  for (auto& row : r.series)
+    if (row.t_dem > 0.1 && row.t_dem <= 1.1) row.eps1 = e1 + c * std::log1p((row.t_dem - 0.1) / tau0);
+  rows = summarize_stages(r);
+  const double logarithmic = exact_late_exponent(tau, [&](double t) { return c / (tau0 + t); });
+  EXPECT_NEAR(logarithmic, -0.998, 1e-3);
+  EXPECT_NEAR(rows[1].late_rate_exponent, logarithmic, 0.05);
 }
 
 // --- report -------------------------------------------------------------------------------
