@@ -310,7 +310,7 @@ std::vector<StageSummary> analyse_stages(const LabRecord& rec, const Segmentatio
       if (st.kind == StageKind::creep_hold) {
         m.modulus = last_loading_modulus;
         m.modulus_r2 = last_loading_r2;
-        // A negative minimum is rate noise (a DEM circle strain drifting either way): its size
+        // A negative minimum is rate noise (strain noise moving either way in a hold): its size
         // is then the floor the final rate must clear, and the final rate must also beat the
         // initial (primary) rate, so a run-away after a noisy hold counts and noise does not.
         const bool noisy = m.rate_min <= 0.0;

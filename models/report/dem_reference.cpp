@@ -10,6 +10,17 @@
 
 namespace creepdem::models {
 
+namespace {
+// A dataset of `group` that must be present, else an InputError naming file and path.
+template <class Map>
+const typename Map::mapped_type& required(const Map& m, const std::string& file, const char* group,
+                                          const char* name) {
+  const auto it = m.find(name);
+  if (it == m.end()) throw InputError(file + ": " + group + "/" + name + " is missing");
+  return it->second;
+}
+}  // namespace
+
 SegmentationResult DemResultReader::read_stages(const std::vector<double>& t_dem,
                                                  const std::vector<double>& t_lab) const {
   // The run's own stage records (/stages, docs/results.md): loading ramps and creep holds at
@@ -22,16 +33,9 @@ SegmentationResult DemResultReader::read_stages(const std::vector<double>& t_dem
   } catch (const std::exception& e) {
     throw InputError(file_ + ": /stages cannot be read (" + e.what() + ")");
   }
-  const auto find_real = [&](const char* name) -> const std::vector<double>& {
-    const auto it = a.reals.find(name);
-    if (it == a.reals.end()) throw InputError(file_ + ": /stages/" + name + " is missing");
-    return it->second;
-  };
-  const auto kit = a.ints.find("kind");
-  if (kit == a.ints.end()) throw InputError(file_ + ": /stages/kind is missing");
-  const auto& kind = kit->second;
-  const auto& target = find_real("target_stress");
-  const auto& t0 = find_real("t_dem_start");
+  const auto& kind = required(a.ints, file_, "/stages", "kind");
+  const auto& target = required(a.reals, file_, "/stages", "target_stress");
+  const auto& t0 = required(a.reals, file_, "/stages", "t_dem_start");
   if (target.size() != kind.size() || t0.size() != kind.size())
     throw InputError(file_ + ": /stages datasets have different lengths");
   SegmentationResult seg;
@@ -65,9 +69,7 @@ ReferenceRecord DemResultReader::read() const {
     throw InputError(file_ + ": not a creepdem DEM result (" + e.what() + ")");
   }
   auto column = [&](const char* name) -> const std::vector<double>& {
-    const auto it = a.reals.find(name);
-    if (it == a.reals.end()) throw InputError(file_ + ": /time_series/" + name + " is missing");
-    return it->second;
+    return required(a.reals, file_, "/time_series", name);
   };
   const auto& t = column("t_lab");
   const auto& s = column("sigma1");
