@@ -59,6 +59,7 @@ Archive Simulation::checkpoint() const {
   a.ints["pairs/i"] = to_i64(pair_i_); a.ints["pairs/j"] = to_i64(pair_j_);
   a.reals["pairs/kn"] = pair_kn_; a.reals["pairs/ks"] = pair_ks_;
   a.reals["pairs/fs"] = pair_fs_; a.reals["pairs/slip_work"] = pair_slip_work_;
+  a.reals["pairs/rgap"] = pair_rgap_; a.units["pairs/rgap"] = "m";
   a.reals["pairs/fn_out"] = pair_fn_out_; a.reals["pairs/fs_out"] = pair_fs_out_;
   a.units["pairs/fs"] = "N"; a.units["pairs/kn"] = "N/m";
 
@@ -156,6 +157,10 @@ void Simulation::restore(const Archive& a) {
   pair_j_ = from_i64<std::int32_t>(a.integer("pairs/j"));
   pair_kn_ = a.real("pairs/kn"); pair_ks_ = a.real("pairs/ks");
   pair_fs_ = a.real("pairs/fs"); pair_slip_work_ = a.real("pairs/slip_work");
+  // Checkpoints from before reference gaps existed had none: g_r = 0 is what they ran with.
+  if (a.reals.count("pairs/rgap")) pair_rgap_ = a.real("pairs/rgap");
+  else pair_rgap_.assign(pair_i_.size(), 0.0);
+  if (pair_rgap_.size() != pair_i_.size()) throw InputError("restore: pairs/rgap has a size other than pairs/i");
   pair_fn_out_ = a.real("pairs/fn_out"); pair_fs_out_ = a.real("pairs/fs_out");
   pair_dashpot_work_.assign(pair_i_.size(), 0.0);
 

@@ -186,6 +186,8 @@ void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
     throw InputError("permute_particles: the packing has flat joints or cracks (contact history)");
   for (double v : pair_fs_)
     if (v != 0.0) throw InputError("permute_particles: a ball-ball shear spring carries force (contact history)");
+  for (double v : pair_rgap_)
+    if (v != 0.0) throw InputError("permute_particles: a ball-ball pair has a reference gap (contact history)");
   for (double v : wc_fs_)
     if (v != 0.0) throw InputError("permute_particles: a ball-wall shear spring carries force (contact history)");
   auto apply = [&](auto& v) {
@@ -199,7 +201,7 @@ void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
   for (std::size_t k = 0; k < pair_i_.size(); ++k) flush_dropped_pair(k);
   for (double v : wc_slip_work_) dropped_slip_work_ += v;
   for (auto* v : {&pair_i_, &pair_j_, &wc_wall_, &wc_ball_}) v->clear();
-  for (auto* v : {&pair_kn_, &pair_ks_, &pair_fs_, &pair_slip_work_, &pair_fn_out_, &pair_fs_out_,
+  for (auto* v : {&pair_kn_, &pair_ks_, &pair_fs_, &pair_slip_work_, &pair_rgap_, &pair_fn_out_, &pair_fs_out_,
                   &pair_dashpot_work_, &wc_kn_, &wc_ks_, &wc_fs_, &wc_slip_work_, &wc_fn_out_, &wc_fs_out_})
     v->clear();
   neighbors_valid_ = false;
@@ -326,7 +328,7 @@ void Simulation::rebuild_neighbors() {
     ni.resize(w); nj.resize(w);
   }
   // Merge with the old list to carry history.
-  std::vector<double> nfs(ni.size(), 0.0), nslip(ni.size(), 0.0);
+  std::vector<double> nfs(ni.size(), 0.0), nslip(ni.size(), 0.0), nrgap(ni.size(), 0.0);
   {
     std::size_t o = 0;
     for (std::size_t k = 0; k < ni.size(); ++k) {
@@ -337,13 +339,14 @@ void Simulation::rebuild_neighbors() {
       if (o < pair_i_.size() && pair_i_[o] == ni[k] && pair_j_[o] == nj[k]) {
         nfs[k] = pair_fs_[o];
         nslip[k] = pair_slip_work_[o];
+        nrgap[k] = pair_rgap_[o];
         ++o;
       }
     }
     for (; o < pair_i_.size(); ++o) flush_dropped_pair(o);
   }
   pair_i_ = std::move(ni); pair_j_ = std::move(nj);
-  pair_fs_ = std::move(nfs); pair_slip_work_ = std::move(nslip);
+  pair_fs_ = std::move(nfs); pair_slip_work_ = std::move(nslip); pair_rgap_ = std::move(nrgap);
   const std::size_t np = pair_i_.size();
   pair_kn_.resize(np); pair_ks_.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
@@ -496,6 +499,7 @@ void Simulation::lm_loop(const Law& law, bool fused) {
   const double* __restrict kn = pair_kn_.data();
   const double* __restrict ks = pair_ks_.data();
   double* __restrict fs_hist = pair_fs_.data();
+  double* __restrict rgap = pair_rgap_.data();
   double* __restrict slip = pair_slip_work_.data();
   double* __restrict fn_out = pair_fn_out_.data();
   double* __restrict fs_out = pair_fs_out_.data();
@@ -515,8 +519,8 @@ void Simulation::lm_loop(const Law& law, bool fused) {
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double rs = r[i] + r[j];
     const double d2 = dx * dx + dy * dy;
-    if (d2 >= rs * rs) {  // not touching: no force, shear history released
-      fs_hist[k] = 0.0; fn_out[k] = 0.0; fs_out[k] = 0.0;
+    if (d2 >= rs * rs) {  // not touching: no force, shear history and reference gap released
+      fs_hist[k] = 0.0; rgap[k] = 0.0; fn_out[k] = 0.0; fs_out[k] = 0.0;
       if (energy) dpw[k] = 0.0;
       if (!fused) { sfx[k] = 0.0; sfy[k] = 0.0; st[2 * k] = 0.0; st[2 * k + 1] = 0.0; }
       continue;
@@ -524,7 +528,7 @@ void Simulation::lm_loop(const Law& law, bool fused) {
     const ContactFrame cf = contact_frame(dx, dy, std::sqrt(d2), r[i], r[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j]);
     const double nx = cf.nx, ny = cf.ny, tx = -ny, ty = nx;
     const double r1c = cf.r1c, r2c = cf.r2c;
-    const LinearKinematics kin{cf.gap, cf.dn_dot, cf.ds_dot, dt};
+    const LinearKinematics kin{cf.gap - rgap[k], cf.dn_dot, cf.ds_dot, dt};
     const double mc = dashpots ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
     const LinearResult res = update_linear(fs_hist[k], kn[k], ks[k], lp, law, kin, mc, energy);
     fs_hist[k] = res.spring_shear;
@@ -649,6 +653,18 @@ std::vector<double> Simulation::pair_gaps() {
     g[k] = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
   }
   return g;
+}
+
+std::size_t Simulation::make_linear_contacts_stress_free() {
+  const auto gaps = pair_gaps();
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < gaps.size(); ++k) {
+    pair_rgap_[k] = gaps[k] < 0.0 ? gaps[k] : 0.0;
+    pair_fs_[k] = 0.0;  // the zero-force state has no shear force either
+    if (gaps[k] < 0.0) ++n;
+  }
+  forces_valid_ = false;
+  return n;
 }
 
 HybridCounts Simulation::install_flat_joints(const FlatJointParams& fp, double control_gap,
@@ -1003,7 +1019,8 @@ Energy Simulation::energy() const {
     // Spring energy only (the dashpot part of fn is not stored).
     const double dx = p_.x[pair_j_[k]] - p_.x[pair_i_[k]], dy = p_.y[pair_j_[k]] - p_.y[pair_i_[k]];
     const double gap = std::hypot(dx, dy) - p_.r[pair_i_[k]] - p_.r[pair_j_[k]];
-    const double fns = gap < 0.0 ? -pair_kn_[k] * gap : 0.0;
+    const double gs = gap - pair_rgap_[k];
+    const double fns = gs < 0.0 ? -pair_kn_[k] * gs : 0.0;
     e.strain += 0.5 * fns * fns / pair_kn_[k] + 0.5 * pair_fs_[k] * pair_fs_[k] / pair_ks_[k];
   }
   for (std::size_t k = 0; k < wc_ball_.size(); ++k) {

@@ -136,6 +136,13 @@ class Simulation {
                                    double installation_gap, Rng& rng);
   // Gaps of all present ball-ball pairs (for solving the control gap from a target ratio).
   [[nodiscard]] std::vector<double> pair_gaps();
+  // Takes the present geometry as the zero-force state of every touching ball-ball linear
+  // pair (PFC linear-model reference gap `rgap`): its normal force is kn (g_r - g) while
+  // g < g_r, with g_r its gap now, and zero otherwise. The reference is forgotten when the balls
+  // separate (g >= 0), so a contact that forms later starts from g_r = 0. Genesis uses it for a
+  // packing made softer than the material (genesis.stress_free_linear_contacts). Returns the
+  // number of pairs given a reference.
+  std::size_t make_linear_contacts_stress_free();
   void set_friction(rpt::FrictionLaw law) { friction_ = std::move(law); }
   void set_stage(std::int32_t stage) { stage_ = stage; }
   // Switch stress corrosion on or off between cycles (e.g. only during creep holds).
@@ -144,8 +151,8 @@ class Simulation {
   void set_local_damping(double alpha);
   // Replaces the ball-ball linear model between cycles (genesis packs with one stiffness and
   // bonds with another, so a calibration that varies E* keeps its packing). Stiffnesses are
-  // recomputed at the next cycle; the normal force is absolute (kn x overlap), the shear force
-  // keeps its value. Part of the checkpoint settings like the constructor argument.
+  // recomputed at the next cycle; the normal force is absolute (kn x overlap beyond the pair's
+  // reference gap, see make_linear_contacts_stress_free), the shear force keeps its value. Part of the checkpoint settings like the constructor argument.
   void set_linear_model(const LinearParams& p);
 
   // --- stepping ---------------------------------------------------------------------------
@@ -229,6 +236,7 @@ class Simulation {
   // Ball-ball LM pairs of the Verlet list, sorted by (i, j): history + per-cycle results.
   std::vector<std::int32_t> pair_i_, pair_j_;
   std::vector<double> pair_kn_, pair_ks_, pair_fs_, pair_slip_work_;
+  std::vector<double> pair_rgap_;  // reference gap g_r <= 0 [m]; 0 unless made stress-free
   std::vector<double> pair_fn_out_, pair_fs_out_;
   // Flat-joint contacts, sorted by (i, j), kept until deleted.
   std::vector<std::int32_t> fj_i_, fj_j_;

@@ -109,7 +109,8 @@ std::string sample_text(const Study& s) {
       .add("mumin", fr.mu_min).add("mumax", fr.mu_max);
   const auto& g = s.genesis;
   k.add("gc", g.control_gap ? *g.control_gap : NAN).add("ratio", g.target_lm_to_fj ? *g.target_lm_to_fj : NAN)
-      .add("go", g.installation_gap).add("eq", g.equilibrium_ratio)
+      .add("go", g.installation_gap).add("lm_rgap", g.stress_free_linear_contacts ? "stress_free" : "absolute")
+      .add("eq", g.equilibrium_ratio)
       .add("eqmax", g.max_equilibrium_cycles);
   k.add("index_order", "rows");  // balls renumbered in space before bonding (index_in_space)
   return k.str();
@@ -200,6 +201,10 @@ class Genesis {
     dem::Rng rb(s_.seed, "genesis.bonds");
     sim_.set_friction(s_.contacts.friction.make_law());
     const dem::HybridCounts c = sim_.install_flat_joints(s_.contacts.flat_joint, gc, g.installation_gap, rb);
+    if (g.stress_free_linear_contacts) {
+      const std::size_t n = sim_.make_linear_contacts_stress_free();
+      log("genesis: " + std::to_string(n) + " touching linear pairs start from zero force");
+    }
     report_.summary.control_gap = gc;
     report_.summary.flat_joints = c.flat_joint;
     report_.summary.linear_contacts = c.linear;

@@ -364,6 +364,7 @@ void read_genesis(Reader& top, GenesisSpec& g) {
   g.target_lm_to_fj = r.number("target_lm_to_fj_ratio", 1.0, kNonNegative, false);
   g.installation_gap = r.required("installation_gap_mm", 1e-3, kNonNegative);
   g.packing_modulus = r.number("packing_modulus_GPa", 1e9, kPositive, false);
+  g.stress_free_linear_contacts = r.boolean("stress_free_linear_contacts", false).value_or(false);
   if (g.control_gap && *g.control_gap > g.installation_gap)
     r.error_here("control_gap_mm", "control gap " + fmt_num(*g.control_gap * 1e3) +
                                        " mm must not exceed installation_gap_mm = " +

@@ -73,6 +73,10 @@ struct GenesisSpec {                // [genesis]
   // E* of the linear contacts while packing (steps 1-3); unset = contacts.linear's. Bonding
   // switches to contacts.linear, so a calibration that varies E* keeps one packing.
   std::optional<double> packing_modulus;  // [Pa]
+  // Linear pairs touching at bonding start from zero force (their gap then is their reference
+  // gap, PFC rgap), as the flat joints do. Needed when the packing is much softer than the
+  // material: its overlaps would otherwise load the linear contacts with kn x overlap.
+  bool stress_free_linear_contacts = false;
   // Numerics (documented defaults).
   double fill_fraction = 0.45;      // solid fraction of the initial random fill
   int growth_increments = 150;      // radius increments from the fill to jamming

@@ -203,3 +203,52 @@ TEST(Bonded, StressCorrosionBreaksAHeldBondAtThePredictedTime) {
   EXPECT_NEAR(sim.cracks()[0].time, tf, 0.005 * tf + 2 * dt);
   EXPECT_EQ(sim.cracks()[0].mode, CrackMode::tension);
 }
+
+namespace {
+// Normal force of the single ball-ball LM pair (0 when it carries none).
+double pair_normal_force(const Simulation& sim) {
+  double fn = 0.0;
+  sim.for_each_contact([&](const Simulation::ContactView& c) { if (!c.flat_joint) fn = c.fn; });
+  return fn;
+}
+// Moves ball 1 (fixed) along x by `dx` in `n` cycles of the fixed timestep.
+void slide_ball(Simulation& sim, double dx, int n) {
+  sim.set_velocity(1, dx / (n * sim.timestep()), 0.0, 0.0);
+  sim.step(n);
+  sim.set_velocity(1, 0.0, 0.0, 0.0);
+}
+}  // namespace
+
+// A linear pair made stress-free at an overlap d0 (PFC reference gap) carries kn (d - d0) while
+// d > d0 and nothing below; once the balls separate it forgets d0, and a new touch loads it from
+// zero overlap. The reference survives a checkpoint. Closed form: F = kn max(0, d - d_ref).
+TEST(Bonded, StressFreeLinearPairCarriesOnlyTheOverlapBeyondItsReference) {
+  const double kn = 1e7, R = 1e-3, d0 = 2e-5, d = 1e-6;
+  auto sim = make_sim(explicit_lm(kn, kn), 0.5);
+  sim.add_particle(0.0, 0.0, R, 2700);
+  sim.add_particle(2 * R - d0, 0.0, R, 2700);
+  sim.set_fixity(0, true, true);
+  sim.set_fixity(1, true, true);
+  sim.set_timestep(1e-8);
+  sim.step(1);
+  const double tol = 1e-6 * kn * d0;  // round-off of the positions
+  EXPECT_NEAR(pair_normal_force(sim), kn * d0, tol);  // absolute: kn x overlap
+  EXPECT_EQ(sim.make_linear_contacts_stress_free(), 1u);
+  sim.step(1);
+  EXPECT_NEAR(pair_normal_force(sim), 0.0, tol);
+  slide_ball(sim, -d, 1000);  // press by d beyond the reference
+  EXPECT_NEAR(pair_normal_force(sim), kn * d, tol);
+  const Archive mid = sim.checkpoint();
+  slide_ball(sim, 2 * d, 1000);  // back to d0 - d: still overlapping, but no force
+  EXPECT_NEAR(pair_normal_force(sim), 0.0, tol);
+  EXPECT_EQ(sim.lm_active_count(), 0u);
+  slide_ball(sim, d0, 1000);  // apart (gap d): the reference is forgotten
+  slide_ball(sim, -2 * d, 1000);  // touch again, overlap d from zero
+  EXPECT_NEAR(pair_normal_force(sim), kn * d, tol);
+
+  auto b = make_sim(explicit_lm(kn, kn), 0.5);
+  b.restore(mid);
+  EXPECT_NEAR(pair_normal_force(b), kn * d, tol);
+  slide_ball(b, -d, 1000);
+  EXPECT_NEAR(pair_normal_force(b), 2 * kn * d, tol);  // the reference came back with the state
+}

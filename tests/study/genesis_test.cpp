@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "dem/hybrid_assignment.hpp"
@@ -113,4 +114,32 @@ TEST(StudyGenesis, TransientHighReadingDoesNotTrapTheStressSearch) {
   EXPECT_LE(std::fabs(a.report.summary.isotropic_stress - s.genesis.isotropic_stress),
             s.genesis.stress_tolerance * s.genesis.isotropic_stress);
   EXPECT_GT(a.report.summary.linear_contacts, 0u);
+}
+
+// A packing far softer than the material (overlaps ~1e4 times the material's at sigma_0, the
+// reading of the seed's g_c = -3.085e-2 mm in docs/creep_test.md, session 9): with absolute
+// linear contacts the bonding step loads every touching LM pair with kn x overlap, and the
+// release breaks the flat joints; with stress_free_linear_contacts the specimen comes out of
+// genesis intact, as it does at the material's own packing stiffness.
+TEST(StudyGenesis, SoftPackingNeedsStressFreeLinearContacts) {
+  Study s = tiny_study();
+  s.genesis.packing_modulus = 1.5e-4 * s.contacts.linear.effective_modulus;
+  auto cracks_after_genesis = [](const Study& st, std::size_t& fj) {
+    const Sample a = make_sample(st);
+    creepdem::dem::Simulation sim = make_simulation(st);
+    sim.restore(a.checkpoint);
+    fj = a.report.summary.flat_joints;  // installed (a broken joint that opens is deleted)
+    return sim.cracks().size();
+  };
+  std::size_t fj_abs = 0, fj_free = 0;
+  const std::size_t broken = cracks_after_genesis(s, fj_abs);
+  s.genesis.stress_free_linear_contacts = true;
+  const std::size_t intact = cracks_after_genesis(s, fj_free);
+  std::printf("soft packing: %zu joints; cracks at release %zu (absolute LM), %zu (stress-free)\n", fj_abs,
+              broken, intact);
+  EXPECT_EQ(fj_abs, fj_free);  // same packing, same assignment
+  // One crack per broken element; the tiny study's joints have 2 elements.
+  EXPECT_GT(broken, fj_abs) << "absolute LM: " << broken << " cracks in " << fj_abs << " joints";
+  EXPECT_EQ(intact, 0u);
+  EXPECT_NE(sample_cache_key(s), [&] { Study t = s; t.genesis.stress_free_linear_contacts = false; return sample_cache_key(t); }());
 }

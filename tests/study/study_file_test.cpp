@@ -121,3 +121,17 @@ TEST(StudyFile, PackingModulusIsOptionalAndPositive) {
   ASSERT_EQ(errs.size(), 1u);
   EXPECT_NE(errs[0].find("packing_modulus_GPa"), std::string::npos) << errs[0];
 }
+
+TEST(StudyFile, StressFreeLinearContactsIsAnOptionalBoolean) {
+  std::string t = read_text("studies/quick.toml");
+  EXPECT_FALSE(parse_study(t, "quick.toml", "studies").genesis.stress_free_linear_contacts);
+  std::string u = t;
+  replace(u, "installation_gap_mm = 0.0", "stress_free_linear_contacts = true\ninstallation_gap_mm = 0.0");
+  EXPECT_TRUE(parse_study(u, "quick.toml", "studies").genesis.stress_free_linear_contacts);
+  replace(t, "installation_gap_mm = 0.0", "stress_free_linear_contacts = 1\ninstallation_gap_mm = 0.0");
+  const auto errs = errors_of(t);
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_NE(errs[0].find("bad.toml:" + std::to_string(line_of(t, "stress_free_linear_contacts")) + ":"), std::string::npos) << errs[0];
+  EXPECT_NE(errs[0].find("stress_free_linear_contacts"), std::string::npos) << errs[0];
+  EXPECT_NE(errs[0].find("must be true or false"), std::string::npos) << errs[0];
+}
