@@ -258,8 +258,11 @@ TEST(Verification, MeasurementCircleStressOfUniformSquareLattice) {
 namespace {
 // Triangular lattice of equal touching disks (spacing 2R), every pair a bonded flat joint that
 // cannot break; ball (skip_col, skip_row) is left out when given. Returns the FJ count.
+struct LatticeStrength {
+  double tensile = 1e12, cohesion = 1e12, friction_angle = 0.5;  // default: elastic, nothing breaks
+};
 std::size_t add_bonded_lattice(Simulation& sim, int nx, int ny, double R, double Estar, double kappa,
-                               int skip_col = -1, int skip_row = -1) {
+                               int skip_col = -1, int skip_row = -1, LatticeStrength strength = {}) {
   const double d = 2 * R;
   for (int r = 0; r < ny; ++r)
     for (int c = 0; c < nx; ++c)
@@ -268,9 +271,9 @@ std::size_t add_bonded_lattice(Simulation& sim, int nx, int ny, double R, double
   FlatJointParams fp;
   fp.effective_modulus = Estar;
   fp.stiffness_ratio = kappa;
-  fp.tensile_strength = 1e12;  // elastic: nothing may break
-  fp.cohesion = 1e12;
-  fp.friction_angle = 0.5;
+  fp.tensile_strength = strength.tensile;
+  fp.cohesion = strength.cohesion;
+  fp.friction_angle = strength.friction_angle;
   fp.num_elements = 2;
   Rng rng(1, "lattice");
   const double gi = 1e-9 * R;  // the lattice pairs touch (gap ~ round-off)
@@ -317,6 +320,49 @@ TEST(Verification, BondedTriangularLatticeElasticConstants) {
   EXPECT_NEAR(sxy / e, 0.0, 1e-5 * C11);
   const double E = C11 - C12 * C12 / C11;
   EXPECT_NEAR(E / Estar, 1.516, 1e-3);  // the number quoted in docs/creep_test.md
+}
+
+// Strength of the bonded lattice in uniaxial strain, x -> (1 - e) x with every ball moved
+// affinely and not rotating. Why: it checks the chain from the kinematics to the element
+// strength rule in a multi-bond setting, where the specimen-level strength of the random
+// packings (docs/creep_test.md, sessions 6 and 9) comes from. Closed form: a bond along
+// n = (cos a, sin a) of length d sees the normal strain -e cos^2 a and the shear displacement
+// e d cos a sin a, so its elements carry the compressive stress sigma_c = E* e cos^2 a and the
+// shear stress tau = (E*/kappa*) e |cos a sin a| (kn = E*/d per area, ks = kn/kappa*). The
+// horizontal bonds (a = 0) carry no shear and cannot fail in compression; the +-60 deg bonds fail
+// in shear when tau = c + sigma_c tan(phi):
+//   e* = c / (E* (sqrt3/(4 kappa*) - tan(phi)/4)).
+TEST(Verification, BondedTriangularLatticeFailsInShearAtTheClosedFormStrain) {
+  const double R = 1e-3, Estar = 30e9, kappa = 1.8, c = 1e6;
+  for (const double phi : {0.0, 30.0 * kPi / 180.0}) {
+    auto sim = make_sim(explicit_lm(1e8, 1e8), 0.5);
+    const int nx = 12, ny = 12;
+    LatticeStrength st;
+    st.tensile = 1e12;
+    st.cohesion = c;
+    st.friction_angle = phi;
+    const std::size_t bonds = add_bonded_lattice(sim, nx, ny, R, Estar, kappa, -1, -1, st);
+    const double e_star = c / (Estar * (std::sqrt(3.0) / (4 * kappa) - std::tan(phi) / 4));
+    const double dt = 1e-9, rate = e_star / (2e4 * dt);  // 2e4 steps to e*
+    const auto n = static_cast<std::int32_t>(sim.particles().size());
+    for (std::int32_t i = 0; i < n; ++i) {
+      sim.set_fixity(i, true, true);
+      sim.set_velocity(i, -rate * sim.particles().x[i], 0.0, 0.0);
+    }
+    sim.set_timestep(dt);
+    std::int64_t k = 0;
+    while (sim.cracks().empty() && k < 40000) { sim.step(); ++k; }
+    ASSERT_FALSE(sim.cracks().empty()) << "phi " << phi;
+    // The forces of step k see the positions after k - 1 moves.
+    const double e_break = rate * dt * static_cast<double>(k - 1);
+    // Tolerance 1e-3: the step is 5e-5 of e*, and the geometry changes by e* ~ 1e-4 relative.
+    EXPECT_NEAR(e_break / e_star, 1.0, 1e-3) << "phi " << phi;
+    // Every inclined bond breaks in that step, both elements, in shear; no horizontal one.
+    const std::size_t horizontal = static_cast<std::size_t>(ny * (nx - 1));
+    EXPECT_EQ(sim.cracks().size(), 2 * (bonds - horizontal)) << "phi " << phi;
+    EXPECT_EQ(sim.crack_count(CrackMode::shear), static_cast<std::int64_t>(2 * (bonds - horizontal)));
+    std::printf("lattice shear failure, phi %.0f deg: e = %.6e, closed form %.6e\n", phi * 180 / kPi, e_break, e_star);
+  }
 }
 
 // A floater (no contact) inside the circle must not bias the strain rate of the solid around
