@@ -152,7 +152,8 @@ class Simulation {
   // Replaces the ball-ball linear model between cycles (genesis packs with one stiffness and
   // bonds with another, so a calibration that varies E* keeps its packing). Stiffnesses are
   // recomputed at the next cycle; the normal force is absolute (kn x overlap beyond the pair's
-  // reference gap, see make_linear_contacts_stress_free), the shear force keeps its value. Part of the checkpoint settings like the constructor argument.
+  // reference gap, see make_linear_contacts_stress_free), the shear force keeps its value.
+  // Part of the checkpoint settings like the constructor argument.
   void set_linear_model(const LinearParams& p);
 
   // --- stepping ---------------------------------------------------------------------------
