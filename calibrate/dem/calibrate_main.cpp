@@ -13,6 +13,7 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -107,9 +108,14 @@ std::string report_markdown(const study::Study& st, const calibrate::dem::Calibr
   for (const auto& p : cf.problem.parameters) {
     const auto u = unit_of(p.name);
     const auto it = r.parameters.find(p.name);
+    const auto tie = std::find_if(cf.problem.ties.begin(), cf.problem.ties.end(), [&](const auto& t) { return t.name == p.name; });
+    // A tied parameter follows its reference, so its own (fixed) bounds say nothing.
+    const std::string bounds = tie != cf.problem.ties.end()
+                                   ? "tied to " + tie->reference
+                                   : "[" + fmt(p.lower * u.factor) + ", " + fmt(p.upper * u.factor) + "]";
     md << "| " << p.name << " [" << u.label << "] | " << fmt(p.initial * u.factor) << " | "
-       << (it != r.parameters.end() ? fmt(it->second * u.factor) : "-") << " | [" << fmt(p.lower * u.factor) << ", "
-       << fmt(p.upper * u.factor) << "] | " << (p.free ? "yes" : "no") << " |\n";
+       << (it != r.parameters.end() ? fmt(it->second * u.factor) : "-") << " | " << bounds << " | "
+       << (p.free ? "yes" : "no") << " |\n";
   }
   for (const auto& t : cf.problem.ties)
     md << "\nTied: " << t.name << " = " << t.ratio << " × " << t.reference << " (fixed ratio resolves the c/σt trade-off).\n";

@@ -93,5 +93,7 @@ TEST(DemCalibrateMpi, TwoRanksGiveTheSameEvaluationsAsOneProcess) {
   const std::string md = read(dir / "one" / "calibration.md");
   EXPECT_NE(md.find("## Roughness on the calibration specimen\n\nNot probed (calibration.roughness_probes = 0)."),
             std::string::npos) << md;
+  // A tied parameter's row names its reference instead of its own fixed bounds.
+  EXPECT_NE(md.find("| tied to cohesion | no |"), std::string::npos) << md;
   fs::remove_all(dir);
 }
