@@ -141,5 +141,12 @@ TEST(StudyGenesis, SoftPackingNeedsStressFreeLinearContacts) {
   // One crack per broken element; the tiny study's joints have 2 elements.
   EXPECT_GT(broken, fj_abs) << "absolute LM: " << broken << " cracks in " << fj_abs << " joints";
   EXPECT_EQ(intact, 0u);
+  // The stress-free LM pairs touch at zero force and still count as contacts: nothing broke or
+  // separated, so the coordination is that of the installed pairs.
+  const Sample b = make_sample(s);
+  const auto& g = b.report.summary;
+  const double installed = 2.0 * static_cast<double>(g.flat_joints + g.linear_contacts) / static_cast<double>(g.particles);
+  std::printf("stress-free: mean coordination %.4f, installed pairs give %.4f\n", g.mean_coordination, installed);
+  EXPECT_NEAR(g.mean_coordination, installed, 0.02 * installed);
   EXPECT_NE(sample_cache_key(s), [&] { Study t = s; t.genesis.stress_free_linear_contacts = false; return sample_cache_key(t); }());
 }
