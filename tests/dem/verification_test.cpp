@@ -337,8 +337,7 @@ TEST(Verification, BondedTriangularLatticeFailsInShearAtTheClosedFormStrain) {
   for (const double phi : {0.0, 30.0 * kPi / 180.0}) {
     auto sim = make_sim(explicit_lm(1e8, 1e8), 0.5);
     const int nx = 12, ny = 12;
-    LatticeStrength st;
-    st.tensile = 1e12;
+    LatticeStrength st;  // tensile strength stays out of reach (the default)
     st.cohesion = c;
     st.friction_angle = phi;
     const std::size_t bonds = add_bonded_lattice(sim, nx, ny, R, Estar, kappa, -1, -1, st);
