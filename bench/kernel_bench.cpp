@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "dem/flat_joint.hpp"
-#include "dem/linear_model.hpp"
+#include "dem/contact_models/flat_joint.hpp"
+#include "dem/contact_models/linear.hpp"
 #include "dem/rng.hpp"
 #include "rpt/friction_laws.hpp"
 

@@ -1,10 +1,10 @@
 # dem: the engine. Depends on Eigen, OpenMP and the rpt laws only.
 add_library(creepdem_dem STATIC
-  linear_model.cpp
+  contact_models/linear.cpp
   simulation.cpp
   checkpoint.cpp
   packing_io.cpp
-  flat_joint.cpp
+  contact_models/flat_joint.cpp
   hybrid_assignment.cpp)
 target_include_directories(creepdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX creepdem::rpt)

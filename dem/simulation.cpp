@@ -13,35 +13,6 @@
 namespace creepdem::dem {
 
 namespace {
-// Contact frame and relative motion at the contact point x_c (physics.md section 0), shared by
-// the linear and flat-joint loops.
-struct ContactFrame {
-  double nx, ny, gap, r1c, r2c, dn_dot, ds_dot;  // r1c, r2c: lever arms from the centres to x_c
-};
-inline ContactFrame contact_frame(double dx, double dy, double d, double ri, double rj, double dvx,
-                                  double dvy, double wi, double wj) noexcept {
-  ContactFrame f;
-  const double inv_d = 1.0 / d;
-  f.nx = dx * inv_d;
-  f.ny = dy * inv_d;
-  f.gap = d - (ri + rj);
-  f.r1c = ri + 0.5 * f.gap;
-  f.r2c = rj + 0.5 * f.gap;
-  f.dn_dot = dvx * f.nx + dvy * f.ny;
-  f.ds_dot = dvx * (-f.ny) + dvy * f.nx - (f.r1c * wi + f.r2c * wj);  // along t = (-n_y, n_x)
-  return f;
-}
-
-// Ball 2 gets the force (Fx, Fy) and torque t2, ball 1 the opposite force and torque t1.
-inline void add_pair_force(double* fx, double* fy, double* tq, std::int32_t i, std::int32_t j,
-                           double Fx, double Fy, double t1, double t2) noexcept {
-  fx[i] -= Fx; fy[i] -= Fy; tq[i] += t1;
-  fx[j] += Fx; fy[j] += Fy; tq[j] += t2;
-}
-
-// Below this many items a loop runs on one thread: a parallel region costs microseconds,
-// more than a few hundred contacts take. Results do not depend on it (fixed summation order).
-constexpr std::int64_t kParallelMin = 512;
 constexpr std::size_t kMaxPad = 8;  // per-thread partial maxima one cache line apart
 
 std::string num(double v) { return format_value(v); }
@@ -76,12 +47,12 @@ Simulation::Simulation(EngineSettings settings, LinearParams ball_contact,
                        rpt::FrictionLaw ball_friction, LinearParams wall_contact,
                        rpt::ConstantFriction wall_friction)
     : settings_(settings),
-      lm_(ball_contact),
       friction_(std::move(ball_friction)),
       wall_lm_(wall_contact),
       wall_friction_(wall_friction) {
   throw_if_invalid("engine settings", settings_.validate());
-  throw_if_invalid("ball-ball linear contact", lm_.validate("contact.linear"));
+  throw_if_invalid("ball-ball linear contact", ball_contact.validate("contact.linear"));
+  neighbour_set().params = ball_contact;
   throw_if_invalid("ball-wall linear contact", wall_lm_.validate("contact.wall"));
   throw_if_invalid("wall friction", wall_friction_.validate());
   throw_if_invalid("stress corrosion", settings_.stress_corrosion.validate());
@@ -182,12 +153,11 @@ void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
                        " (entry " + std::to_string(o) + ")");
     seen[static_cast<std::size_t>(o)] = 1;
   }
-  if (!fj_i_.empty() || !cracks_.empty())
-    throw InputError("permute_particles: the packing has flat joints or cracks (contact history)");
-  for (double v : pair_fs_)
-    if (v != 0.0) throw InputError("permute_particles: a ball-ball shear spring carries force (contact history)");
-  for (double v : pair_rgap_)
-    if (v != 0.0) throw InputError("permute_particles: a ball-ball pair has a reference gap (contact history)");
+  if (bond_count() != 0 || !cracks_.empty())
+    throw InputError("permute_particles: the packing has bonds or cracks (contact history)");
+  for (const auto& st : neighbour_set().state)
+    if (Neighbours::Model::has_history(st))
+      throw InputError("permute_particles: a ball-ball contact carries history (shear force or reference gap)");
   for (double v : wc_fs_)
     if (v != 0.0) throw InputError("permute_particles: a ball-wall shear spring carries force (contact history)");
   auto apply = [&](auto& v) {
@@ -198,12 +168,12 @@ void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
   for (auto* v : {&x_ref_, &y_ref_, &r_ref_}) apply(*v);
   apply(p_.fixity);
   // The contact lists are rebuilt from the new numbering; their slip work stays in the total.
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) flush_dropped_pair(k);
+  auto& nb = neighbour_set();
+  for (const auto& st : nb.state) dropped_slip_work_ += Neighbours::Model::slip_work(st);
   for (double v : wc_slip_work_) dropped_slip_work_ += v;
-  for (auto* v : {&pair_i_, &pair_j_, &wc_wall_, &wc_ball_}) v->clear();
-  for (auto* v : {&pair_kn_, &pair_ks_, &pair_fs_, &pair_slip_work_, &pair_rgap_, &pair_fn_out_, &pair_fs_out_,
-                  &pair_dashpot_work_, &wc_kn_, &wc_ks_, &wc_fs_, &wc_slip_work_, &wc_fn_out_, &wc_fs_out_})
-    v->clear();
+  nb.first.clear(); nb.second.clear(); nb.state.clear(); nb.reset_outputs();
+  for (auto* v : {&wc_wall_, &wc_ball_}) v->clear();
+  for (auto* v : {&wc_kn_, &wc_ks_, &wc_fs_, &wc_slip_work_, &wc_fn_out_, &wc_fs_out_}) v->clear();
   neighbors_valid_ = false;
   forces_valid_ = false;
 }
@@ -215,7 +185,7 @@ void Simulation::set_stress_corrosion(const StressCorrosionParams& p) {
 
 void Simulation::set_linear_model(const LinearParams& p) {
   throw_if_invalid("ball-ball linear contact", p.validate("contact.linear"));
-  lm_ = p;
+  neighbour_set().params = p;
   neighbors_valid_ = false;  // the pair stiffnesses are cached at the rebuild
   forces_valid_ = false;
   if (!dt_fixed_) dt_ = 0.0;
@@ -246,7 +216,21 @@ std::size_t Simulation::add_measurement_circle(double cx, double cy, double radi
 // Neighbour list: cell list over the current bounding box, pairs within R1 + R2 + skin.
 // History (shear force, slip work) carries over by merging the sorted old and new lists.
 
-void Simulation::flush_dropped_pair(std::size_t k) { dropped_slip_work_ += pair_slip_work_[k]; }
+namespace {
+// Walks the sorted new list (ni, nj) against the sorted old list (oi, oj): match(o, k) for a pair
+// in both, drop(o) for an old pair that is not in the new list, in increasing old order.
+template <class Match, class Drop>
+void merge_sorted(const std::vector<std::int32_t>& oi, const std::vector<std::int32_t>& oj,
+                  const std::vector<std::int32_t>& ni, const std::vector<std::int32_t>& nj, Match&& match,
+                  Drop&& drop) {
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < ni.size(); ++k) {
+    while (o < oi.size() && (oi[o] < ni[k] || (oi[o] == ni[k] && oj[o] < nj[k]))) drop(o++);
+    if (o < oi.size() && oi[o] == ni[k] && oj[o] == nj[k]) match(o++, k);
+  }
+  for (; o < oi.size(); ++o) drop(o);
+}
+}  // namespace
 
 void Simulation::rebuild_neighbors() {
   const std::size_t n = p_.size();
@@ -255,19 +239,17 @@ void Simulation::rebuild_neighbors() {
     for (double r : p_.r) rmin = std::min(rmin, r);
     skin_ = settings_.skin > 0.0 ? settings_.skin : (n ? 0.2 * rmin : 0.0);
   }
-  // A flat joint with no bond left whose faces have separated by more than the skin is
-  // deleted; if the balls meet again they form a linear contact (physics.md 2.6).
-  {
-    std::size_t w = 0;
-    for (std::size_t k = 0; k < fj_i_.size(); ++k) {
-      const std::int32_t i = fj_i_[k], j = fj_j_[k];
+  // A bond with nothing bonded left whose faces have separated by more than the skin is
+  // deleted (the model's keep()); if the balls meet again they form a contact of the forming
+  // model (physics.md 2.6).
+  each_bond_set([&](auto& set) {
+    using M = typename std::decay_t<decltype(set)>::Model;
+    set.compact([&](std::size_t k) {
+      const std::int32_t i = set.first[k], j = set.second[k];
       const double gap = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
-      if (count_bonded_elements(fj_state_[k]) == 0 && gap - fj_state_[k].reference_gap > skin_) continue;
-      fj_i_[w] = i; fj_j_[w] = j; fj_state_[w] = fj_state_[k]; ++w;
-    }
-    fj_i_.resize(w); fj_j_.resize(w); fj_state_.resize(w);
-    fj_fn_out_.assign(w, 0.0); fj_fs_out_.assign(w, 0.0); fj_m_out_.assign(w, 0.0); fj_breaks_.assign(w, 0);
-  }
+      return M::keep(set.state[k], gap, skin_);
+    });
+  });
   std::vector<std::int32_t> ni, nj;
   if (n > 1) {
     double xmin = p_.x[0], xmax = p_.x[0], ymin = p_.y[0], ymax = p_.y[0], rmax = 0.0;
@@ -317,76 +299,20 @@ void Simulation::rebuild_neighbors() {
       for (std::int32_t j : cand) { ni.push_back(static_cast<std::int32_t>(i)); nj.push_back(j); }
     }
   }
-  // Drop pairs that are flat joints (they live in their own set).
-  {
-    std::size_t f = 0, w = 0;
+  // Pairs that are bonds live in their own sets.
+  each_bond_set([&](const auto& set) {
+    std::vector<std::uint8_t> bonded(ni.size(), 0);
+    merge_sorted(set.first, set.second, ni, nj, [&](std::size_t, std::size_t k) { bonded[k] = 1; },
+                 [](std::size_t) {});
+    std::size_t w = 0;
     for (std::size_t k = 0; k < ni.size(); ++k) {
-      while (f < fj_i_.size() && (fj_i_[f] < ni[k] || (fj_i_[f] == ni[k] && fj_j_[f] < nj[k]))) ++f;
-      if (f < fj_i_.size() && fj_i_[f] == ni[k] && fj_j_[f] == nj[k]) continue;
+      if (bonded[k]) continue;
       ni[w] = ni[k]; nj[w] = nj[k]; ++w;
     }
     ni.resize(w); nj.resize(w);
-  }
-  // Merge with the old list to carry history.
-  std::vector<double> nfs(ni.size(), 0.0), nslip(ni.size(), 0.0), nrgap(ni.size(), 0.0);
-  {
-    std::size_t o = 0;
-    for (std::size_t k = 0; k < ni.size(); ++k) {
-      while (o < pair_i_.size() && (pair_i_[o] < ni[k] || (pair_i_[o] == ni[k] && pair_j_[o] < nj[k]))) {
-        flush_dropped_pair(o);
-        ++o;
-      }
-      if (o < pair_i_.size() && pair_i_[o] == ni[k] && pair_j_[o] == nj[k]) {
-        nfs[k] = pair_fs_[o];
-        nslip[k] = pair_slip_work_[o];
-        nrgap[k] = pair_rgap_[o];
-        ++o;
-      }
-    }
-    for (; o < pair_i_.size(); ++o) flush_dropped_pair(o);
-  }
-  pair_i_ = std::move(ni); pair_j_ = std::move(nj);
-  pair_fs_ = std::move(nfs); pair_slip_work_ = std::move(nslip); pair_rgap_ = std::move(nrgap);
-  const std::size_t np = pair_i_.size();
-  pair_kn_.resize(np); pair_ks_.resize(np);
-  for (std::size_t k = 0; k < np; ++k) {
-    pair_kn_[k] = lm_.kn_ball_ball(p_.r[pair_i_[k]], p_.r[pair_j_[k]]);
-    pair_ks_[k] = lm_.ks_from_kn(pair_kn_[k]);
-  }
-  pair_fn_out_.assign(np, 0.0); pair_fs_out_.assign(np, 0.0); pair_dashpot_work_.assign(np, 0.0);
-
-  // Ball-wall candidates, sorted by (wall, ball), history merged the same way.
-  std::vector<std::int32_t> nw, nb;
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    for (std::size_t i = 0; i < n; ++i) {
-      double qx, qy;
-      closest_on_segment(walls_[w], p_.x[i], p_.y[i], qx, qy);
-      const double d = std::hypot(qx - p_.x[i], qy - p_.y[i]);
-      if (d < p_.r[i] + skin_) { nw.push_back(static_cast<std::int32_t>(w)); nb.push_back(static_cast<std::int32_t>(i)); }
-    }
-  }
-  std::vector<double> wfs(nw.size(), 0.0), wslip(nw.size(), 0.0);
-  {
-    std::size_t o = 0;
-    for (std::size_t k = 0; k < nw.size(); ++k) {
-      while (o < wc_wall_.size() && (wc_wall_[o] < nw[k] || (wc_wall_[o] == nw[k] && wc_ball_[o] < nb[k]))) {
-        dropped_slip_work_ += wc_slip_work_[o];
-        ++o;
-      }
-      if (o < wc_wall_.size() && wc_wall_[o] == nw[k] && wc_ball_[o] == nb[k]) {
-        wfs[k] = wc_fs_[o]; wslip[k] = wc_slip_work_[o]; ++o;
-      }
-    }
-    for (; o < wc_wall_.size(); ++o) dropped_slip_work_ += wc_slip_work_[o];
-  }
-  wc_wall_ = std::move(nw); wc_ball_ = std::move(nb);
-  wc_fs_ = std::move(wfs); wc_slip_work_ = std::move(wslip);
-  wc_kn_.resize(wc_ball_.size()); wc_ks_.resize(wc_ball_.size());
-  for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
-    wc_kn_[k] = wall_lm_.kn_ball_wall(p_.r[wc_ball_[k]]);
-    wc_ks_[k] = wall_lm_.ks_from_kn(wc_kn_[k]);
-  }
-  wc_fn_out_.assign(wc_ball_.size(), 0.0); wc_fs_out_.assign(wc_ball_.size(), 0.0);
+  });
+  merge_neighbour_history(ni, nj);
+  rebuild_wall_contacts();
 
   build_adjacency();
   x_ref_ = p_.x; y_ref_ = p_.y; r_ref_ = p_.r;
@@ -404,47 +330,90 @@ void Simulation::rebuild_neighbors() {
   if (!dt_fixed_) dt_ = stable_timestep();
 }
 
+// The new candidate list (ni, nj) becomes the forming model's set: pairs already in contact keep
+// their state, new ones start from form(); stiffnesses follow the current radii and params.
+void Simulation::merge_neighbour_history(std::vector<std::int32_t>& ni, std::vector<std::int32_t>& nj) {
+  using M = Neighbours::Model;
+  auto& set = neighbour_set();
+  std::vector<M::State> ns(ni.size(), M::State{});
+  merge_sorted(set.first, set.second, ni, nj, [&](std::size_t o, std::size_t k) { ns[k] = set.state[o]; },
+               [&](std::size_t o) { dropped_slip_work_ += M::slip_work(set.state[o]); });
+  set.first = std::move(ni); set.second = std::move(nj); set.state = std::move(ns);
+  for (std::size_t k = 0; k < set.size(); ++k)
+    M::rebuild(set.state[k], set.params, p_.r[set.first[k]], p_.r[set.second[k]]);
+  set.reset_outputs();
+}
+
+void Simulation::rebuild_wall_contacts() {
+  const std::size_t n = p_.size();
+  // Ball-wall candidates, sorted by (wall, ball), history merged the same way.
+  std::vector<std::int32_t> nw, nb;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double qx, qy;
+      closest_on_segment(walls_[w], p_.x[i], p_.y[i], qx, qy);
+      const double d = std::hypot(qx - p_.x[i], qy - p_.y[i]);
+      if (d < p_.r[i] + skin_) { nw.push_back(static_cast<std::int32_t>(w)); nb.push_back(static_cast<std::int32_t>(i)); }
+    }
+  }
+  std::vector<double> wfs(nw.size(), 0.0), wslip(nw.size(), 0.0);
+  merge_sorted(wc_wall_, wc_ball_, nw, nb, [&](std::size_t o, std::size_t k) { wfs[k] = wc_fs_[o]; wslip[k] = wc_slip_work_[o]; },
+               [&](std::size_t o) { dropped_slip_work_ += wc_slip_work_[o]; });
+  wc_wall_ = std::move(nw); wc_ball_ = std::move(nb);
+  wc_fs_ = std::move(wfs); wc_slip_work_ = std::move(wslip);
+  wc_kn_.resize(wc_ball_.size()); wc_ks_.resize(wc_ball_.size());
+  for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
+    wc_kn_[k] = wall_lm_.kn_ball_wall(p_.r[wc_ball_[k]]);
+    wc_ks_[k] = wall_lm_.ks_from_kn(wc_kn_[k]);
+  }
+  wc_fn_out_.assign(wc_ball_.size(), 0.0); wc_fs_out_.assign(wc_ball_.size(), 0.0);
+}
+
 void Simulation::build_adjacency() {
   const std::size_t n = p_.size();
-  const std::size_t nslots = pair_i_.size() + fj_i_.size();
+  std::size_t nslots = 0;
+  each_set([&](auto& set) { set.slot0 = nslots; nslots += set.size(); });
   adj_offset_.assign(n + 1, 0);
-  auto first = [&](std::size_t s) { return s < pair_i_.size() ? pair_i_[s] : fj_i_[s - pair_i_.size()]; };
-  auto second = [&](std::size_t s) { return s < pair_i_.size() ? pair_j_[s] : fj_j_[s - pair_i_.size()]; };
-  for (std::size_t s = 0; s < nslots; ++s) { ++adj_offset_[first(s) + 1]; ++adj_offset_[second(s) + 1]; }
+  each_set([&](const auto& set) {
+    for (std::size_t k = 0; k < set.size(); ++k) { ++adj_offset_[set.first[k] + 1]; ++adj_offset_[set.second[k] + 1]; }
+  });
   for (std::size_t i = 1; i <= n; ++i) adj_offset_[i] += adj_offset_[i - 1];
   adj_entry_.assign(2 * nslots, 0);
   std::vector<std::int32_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
-  for (std::size_t s = 0; s < nslots; ++s) {  // slot order: each body sums in increasing slot
-    adj_entry_[fill[first(s)]++] = static_cast<std::int32_t>(2 * s);
-    adj_entry_[fill[second(s)]++] = static_cast<std::int32_t>(2 * s + 1);
-  }
-  slot_fx_.assign(nslots, 0.0); slot_fy_.assign(nslots, 0.0); slot_t_.assign(2 * nslots, 0.0);
+  each_set([&](const auto& set) {  // slot order: each body sums in increasing slot
+    for (std::size_t k = 0; k < set.size(); ++k) {
+      const std::size_t s = set.slot0 + k;
+      adj_entry_[fill[set.first[k]]++] = static_cast<std::int32_t>(2 * s);
+      adj_entry_[fill[set.second[k]]++] = static_cast<std::int32_t>(2 * s + 1);
+    }
+  });
+  slots_.fx.assign(nslots, 0.0); slots_.fy.assign(nslots, 0.0); slots_.t.assign(2 * nslots, 0.0);
 }
 
-// Translational and rotational stiffness each body sees from its contacts (linear pairs in the
-// Verlet list, walls, flat joints with bending and the shear spring on the lever arm): the
-// single-body oscillator bound of physics.md 3.1, used by the timestep and density scaling.
+// Translational and rotational stiffness each body sees from its contacts (the forming model's
+// pairs in the Verlet list, walls, bonds with bending and the shear spring on the lever arm):
+// the single-body oscillator bound of physics.md 3.1, used by the timestep and density scaling.
+// Order: forming contacts, wall contacts, bonds (fixed, so the sums are reproducible).
 void Simulation::body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const {
   const std::size_t n = p_.size();
   kt.assign(n, 0.0);
   kr.assign(n, 0.0);
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    const double s = pair_kn_[k] + pair_ks_[k];
-    kt[pair_i_[k]] += s; kt[pair_j_[k]] += s;
-    kr[pair_i_[k]] += pair_ks_[k] * p_.r[pair_i_[k]] * p_.r[pair_i_[k]];
-    kr[pair_j_[k]] += pair_ks_[k] * p_.r[pair_j_[k]] * p_.r[pair_j_[k]];
-  }
+  auto add = [&](const auto& set) {
+    using M = typename std::decay_t<decltype(set)>::Model;
+    for (std::size_t k = 0; k < set.size(); ++k) {
+      const BodyStiffness st = M::stiffness(set.state[k]);
+      const std::int32_t i = set.first[k], j = set.second[k];
+      kt[i] += st.translational; kt[j] += st.translational;
+      kr[i] += st.rotational + st.shear * p_.r[i] * p_.r[i];
+      kr[j] += st.rotational + st.shear * p_.r[j] * p_.r[j];
+    }
+  };
+  add(neighbour_set());
   for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
     kt[wc_ball_[k]] += wc_kn_[k] + wc_ks_[k];
     kr[wc_ball_[k]] += wc_ks_[k] * p_.r[wc_ball_[k]] * p_.r[wc_ball_[k]];
   }
-  for (std::size_t k = 0; k < fj_i_.size(); ++k) {
-    const auto st = flat_joint_stiffness(fj_state_[k]);
-    kt[fj_i_[k]] += st.translational; kt[fj_j_[k]] += st.translational;
-    const double ri = p_.r[fj_i_[k]], rj = p_.r[fj_j_[k]];
-    kr[fj_i_[k]] += st.rotational + st.shear * ri * ri;
-    kr[fj_j_[k]] += st.rotational + st.shear * rj * rj;
-  }
+  each_bond_set(add);
 }
 
 // Density scaling (PFC "scaled" mode, physics.md 3.3): inertia raised so that the requested dt
@@ -474,8 +443,9 @@ double Simulation::stable_timestep() {
     // densest 2D arrangement of equal disks).
     double mmin = std::numeric_limits<double>::max(), rmax = 0.0;
     for (std::size_t i = 0; i < n; ++i) { mmin = std::min(mmin, p_.mass[i]); rmax = std::max(rmax, p_.r[i]); }
-    const double kn = lm_.kn_ball_ball(rmax, rmax);
-    best = std::sqrt(mmin / (6.0 * (kn + lm_.ks_from_kn(kn))));
+    const LinearParams& lm = neighbour_set().params;
+    const double kn = lm.kn_ball_ball(rmax, rmax);
+    best = std::sqrt(mmin / (6.0 * (kn + lm.ks_from_kn(kn))));
   }
   return settings_.timestep_safety * best;
 }
@@ -483,158 +453,29 @@ double Simulation::stable_timestep() {
 // ------------------------------------------------------------------------------------------
 // Forces
 
-template <class Law>
-void Simulation::lm_loop(const Law& law, bool fused) {
-  const std::int64_t np = static_cast<std::int64_t>(pair_i_.size());
-  split_lm_.run(np, fused || np <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
-  const double* __restrict x = p_.x.data();
-  const double* __restrict y = p_.y.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vy = p_.vy.data();
-  const double* __restrict w = p_.w.data();
-  const double* __restrict r = p_.r.data();
-  const double* __restrict mass = p_.mass.data();
-  const std::int32_t* __restrict pi = pair_i_.data();
-  const std::int32_t* __restrict pj = pair_j_.data();
-  const double* __restrict kn = pair_kn_.data();
-  const double* __restrict ks = pair_ks_.data();
-  double* __restrict fs_hist = pair_fs_.data();
-  double* __restrict rgap = pair_rgap_.data();
-  double* __restrict slip = pair_slip_work_.data();
-  double* __restrict fn_out = pair_fn_out_.data();
-  double* __restrict fs_out = pair_fs_out_.data();
-  double* __restrict dpw = pair_dashpot_work_.data();
-  double* __restrict sfx = slot_fx_.data();
-  double* __restrict sfy = slot_fy_.data();
-  double* __restrict st = slot_t_.data();
-  const double dt = incr_dt_;  // 0 in a refresh (ensure_ready)
-  const bool energy = settings_.track_energy;
-  const LinearParams lp = lm_;
-  const bool dashpots = lp.has_dashpots();
-  double* __restrict bfx = p_.fx.data();
-  double* __restrict bfy = p_.fy.data();
-  double* __restrict btq = p_.torque.data();
-  for (std::int64_t k = lo; k < hi; ++k) {
-    const std::int32_t i = pi[k], j = pj[k];
-    const double dx = x[j] - x[i], dy = y[j] - y[i];
-    const double rs = r[i] + r[j];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= rs * rs) {  // not touching: no force, shear history and reference gap released
-      fs_hist[k] = 0.0; rgap[k] = 0.0; fn_out[k] = 0.0; fs_out[k] = 0.0;
-      if (energy) dpw[k] = 0.0;
-      if (!fused) { sfx[k] = 0.0; sfy[k] = 0.0; st[2 * k] = 0.0; st[2 * k + 1] = 0.0; }
-      continue;
-    }
-    const ContactFrame cf = contact_frame(dx, dy, std::sqrt(d2), r[i], r[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j]);
-    const double nx = cf.nx, ny = cf.ny, tx = -ny, ty = nx;
-    const double r1c = cf.r1c, r2c = cf.r2c;
-    const LinearKinematics kin{cf.gap - rgap[k], cf.dn_dot, cf.ds_dot, dt};
-    const double mc = dashpots ? mass[i] * mass[j] / (mass[i] + mass[j]) : 0.0;
-    const LinearResult res = update_linear(fs_hist[k], kn[k], ks[k], lp, law, kin, mc, energy);
-    fs_hist[k] = res.spring_shear;
-    fn_out[k] = res.normal_force;
-    fs_out[k] = res.shear_force;
-    if (energy) { slip[k] += res.slip_work; dpw[k] = res.dashpot_work; }
-    const double Fx = res.normal_force * nx + res.shear_force * tx;
-    const double Fy = res.normal_force * ny + res.shear_force * ty;
-    const double t1 = -r1c * res.shear_force;  // (x_c - x1) x (-F)
-    const double t2 = -r2c * res.shear_force;  // (x_c - x2) x F
-    if (fused) add_pair_force(bfx, bfy, btq, i, j, Fx, Fy, t1, t2);
-    else { sfx[k] = Fx; sfy[k] = Fy; st[2 * k] = t1; st[2 * k + 1] = t2; }
-  }
-  });
-}
-
-template <class Law>
-void Simulation::fj_loop(const Law& law, bool fused) {
-  const std::int64_t nf = static_cast<std::int64_t>(fj_i_.size());
-  bool any_break = false;
-  split_fj_.run(nf, fused || nf <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
-  const std::size_t base = pair_i_.size();
-  const double dt = incr_dt_;  // 0 in a refresh (ensure_ready)
-  const StressCorrosionParams corrosion = settings_.stress_corrosion;
-  const double* __restrict x = p_.x.data();
-  const double* __restrict y = p_.y.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vy = p_.vy.data();
-  const double* __restrict w = p_.w.data();
-  const double* __restrict r = p_.r.data();
-  const std::int32_t* __restrict fi = fj_i_.data();
-  const std::int32_t* __restrict fj = fj_j_.data();
-  FlatJointState* __restrict state = fj_state_.data();
-  double* __restrict fn_out = fj_fn_out_.data();
-  double* __restrict fs_out = fj_fs_out_.data();
-  double* __restrict m_out = fj_m_out_.data();
-  std::uint8_t* __restrict breaks = fj_breaks_.data();
-  double* __restrict bfx = p_.fx.data();
-  double* __restrict bfy = p_.fy.data();
-  double* __restrict btq = p_.torque.data();
-  double* __restrict sfx = slot_fx_.data();
-  double* __restrict sfy = slot_fy_.data();
-  double* __restrict st = slot_t_.data();
-  bool broke = false;
-  for (std::int64_t k = lo; k < hi; ++k) {
-    const std::int32_t i = fi[k], j = fj[k];
-    const double dx = x[j] - x[i], dy = y[j] - y[i];
-    const ContactFrame cf = contact_frame(dx, dy, std::sqrt(dx * dx + dy * dy), r[i], r[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j]);
-    const double nx = cf.nx, ny = cf.ny, tx = -ny, ty = nx;
-    const double gap = cf.gap, r1c = cf.r1c, r2c = cf.r2c;
-    const FlatJointKinematics kin{gap, cf.ds_dot * dt, (w[j] - w[i]) * dt, std::fabs(cf.ds_dot), dt};
-    FlatJointState& fst = state[k];
-    const FlatJointResult res = update_flat_joint(fst, law, kin);
-    if (corrosion.enabled && count_bonded_elements(fst) > 0) {
-      double sigma = 0.0;  // largest tensile stress over the bonded elements
-      for (int e = 0; e < fst.num_elements; ++e)
-        if (fst.bonded[e]) sigma = std::max(sigma, -element_load(fst, e, gap).normal_force / element_area(fst));
-      const double s_new = corroded_strength(corrosion, fst.tensile_strength, sigma, dt);
-      if (s_new != fst.tensile_strength) {
-        fst.cohesion *= fst.tensile_strength > 0.0 ? s_new / fst.tensile_strength : 0.0;
-        fst.tensile_strength = s_new;
-      }
-    }
-    fn_out[k] = res.normal_force;
-    fs_out[k] = res.shear_force;
-    m_out[k] = res.moment;
-    breaks[k] = static_cast<std::uint8_t>(res.tension_breaks | (res.shear_breaks << 4));
-    broke = broke || breaks[k] != 0;
-    const double Fx = res.normal_force * nx + res.shear_force * tx;
-    const double Fy = res.normal_force * ny + res.shear_force * ty;
-    const double t1 = -r1c * res.shear_force - res.moment, t2 = -r2c * res.shear_force + res.moment;
-    if (fused) {
-      add_pair_force(bfx, bfy, btq, i, j, Fx, Fy, t1, t2);
-    } else {
-      const std::size_t sl = base + static_cast<std::size_t>(k);
-      sfx[sl] = Fx; sfy[sl] = Fy; st[2 * sl] = t1; st[2 * sl + 1] = t2;
-    }
-  }
-  if (broke) {
-#pragma omp atomic write
-    any_break = true;
-  }
-  });
-  if (any_break) record_cracks();
-}
-
 // Serial scan in contact order, so the crack log is identical for any thread count.
-void Simulation::record_cracks() {
-  for (std::size_t k = 0; k < fj_i_.size(); ++k) {
-    if (fj_breaks_[k] == 0) continue;
-    const std::int32_t i = fj_i_[k], j = fj_j_[k];
+template <class Set>
+void Simulation::record_cracks(const Set& set) {
+  using M = typename Set::Model;
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    const std::uint8_t b = set.breaks[k];
+    if (b == 0) continue;
+    const std::int32_t i = set.first[k], j = set.second[k];
     const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
     const double d = std::hypot(dx, dy);
     const double nx = dx / d, ny = dy / d;
     const double gap = d - p_.r[i] - p_.r[j];
     const double xc = p_.x[i] + (p_.r[i] + 0.5 * gap) * nx, yc = p_.y[i] + (p_.r[i] + 0.5 * gap) * ny;
-    const FlatJointState& st = fj_state_[k];
-    for (int e = 0; e < st.num_elements; ++e) {
-      const bool ten = (fj_breaks_[k] >> e) & 1, shr = (fj_breaks_[k] >> (4 + e)) & 1;
+    const auto& st = set.state[k];
+    for (int e = 0; e < M::parts(st); ++e) {
+      const bool ten = (b >> e) & 1, shr = (b >> (4 + e)) & 1;
       if (!ten && !shr) continue;
+      const PartGeometry g = M::part_geometry(st, e);
       Crack c;
       c.time = time_;
-      const double xe = element_centre(st, e);
-      c.x = xc - ny * xe;  // along t = (-n_y, n_x)
-      c.y = yc + nx * xe;
-      c.length = element_length(st);
+      c.x = xc - ny * g.offset;  // along t = (-n_y, n_x)
+      c.y = yc + nx * g.offset;
+      c.length = g.length;
       c.normal_angle = std::atan2(ny, nx);
       c.ball1 = i; c.ball2 = j; c.element = e;
       c.mode = ten ? CrackMode::tension : CrackMode::shear;
@@ -647,9 +488,10 @@ void Simulation::record_cracks() {
 
 std::vector<double> Simulation::pair_gaps() {
   if (!neighbors_valid_) rebuild_neighbors();
-  std::vector<double> g(pair_i_.size());
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    const std::int32_t i = pair_i_[k], j = pair_j_[k];
+  const auto& set = neighbour_set();
+  std::vector<double> g(set.size());
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    const std::int32_t i = set.first[k], j = set.second[k];
     g[k] = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
   }
   return g;
@@ -658,53 +500,75 @@ std::vector<double> Simulation::pair_gaps() {
 void Simulation::restart_clock_and_work() {
   for (auto& c : cracks_) c.time -= time_;
   time_ = 0.0;
-  for (auto* v : {&p_.damping_work, &pair_slip_work_, &wc_slip_work_}) std::fill(v->begin(), v->end(), 0.0);
+  for (auto* v : {&p_.damping_work, &wc_slip_work_}) std::fill(v->begin(), v->end(), 0.0);
+  each_set([](auto& set) {
+    for (auto& st : set.state) std::decay_t<decltype(set)>::Model::reset_work(st);
+  });
   dropped_slip_work_ = dashpot_work_ = 0.0;
   for (auto& wl : walls_) wl.work = 0.0;
 }
 
 std::size_t Simulation::make_linear_contacts_stress_free() {
   const auto gaps = pair_gaps();
+  auto& set = std::get<ContactSet<LinearContact>>(sets_);
   std::size_t n = 0;
   for (std::size_t k = 0; k < gaps.size(); ++k) {
-    pair_rgap_[k] = gaps[k] < 0.0 ? gaps[k] : 0.0;
-    pair_fs_[k] = 0.0;  // the zero-force state has no shear force either
+    set.state[k].rgap = gaps[k] < 0.0 ? gaps[k] : 0.0;
+    set.state[k].fs = 0.0;  // the zero-force state has no shear force either
     if (gaps[k] < 0.0) ++n;
   }
   forces_valid_ = false;
   return n;
 }
 
-HybridCounts Simulation::install_flat_joints(const FlatJointParams& fp, double control_gap,
-                                             double installation_gap, Rng& rng) {
-  throw_if_invalid("flat-joint parameters", fp.validate());
+HybridCounts Simulation::install_bonds(const BondParams& p, double control_gap, double installation_gap,
+                                       Rng& rng) {
+  return std::visit(
+      [&](const auto& params) {
+        HybridCounts c;
+        each_bond_set([&](auto& set) {
+          using M = typename std::decay_t<decltype(set)>::Model;
+          if constexpr (std::is_same_v<std::decay_t<decltype(params)>, typename M::Params>)
+            c = install_bond_set<M>(params, control_gap, installation_gap, rng);
+        });
+        return c;
+      },
+      p);
+}
+
+template <class M>
+HybridCounts Simulation::install_bond_set(const typename M::Params& bp, double control_gap,
+                                          double installation_gap, Rng& rng) {
+  throw_if_invalid(std::string(M::kName) + " parameters", bp.validate());
   if (!(installation_gap >= control_gap))
     throw InputError("installation_gap = " + num(installation_gap) + " must be >= control_gap = " + num(control_gap));
   const auto gaps = pair_gaps();
   if (installation_gap > skin_)
     throw InputError("installation_gap = " + num(installation_gap) + " m exceeds the neighbour skin " + num(skin_) +
                      " m: pairs beyond the skin would be missed (raise engine.skin)");
+  auto& set = std::get<ContactSet<M>>(sets_);
+  const auto& nb = neighbour_set();
   HybridCounts counts;
   std::vector<std::int32_t> ni, nj;
-  std::vector<FlatJointState> ns;
-  // Merge the new joints into the (sorted) existing set.
+  std::vector<typename M::State> ns;
+  // Merge the new bonds into the (sorted) existing set.
   std::size_t f = 0;
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+  auto keep_old = [&] { ni.push_back(set.first[f]); nj.push_back(set.second[f]); ns.push_back(set.state[f]); ++f; };
+  for (std::size_t k = 0; k < nb.size(); ++k) {
+    const std::int32_t i = nb.first[k], j = nb.second[k];
     const HybridModel m = classify_hybrid(gaps[k], control_gap, installation_gap);
     if (m == HybridModel::linear) { ++counts.linear; continue; }
     if (m == HybridModel::none) { ++counts.none; continue; }
     ++counts.flat_joint;
-    while (f < fj_i_.size() && (fj_i_[f] < pair_i_[k] || (fj_i_[f] == pair_i_[k] && fj_j_[f] < pair_j_[k]))) {
-      ni.push_back(fj_i_[f]); nj.push_back(fj_j_[f]); ns.push_back(fj_state_[f]); ++f;
-    }
-    ni.push_back(pair_i_[k]); nj.push_back(pair_j_[k]);
-    ns.push_back(install_flat_joint(fp, p_.r[pair_i_[k]], p_.r[pair_j_[k]], gaps[k], false, rng.uniform()));
+    while (f < set.size() && (set.first[f] < i || (set.first[f] == i && set.second[f] < j))) keep_old();
+    ni.push_back(i); nj.push_back(j);
+    ns.push_back(M::install(bp, p_.r[i], p_.r[j], gaps[k], rng.uniform()));
   }
-  for (; f < fj_i_.size(); ++f) { ni.push_back(fj_i_[f]); nj.push_back(fj_j_[f]); ns.push_back(fj_state_[f]); }
-  fj_i_ = std::move(ni); fj_j_ = std::move(nj); fj_state_ = std::move(ns);
-  const std::size_t w = fj_i_.size();
-  fj_fn_out_.assign(w, 0.0); fj_fs_out_.assign(w, 0.0); fj_m_out_.assign(w, 0.0); fj_breaks_.assign(w, 0);
-  neighbors_valid_ = false;  // the new joints leave the linear pair list at the rebuild
+  while (f < set.size()) keep_old();
+  set.params = bp;
+  set.first = std::move(ni); set.second = std::move(nj); set.state = std::move(ns);
+  set.reset_outputs();
+  neighbors_valid_ = false;  // the new bonds leave the forming model's pair list at the rebuild
   forces_valid_ = false;
   if (!dt_fixed_) dt_ = 0.0;
   return counts;
@@ -718,7 +582,14 @@ void Simulation::compute_forces(double increment_dt) {
     std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
     std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
   }
-  std::visit([this, fused](const auto& law) { lm_loop(law, fused); fj_loop(law, fused); }, friction_);
+  const ContactStepContext ctx{increment_dt, settings_.track_energy, settings_.stress_corrosion};
+  std::visit(
+      [&](const auto& law) {
+        each_set([&](auto& set) {
+          if (set.update(law, p_, slots_, ctx, fused)) record_cracks(set);
+        });
+      },
+      friction_);
   if (!fused) gather_forces();
   finish_forces();
 }
@@ -727,9 +598,9 @@ void Simulation::gather_forces() {
   const std::int64_t n = static_cast<std::int64_t>(p_.size());
   const std::int32_t* __restrict off = adj_offset_.data();
   const std::int32_t* __restrict ent = adj_entry_.data();
-  const double* __restrict sfx = slot_fx_.data();
-  const double* __restrict sfy = slot_fy_.data();
-  const double* __restrict st = slot_t_.data();
+  const double* __restrict sfx = slots_.fx.data();
+  const double* __restrict sfy = slots_.fy.data();
+  const double* __restrict st = slots_.t.data();
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
@@ -751,7 +622,9 @@ void Simulation::gather_forces() {
 
 void Simulation::finish_forces() {
   if (settings_.track_energy) {
-    for (double v : pair_dashpot_work_) dashpot_work_ += v;
+    each_set([&](const auto& set) {
+      for (double v : set.dashpot_work) dashpot_work_ += v;  // empty without dashpots
+    });
   }
   // Ball-wall contacts: few, serial, added after the ball-ball sums in a fixed order.
   for (auto& wl : walls_) { wl.force_x = wl.force_y = 0.0; wl.active_contacts = 0; wl.stiffness_sum = 0.0; }
@@ -814,7 +687,6 @@ void Simulation::update_servos() {
 }
 
 void Simulation::update_circles() {
-  const std::size_t base = pair_i_.size();
   // A ball with no active contact (a floater in its pore) is not part of the deforming solid:
   // it keeps its velocity, since local damping needs a force, and one such ball bouncing in its
   // cage drove the sample1 circle strain at a constant +2.6e-4 /s and then -1.0e-4 /s in a hold
@@ -823,12 +695,8 @@ void Simulation::update_circles() {
   // A ball held only by stress-free LM contacts at their reference gap (zero force) counts as
   // a floater until it is loaded: it has no restoring force either.
   auto carries = [&](std::int32_t i) {
-    for (std::int32_t q = adj_offset_[i]; q < adj_offset_[i + 1]; ++q) {
-      const std::size_t sl = static_cast<std::size_t>(adj_entry_[q] >> 1);
-      if (sl < base ? pair_fn_out_[sl] != 0.0
-                    : fj_fn_out_[sl - base] != 0.0 || count_bonded_elements(fj_state_[sl - base]) > 0)
-        return true;
-    }
+    for (std::int32_t q = adj_offset_[i]; q < adj_offset_[i + 1]; ++q)
+      if (slot_carries_load(static_cast<std::size_t>(adj_entry_[q] >> 1))) return true;
     return false;
   };
   for (auto& c : circles_) {
@@ -859,6 +727,18 @@ void Simulation::update_circles() {
     c.strain_rate = {-L(0, 0), -L(1, 1), -0.5 * (L(0, 1) + L(1, 0))};
     for (int q = 0; q < 3; ++q) c.strain[q] += c.strain_rate[q] * dt_;
   }
+}
+
+// The model's carries_load for the contact in `slot` (sets own consecutive slot ranges).
+bool Simulation::slot_carries_load(std::size_t slot) const {
+  bool found = false, carries = false;
+  each_set([&](const auto& set) {
+    if (found || slot < set.slot0 || slot >= set.slot0 + set.size()) return;
+    found = true;
+    const std::size_t k = slot - set.slot0;
+    carries = std::decay_t<decltype(set)>::Model::carries_load(set.state[k], set.fn_out[k]);
+  });
+  return carries;
 }
 
 std::array<double, 3> Simulation::circle_stress(std::size_t k) const {
@@ -970,8 +850,7 @@ void Simulation::step(std::int64_t nsteps) {
     compute_forces(dt);
     update_servos();
     update_circles();
-    split_lm_.rebalance();
-    split_fj_.rebalance();
+    each_set([](auto& set) { set.split.rebalance(); });
     split_gather_.rebalance();
     split_step_.rebalance();
   }
@@ -982,10 +861,15 @@ void Simulation::step(std::int64_t nsteps) {
 
 std::size_t Simulation::lm_active_count() const {
   std::size_t c = 0;
-  for (double f : pair_fn_out_) c += (f != 0.0);
+  for (double f : neighbour_set().fn_out) c += (f != 0.0);
   return c;
 }
-std::size_t Simulation::active_contact_count() const { return lm_active_count() + fj_i_.size(); }
+std::size_t Simulation::bond_count() const {
+  std::size_t c = 0;
+  each_bond_set([&](const auto& set) { c += set.size(); });
+  return c;
+}
+std::size_t Simulation::active_contact_count() const { return lm_active_count() + bond_count(); }
 std::size_t Simulation::wall_contact_count() const {
   std::size_t c = 0;
   for (double f : wc_fn_out_) c += (f != 0.0);
@@ -994,21 +878,29 @@ std::size_t Simulation::wall_contact_count() const {
 
 std::vector<std::int32_t> Simulation::contact_counts() const {
   std::vector<std::int32_t> c(p_.size(), 0);
-  for (std::size_t k = 0; k < pair_i_.size(); ++k)
-    if (pair_fn_out_[k] != 0.0) { ++c[pair_i_[k]]; ++c[pair_j_[k]]; }
-  for (std::size_t k = 0; k < fj_i_.size(); ++k)
-    if (fj_fn_out_[k] != 0.0 || count_bonded_elements(fj_state_[k]) > 0) { ++c[fj_i_[k]]; ++c[fj_j_[k]]; }
+  each_set([&](const auto& set) {
+    using M = typename std::decay_t<decltype(set)>::Model;
+    for (std::size_t k = 0; k < set.size(); ++k)
+      if (M::carries_load(set.state[k], set.fn_out[k])) { ++c[set.first[k]]; ++c[set.second[k]]; }
+  });
   for (std::size_t k = 0; k < wc_ball_.size(); ++k)
     if (wc_fn_out_[k] != 0.0) ++c[wc_ball_[k]];
   return c;
 }
 
 void Simulation::for_each_contact(const std::function<void(const ContactView&)>& f) const {
-  for (std::size_t k = 0; k < pair_i_.size(); ++k)
-    if (pair_fn_out_[k] != 0.0 || pair_fs_out_[k] != 0.0)
-      f({pair_i_[k], pair_j_[k], pair_fn_out_[k], pair_fs_out_[k], 0.0, false});
-  for (std::size_t k = 0; k < fj_i_.size(); ++k)
-    f({fj_i_[k], fj_j_[k], fj_fn_out_[k], fj_fs_out_[k], fj_m_out_[k], true});
+  int model = 0;
+  each_set([&](const auto& set) {
+    using M = typename std::decay_t<decltype(set)>::Model;
+    for (std::size_t k = 0; k < set.size(); ++k) {
+      if constexpr (M::kFormsOnContact)
+        if (set.fn_out[k] == 0.0 && set.fs_out[k] == 0.0) continue;
+      const double m = M::kHasMoment ? set.m_out[k] : 0.0;
+      f({set.first[k], set.second[k], set.fn_out[k], set.fs_out[k], m, std::is_same_v<M, FlatJointContact>,
+         !M::kFormsOnContact, M::bonded_parts(set.state[k]), model});
+    }
+    ++model;
+  });
 }
 
 Energy Simulation::energy() const {
@@ -1023,16 +915,16 @@ Energy Simulation::energy() const {
     e.kinetic += 0.5 * p_.mass[i] * (vx * vx + vy * vy) + 0.5 * p_.inertia[i] * w * w;
     e.damping += p_.damping_work[i];
   }
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    const double fn = pair_fn_out_[k] != 0.0 ? pair_fn_out_[k] : 0.0;
-    if (fn == 0.0) continue;
-    // Spring energy only (the dashpot part of fn is not stored).
-    const double dx = p_.x[pair_j_[k]] - p_.x[pair_i_[k]], dy = p_.y[pair_j_[k]] - p_.y[pair_i_[k]];
-    const double gap = std::hypot(dx, dy) - p_.r[pair_i_[k]] - p_.r[pair_j_[k]];
-    const double gs = gap - pair_rgap_[k];
-    const double fns = gs < 0.0 ? -pair_kn_[k] * gs : 0.0;
-    e.strain += 0.5 * fns * fns / pair_kn_[k] + 0.5 * pair_fs_[k] * pair_fs_[k] / pair_ks_[k];
-  }
+  // Order: forming contacts, wall contacts, bonds (as body_stiffness).
+  auto strain = [&](const auto& set) {
+    using M = typename std::decay_t<decltype(set)>::Model;
+    for (std::size_t k = 0; k < set.size(); ++k) {
+      const std::int32_t i = set.first[k], j = set.second[k];
+      const double gap = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+      e.strain += M::strain_energy(set.state[k], gap, set.fn_out[k]);
+    }
+  };
+  strain(neighbour_set());
   for (std::size_t k = 0; k < wc_ball_.size(); ++k) {
     if (wc_fn_out_[k] == 0.0) continue;
     const Wall& wl = walls_[wc_wall_[k]];
@@ -1042,14 +934,14 @@ Energy Simulation::energy() const {
     const double fns = gap < 0.0 ? -wc_kn_[k] * gap : 0.0;
     e.strain += 0.5 * fns * fns / wc_kn_[k] + 0.5 * wc_fs_[k] * wc_fs_[k] / wc_ks_[k];
   }
-  for (std::size_t k = 0; k < fj_i_.size(); ++k) {
-    const std::int32_t i = fj_i_[k], j = fj_j_[k];
-    const double gap = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
-    e.strain += flat_joint_strain_energy(fj_state_[k], gap);
-  }
+  each_bond_set(strain);
   e.slip = dropped_slip_work_;
-  for (double v : pair_slip_work_) e.slip += v;
+  auto slip = [&](const auto& set) {
+    for (const auto& st : set.state) e.slip += std::decay_t<decltype(set)>::Model::slip_work(st);
+  };
+  slip(neighbour_set());
   for (double v : wc_slip_work_) e.slip += v;
+  each_bond_set(slip);
   e.dashpot = dashpot_work_;
   for (const auto& wl : walls_) e.boundary_work += wl.work;
   return e;

@@ -7,6 +7,9 @@
 // a skin, rebuilt only when something moved more than the skin allows), (4) force-displacement
 // law at every contact, (5) force sums per body, (6) servo walls pick their next velocity.
 //
+// Ball-ball contacts live in one ContactSet per contact model of the registry
+// (dem/contact_models/registry.hpp); ball-wall contacts use the linear model.
+//
 // Determinism: contact laws write per-contact results; each body then sums its contacts in a
 // fixed (contact-index) order, so results are bit-identical for any OpenMP thread count.
 #include <array>
@@ -16,37 +19,16 @@
 #include <vector>
 
 #include "dem/archive.hpp"
+#include "dem/contact_models/registry.hpp"
 #include "dem/conventions.hpp"
-#include "dem/flat_joint.hpp"
 #include "dem/hybrid_assignment.hpp"
-#include "dem/linear_model.hpp"
 #include "dem/load_split.hpp"
+#include "dem/particles.hpp"
 #include "dem/rng.hpp"
 #include "dem/stress_corrosion.hpp"
 #include "rpt/friction_laws.hpp"
 
 namespace creepdem::dem {
-
-// Structure-of-arrays particle storage. Positions [m], velocities [m/s], spin [rad/s].
-struct Particles {
-  std::vector<double> x, y, vx, vy, w, theta, r, mass, inertia;
-  std::vector<double> inv_mass, inv_inertia;  // inertial (possibly density-scaled) masses
-  std::vector<double> fx, fy, torque;         // unbalanced force/moment of the last cycle
-  std::vector<double> damping_work;           // cumulative local-damping dissipation [J]
-  std::vector<double> ext_fx, ext_fy, ext_torque;  // applied external loads [N], [N m]
-  std::vector<std::uint8_t> fixity;           // bit 0: translation fixed, bit 1: rotation fixed
-  [[nodiscard]] std::size_t size() const { return x.size(); }
-  // Every per-ball real array with its checkpoint name, in one place (checkpoint, restore,
-  // renumbering); `self` is a Particles or a const Particles. fixity is the one non-real array.
-  template <class Self, class F>
-  static void each_real(Self& self, F&& f) {
-    f("x", self.x); f("y", self.y); f("vx", self.vx); f("vy", self.vy); f("omega", self.w);
-    f("theta", self.theta); f("r", self.r); f("mass", self.mass); f("inertia", self.inertia);
-    f("inv_mass", self.inv_mass); f("inv_inertia", self.inv_inertia); f("fx", self.fx);
-    f("fy", self.fy); f("torque", self.torque); f("damping_work", self.damping_work);
-    f("ext_fx", self.ext_fx); f("ext_fy", self.ext_fy); f("ext_torque", self.ext_torque);
-  }
-};
 
 enum class WallMotion : std::uint8_t { fixed = 0, velocity = 1, servo = 2 };
 
@@ -72,6 +54,18 @@ struct Wall {
   [[nodiscard]] double length() const;
 };
 
+// Every stored member of Wall (checkpoint: one array walls/<name> per field).
+inline constexpr auto kWallFields = std::tuple{
+    field("x0", &Wall::x0, "m"), field("y0", &Wall::y0, "m"), field("x1", &Wall::x1, "m"),
+    field("y1", &Wall::y1, "m"), field("vx", &Wall::vx, "m/s"), field("vy", &Wall::vy, "m/s"),
+    field("motion", &Wall::motion), field("servo_dir_x", &Wall::servo_dir_x),
+    field("servo_dir_y", &Wall::servo_dir_y), field("servo_target", &Wall::servo_target, "Pa"),
+    field("servo_gain", &Wall::servo_gain), field("servo_max_speed", &Wall::servo_max_speed, "m/s"),
+    field("force_x", &Wall::force_x, "N"), field("force_y", &Wall::force_y, "N"),
+    field("stress", &Wall::stress, "Pa"), field("active_contacts", &Wall::active_contacts),
+    field("stiffness_sum", &Wall::stiffness_sum, "N/m"), field("work", &Wall::work, "J"),
+    field("ref_x0", &Wall::ref_x0, "m"), field("ref_y0", &Wall::ref_y0, "m")};
+
 struct EngineSettings {
   double local_damping = 0.0;      // PFC local damping coefficient alpha, 0 = off (0.7 typical)
   double timestep_safety = 0.8;    // dt = safety * min over bodies of sqrt(m/k)
@@ -90,6 +84,12 @@ struct MeasurementCircle {
   std::vector<std::int32_t> members;           // balls with centroid inside, set at rebuild
 };
 
+// The fixed-size members of MeasurementCircle (members are stored as a ragged list beside).
+inline constexpr auto kCircleFields = std::tuple{
+    field("cx", &MeasurementCircle::cx, "m"), field("cy", &MeasurementCircle::cy, "m"),
+    field("radius", &MeasurementCircle::radius, "m"), field("strain", &MeasurementCircle::strain),
+    field("strain_rate", &MeasurementCircle::strain_rate, "1/s")};
+
 struct Energy {
   double kinetic = 0, strain = 0, slip = 0, dashpot = 0, damping = 0, boundary_work = 0;
   [[nodiscard]] double balance_error() const {  // (Ek+Es+D) - W; constant in time if conserved
@@ -97,7 +97,7 @@ struct Energy {
   }
 };
 
-// A broken flat-joint element (crack log entry).
+// A broken bond part: a flat-joint element or a parallel bond (crack log entry).
 struct Crack {
   double time = 0;          // [s] DEM time
   double x = 0, y = 0;      // element centre [m]
@@ -108,6 +108,12 @@ struct Crack {
   CrackMode mode = CrackMode::tension;
   std::int32_t stage = 0;
 };
+
+inline constexpr auto kCrackFields = std::tuple{
+    field("time", &Crack::time, "s"), field("x", &Crack::x, "m"), field("y", &Crack::y, "m"),
+    field("length", &Crack::length, "m"), field("normal_angle", &Crack::normal_angle, "rad"),
+    field("ball1", &Crack::ball1), field("ball2", &Crack::ball2), field("element", &Crack::element),
+    field("mode", &Crack::mode), field("stage", &Crack::stage)};
 
 class Simulation {
  public:
@@ -132,8 +138,14 @@ class Simulation {
   // present now with gap g < control_gap becomes a flat joint (type drawn from `rng` with
   // phi_B, phi_G); control_gap <= g <= installation_gap stays a linear contact, as does every
   // contact that forms later. Returns the counts.
+  // install_bonds does the same for any bond model of the registry (the parameters' type
+  // picks the model); install_flat_joints is install_bonds with flat-joint parameters.
+  HybridCounts install_bonds(const BondParams& p, double control_gap, double installation_gap,
+                             Rng& rng);
   HybridCounts install_flat_joints(const FlatJointParams& p, double control_gap,
-                                   double installation_gap, Rng& rng);
+                                   double installation_gap, Rng& rng) {
+    return install_bonds(BondParams{p}, control_gap, installation_gap, rng);
+  }
   // Gaps of all present ball-ball pairs (for solving the control gap from a target ratio).
   [[nodiscard]] std::vector<double> pair_gaps();
   // Takes the present geometry as the zero-force state of every touching ball-ball linear
@@ -178,14 +190,17 @@ class Simulation {
   [[nodiscard]] Particles& mutable_particles() { neighbors_valid_ = false; forces_valid_ = false; return p_; }
   [[nodiscard]] std::vector<Wall>& walls() { return walls_; }
   [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
-  [[nodiscard]] std::size_t pair_count() const { return pair_i_.size(); }
-  [[nodiscard]] std::size_t active_contact_count() const;  // LM pairs overlapping + FJ contacts
+  // The contacts of one model (read only; sorted by (ball 1, ball 2)).
+  template <class M>
+  [[nodiscard]] const ContactSet<M>& contact_set() const { return std::get<ContactSet<M>>(sets_); }
+  [[nodiscard]] std::size_t pair_count() const { return neighbour_set().size(); }
+  [[nodiscard]] std::size_t active_contact_count() const;  // LM pairs overlapping + bonds
   [[nodiscard]] std::size_t lm_active_count() const;
-  [[nodiscard]] std::size_t fj_count() const { return fj_i_.size(); }
-  [[nodiscard]] const std::vector<FlatJointState>& flat_joints() const { return fj_state_; }
-  [[nodiscard]] std::vector<FlatJointState>& mutable_flat_joints() { return fj_state_; }
-  [[nodiscard]] const std::vector<std::int32_t>& fj_first() const { return fj_i_; }
-  [[nodiscard]] const std::vector<std::int32_t>& fj_second() const { return fj_j_; }
+  [[nodiscard]] std::size_t bond_count() const;  // contacts of all bond models
+  [[nodiscard]] std::size_t fj_count() const { return contact_set<FlatJointContact>().size(); }
+  [[nodiscard]] const std::vector<FlatJointState>& flat_joints() const { return contact_set<FlatJointContact>().state; }
+  [[nodiscard]] const std::vector<std::int32_t>& fj_first() const { return contact_set<FlatJointContact>().first; }
+  [[nodiscard]] const std::vector<std::int32_t>& fj_second() const { return contact_set<FlatJointContact>().second; }
   [[nodiscard]] const std::vector<Crack>& cracks() const { return cracks_; }
   [[nodiscard]] std::int64_t crack_count(CrackMode m) const { return m == CrackMode::tension ? tension_cracks_ : shear_cracks_; }
   [[nodiscard]] std::size_t wall_contact_count() const;
@@ -194,8 +209,17 @@ class Simulation {
   [[nodiscard]] Energy energy() const;
   [[nodiscard]] const EngineSettings& settings() const { return settings_; }
 
-  // Per-contact views for output and measurement (ball-ball LM pairs and FJ contacts).
-  struct ContactView { std::int32_t i, j; double fn, fs, moment; bool flat_joint; };
+  // Per-contact views for output and measurement: the ball-ball contacts of every set in
+  // registry order (forming-model contacts only while they carry force). `model` is the
+  // registry index, `bond` says it is a bond model, `bonded` counts its intact bond parts.
+  struct ContactView {
+    std::int32_t i, j;
+    double fn, fs, moment;
+    bool flat_joint;
+    bool bond;
+    int bonded;
+    int model;
+  };
   void for_each_contact(const std::function<void(const ContactView&)>& f) const;
 
   // Measurement circles: updated every cycle once added.
@@ -211,8 +235,27 @@ class Simulation {
   void invalidate_neighbors() { neighbors_valid_ = false; forces_valid_ = false; }
 
  private:
+  using Neighbours = std::tuple_element_t<0, ContactSets>;
+  [[nodiscard]] const Neighbours& neighbour_set() const { return std::get<0>(sets_); }
+  [[nodiscard]] Neighbours& neighbour_set() { return std::get<0>(sets_); }
+  template <class F> void each_set(F&& f) { std::apply([&](auto&... s) { (f(s), ...); }, sets_); }
+  template <class F> void each_set(F&& f) const { std::apply([&](const auto&... s) { (f(s), ...); }, sets_); }
+  // Bond sets only (registry order after the forming model).
+  template <class F> void each_bond_set(F&& f) {
+    each_set([&](auto& s) { if constexpr (!std::decay_t<decltype(s)>::Model::kFormsOnContact) f(s); });
+  }
+  template <class F> void each_bond_set(F&& f) const {
+    each_set([&](const auto& s) { if constexpr (!std::decay_t<decltype(s)>::Model::kFormsOnContact) f(s); });
+  }
+  template <class M>
+  HybridCounts install_bond_set(const typename M::Params& p, double control_gap,
+                                double installation_gap, Rng& rng);
+  template <class Set> void record_cracks(const Set& set);
+
   void ensure_ready();
   void rebuild_neighbors();
+  void merge_neighbour_history(std::vector<std::int32_t>& ni, std::vector<std::int32_t>& nj);
+  void rebuild_wall_contacts();
   // increment_dt: the time over which shear springs, bend rotations, friction relaxation and
   // corrosion advance; dt_ in a cycle, 0 when forces are only refreshed.
   void compute_forces(double increment_dt);
@@ -220,18 +263,12 @@ class Simulation {
   void finish_forces();
   void update_servos();
   void update_circles();
+  [[nodiscard]] bool slot_carries_load(std::size_t slot) const;
   void recompute_inertias();
   void body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const;
   void build_adjacency();
-  void flush_dropped_pair(std::size_t k);
-  // `fused`: one thread, so contact forces are added to the bodies directly in slot order;
-  // that is the same order (hence the same bits) as the per-body gather used with threads.
-  template <class Law> void lm_loop(const Law& law, bool fused);
-  template <class Law> void fj_loop(const Law& law, bool fused);
-  void record_cracks();
 
   EngineSettings settings_;
-  LinearParams lm_;
   rpt::FrictionLaw friction_;
   LinearParams wall_lm_;
   rpt::ConstantFriction wall_friction_;
@@ -240,20 +277,11 @@ class Simulation {
   std::vector<double> x_ref_, y_ref_, r_ref_;
   std::vector<Wall> walls_;
 
-  // Ball-ball LM pairs of the Verlet list, sorted by (i, j): history + per-cycle results.
-  std::vector<std::int32_t> pair_i_, pair_j_;
-  std::vector<double> pair_kn_, pair_ks_, pair_fs_, pair_slip_work_;
-  std::vector<double> pair_rgap_;  // reference gap g_r <= 0 [m]; 0 unless made stress-free
-  std::vector<double> pair_fn_out_, pair_fs_out_;
-  // Flat-joint contacts, sorted by (i, j), kept until deleted.
-  std::vector<std::int32_t> fj_i_, fj_j_;
-  std::vector<FlatJointState> fj_state_;
-  std::vector<double> fj_fn_out_, fj_fs_out_, fj_m_out_;
-  std::vector<std::uint8_t> fj_breaks_;  // tension mask | shear mask << 4, this cycle
+  // Ball-ball contacts, one set per registry model; slots = the sets one after the other.
+  ContactSets sets_;
   std::vector<Crack> cracks_;
   std::int64_t tension_cracks_ = 0, shear_cracks_ = 0;
-  // Per-slot force on ball 2 and torque on each side, slots = [LM pairs | FJ contacts].
-  std::vector<double> slot_fx_, slot_fy_, slot_t_;  // slot_t_[2*s + side]
+  SlotForces slots_;
   std::vector<std::int32_t> adj_offset_, adj_entry_;  // CSR: entry = 2*slot + side (1 = ball 2)
   // Ball-wall contacts, sorted by (wall, ball).
   std::vector<std::int32_t> wc_wall_, wc_ball_;
@@ -262,7 +290,7 @@ class Simulation {
 
   std::vector<MeasurementCircle> circles_;
   // Per-loop thread ranges sized by measured thread speed (dem/load_split.hpp); speed only.
-  LoadSplit split_lm_, split_fj_, split_gather_, split_step_;
+  LoadSplit split_gather_, split_step_;
   std::vector<double> step_max_;  // per-thread partial maxima of step()
   std::vector<char> circle_use_;  // scratch of update_circles: member in the fit (no state)
 
@@ -273,7 +301,6 @@ class Simulation {
   double skin_ = 0.0;
   double dropped_slip_work_ = 0.0, dashpot_work_ = 0.0;
   bool neighbors_valid_ = false, forces_valid_ = false, dt_fixed_ = false;
-  std::vector<double> pair_dashpot_work_;  // per pair, this cycle (summed serially)
 };
 
 }  // namespace creepdem::dem

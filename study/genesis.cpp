@@ -224,16 +224,12 @@ class Genesis {
     }
     report_.equilibrium_ratio = ratio;
     log("genesis: released, equilibrium ratio " + std::to_string(ratio) + " after " + std::to_string(cycles) + " cycles");
-    // Mean coordination of ball-ball contacts: flat joints that carry force or are bonded (even
+    // Mean coordination of ball-ball contacts: bonds that carry force or are bonded (even
     // when open), and touching linear pairs, whether or not they carry force (a stress-free LM
     // pair is a contact at zero force).
     std::size_t contacts = 0;
-    const auto& fj = sim_.flat_joints();
-    std::size_t k_fj = 0;
     sim_.for_each_contact([&](const dem::Simulation::ContactView& v) {
-      if (!v.flat_joint) return;
-      if (v.fn != 0.0 || dem::count_bonded_elements(fj[k_fj]) > 0) ++contacts;
-      ++k_fj;
+      if (v.bond && (v.fn != 0.0 || v.bonded > 0)) ++contacts;
     });
     for (double gap : sim_.pair_gaps()) contacts += (gap < 0.0);
     report_.summary.mean_coordination = 2.0 * static_cast<double>(contacts) /

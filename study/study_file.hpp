@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "dem/flat_joint.hpp"
-#include "dem/linear_model.hpp"
+#include "dem/contact_models/flat_joint.hpp"
+#include "dem/contact_models/linear.hpp"
 #include "dem/simulation.hpp"
 #include "dem/stress_corrosion.hpp"
 #include "rpt/friction_laws.hpp"

@@ -403,8 +403,6 @@ void UcmctRun::snapshot() {
   s.t_dem = sim_.time();
   const auto& p = sim_.particles();
   s.x = p.x; s.y = p.y; s.r = p.r; s.vx = p.vx; s.vy = p.vy; s.omega = p.w;
-  const auto& fj = sim_.flat_joints();
-  std::size_t k = 0;
   sim_.for_each_contact([&](const dem::Simulation::ContactView& v) {
     s.contact_i.push_back(v.i);
     s.contact_j.push_back(v.j);
@@ -412,8 +410,7 @@ void UcmctRun::snapshot() {
     s.contact_fs.push_back(v.fs);
     s.contact_moment.push_back(v.moment);
     s.contact_is_fj.push_back(v.flat_joint ? 1 : 0);
-    s.contact_bonded_elements.push_back(
-        v.flat_joint ? static_cast<std::uint8_t>(dem::count_bonded_elements(fj[k++])) : 0);
+    s.contact_bonded_elements.push_back(static_cast<std::uint8_t>(v.bonded));
   });
   record_.snapshots.push_back(std::move(s));
 }

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "dem/linear_model.hpp"
+#include "dem/contact_models/linear.hpp"
 #include "rpt/friction.hpp"
 
 using namespace creepdem;

@@ -1,5 +1,5 @@
 // Flat-joint contact model against closed forms (docs/flat_joint.md, physics.md section 2).
-#include "dem/flat_joint.hpp"
+#include "dem/contact_models/flat_joint.hpp"
 
 #include <gtest/gtest.h>
 

@@ -14,11 +14,14 @@
 // t = n turned +90 deg; every force and moment returned here acts on ball 2 (ball 1 gets the
 // opposite); normal force is positive in compression; element stress sigma is positive in
 // tension. Derivations of every formula are in docs/flat_joint.md.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "dem/contact_models/contact_model.hpp"
 
 namespace creepdem::dem {
 
@@ -45,17 +48,17 @@ struct FlatJointParams {            // one material, SI, validated separately fr
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
-struct FlatJointState {             // per-contact history; the engine stores a vector of these
+struct FlatJointState {             // per-contact history; small members last (contact_model.hpp)
   double reference_gap = 0;         // g_r: surface gap at installation (stress-free start) [m]
   double bend_rotation = 0;         // theta_b since installation [rad], rot(2) - rot(1)
   double half_length = 0;           // R_fj [m]
   double kn = 0, ks = 0;            // per-area stiffnesses [Pa/m]
   double tensile_strength = 0, cohesion = 0, tan_friction_angle = 0;  // per contact
+  std::array<double, kMaxFlatJointElements> element_gap{};   // initial opening per element [m]
+  std::array<double, kMaxFlatJointElements> shear_force{};   // [N]
   std::uint8_t num_elements = 0;
   FlatJointType type = FlatJointType::bonded;  // drawn at installation (statistics, output)
   std::array<std::uint8_t, kMaxFlatJointElements> bonded{};
-  std::array<double, kMaxFlatJointElements> element_gap{};   // initial opening per element [m]
-  std::array<double, kMaxFlatJointElements> shear_force{};   // [N]
 };
 
 struct FlatJointKinematics {        // from the engine, sign conventions of physics.md section 0
@@ -221,5 +224,87 @@ template <class Law>
 [[nodiscard]] double flat_joint_strain_energy(const FlatJointState& s, double gap) noexcept;
 
 [[nodiscard]] FlatJointStiffness flat_joint_stiffness(const FlatJointState& s) noexcept;
+
+// The flat joint through the contact-model interface: installed by the hybrid assignment,
+// kept until no element is bonded and the faces have separated by more than the neighbour skin
+// (a pair that meets again forms a linear contact). Stress corrosion (dem/stress_corrosion.hpp)
+// acts on its tensile strength and cohesion.
+struct FlatJointContact {
+  static constexpr std::string_view kName = "flat_joint";
+  static constexpr std::string_view kArchiveKey = "flat_joints";
+  using Params = FlatJointParams;
+  using State = FlatJointState;
+  static constexpr bool kFormsOnContact = false, kActiveAtAnyGap = true;
+  static constexpr bool kHasMoment = true, kHasDashpots = false;
+  static constexpr int kMaxParts = kMaxFlatJointElements;
+  static constexpr auto kStateFields = std::tuple{
+      field("reference_gap", &State::reference_gap, "m"),
+      field("bend_rotation", &State::bend_rotation, "rad"),
+      field("half_length", &State::half_length, "m"), field("kn", &State::kn, "Pa/m"),
+      field("ks", &State::ks, "Pa/m"), field("tensile_strength", &State::tensile_strength, "Pa"),
+      field("cohesion", &State::cohesion, "Pa"), field("tan_friction_angle", &State::tan_friction_angle),
+      field("element_gap", &State::element_gap, "m"), field("shear_force", &State::shear_force, "N"),
+      field("num_elements", &State::num_elements), field("type", &State::type),
+      field("bonded", &State::bonded)};
+  static constexpr auto kParamFields = std::tuple{
+      field("effective_modulus", &Params::effective_modulus, "Pa"),
+      field("stiffness_ratio", &Params::stiffness_ratio),
+      field("tensile_strength", &Params::tensile_strength, "Pa"),
+      field("cohesion", &Params::cohesion, "Pa"),
+      field("friction_angle", &Params::friction_angle, "rad"),
+      field("radius_multiplier", &Params::radius_multiplier),
+      field("num_elements", &Params::num_elements),
+      field("bonded_fraction", &Params::bonded_fraction),
+      field("gapped_fraction", &Params::gapped_fraction),
+      field("initial_gap", &Params::initial_gap, "m")};
+
+  [[nodiscard]] static State install(const Params& p, double r1, double r2, double gap,
+                                     double uniform01) {
+    return install_flat_joint(p, r1, r2, gap, false, uniform01);
+  }
+  [[nodiscard]] static bool keep(const State& s, double gap, double skin) noexcept {
+    return count_bonded_elements(s) > 0 || !(gap - s.reference_gap > skin);
+  }
+
+  template <class Law>
+  [[nodiscard]] static PairResult update(State& s, const Params&, const Law& law,
+                                         const PairMotion& m, const ContactStepContext& c) noexcept {
+    const double dt = c.dt;
+    const PairFrame& f = m.frame;
+    const FlatJointKinematics kin{f.gap, f.ds_dot * dt, (m.w2 - m.w1) * dt, std::fabs(f.ds_dot), dt};
+    const FlatJointResult res = update_flat_joint(s, law, kin);
+    if (c.corrosion.enabled && count_bonded_elements(s) > 0) {
+      double sigma = 0.0;  // largest tensile stress over the bonded elements
+      for (int e = 0; e < s.num_elements; ++e)
+        if (s.bonded[e]) sigma = std::max(sigma, -element_load(s, e, f.gap).normal_force / element_area(s));
+      const double s_new = corroded_strength(c.corrosion, s.tensile_strength, sigma, dt);
+      if (s_new != s.tensile_strength) {
+        s.cohesion *= s.tensile_strength > 0.0 ? s_new / s.tensile_strength : 0.0;
+        s.tensile_strength = s_new;
+      }
+    }
+    return {res.normal_force, res.shear_force, res.moment, 0.0,
+            static_cast<std::uint8_t>(res.tension_breaks | (res.shear_breaks << 4))};
+  }
+
+  [[nodiscard]] static BodyStiffness stiffness(const State& s) noexcept {
+    const FlatJointStiffness st = flat_joint_stiffness(s);
+    return {st.translational, st.rotational, st.shear};
+  }
+  [[nodiscard]] static double strain_energy(const State& s, double gap, double) noexcept {
+    return flat_joint_strain_energy(s, gap);
+  }
+  [[nodiscard]] static bool carries_load(const State& s, double fn) noexcept {
+    return fn != 0.0 || count_bonded_elements(s) > 0;
+  }
+  [[nodiscard]] static int bonded_parts(const State& s) noexcept { return count_bonded_elements(s); }
+  // Element sliding work is not tracked (docs/results.md, energy columns).
+  [[nodiscard]] static double slip_work(const State&) noexcept { return 0.0; }
+  static void reset_work(State&) noexcept {}
+  [[nodiscard]] static int parts(const State& s) noexcept { return s.num_elements; }
+  [[nodiscard]] static PartGeometry part_geometry(const State& s, int e) noexcept {
+    return {element_centre(s, e), element_length(s)};
+  }
+};
 
 }  // namespace creepdem::dem

@@ -1,4 +1,4 @@
-#include "dem/linear_model.hpp"
+#include "dem/contact_models/linear.hpp"
 #include "dem/stress_corrosion.hpp"
 
 #include <sstream>

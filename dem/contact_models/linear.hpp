@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/contact_models/contact_model.hpp"
 #include "dem/conventions.hpp"
 
 namespace creepdem::dem {
@@ -91,5 +92,80 @@ template <class Law>
   r.shear_force = upd.shear_force + fs_d;
   return r;
 }
+
+// Per-contact history of a ball-ball linear contact (small members last: contact_model.hpp).
+struct LinearState {
+  double kn = 0, ks = 0;    // [N/m], from the radii at the last neighbour rebuild
+  double fs = 0;            // shear spring force (the history) [N]
+  double slip_work = 0;     // accumulated sliding work [J]
+  double rgap = 0;          // reference gap g_r <= 0 [m] (PFC rgap); 0 unless made stress-free
+};
+
+// The linear model through the contact-model interface: contacts form when balls come within
+// the neighbour skin and are released when they separate.
+struct LinearContact {
+  static constexpr std::string_view kName = "linear";
+  static constexpr std::string_view kArchiveKey = "pairs";
+  using Params = LinearParams;
+  using State = LinearState;
+  static constexpr bool kFormsOnContact = true, kActiveAtAnyGap = false;
+  static constexpr bool kHasMoment = false, kHasDashpots = true;
+  static constexpr int kMaxParts = 0;
+  static constexpr auto kStateFields =
+      std::tuple{field("kn", &State::kn, "N/m"), field("ks", &State::ks, "N/m"),
+                 field("fs", &State::fs, "N"), field("slip_work", &State::slip_work, "J"),
+                 field("rgap", &State::rgap, "m")};
+  static constexpr auto kParamFields = std::tuple{
+      field("effective_modulus", &Params::effective_modulus, "Pa"),
+      field("stiffness_ratio", &Params::stiffness_ratio),
+      field("normal_stiffness", &Params::normal_stiffness, "N/m"),
+      field("shear_stiffness", &Params::shear_stiffness, "N/m"),
+      field("normal_damping_ratio", &Params::normal_damping_ratio),
+      field("shear_damping_ratio", &Params::shear_damping_ratio),
+      field("dashpot_no_tension", &Params::dashpot_no_tension)};
+
+  [[nodiscard]] static State form(const Params& p, double r1, double r2) noexcept {
+    State s;
+    rebuild(s, p, r1, r2);
+    return s;
+  }
+  static void rebuild(State& s, const Params& p, double r1, double r2) noexcept {
+    s.kn = p.kn_ball_ball(r1, r2);
+    s.ks = p.ks_from_kn(s.kn);
+  }
+  [[nodiscard]] static bool has_history(const State& s) noexcept { return s.fs != 0.0 || s.rgap != 0.0; }
+  static void release(State& s) noexcept {  // separated: shear history and reference gap go
+    s.fs = 0.0;
+    s.rgap = 0.0;
+  }
+
+  template <class Law>
+  [[nodiscard]] static PairResult update(State& s, const Params& p, const Law& law,
+                                         const PairMotion& m, const ContactStepContext& c) noexcept {
+    const LinearKinematics kin{m.frame.gap - s.rgap, m.frame.dn_dot, m.frame.ds_dot, c.dt};
+    const double mc = p.has_dashpots() ? m.m1 * m.m2 / (m.m1 + m.m2) : 0.0;
+    const LinearResult res = update_linear(s.fs, s.kn, s.ks, p, law, kin, mc, c.track_energy);
+    s.fs = res.spring_shear;
+    if (c.track_energy) s.slip_work += res.slip_work;
+    return {res.normal_force, res.shear_force, 0.0, res.dashpot_work, 0};
+  }
+
+  [[nodiscard]] static BodyStiffness stiffness(const State& s) noexcept {
+    return {s.kn + s.ks, 0.0, s.ks};
+  }
+  // Spring energy of an active contact (the dashpot part of the normal force is not stored).
+  [[nodiscard]] static double strain_energy(const State& s, double gap, double fn) noexcept {
+    if (fn == 0.0) return 0.0;
+    const double gs = gap - s.rgap;
+    const double fns = gs < 0.0 ? -s.kn * gs : 0.0;
+    return 0.5 * fns * fns / s.kn + 0.5 * s.fs * s.fs / s.ks;
+  }
+  [[nodiscard]] static bool carries_load(const State&, double fn) noexcept { return fn != 0.0; }
+  [[nodiscard]] static int bonded_parts(const State&) noexcept { return 0; }
+  [[nodiscard]] static double slip_work(const State& s) noexcept { return s.slip_work; }
+  static void reset_work(State& s) noexcept { s.slip_work = 0.0; }
+  [[nodiscard]] static int parts(const State&) noexcept { return 0; }
+  [[nodiscard]] static PartGeometry part_geometry(const State&, int) noexcept { return {0.0, 0.0}; }
+};
 
 }  // namespace creepdem::dem

@@ -1,4 +1,4 @@
-#include "dem/flat_joint.hpp"
+#include "dem/contact_models/flat_joint.hpp"
 
 #include <algorithm>
 #include <numbers>

@@ -1,0 +1,30 @@
+#pragma once
+// THE list of contact models. Adding a model: write dem/contact_models/<name>.{hpp,cpp}
+// (docs/contact_models.md), include it here and add it to ContactModels; nothing else in the
+// engine changes. The first model is the one contacts form with when balls come within the
+// neighbour skin; every other one is a bond model that the hybrid assignment installs
+// (Simulation::install_bonds). Slots, checkpoint groups and output follow this order.
+#include <tuple>
+#include <variant>
+
+#include "dem/contact_models/flat_joint.hpp"
+#include "dem/contact_models/linear.hpp"
+#include "dem/contact_set.hpp"
+
+namespace creepdem::dem {
+
+template <FormingModel Forming, BondModel... Bonds>
+struct ModelList {
+  using Sets = std::tuple<ContactSet<Forming>, ContactSet<Bonds>...>;
+  // Parameters of one bond model, for Simulation::install_bonds.
+  using BondParams = std::variant<typename Bonds::Params...>;
+  static constexpr std::size_t kCount = 1 + sizeof...(Bonds);
+};
+
+using ContactModels = ModelList<LinearContact,
+                                FlatJointContact>;
+
+using ContactSets = ContactModels::Sets;
+using BondParams = ContactModels::BondParams;
+
+}  // namespace creepdem::dem
