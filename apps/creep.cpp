@@ -1,12 +1,15 @@
 // creep: run a creep-test study (studies/README.md) end to end.
 //
 //   creep validate STUDY.toml
-//   creep run STUDY.toml --out DIR [--threads N] [--resume] [--cache DIR]
+//   creep run STUDY.toml --out DIR [--threads N] [--resume] [--force] [--cache DIR]
 //   creep ucs STUDY.toml [--threads N] [--cache DIR] [--series FILE.csv]
 //
 // A run works in DIR.partial/ (checkpoint.h5 every --checkpoint-interval of wall time and at
 // every stage end) and moves the finished results to DIR only at the end, so DIR's previous
-// content survives bad input, a crash or a kill. --resume continues from DIR.partial/.
+// content survives bad input, a crash or a kill. --resume continues from DIR.partial/. DIR is
+// replaced only if it is absent, empty or an earlier result (io/output_dir.hpp), a second run
+// on DIR is refused while the first holds DIR.lock, and a run does not silently discard an
+// unfinished checkpoint: --force overrides both refusals.
 #include <omp.h>
 
 #include <chrono>
@@ -19,6 +22,7 @@
 #include <fmt/core.h>
 
 #include "io/h5_archive.hpp"
+#include "io/output_dir.hpp"
 #include "study/genesis.hpp"
 #include "study/record_io.hpp"
 #include "study/results.hpp"
@@ -56,15 +60,24 @@ int cmd_validate(const std::string& path) {
   return 0;
 }
 
-int cmd_run(const std::string& path, const std::string& out, bool resume, std::string cache,
+int cmd_run(const std::string& path, const std::string& out, bool resume, bool force, std::string cache,
             double checkpoint_interval) {
   const study::Study s = study::load_study(path);  // before touching anything on disk
-  const fs::path out_dir = fs::absolute(out).lexically_normal();
+  // Every refusal of the output comes before genesis: a wrong --out costs no simulation.
+  const fs::path out_dir = io::normalize_output_path(out);
+  io::check_replaceable(out_dir, force);
   const fs::path work = out_dir.string() + ".partial";
   const fs::path ckpt = work / "checkpoint.h5";
+  if (!resume) io::check_replaceable(work, force, "--out's work directory");
+  const io::OutputLock lock(out_dir);
   if (cache.empty()) cache = (out_dir.parent_path() / ".creepdem-cache").string();
   if (resume && !fs::exists(ckpt)) {
     fmt::print(stderr, "creep: --resume: no checkpoint at {}\n", ckpt.string());
+    return 2;
+  }
+  if (!resume && !force && fs::exists(ckpt)) {
+    fmt::print(stderr, "creep: {} holds the checkpoint of an unfinished run on this --out; use --resume to "
+                       "continue it or --force to discard it and start again\n", ckpt.string());
     return 2;
   }
   const double interval = checkpoint_interval > 0.0 ? checkpoint_interval : s.output.checkpoint_interval;
@@ -78,6 +91,7 @@ int cmd_run(const std::string& path, const std::string& out, bool resume, std::s
     const study::Sample sample = study::make_sample(s, {cache, log});
     fs::remove_all(work);
     fs::create_directories(work);
+    io::write_result_marker(work, "creep run (work directory)");
     run = std::make_unique<study::UcmctRun>(s, sample);
     fmt::print(stderr, "creep: genesis {:.1f} s ({} balls, {} FJ, {} LM, ratio {:.4f}, g_c {:.4e} mm)\n",
                sample.report.seconds, sample.report.summary.particles, sample.report.summary.flat_joints,
@@ -96,13 +110,10 @@ int cmd_run(const std::string& path, const std::string& out, bool resume, std::s
   fs::remove_all(results);
   fs::create_directories(results);
   study::write_outputs(results.string(), rec);
-  // Swap the finished results in; the previous DIR is removed only after the rename.
-  const fs::path old = out_dir.string() + ".old";
-  fs::remove_all(old);
-  if (fs::exists(out_dir)) fs::rename(out_dir, old);
-  fs::rename(results, out_dir);
-  fs::copy_file(ckpt, out_dir / "checkpoint.h5", fs::copy_options::overwrite_existing);
-  fs::remove_all(old);
+  // The final checkpoint moves with the results (a rename, no copy that a full disk could
+  // truncate); DIR is swapped only once everything is complete.
+  fs::rename(ckpt, results / "checkpoint.h5");
+  io::publish_result_dir(results, out_dir, "creep run");
   fs::remove_all(work);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   fmt::print(stderr, "creep: done in {} ({} steps); E = {:.2f} GPa, peak {:.2f} MPa, failure: {}\n", hms(wall),
@@ -133,7 +144,7 @@ int main(int argc, char** argv) {
   CLI::App app{"creep: bonded-particle DEM creep tests (UCMCT) from a TOML study"};
   app.require_subcommand(1);
   std::string study_path, out, cache, series;
-  bool resume = false;
+  bool resume = false, force = false;
   int threads = 0;
   double checkpoint_interval = 0.0;
   auto* validate = app.add_subcommand("validate", "check a study file and exit");
@@ -143,6 +154,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "result directory (replaced at the end)")->required();
   run->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else OMP_NUM_THREADS or all cores)");
   run->add_flag("--resume", resume, "continue from <out>.partial/checkpoint.h5");
+  run->add_flag("--force", force, "replace <out> even if it is not a creepdem result; discard an unfinished run");
   run->add_option("--cache", cache, "genesis cache (default <out>/../.creepdem-cache)");
   run->add_option("--checkpoint-interval", checkpoint_interval, "wall seconds between checkpoints (default: study)");
   auto* ucs = app.add_subcommand("ucs", "plain UCS test on the study's specimen (JSON on stdout)");
@@ -161,9 +173,12 @@ int main(int argc, char** argv) {
       const study::Study s = study::load_study(study_path);
       if (s.engine.threads > 0) omp_set_num_threads(s.engine.threads);
     }
-    if (*run) return cmd_run(study_path, out, resume, cache, checkpoint_interval);
+    if (*run) return cmd_run(study_path, out, resume, force, cache, checkpoint_interval);
     if (*ucs) return cmd_ucs(study_path, cache, series);
   } catch (const creepdem::study::StudyError& e) {
+    fmt::print(stderr, "creep: {}\n", e.what());
+    return 2;
+  } catch (const creepdem::io::OutputError& e) {
     fmt::print(stderr, "creep: {}\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -26,6 +26,7 @@
 #include "calibrate/dem/executor_choice.hpp"
 #include "calibrate/dem/lm_ratio_sweep.hpp"
 #include "calibrate/errors.hpp"
+#include "io/output_dir.hpp"
 #include "study/gnuplot.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
@@ -74,7 +75,7 @@ int main(int argc, char** argv) {
   std::optional<std::string> values_text, seeds_text;
   int stage = 1, threads = 0;
   std::size_t workers = 1;
-  bool through = false, no_cache = false, validate_only = false, no_figure = false;
+  bool through = false, no_cache = false, validate_only = false, no_figure = false, force = false;
   app.add_option("study", study_path, "study TOML")->required();
   app.add_option("--parameter", parameter,
                  "swept key: target_lm_to_fj_ratio (default), effective_modulus_GPa, cohesion_MPa, "
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-cache", no_cache, "do not read or write evaluation results (specimens are still cached)");
   app.add_option("--gnuplot", gnuplot, "gnuplot executable");
   app.add_flag("--no-figure", no_figure, "skip the gnuplot figure");
+  app.add_flag("--force", force, "replace --out even if it is not a creepdem result");
   app.add_flag("--validate", validate_only, "check the input, run nothing");
   try {
     app.parse(argc, argv);
@@ -163,10 +165,14 @@ int main(int argc, char** argv) {
       exec.serve();
       return 0;
     }
-    const fs::path final_dir = fs::absolute(out).lexically_normal();
+    const fs::path final_dir = io::normalize_output_path(out);
     const fs::path work = final_dir.string() + ".partial";
+    io::check_replaceable(final_dir, force);
+    io::check_replaceable(work, force, "--out's work directory");
+    const io::OutputLock lock(final_dir);
     fs::remove_all(work);
     fs::create_directories(work);
+    io::write_result_marker(work, "sweep (work directory)");
     std::unique_ptr<calibrate::EvaluationCache> ecache;
     if (!no_cache) {
       fs::create_directories(cache);
@@ -198,11 +204,7 @@ int main(int argc, char** argv) {
     info.omp_threads = per_eval;
     cd::write_provenance((work / "provenance.json").string(), st, plan, r, info);
     // Swap the finished results in; the previous DIR is removed only after the rename.
-    const fs::path old = final_dir.string() + ".old";
-    fs::remove_all(old);
-    if (fs::exists(final_dir)) fs::rename(final_dir, old);
-    fs::rename(work, final_dir);
-    fs::remove_all(old);
+    io::publish_result_dir(work, final_dir, "sweep");
     print_table(plan, r);
     std::size_t infeasible = 0;
     for (const auto& row : r.rows) infeasible += row.evaluation.feasible ? 0 : 1;
@@ -214,6 +216,9 @@ int main(int argc, char** argv) {
     if (root) std::fprintf(stderr, "sweep: %s\n", e.what());
     return 2;
   } catch (const calibrate::InputError& e) {
+    if (root) std::fprintf(stderr, "sweep: %s\n", e.what());
+    return 2;
+  } catch (const io::OutputError& e) {
     if (root) std::fprintf(stderr, "sweep: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -1,6 +1,6 @@
 # io: HDF5 side of checkpoints and results (docs/io.md). HDF5 stays private: no public header
 # includes hdf5.h, and only h5_handles.cpp calls it.
-add_library(creepdem_io h5_handles.cpp h5_archive.cpp h5_series.cpp)
+add_library(creepdem_io h5_handles.cpp h5_archive.cpp h5_series.cpp output_dir.cpp)
 add_library(creepdem::io ALIAS creepdem_io)
 target_include_directories(creepdem_io PUBLIC ${PROJECT_SOURCE_DIR})
 if(TARGET hdf5::hdf5)

@@ -29,6 +29,7 @@
 #include "calibrate/dem/calibration_file.hpp"
 #include "calibrate/dem/dem_model.hpp"
 #include "creepdem/version.hpp"
+#include "io/output_dir.hpp"
 #include "study/genesis.hpp"
 #include "study/record_io.hpp"
 #include "study/study_file.hpp"
@@ -213,7 +214,7 @@ int main(int argc, char** argv) {
   std::size_t workers = 0, max_evals = 0;
   int threads = 0;
   std::string strategy;
-  bool no_ucmct = false, validate_only = false;
+  bool no_ucmct = false, validate_only = false, force = false;
   app.add_option("study", study_path, "study TOML with a [calibration] table")->required();
   app.add_option("--out", out, "output folder (default out/<study name>)");
   app.add_option("--cache", cache, "evaluation and specimen cache folder (default .creepdem-cache)");
@@ -223,6 +224,7 @@ int main(int argc, char** argv) {
   app.add_option("--strategy", strategy, "staged | newton | joint | nlopt (default: the study's)")
       ->check(CLI::IsMember({"staged", "newton", "joint", "nlopt"}));
   app.add_flag("--no-ucmct", no_ucmct, "skip the creep test after calibration");
+  app.add_flag("--force", force, "replace --out even if it is not a creepdem result");
   app.add_flag("--validate", validate_only, "check the study and its [calibration] table, run nothing");
   try {
     app.parse(argc, argv);
@@ -241,6 +243,10 @@ int main(int argc, char** argv) {
     if (!strategy.empty()) opt.strategy = strategy;
     if (cache.empty()) cache = ".creepdem-cache";
     if (out.empty()) out = "out/" + st.name;
+    const fs::path final_dir = io::normalize_output_path(out);
+    const fs::path work = final_dir.string() + ".partial";
+    io::check_replaceable(final_dir, force);
+    io::check_replaceable(work, force, "--out's work directory");
     // Unless asked, each evaluation gets the cores the executor leaves it: one when two
     // workers run side by side, both for a lone evaluation (two threads run the renumbered
     // sample1 specimen 1.26-1.51x faster than one, docs/performance.md).
@@ -265,11 +271,12 @@ int main(int argc, char** argv) {
       opt.executor = farm.get();
     }
 #endif
+    const io::OutputLock lock(final_dir);
     fs::create_directories(cache);
     opt.cache_path = (fs::path(cache) / "evaluations.jsonl").string();
-    const fs::path final_dir(out), work(out + ".partial");
     fs::remove_all(work);
     fs::create_directories(work);
+    io::write_result_marker(work, "calibrate (work directory)");
     const std::string per_eval_text = per_eval > 0 ? std::to_string(per_eval) : "auto";
     std::fprintf(stderr, "calibrate: %s, strategy %s, budget %zu, %zu worker(s) x %s thread(s) of %d\n",
                  st.name.c_str(), opt.strategy.c_str(), opt.max_evaluations, opt.workers, per_eval_text.c_str(),
@@ -342,14 +349,16 @@ int main(int argc, char** argv) {
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_file(work / "calibration.md", report_markdown(st, cf, r, wall, started));
     // Replace the previous results only now that the new ones are complete.
-    if (fs::exists(final_dir)) fs::remove_all(final_dir);
-    fs::rename(work, final_dir);
+    io::publish_result_dir(work, final_dir, "calibrate");
     std::fprintf(stderr, "calibrate: wrote %s (%s)\n", final_dir.c_str(), hms(wall).c_str());
     return r.converged ? 0 : 3;
   } catch (const study::StudyError& e) {
     if (root) std::fprintf(stderr, "calibrate: %s\n", e.what());
     return 2;
   } catch (const calibrate::dem::CalibrationFileError& e) {
+    if (root) std::fprintf(stderr, "calibrate: %s\n", e.what());
+    return 2;
+  } catch (const io::OutputError& e) {
     if (root) std::fprintf(stderr, "calibrate: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -171,6 +171,8 @@ TEST(SweepInput, CliRejectsBadInputAndLeavesResultsAlone) {
       {"--parameter cohesion_MPa", "--values: required for --parameter cohesion_MPa"},
       {"--stage 9", "--stage = 9: the study has 3 stage(s)"},
       {"--seeds 1,b", "--seeds[1] = 'b': not an integer >= 0"},
+      // Valid input, but --out is not an earlier result: refused before any run.
+      {"--values 0.1", "is a directory that does not hold a creepdem result"},
   };
   for (const auto& c : cases) {
     const fs::path err = dir / "stderr.txt";
