@@ -53,15 +53,35 @@ void write_into(h5::File& f, const std::string& group, const dem::Archive& a) {
   throw H5Error(file, "", operation, std::strerror(err));
 }
 
-// Pushes the closed temporary to stable storage before it replaces the target, so a crash
-// right after the rename cannot expose a file whose blocks never reached the disk.
-void sync_file(const std::string& target, const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw_os(target, "open temporary '" + path + "' for fsync", errno);
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0) throw_os(target, "fsync temporary '" + path + "'", err);
+// Writes the bytes to a new temporary and pushes them to stable storage before it replaces the
+// target, so a crash right after the rename cannot expose a file whose blocks never reached the
+// disk. A full disk fails here, in plain POSIX calls, and the temporary is removed.
+void write_synced(const std::string& target, const std::string& path, const std::vector<unsigned char>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int err = errno;  // nothing of ours to remove: the name may belong to someone else
+    throw H5Error(target, "", "create file", std::string(std::strerror(err)) + " (temporary '" + path + "')");
+  }
+  const auto fail = [&](const std::string& what, int err) {
+    ::close(fd);
+    ::unlink(path.c_str());
+    throw_os(target, what + " temporary '" + path + "'", err);
+  };
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write", errno);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail("fsync", errno);
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(path.c_str());
+    throw_os(target, "close temporary '" + path + "'", err);
+  }
 }
 
 // Makes the rename itself durable. Best effort: some file systems refuse fsync on a directory
@@ -139,14 +159,20 @@ void write_archives(const std::string& file,
     throw std::invalid_argument(join_messages("write_archives('" + file + "'): ", errors));
   }
 
+  // Built in memory and written with POSIX calls: HDF5 never writes to the disk here, so a full
+  // disk is an ordinary write error and never a half-closed HDF5 file.
   const std::string tmp = file + ".tmp-" + std::to_string(::getpid());
   bool created = false;
   try {
-    h5::File f = h5::File::create(tmp, /*strict_close=*/true);
+    std::vector<unsigned char> bytes;
+    {
+      h5::File f = h5::File::create_in_memory(tmp);
+      for (std::size_t i = 0; i < groups.size(); ++i) write_into(f, names[i], *groups[i].second);
+      bytes = f.image();
+      f.close();
+    }
+    write_synced(file, tmp, bytes);  // removes its temporary itself on failure
     created = true;
-    for (std::size_t i = 0; i < groups.size(); ++i) write_into(f, names[i], *groups[i].second);
-    f.close();
-    sync_file(file, tmp);
     std::error_code ec;
     std::filesystem::rename(tmp, file, ec);
     if (ec) throw_os(file, "rename temporary '" + tmp + "' over target", ec.value());

@@ -18,7 +18,7 @@ namespace creepdem::io {
 // value, NUL bytes in texts or units (HDF5 variable-length strings end at NUL).
 [[nodiscard]] std::vector<std::string> validate_archive(const dem::Archive& a);
 
-// Atomic: everything is written to "<file>.tmp-<pid>", closed, fsynced and renamed over
+// Atomic: the file is built in memory, written to "<file>.tmp-<pid>", fsynced and renamed over
 // `file`, so readers see the old file or the complete new one. On any error the target is
 // untouched and the temporary removed. Invalid archives throw std::invalid_argument listing
 // validate_archive(); file-level failures throw H5Error naming `file`.

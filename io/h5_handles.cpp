@@ -186,31 +186,45 @@ Handle& Handle::operator=(Handle&& other) noexcept {
   return *this;
 }
 
-Handle::~Handle() {
-  try {
-    close();
-  } catch (...) {
-    // Destructors must not throw; callers who need the result call close() themselves.
+namespace {
+
+struct Closer {
+  herr_t (*fn)(hid_t);
+  const char* operation;
+};
+
+Closer closer_for(Handle::Kind kind) noexcept {
+  switch (kind) {
+    case Handle::Kind::file: return {H5Fclose, "close file"};
+    case Handle::Kind::group: return {H5Gclose, "close group"};
+    case Handle::Kind::dataset: return {H5Dclose, "close dataset"};
+    case Handle::Kind::dataspace: return {H5Sclose, "close dataspace"};
+    case Handle::Kind::attribute: return {H5Aclose, "close attribute"};
+    case Handle::Kind::property_list: return {H5Pclose, "close property list"};
+    case Handle::Kind::datatype: return {H5Tclose, "close datatype"};
+    case Handle::Kind::object: return {H5Oclose, "close object"};
   }
+  return {H5Oclose, "close object"};
+}
+
+}  // namespace
+
+Handle::~Handle() {
+  if (id_ < 0) return;
+  // One quiet attempt and nothing more: a destructor must not throw, and closing again an id
+  // whose close already failed (a file whose last flush hit a full disk) crashes inside HDF5.
+  QuietErrors quiet;
+  (void)closer_for(kind_).fn(id_);
+  H5Eclear2(H5E_DEFAULT);
 }
 
 void Handle::close() {
   if (id_ < 0) return;
-  const char* op = "close";
-  herr_t (*fn)(hid_t) = nullptr;
-  switch (kind_) {
-    case Kind::file: fn = H5Fclose; op = "close file"; break;
-    case Kind::group: fn = H5Gclose; op = "close group"; break;
-    case Kind::dataset: fn = H5Dclose; op = "close dataset"; break;
-    case Kind::dataspace: fn = H5Sclose; op = "close dataspace"; break;
-    case Kind::attribute: fn = H5Aclose; op = "close attribute"; break;
-    case Kind::property_list: fn = H5Pclose; op = "close property list"; break;
-    case Kind::datatype: fn = H5Tclose; op = "close datatype"; break;
-    case Kind::object: fn = H5Oclose; op = "close object"; break;
-  }
-  // On failure the id is kept, so the destructor retries once children are gone.
-  checked(where_, op, [&] { return fn(id_); });
-  id_ = -1;
+  // The id is given up before the call: after a failed close HDF5 may have released part of
+  // it, so it is never closed a second time (see the destructor).
+  const Id id = std::exchange(id_, -1);
+  const Closer c = closer_for(kind_);
+  checked(where_, c.operation, [&] { return c.fn(id); });
 }
 
 // ------------------------------------------------------------------------------------- Dataspace
@@ -639,6 +653,16 @@ File File::create(const std::string& path, bool strict_close) {
                      Handle::Kind::file, w));
 }
 
+File File::create_in_memory(const std::string& name) {
+  const Where w = {name, ""};
+  PropertyList fapl = PropertyList::create(PropertyList::Class::file_access, w);
+  fapl.set_close_semi();
+  checked(w, "select in-memory driver", [&] { return H5Pset_fapl_core(fapl.id(), 1 << 20, 0); });
+  return File(Handle(checked(w, "create in-memory file",
+                             [&] { return H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()); }),
+                     Handle::Kind::file, w));
+}
+
 File File::open_read(const std::string& path, bool file_locking) {
   const Where w = {path, ""};
   PropertyList fapl = PropertyList::create(PropertyList::Class::file_access, w);
@@ -664,6 +688,16 @@ Group File::root() const {
 
 void File::flush() {
   checked(h_.where(), "flush file", [&] { return H5Fflush(h_.id(), H5F_SCOPE_GLOBAL); });
+}
+
+std::vector<unsigned char> File::image() {
+  flush();
+  const ssize_t n = checked(h_.where(), "query file image size",
+                            [&] { return H5Fget_file_image(h_.id(), nullptr, 0); });
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(n));
+  checked(h_.where(), "copy file image",
+          [&] { return H5Fget_file_image(h_.id(), bytes.data(), bytes.size()); });
+  return bytes;
 }
 
 }  // namespace h5

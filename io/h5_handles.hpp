@@ -42,8 +42,9 @@ struct Where {
   std::string object;
 };
 
-// Owns one HDF5 id and closes it with the function matching its kind. Destruction ignores a
-// failing close (a destructor must not throw); call close() where the result matters.
+// Owns one HDF5 id and closes it with the function matching its kind, exactly once: close()
+// gives the id up even when HDF5 reports failure, and the destructor makes one quiet attempt
+// for an id not closed yet (a destructor must not throw). Call close() where the result matters.
 class Handle {
  public:
   // `object`: opened by H5Oopen without knowing whether it is a group or a dataset.
@@ -195,6 +196,10 @@ class File {
   // set_close_semi); a file also opened elsewhere in this process must use the default, since
   // HDF5 refuses a second open with a different close degree.
   static File create(const std::string& path, bool strict_close);
+  // A new file held in memory only (HDF5's core driver without backing store): nothing reaches
+  // the disk, so a full disk cannot fail inside HDF5 (whose failed closes leave ids that crash
+  // the library at exit). `name` only labels messages. Write image() out yourself.
+  static File create_in_memory(const std::string& name);
   static File open_read(const std::string& path, bool file_locking = true);
   static File open_read_write(const std::string& path);
 
@@ -204,6 +209,8 @@ class File {
   [[nodiscard]] Group root() const;
   // Writes all cached data and metadata so another process sees a complete file.
   void flush();
+  // The complete file as bytes, as it would be on disk (flushed first).
+  [[nodiscard]] std::vector<unsigned char> image();
   void close() { h_.close(); }
 
  private:
