@@ -5,14 +5,13 @@ if(TARGET creepdem::study)
   creepdem_set_warnings(creep)
 endif()
 
-# sweep (issue 6): parameter sweeps of a study on the DEM (default: the LM-to-FJ ratio, seed
-# Fig. 8). Its library part lives in calibrate/dem/ beside the DEM calibration model; the target
-# is defined here so that calibrate/dem/CMakeLists.txt stays as it is.
+# sweep: parameter sweeps of a study on the DEM (default: the LM-to-FJ ratio, seed Fig. 8). Its
+# library part lives in calibrate/dem/ beside the DEM calibration model and its parameter table.
 if(TARGET creepdem::calibrate_dem)
   add_library(creepdem_sweep STATIC ${PROJECT_SOURCE_DIR}/calibrate/dem/lm_ratio_sweep.cpp)
   target_include_directories(creepdem_sweep PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(creepdem_sweep
-    PUBLIC creepdem::calibrate creepdem::study
+    PUBLIC creepdem::calibrate creepdem::calibrate_dem creepdem::study
     PRIVATE creepdem::version OpenMP::OpenMP_CXX)
   creepdem_set_warnings(creepdem_sweep)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

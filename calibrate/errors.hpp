@@ -1,15 +1,19 @@
 #pragma once
 // Exceptions thrown by the calibrate library. Bad problem or option input is InputError (thrown
-// before any evaluation); a model that throws, a broken cache file or an MPI failure is
-// EvaluationError. An infeasible DEM sample is neither: it is Evaluation::feasible == false.
+// before any evaluation), one branch of the project's input errors (dem::InputError, the base
+// that study::StudyError and models::InputError also derive from); a model that throws, a
+// broken cache file or an MPI failure is EvaluationError. An infeasible DEM sample is neither:
+// it is Evaluation::feasible == false.
 #include <stdexcept>
 #include <string>
 
+#include "dem/conventions.hpp"
+
 namespace creepdem::calibrate {
 
-class InputError : public std::invalid_argument {
+class InputError : public ::creepdem::dem::InputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using ::creepdem::dem::InputError::InputError;
 };
 
 class EvaluationError : public std::runtime_error {

@@ -1,6 +1,7 @@
-# The DEM side of calibration: the study's UCS test as a calibrate::Model, the [calibration]
-# table reader (toml++), and the `calibrate` CLI (the main job).
-add_library(creepdem_calibrate_dem STATIC dem_model.cpp calibration_file.cpp)
+# The DEM side of calibration: the table of study parameters and responses (parameters.cpp),
+# the study's UCS test as a calibrate::Model, the [calibration] table reader (toml++), and the
+# `calibrate` CLI (the main job).
+add_library(creepdem_calibrate_dem STATIC parameters.cpp dem_model.cpp calibration_file.cpp)
 target_include_directories(creepdem_calibrate_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_calibrate_dem
   PUBLIC creepdem::calibrate creepdem::study creepdem::version

@@ -28,6 +28,7 @@
 #include "calibrate/csv.hpp"
 #include "calibrate/dem/calibration_file.hpp"
 #include "calibrate/dem/dem_model.hpp"
+#include "calibrate/dem/parameters.hpp"
 #include "creepdem/version.hpp"
 #include "study/genesis.hpp"
 #include "study/record_io.hpp"
@@ -52,33 +53,12 @@ std::string hms(double s) {
   return os.str();
 }
 
-struct UnitOut {
-  const char* label;
-  double factor;  // SI -> report unit
-};
-UnitOut unit_of(const std::string& name) {
-  if (name == "effective_modulus" || name == "youngs_modulus" || name == "youngs_modulus_platen") return {"GPa", 1e-9};
-  if (name == "cohesion" || name == "tensile_strength" || name == "peak_stress") return {"MPa", 1e-6};
-  if (name == "control_gap") return {"mm", 1e3};
-  return {"", 1.0};
-}
-
 std::string fmt(double v, int prec = 5) {
   std::ostringstream os;
   os << std::setprecision(prec) << v;
   return os.str();
 }
 
-
-void write_file(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error(p.string() + ": write failed");
-  }
-  fs::rename(tmp, p);
-}
 
 std::string report_markdown(const study::Study& st, const calibrate::dem::CalibrationFile& cf,
                             const calibrate::CalibrationResult& r, double wall, const std::string& started) {
@@ -94,7 +74,7 @@ std::string report_markdown(const study::Study& st, const calibrate::dem::Calibr
      << " for identifiability).\n\n";
   md << "## Lab vs DEM (seed Table 5 analogue)\n\n| target | lab | DEM | residual | tolerance | within |\n|---|---|---|---|---|---|\n";
   for (const auto& f : r.fits) {
-    const auto u = unit_of(f.name);
+    const auto u = calibrate::dem::report_unit(f.name);
     md << "| " << f.name << (u.label[0] ? std::string(" [") + u.label + "]" : "") << " | " << fmt(f.target * u.factor)
        << " | " << fmt(f.response * u.factor) << " | " << fmt(100 * f.residual, 3) << " % | ±" << fmt(f.tolerance * u.factor, 3)
        << " | " << (f.within ? "yes" : "**no**") << " |\n";
@@ -106,7 +86,7 @@ std::string report_markdown(const study::Study& st, const calibrate::dem::Calibr
   }
   md << "\n## Calibrated micro-parameters (seed Table 4 analogue)\n\n| parameter | initial | calibrated | bounds | free |\n|---|---|---|---|---|\n";
   for (const auto& p : cf.problem.parameters) {
-    const auto u = unit_of(p.name);
+    const auto u = calibrate::dem::report_unit(p.name);
     const auto it = r.parameters.find(p.name);
     const auto tie = std::find_if(cf.problem.ties.begin(), cf.problem.ties.end(), [&](const auto& t) { return t.name == p.name; });
     // A tied parameter follows its reference, so its own (fixed) bounds say nothing.
@@ -129,7 +109,7 @@ std::string report_markdown(const study::Study& st, const calibrate::dem::Calibr
   if (r.noise.estimated) {
     md << "| response | mean | std. dev. | relative to target |\n|---|---|---|---|\n";
     for (const auto& [k, sd] : r.noise.std_dev) {
-      const auto u = unit_of(k);
+      const auto u = calibrate::dem::report_unit(k);
       const auto rel = r.noise.relative.find(k);
       md << "| " << k << " | " << fmt(r.noise.mean.at(k) * u.factor) << " " << u.label << " | " << fmt(sd * u.factor, 3)
          << " " << u.label << " | " << (rel != r.noise.relative.end() ? fmt(100 * rel->second, 3) + " %" : "-") << " |\n";
@@ -150,7 +130,7 @@ std::string report_markdown(const study::Study& st, const calibrate::dem::Calibr
        << cf.options.roughness_tolerance_factor << " × it (roughness_tolerance_factor).\n\n"
        << "| response | std. dev. | relative to target |\n|---|---|---|\n";
     for (const auto& [k, rel] : r.roughness.relative) {  // the targets only
-      const auto u = unit_of(k);
+      const auto u = calibrate::dem::report_unit(k);
       md << "| " << k << " | " << fmt(r.roughness.std_dev.at(k) * u.factor, 3) << " " << u.label << " | "
          << fmt(100 * rel, 3) << " % |\n";
     }
@@ -289,19 +269,12 @@ int main(int argc, char** argv) {
 #endif
     calibrate::write_trace_csv((work / "trace.csv").string(), r);
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_file(work / "calibration.md", report_markdown(st, cf, r, wall, started));
-    write_file(work / "calibration.json", result_json(st, r, wall));
+    calibrate::write_text_atomically((work / "calibration.md").string(), report_markdown(st, cf, r, wall, started));
+    calibrate::write_text_atomically((work / "calibration.json").string(), result_json(st, r, wall));
     std::fprintf(stderr, "calibrate: %s after %zu evaluations, misfit %.4g\n", r.converged ? "converged" : "NOT converged",
                  r.evaluations, r.misfit);
     if (cf.run_ucmct && !no_ucmct) {
-      study::ParameterOverrides o;
-      for (const auto& [k, v] : r.parameters) {
-        if (k == "effective_modulus") o.effective_modulus = v;
-        else if (k == "cohesion") o.cohesion = v;
-        else if (k == "tensile_strength") o.tensile_strength = v;
-        else if (k == "control_gap") o.control_gap = v;
-      }
-      study::Study calibrated = study::with_overrides(st, o);
+      study::Study calibrated = calibrate::dem::apply_parameters(st, r.parameters, /*ucs_only=*/true);
       calibrated.seed = opt.specimen_seed;
       // OpenMP's default unless asked (OMP_NUM_THREADS, else all cores): the creep test is one run.
       omp_set_num_threads(threads > 0 ? threads : default_threads);
@@ -340,7 +313,7 @@ int main(int argc, char** argv) {
       study::write_outputs((work / "ucmct").string(), rec);
     }
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_file(work / "calibration.md", report_markdown(st, cf, r, wall, started));
+    calibrate::write_text_atomically((work / "calibration.md").string(), report_markdown(st, cf, r, wall, started));
     // Replace the previous results only now that the new ones are complete.
     if (fs::exists(final_dir)) fs::remove_all(final_dir);
     fs::rename(work, final_dir);

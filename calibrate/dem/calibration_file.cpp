@@ -8,6 +8,8 @@
 
 #include <toml++/toml.h>
 
+#include "calibrate/dem/parameters.hpp"
+
 namespace creepdem::calibrate::dem {
 
 namespace {
@@ -19,30 +21,13 @@ std::string joined(const std::vector<std::string>& e) {
   return s;
 }
 
-struct Unit {
-  const char* key;        // TOML key with its unit suffix
-  const char* name;       // parameter / response name inside
-  double factor;          // to SI
-};
-// Parameters the DEM model takes (study::ParameterOverrides) and the targets it answers.
-constexpr Unit kParameters[] = {{"effective_modulus_GPa", "effective_modulus", 1e9},
-                                {"cohesion_MPa", "cohesion", 1e6},
-                                {"tensile_strength_MPa", "tensile_strength", 1e6},
-                                {"control_gap_mm", "control_gap", 1e-3}};
-constexpr Unit kTargets[] = {{"youngs_modulus_GPa", "youngs_modulus", 1e9},
-                             {"youngs_modulus_platen_GPa", "youngs_modulus_platen", 1e9},
-                             {"peak_stress_MPa", "peak_stress", 1e6},
-                             {"lm_to_fj_ratio", "lm_to_fj_ratio", 1.0}};
-
-// The LM ratio's band is absolute (points), so it has no percent band.
-bool has_percent_band(const Unit& u) { return std::string(u.name) != "lm_to_fj_ratio"; }
-std::string percent_key(const Unit& u) { return std::string(u.name) + "_percent"; }
+std::string percent_key(const StudyResponse& u) { return std::string(u.name) + "_percent"; }
 
 // "a, b, c": the target keys of the file, or their percent-band keys.
 std::string target_key_list(bool percent_bands) {
   std::string s;
-  for (const auto& u : kTargets) {
-    if (percent_bands && !has_percent_band(u)) continue;
+  for (const auto& u : study_responses()) {
+    if (percent_bands && !u.percent_band) continue;
     s += (s.empty() ? "" : ", ") + (percent_bands ? percent_key(u) : std::string(u.key));
   }
   return s;
@@ -142,20 +127,19 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
   else {
     for (const auto& [k, v] : *tg) {
       const auto key = std::string(k.str());
-      const Unit* u = nullptr;
-      for (const auto& c : kTargets) if (key == c.key) u = &c;
+      const StudyResponse* u = find_response_by_key(key);
       if (!u) { err.push_back(at(src, v) + ": unknown target 'calibration.targets." + key + "' (allowed: " + target_key_list(false) + ")"); continue; }
       double x = 0;
       if (!real(*tg, "calibration.targets.", u->key, x)) continue;
       if (!(x > 0.0) || !std::isfinite(x)) { err.push_back(at(src, v) + ": target 'calibration.targets." + key + "' = " + num(x) + ": must be > 0"); continue; }
       TargetSpec t;
       t.name = u->name;
-      t.value = x * u->factor;
+      t.value = x * u->to_si;
       out.problem.targets.push_back(t);
     }
   }
   // Tolerances: percent of a target's value, replacing the default 1 %. Meant for a response
-  // that is rough on one packing at the scale of 1 % (docs/calibrate.md, session 7).
+  // that is rough on one packing at the scale of 1 % (docs/calibrate.md, "Roughness").
   if (const toml::node* tn = cal->get("tolerances")) {
     const toml::table* tt = tn->as_table();
     if (!tt) err.push_back(at(src, *tn) + ": 'calibration.tolerances' must be a table");
@@ -163,7 +147,7 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
       for (const auto& [k, v] : *tt) {
         const auto key = std::string(k.str());
         const char* name = nullptr;
-        for (const auto& c : kTargets) if (has_percent_band(c) && key == percent_key(c)) name = c.name;
+        for (const auto& c : study_responses()) if (c.percent_band && key == percent_key(c)) name = c.name;
         if (!name) { err.push_back(at(src, v) + ": unknown key 'calibration.tolerances." + key + "' (allowed: " + target_key_list(true) + ")"); continue; }
         double pct = 0;
         if (!real(*tt, "calibration.tolerances.", key.c_str(), pct)) continue;
@@ -181,10 +165,13 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
   else {
     for (const auto& [k, v] : *pt) {
       const auto key = std::string(k.str());
-      const Unit* u = nullptr;
-      for (const auto& c : kParameters) if (key == c.key) u = &c;
+      const StudyParameter* u = find_parameter_by_key(key);
       const std::string path = "calibration.parameters." + key + ".";
-      if (!u) { err.push_back(at(src, v) + ": unknown parameter 'calibration.parameters." + key + "' (allowed: effective_modulus_GPa, cohesion_MPa, tensile_strength_MPa, control_gap_mm)"); continue; }
+      if (!u || !u->ucs) {
+        err.push_back(at(src, v) + ": unknown parameter 'calibration.parameters." + key + "' (allowed: " +
+                      parameter_keys(/*ucs_only=*/true) + ")");
+        continue;
+      }
       const toml::table* p = v.as_table();
       if (!p) { err.push_back(at(src, v) + ": 'calibration.parameters." + key + "' must be a table {initial, lower, upper, free}"); continue; }
       for (const auto& [pk, pv] : *p) {
@@ -204,13 +191,13 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
       if (ps.free && (!has_lo || !has_hi)) err.push_back(at(src, v) + ": a free parameter needs '" + path + "lower' and '" + path + "upper'");
       if (!has_lo) lo = a;
       if (!has_hi) hi = a;
-      const bool signed_param = std::string(u->name) == "control_gap";
+      const bool signed_param = u->range == Range::any;
       if (!signed_param && lo < 0.0) err.push_back(at(src, v) + ": key '" + path + "lower' = " + num(lo) + ": must be >= 0 (a modulus or strength)");
       if (lo > hi) err.push_back(at(src, v) + ": '" + path + "lower' = " + num(lo) + " > 'upper' = " + num(hi));
       else if (has_a && (a < lo || a > hi)) err.push_back(at(src, v) + ": '" + path + "initial' = " + num(a) + " is outside [" + num(lo) + ", " + num(hi) + "]");
-      ps.initial = a * u->factor;
-      ps.lower = lo * u->factor;
-      ps.upper = hi * u->factor;
+      ps.initial = a * u->to_si;
+      ps.lower = lo * u->to_si;
+      ps.upper = hi * u->to_si;
       ps.log_scale = !signed_param && lo > 0.0;  // moduli and strengths: optimise the logarithm
       out.problem.parameters.push_back(ps);
     }

@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
+#include <system_error>
+
+#include "calibrate/dem/parameters.hpp"
 #include "creepdem/version.hpp"
+#include "io/h5_handles.hpp"
 #include "study/genesis.hpp"
 #include "study/ucmct.hpp"
 
@@ -26,20 +29,13 @@ Evaluation DemUcsModel::evaluate(const std::map<std::string, double>& params, st
   // Per calling thread: side-by-side workers do not oversubscribe the cores, and a lone
   // evaluation (a Newton step) gets them all. Results are bit-identical for any count.
   omp_set_num_threads(threads_per_evaluation());
-  study::Study s = study_;
+  study::Study s = apply_parameters(study_, params, /*ucs_only=*/true);  // unknown name: InputError
   s.seed = seed;
-  study::ParameterOverrides o;
-  for (const auto& [k, v] : params) {
-    if (k == "effective_modulus") o.effective_modulus = v;
-    else if (k == "cohesion") o.cohesion = v;
-    else if (k == "tensile_strength") o.tensile_strength = v;
-    else if (k == "control_gap") o.control_gap = v;
-  }
   study::RunOptions ro;
   ro.cache_dir = cache_dir_;
   Evaluation e;
   try {
-    const study::UcsResult r = study::run_ucs_test(s, o, ro);
+    const study::UcsResult r = study::run_ucs_test(s, {}, ro);
     e.responses["youngs_modulus"] = r.youngs_modulus;
     e.responses["youngs_modulus_platen"] = r.youngs_modulus_platen;  // the same fit on the platen strain (smooth; a target if the study says so)
     e.responses["peak_stress"] = r.peak_stress;
@@ -49,12 +45,23 @@ Evaluation DemUcsModel::evaluate(const std::map<std::string, double>& params, st
     e.responses["wall_seconds"] = r.wall_seconds;
     e.feasible = r.youngs_modulus > 0.0 && r.peak_stress > 0.0 && std::isfinite(r.youngs_modulus);
     if (!e.feasible) e.note = "no usable stress-strain curve (specimen collapsed)";
-  } catch (const std::exception& ex) {
-    // A specimen that cannot be built or tested at this point is infeasible, not fatal.
+  } catch (...) {
     e.feasible = false;
-    e.note = ex.what();
+    e.note = infeasible_point_note();  // rethrows anything that is not an infeasibility
   }
   return e;
+}
+
+std::string infeasible_point_note() {
+  try {
+    throw;
+  } catch (const io::H5Error&) {
+    throw;  // the specimen cache could not be read or written: not a property of the point
+  } catch (const std::system_error&) {
+    throw;  // a file-system failure (std::filesystem::filesystem_error), likewise
+  } catch (const std::runtime_error& ex) {
+    return ex.what();
+  }
 }
 
 std::string DemUcsModel::cache_identity() const {
@@ -63,9 +70,7 @@ std::string DemUcsModel::cache_identity() const {
 }
 
 std::vector<ParameterInfo> DemUcsModel::parameters() const {
-  const double inf = std::numeric_limits<double>::infinity();
-  return {{"effective_modulus", "Pa", 0.0, inf}, {"cohesion", "Pa", 0.0, inf},
-          {"tensile_strength", "Pa", 0.0, inf}, {"control_gap", "m", -inf, inf}};
+  return parameter_infos(/*ucs_only=*/true);
 }
 
 std::vector<ResponseInfo> DemUcsModel::responses() const {

@@ -1,8 +1,16 @@
 #pragma once
 // The DEM as a black box for calibration: one evaluation = genesis (cached) + a UCS test to
-// failure at the study's loading rate (study::run_ucs_test). Parameters: effective_modulus
-// (E*, LM and FJ), cohesion, tensile_strength, control_gap; responses: youngs_modulus (E from
-// the elastic part of the DEM stress-strain curve, as in the lab), peak_stress, lm_to_fj_ratio.
+// failure at the study's loading rate (study::run_ucs_test). Parameters: the UCS entries of
+// calibrate/dem/parameters.hpp (effective_modulus for LM and FJ, cohesion, tensile_strength,
+// control_gap); an unknown name throws InputError. Responses: youngs_modulus (E from the
+// elastic part of the DEM stress-strain curve, as in the lab), youngs_modulus_platen,
+// peak_stress, lm_to_fj_ratio, crack counts, wall_seconds.
+//
+// Infeasible points: a std::runtime_error from genesis or the test (balls that cannot be
+// placed, an isotropic stress not reached, no admissible control gap, a parameter value the
+// engine refuses) makes the point infeasible (Evaluation::feasible = false, the message as the
+// note). Everything else propagates: std::logic_error (a bug), an HDF5 or file-system failure
+// of the specimen cache, bad_alloc.
 #include <atomic>
 #include <string>
 
@@ -32,5 +40,9 @@ class DemUcsModel final : public Model {
   int cores_;
   std::atomic<std::size_t> concurrent_{0};  // 0: not told (MPI ranks, direct calls)
 };
+
+// Inside a catch block: the note of the exception in flight if it marks an infeasible point
+// (see above), else rethrows it. Shared by the DEM models of calibrate and sweep.
+[[nodiscard]] std::string infeasible_point_note();
 
 }  // namespace creepdem::calibrate::dem

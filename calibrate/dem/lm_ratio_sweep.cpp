@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "calibrate/csv.hpp"
+#include "calibrate/dem/dem_model.hpp"
+#include "calibrate/dem/parameters.hpp"
 #include "calibrate/errors.hpp"
 #include "calibrate/problem.hpp"
 #include "creepdem/version.hpp"
@@ -80,14 +82,13 @@ std::string curve_label(const SweepPlan& plan, const SweepRow& row, bool with_se
 }  // namespace
 
 const std::vector<SweepParameter>& sweep_parameters() {
-  static const std::vector<SweepParameter> k{
-      {"effective_modulus_GPa", "effective_modulus", "Pa", 1e9, true, false},
-      {"cohesion_MPa", "cohesion", "Pa", 1e6, false, true},
-      {"tensile_strength_MPa", "tensile_strength", "Pa", 1e6, false, true},
-      {"control_gap_mm", "control_gap", "m", 1e-3, false, false},
-      {kRatioKey, "target_lm_to_fj_ratio", "", 1.0, false, true},
-      {"temperature_K", "temperature", "K", 1.0, true, false},
-  };
+  static const std::vector<SweepParameter> k = [] {
+    std::vector<SweepParameter> v;
+    for (const StudyParameter& p : study_parameters())
+      v.push_back({p.key, p.name, p.si_unit, p.to_si, p.range == Range::positive,
+                   p.range == Range::non_negative});
+    return v;
+  }();
   return k;
 }
 
@@ -148,11 +149,8 @@ std::vector<std::uint64_t> parse_seed_list(const std::string& flag, const std::s
 std::vector<std::string> SweepPlan::validate(const study::Study& study) const {
   std::vector<std::string> e;
   const SweepParameter* p = find_sweep_parameter(parameter);
-  if (p == nullptr) {
-    std::string known;
-    for (const auto& q : sweep_parameters()) known += (known.empty() ? "" : ", ") + q.key;
-    e.push_back("--parameter = '" + parameter + "': not a sweepable parameter (one of " + known + ")");
-  }
+  if (p == nullptr)
+    e.push_back("--parameter = '" + parameter + "': not a sweepable parameter (one of " + parameter_keys() + ")");
   if (values.empty()) e.push_back("--values: empty value list (at least one value is required)");
   for (std::size_t k = 0; k < values.size(); ++k) {
     const std::string key = "--values[" + std::to_string(k) + "] = " + format_number(values[k]);
@@ -175,11 +173,9 @@ std::vector<std::string> SweepPlan::validate(const study::Study& study) const {
         break;
       }
   if (test == SweepTest::ucs) {
-    if (p && p->key == kRatioKey)
-      e.push_back("--parameter = " + std::string(kRatioKey) +
-                  ": not available with --test ucs (the UCS model takes control_gap_mm instead)");
-    if (p && p->key == "temperature_K")
-      e.push_back("--parameter = temperature_K: not available with --test ucs (the UCS model has no such parameter)");
+    if (p && !find_parameter_by_key(p->key)->ucs)
+      e.push_back("--parameter = " + p->key + ": not available with --test ucs (the UCS model takes " +
+                  parameter_keys(/*ucs_only=*/true) + ")");
     if (through_stage) e.push_back("--through-stage: only with --test creep");
   } else {
     const int n = static_cast<int>(study.test.stages.size());
@@ -208,29 +204,8 @@ DemCreepModel::DemCreepModel(study::Study study, CreepModelOptions options)
     : study_(std::move(study)), opt_(std::move(options)) {}
 
 study::Study DemCreepModel::study_for(const std::map<std::string, double>& params, std::uint64_t seed) const {
-  study::ParameterOverrides o;
-  std::optional<double> ratio;
-  for (const auto& [k, v] : params) {
-    if (k == "effective_modulus") o.effective_modulus = v;
-    else if (k == "cohesion") o.cohesion = v;
-    else if (k == "tensile_strength") o.tensile_strength = v;
-    else if (k == "control_gap") o.control_gap = v;
-    else if (k == "target_lm_to_fj_ratio") ratio = v;
-    else if (k == "temperature") o.temperature = v;
-    else throw InputError("DemCreepModel: unknown parameter '" + k + "'");
-  }
-  study::Study s = study::with_overrides(study_, o);
+  study::Study s = apply_parameters(study_, params);  // unknown name: InputError
   s.seed = seed;
-  if (ratio) {
-    if (*ratio == 0.0) {
-      // No solved g_c gives an empty LM set; g_c = g_i makes every installed pair a flat joint.
-      s.genesis.target_lm_to_fj.reset();
-      s.genesis.control_gap = s.genesis.installation_gap;
-    } else {
-      s.genesis.control_gap.reset();
-      s.genesis.target_lm_to_fj = *ratio;
-    }
-  }
   if (opt_.through_stage && opt_.curve_stage >= 1 &&
       static_cast<std::size_t>(opt_.curve_stage) < s.test.stages.size()) {
     s.test.stages.resize(static_cast<std::size_t>(opt_.curve_stage));
@@ -246,8 +221,8 @@ Evaluation DemCreepModel::evaluate(const std::map<std::string, double>& params, 
   const auto t0 = std::chrono::steady_clock::now();
   std::string what;
   for (const auto& [k, v] : params) what += (what.empty() ? "" : ", ") + k + " = " + format_number(v);
+  const study::Study s = study_for(params, seed);  // outside the try: a bad name is no infeasibility
   try {
-    const study::Study s = study_for(params, seed);
     study::RunOptions ro;
     ro.cache_dir = opt_.cache_dir;
     const study::RunRecord r = study::run_study(s, ro);
@@ -291,10 +266,9 @@ Evaluation DemCreepModel::evaluate(const std::map<std::string, double>& params, 
       e.note = "stage " + std::to_string(opt_.curve_stage) + " hold not reached" +
                (r.failure.failed ? " (failed: " + r.failure.description + ")" : std::string());
     }
-  } catch (const std::exception& ex) {
-    // A specimen that cannot be built or tested at this point is infeasible, not fatal.
+  } catch (...) {
     e.feasible = false;
-    e.note = ex.what();
+    e.note = infeasible_point_note();  // rethrows anything that is not an infeasibility
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   e.responses["wall_seconds"] = wall;
@@ -321,10 +295,7 @@ std::string DemCreepModel::cache_identity() const {
 }
 
 std::vector<ParameterInfo> DemCreepModel::parameters() const {
-  const double inf = std::numeric_limits<double>::infinity();
-  return {{"effective_modulus", "Pa", 0.0, inf}, {"cohesion", "Pa", 0.0, inf},
-          {"tensile_strength", "Pa", 0.0, inf},  {"control_gap", "m", -inf, inf},
-          {"target_lm_to_fj_ratio", "", 0.0, inf}, {"temperature", "K", 0.0, inf}};
+  return parameter_infos(/*ucs_only=*/false);
 }
 
 std::vector<ResponseInfo> DemCreepModel::responses() const {

@@ -61,6 +61,15 @@ if(TARGET creepdem::sweep AND TARGET sweep)
     target_compile_definitions(calibrate_lm_ratio_sweep_test PRIVATE SWEEP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   endif()
   add_dependencies(calibrate_lm_ratio_sweep_test sweep)
+  # The parameter table (calibrate/dem/parameters.hpp): round trips, unknown names refused by
+  # the library and by both CLIs. No DEM run.
+  creepdem_add_test(NAME calibrate_parameters_test
+    SOURCES parameters_test.cpp
+    LIBS creepdem::sweep creepdem::calibrate_dem
+    LABELS unit)
+  target_compile_definitions(calibrate_parameters_test PRIVATE
+    SWEEP_EXE="$<TARGET_FILE:sweep>" CALIBRATE_EXE="$<TARGET_FILE:calibrate_cli>")
+  add_dependencies(calibrate_parameters_test sweep calibrate_cli)
 endif()
 
 # `calibrate` itself on the real DEM: one process against mpirun -n 2 (studies/quick_calibrate.toml).

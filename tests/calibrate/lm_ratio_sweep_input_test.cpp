@@ -14,6 +14,7 @@
 
 #include "test_files.hpp"
 #include "calibrate/dem/lm_ratio_sweep.hpp"
+#include "calibrate/errors.hpp"
 #include "study/study_file.hpp"
 
 namespace fs = std::filesystem;
@@ -137,7 +138,7 @@ TEST(SweepInput, RatioZeroMeansControlGapEqualsInstallationGap) {
   EXPECT_EQ(s2.contacts.flat_joint.cohesion, 12e6);
   EXPECT_EQ(s2.genesis.target_lm_to_fj, q.genesis.target_lm_to_fj);  // untouched
   EXPECT_EQ(m.study_for({{"temperature", 333.0}}, 1).contacts.friction.eyring.temperature, 333.0);
-  EXPECT_THROW((void)m.study_for({{"porosity", 0.1}}, 1), std::invalid_argument);
+  EXPECT_THROW((void)m.study_for({{"porosity", 0.1}}, 1), creepdem::calibrate::InputError);
   // Every model response but the curve and wall time reaches the summary.
   calibrate::SweepResult r;
   calibrate::SweepRow row;

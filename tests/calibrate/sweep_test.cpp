@@ -6,6 +6,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "calibrate/errors.hpp"
 #include "calibrate/sweep.hpp"
 #include "calibrate/synthetic_model.hpp"
 
@@ -73,7 +74,7 @@ TEST(CalibrateSweep, InvalidSweepIsRejectedBeforeRunning) {
   try {
     (void)run_sweep(s, model, serial, nullptr);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("sweep.parameter = 'porosity' is not a model parameter"), std::string::npos) << m;
     EXPECT_NE(m.find("sweep.values: empty"), std::string::npos) << m;
