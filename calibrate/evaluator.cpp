@@ -155,8 +155,8 @@ void Evaluator::report_progress(const std::string& stage, std::size_t evaluation
     if (t.usable) p.best_misfit = std::min(p.best_misfit, t.misfit);
   p.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   // Batch wall time per run already has the workers' concurrency in it (a full batch of 2 on 2
-  // workers takes one run's time for two runs); dividing by the worker count again, as before
-  // session 8, halved the ETA on two workers. An estimate, exact while batches keep their size:
+  // workers takes one run's time for two runs); dividing by the worker count again would halve
+  // the ETA on two workers. An estimate, exact while batches keep their size:
   // lone runs (Newton steps) after full batches take longer, full batches after lone runs less.
   const double per_run = runs > 0 ? run_seconds / static_cast<double>(runs) : 0.0;
   const std::size_t left = evaluations >= budget_ ? 0 : budget_ - evaluations;

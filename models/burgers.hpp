@@ -1,7 +1,7 @@
 #pragma once
 // Burgers model (Maxwell unit in series with a Kelvin unit), 1D, under arbitrary stress.
-// Sources: physics.md section 6.1 (closed form, after Wikipedia "Burgers material" and the
-// creep-formula table of PMC3222853 T1); ODE form physics.md 6.2.
+// Sources: Findley, Lai & Onaran 1976 (closed form, docs/physics.md eq. 6.1-1); ODE form
+// docs/physics.md eq. 6.2-2.
 //   strain = sigma/E_M + eps_Mv + eps_K
 //   d eps_Mv/dt = sigma/eta_M                      (linear Maxwell dashpot), or
 //   d eps_Mv/dt = A_N sgn(sigma) |sigma/sigma_u|^n (Norton power-law dashpot, sigma_u = 1 MPa)

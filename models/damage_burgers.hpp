@@ -1,6 +1,6 @@
 #pragma once
 // Burgers model with a Kachanov-type damage variable D on the Maxwell dashpot: the
-// tertiary-capable variant (physics.md 6.4 "Damage-Burgers"; Kachanov 1958 / Rabotnov 1969
+// tertiary-capable variant (docs/physics.md 6.4, eq. 6.4-1; Kachanov 1958 / Rabotnov 1969
 // creep-damage law in its net-stress form).
 //   strain       = sigma/E_M + eps_Mv + eps_K
 //   d eps_Mv/dt  = sigma / (eta_M (1 - D))             (net stress sigma/(1-D) on the dashpot)

@@ -1,5 +1,5 @@
 #pragma once
-// Specimen genesis after Potyondy & Cundall (2004), seed section 5.1 steps 1-5 (physics.md
+// Specimen genesis after Potyondy & Cundall (2004), seed section 5.1 steps 1-5 (docs/physics.md
 // 3.6): random fill at reduced radii in a box of four frictionless walls, uniform radius
 // expansion to the isotropic stress sigma_0, floater elimination, hybrid FJ/LM bonding by the
 // gap rule, removal of the lateral walls and stepping to equilibrium. Deterministic from the

@@ -121,7 +121,7 @@ struct TestSpec {                   // [test]
   double measurement_radius = 0;    // [m]
   TimeScaleSpec time_scale;
   FailureSpec failure;
-  double servo_gain = 0.5;          // alpha_s (physics.md 3.4)
+  double servo_gain = 0.5;          // alpha_s (Potyondy & Cundall 2004 servo; docs/physics.md 3.4-1)
   double servo_max_speed_factor = 4;  // servo speed cap, multiple of the loading speed
   int chunk_steps = 50;             // control decisions every chunk (deterministic)
 };

@@ -5,9 +5,10 @@
 // Platens are the genesis walls kBottomPlaten/kTopPlaten. Stage 0 loads to sigma_i; every
 // stage k then loads at the constant strain rate (both platens at v = rate * H / 2, H the
 // current platen gap) until sigma_1 reaches the stage stress, and holds it by the wall servo
-// (physics.md 3.4) for lab_duration * time_scale of DEM time. sigma_1 is the mean platen force
+// (Potyondy & Cundall 2004; docs/physics.md eq. 3.4-1) for lab_duration * time_scale of DEM time. sigma_1 is the mean platen force
 // over the current width between the outer edges of the two gage particles; eps1 and eps3 come
-// from the measurement circle at the centre (physics.md 3.5), compression positive.
+// from the measurement circle at the centre (Itasca PFC "Measured Quantities"; docs/physics.md
+// eq. 3.5-2), compression positive.
 //
 // Time scale t_DEM / t_lab (RunRecord::time_scale), by TimeScaleMode:
 //  - given: the study's value;

@@ -76,7 +76,7 @@ struct FitResult {
 //   damage_burgers: eps = eps_0 + A (1 - exp(-tau / tau_K))
 //                         + sigma t_r (r+1) / (eta' r) [1 - (1 - tau / t_r)^(r/(r+1))],
 //                   eta' = eta_M (1 - D_0), t_r = (1 - D_0)^(r+1) / ((r+1) A_D (sigma/s_u)^r)
-//                   the remaining life (integral of the Kachanov law from D_0, physics.md 6.4).
+//                   the remaining life (integral of the Kachanov law from D_0, docs/physics.md 6.4-1).
 // The Burgers rate sigma/eta_M + (A/tau_K) exp(-tau/tau_K) never rises: that form cannot follow
 // tertiary creep, the damage form can (its rate diverges at t_r).
 enum class HoldForm { burgers, damage_burgers };

@@ -73,7 +73,8 @@ struct CompareSummary {
                                                 const std::vector<double>& stress,
                                                 const SegmentationResult& seg);
 
-// Graphical Burgers start values from the first creep hold (physics.md 6.3).
+// Graphical Burgers start values from the first creep hold (docs/physics.md 6.3; the usual
+// practice, Jaeger et al. 2007).
 [[nodiscard]] std::vector<double> burgers_start_values(const LabRecord& record,
                                                        const std::vector<StageSummary>& stages);
 

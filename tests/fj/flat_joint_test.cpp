@@ -1,4 +1,5 @@
-// Flat-joint contact model against closed forms (docs/flat_joint.md, physics.md section 2).
+// Flat-joint contact model against closed forms (docs/flat_joint.md; Potyondy 2012,
+// docs/physics.md section 2).
 #include "dem/flat_joint.hpp"
 
 #include <gtest/gtest.h>
@@ -63,7 +64,7 @@ std::uint8_t all_bits(int nr) { return static_cast<std::uint8_t>((1u << nr) - 1u
 const rpt::ConstantFriction kMu{0.5};
 
 // Pulled apart in small prescribed opening steps, every element breaks in tension at
-// sigma_t*A (physics.md 2.5); the largest tension carried is within 1 % of it.
+// sigma_t*A (docs/physics.md eq. 2.5-1); the largest tension carried is within 1 % of it.
 TEST(FlatJoint, BondedPairBreaksInTensionAtTensileStrengthTimesArea) {
   for (int nr = 1; nr <= kMaxFlatJointElements; ++nr) {
     const double g0 = 2e-7;  // non-zero installation gap: the reference gap must be honoured
@@ -91,7 +92,7 @@ TEST(FlatJoint, BondedPairBreaksInTensionAtTensileStrengthTimesArea) {
 }
 
 // Sheared under a fixed compressive stress the bond breaks in shear at (c + sigma tan phi) A
-// (physics.md 2.5), then slides at the Coulomb limit |Fs_e| = mu F_e.
+// (docs/physics.md eq. 2.5-2), then slides at the Coulomb limit |Fs_e| = mu F_e.
 TEST(FlatJoint, BondedPairBreaksInShearAtCoulombStrengthThenSlides) {
   for (int nr = 1; nr <= kMaxFlatJointElements; ++nr) {
     FlatJointState s = bonded_joint(nr);
@@ -132,7 +133,7 @@ TEST(FlatJoint, BondedPairBreaksInShearAtCoulombStrengthThenSlides) {
   }
 }
 
-// The shear increment of the breaking step is applied exactly once (physics.md 2.7 notes).
+// The shear increment of the breaking step is applied exactly once (docs/physics.md 2.5).
 TEST(FlatJoint, ShearIncrementAppliedOnceInTheBreakingStep) {
   FlatJointState s = bonded_joint(2);
   const double sigma_n = 10e6;
@@ -151,7 +152,7 @@ TEST(FlatJoint, ShearIncrementAppliedOnceInTheBreakingStep) {
   FAIL() << "no shear break";
 }
 
-// A tension break releases the bond's shear force (physics.md 2.5); if part of the element
+// A tension break releases the bond's shear force (docs/physics.md eq. 2.5-1); if part of the element
 // is still closed (bending), shear then rebuilds incrementally from zero under friction.
 TEST(FlatJoint, TensionBreakReleasesTheBondShearForce) {
   FlatJointState s = bonded_joint(1);
@@ -308,7 +309,7 @@ TEST(FlatJoint, UnbondedElementTransmitsNoTension) {
   EXPECT_NEAR(pushed.normal_force, expected, 1e-12 * expected);
 }
 
-// Signs (physics.md section 0): compression -> Fn > 0; ds > 0 -> Fs < 0 on ball 2; rotating
+// Signs (docs/physics.md section 0): compression -> Fn > 0; ds > 0 -> Fs < 0 on ball 2; rotating
 // ball 2 ccw relative to ball 1 -> a clockwise (negative) restoring moment on ball 2.
 TEST(FlatJoint, SignConventions) {
   FlatJointState s = bonded_joint(2);

@@ -1,4 +1,5 @@
-// Verification of the CVODE path against closed forms (physics.md 6.1, 6.2; damage_burgers.hpp).
+// Verification of the CVODE path against closed forms (docs/physics.md eqs. 6.1-1, 6.2-1;
+// damage_burgers.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,7 +25,7 @@ std::vector<double> linspace(double a, double b, int n) {
 }
 
 double closed_constant(const BurgersParams& p, double s, double t) {
-  // physics.md 6.1
+  // docs/physics.md eq. 6.1-1
   return s / p.maxwell_modulus + s * t / p.maxwell_viscosity +
          s / p.kelvin_modulus * (1.0 - std::exp(-p.kelvin_modulus * t / p.kelvin_viscosity));
 }
@@ -48,7 +49,7 @@ TEST(ModelsBurgersCvode, ConstantStressMatchesClosedForm) {
 
 TEST(ModelsBurgersCvode, SteppedLoadingMatchesBoltzmannSuperposition) {
   const BurgersModel model;
-  // Steps 0 -> 5 -> 12 -> 4 MPa at t = 0, 1e5, 2e5 s: superposition of jumps (physics.md 6.2).
+  // Steps 0 -> 5 -> 12 -> 4 MPa at t = 0, 1e5, 2e5 s: superposition of jumps (eq. 6.2-1).
   const std::vector<double> ts{0.0, 1e5, 1e5, 2e5, 2e5};
   const std::vector<double> vs{5e6, 5e6, 12e6, 12e6, 4e6};
   const LoadHistory h{PiecewiseLinear(ts, vs), {}};

@@ -3,7 +3,7 @@
 // and constant applied shear force tau N, tied to the base through one contact (shear spring
 // ks in series with the friction law), integrated by leapfrog exactly as a DEM cycle does it:
 //   v += F/m dt;  x += v dt;  Fs_trial = Fs - ks v dt;  Fs = law.update(Fs_trial, N, |v|, ks, dt)
-// with F = tau N + Fs (the contact force acts on the block, physics.md section 0 sign).
+// with F = tau N + Fs (the contact force acts on the block, docs/physics.md section 0 sign).
 // In steady sliding Fs = -tau N and the block moves at the slider's Eyring rate.
 #include <algorithm>
 #include <cmath>

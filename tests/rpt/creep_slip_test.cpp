@@ -72,7 +72,7 @@ TEST(RptCreepSlip, ExactUpdateMatchesRk4) {
   }
 }
 
-// physics.md 4.4 (exp form): T0/N = 0.55 relaxes to 0.434 after 1 s, 0.214 after 1 h and
+// docs/physics.md eq. 4.4-2 (exp form): T0/N = 0.55 relaxes to 0.434 after 1 s, 0.214 after 1 h and
 // 0.128 after 1 day (3 digits).
 TEST(RptCreepSlip, ExpFormMatchesPhysicsNoteExample) {
   const auto law = make(EyringForm::kExp, 1.0);

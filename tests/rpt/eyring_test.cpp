@@ -18,7 +18,7 @@ bool any_contains(const std::vector<std::string>& msgs, const std::string& s) {
 }
 
 // Seed paper Table 1 (T = 293 K, lambda = 3e-10 m, dF = 100 kJ/mol, n1 = 1e9 /N) and its
-// Eq. 6 prefactor 2.727e-15 m/s; beta = 37.08 = lambda/(2 k T n1) (physics.md 4.2).
+// Eq. 6 prefactor 2.727e-15 m/s; beta = 37.08 = lambda/(2 k T n1) (Eyring 1936; docs/physics.md 4.2).
 TEST(RptEyring, TableOneConstants) {
   const EyringLaw law;  // defaults are Table 1
   EXPECT_NEAR(law.alpha0(), 2.727e-15, 1e-3 * 2.727e-15);
@@ -83,7 +83,7 @@ TEST(RptEyring, InverseLimits) {
   EXPECT_NEAR(law.mu_exp(law.alpha()), 0.0, 1e-15);
   EXPECT_LT(law.mu_exp(0.5 * law.alpha()), 0.0);
   EXPECT_TRUE(std::isinf(law.mu_exp(0.0)) && law.mu_exp(0.0) < 0.0);
-  // 0.0621 of friction per decade of speed: ln(10)/beta (physics.md 4.2 c).
+  // 0.0621 of friction per decade of speed: ln(10)/beta (docs/physics.md 4.2).
   EXPECT_NEAR(law.mu_exp(1e-3) - law.mu_exp(1e-4), std::log(10.0) / law.beta(), 1e-14);
   EXPECT_NEAR(std::log(10.0) / law.beta(), 0.0621, 1e-4);
 }
@@ -106,7 +106,7 @@ TEST(RptEyring, TemperatureRaisesRateAsPredicted) {
       EXPECT_NEAR(got / expect, 1.0, 1e-12) << "T2 = " << t2 << ", mu = " << mu;
     }
   }
-  // physics.md 4.2 (d), rounded to 2-3 digits.
+  // docs/physics.md 4.2 (313 K, 333 K), rounded to 2-3 digits.
   EyringParams p313, p333;
   p313.temperature = 313.0;
   p333.temperature = 333.0;

@@ -117,7 +117,7 @@ TEST(StudyGenesis, TransientHighReadingDoesNotTrapTheStressSearch) {
 }
 
 // A packing far softer than the material (overlaps ~1e4 times the material's at sigma_0, the
-// reading of the seed's g_c = -3.085e-2 mm in docs/creep_test.md, session 9): with absolute
+// reading of the seed's g_c = -3.085e-2 mm in docs/creep_test.md, "The seed's network"): with absolute
 // linear contacts the bonding step loads every touching LM pair with kn x overlap, and the
 // release breaks the flat joints; with stress_free_linear_contacts the specimen comes out of
 // genesis intact, as it does at the material's own packing stiffness.

@@ -1,9 +1,8 @@
 // LM-to-FJ ratio 0 % against 17.5 %: first-stage creep strain (seed: no creep without LM).
 // Runs studies/lm0.toml and the same specimen with the seed's ratio, with the same DEM hold,
-// and compares the platen creep strain. Measured (session 5, this test's 0.01 s hold, 161 s):
-// 6.86e-8 at 0 % against 1.278e-6 at 17.5 % (5.4 %; circle strain: 1.66e-6 and 2.77e-6).
-// Session 6, after the engine fixes (circle without floaters, 102 s): 9.02e-8 against 1.249e-6
-// (7.2 %); the circle now agrees with the platens at 17.5 %: 4.08e-7 and 1.232e-6. The
+// and compares the platen creep strain. Measured (this test's 0.01 s hold, 102 s on one
+// thread): 9.02e-8 at 0 % against 1.249e-6 at 17.5 % (7.2 %); the circle agrees with the
+// platens at 17.5 %: 4.08e-7 and 1.232e-6. The
 // 0 % specimen is not free of LM contacts: the contacts that form during loading are LM
 // contacts with RPT friction (docs/creep_test.md), which is the residual creep.
 #include <gtest/gtest.h>
@@ -19,10 +18,9 @@ using namespace creepdem::study::testing;
 
 namespace {
 
-// Creep strain of the first creep hold from the platen gap. Before session 6 the measurement
-// circle's strain followed a floater and drifted by +-1.5e-6 over this hold (constant friction),
-// while the platen strain stayed constant to 1e-11; the platen strain is kept as the measure
-// because it needs no fit at all.
+// Creep strain of the first creep hold from the platen gap: it needs no fit at all (a circle
+// whose fit included a floater drifted by +-1.5e-6 over this hold with constant friction, while
+// the platen strain stayed constant to 1e-11).
 double first_platen_creep(const RunRecord& r) {
   for (const auto& st : r.stages) {
     if (st.kind != StageKind::creep) continue;
