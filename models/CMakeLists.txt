@@ -8,6 +8,7 @@ add_library(creepdem_models STATIC
   creep_model.cpp
   burgers.cpp
   damage_burgers.cpp
+  transient.cpp
   model_registry.cpp
   simulate.cpp
   sundials/cvode_integrator.cpp

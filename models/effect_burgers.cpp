@@ -7,6 +7,7 @@
 #include "models/arrhenius.hpp"
 #include "models/burgers.hpp"
 #include "models/errors.hpp"
+#include "models/transient.hpp"
 
 namespace creepdem::models {
 
@@ -22,6 +23,7 @@ std::vector<std::string> EffectSettings::validate() const {
   positive("norton_reference_stress", norton_reference_stress);
   positive("damage_exponent", damage_exponent);
   positive("reference_temperature", reference_temperature);
+  positive("transient_stress_exponent", transient_stress_exponent);
   if (!std::isfinite(time_origin)) e.push_back("effects.time_origin must be finite");
   return e;
 }
@@ -40,6 +42,16 @@ EffectBurgersModel::EffectBurgersModel(EffectSwitches on, EffectSettings setting
   if (on_.arrhenius) idx_.arrhenius = k++;
   if (on_.degradation) idx_.degradation = k++;
   if (on_.drift) { idx_.drift = k; k += 2; }
+  // Appended after the older effects so their parameter layouts stay as they were.
+  if (on_.power_transient) { idx_.transient = k; k += 2; }
+  if (on_.stress_transient) { idx_.stress_transient = k; k += 2; }
+  idx_.theta = on_.damage ? 3 : 2;
+}
+
+double EffectBurgersModel::kelvin_factor(int k, double sigma, std::span<const double> p) const {
+  if (!on_.stress_transient) return 1.0;
+  const double x = p[static_cast<std::size_t>(idx_.stress_transient + k)];
+  return std::exp(x * (std::abs(sigma) - settings_.norton_reference_stress) / kReferenceStress);
 }
 
 std::string EffectBurgersModel::name() const {
@@ -50,6 +62,8 @@ std::string EffectBurgersModel::name() const {
   if (on_.arrhenius) n += "+arrhenius";
   if (on_.degradation) n += "+degradation";
   if (on_.drift) n += "+drift";
+  if (on_.power_transient) n += "+power_transient";
+  if (on_.stress_transient) n += "+stress_transient";
   return n;
 }
 
@@ -69,12 +83,21 @@ std::vector<ParameterSpec> EffectBurgersModel::parameters() const {
     s.push_back({"drift_rate", "1/s", -1e-6, 1e-6, false, 0.0});
     s.push_back({"strain_offset", "-", -0.1, 0.1, false, 0.0});
   }
+  if (on_.power_transient) {
+    s.push_back({"transient_amplitude", "-", 1e-12, 0.1, true, 1e-12});
+    s.push_back({"transient_time_exponent", "-", 0.05, 0.95, false, 0.3});
+  }
+  if (on_.stress_transient) {
+    s.push_back({"kelvin_modulus_exponent", "-", -0.5, 0.5, false, 0.0});
+    s.push_back({"kelvin_viscosity_exponent", "-", -0.5, 0.5, false, 0.0});
+  }
   return s;
 }
 
 std::vector<std::string> EffectBurgersModel::state_names() const {
   std::vector<std::string> n{"maxwell_viscous_strain", "kelvin_strain"};
   if (on_.damage) n.push_back("damage");
+  if (on_.power_transient) n.push_back("hardening_time");
   return n;
 }
 
@@ -112,7 +135,14 @@ void EffectBurgersModel::rhs(const ModelInput& in, std::span<const double> p,
     rate *= std::pow(std::abs(sn) / settings_.norton_reference_stress, n - 1.0);
   }
   ydot[0] = rate;
-  ydot[1] = (in.stress - p[2] * y[1]) / (p[3] * f_t);
+  ydot[1] = (in.stress - p[2] * kelvin_factor(0, in.stress, p) * y[1]) /
+            (p[3] * kelvin_factor(1, in.stress, p) * f_t);
+  if (on_.power_transient) {
+    const double m = p[static_cast<std::size_t>(idx_.transient) + 1];
+    const double s = in.stress / settings_.norton_reference_stress;
+    ydot[idx_.theta] =
+        s > 0.0 ? std::pow(s, settings_.transient_stress_exponent / m) / (kTransientTimeUnit * f_t) : 0.0;
+  }
   if (on_.damage) {
     const double a_d = p[static_cast<std::size_t>(idx_.damage)];
     ydot[2] = a_d * std::pow(std::abs(in.stress) / (kReferenceStress * (1.0 - d)),
@@ -123,6 +153,10 @@ void EffectBurgersModel::rhs(const ModelInput& in, std::span<const double> p,
 double EffectBurgersModel::strain(const ModelInput& in, std::span<const double> p,
                                   std::span<const double> y) const {
   double e = elastic_strain(in.stress, p) + y[0] + y[1];
+  if (on_.power_transient) {
+    const auto k = static_cast<std::size_t>(idx_.transient);
+    e += p[k] * std::pow(std::max(y[idx_.theta], 0.0), p[k + 1]);
+  }
   if (on_.drift) {
     const auto k = static_cast<std::size_t>(idx_.drift);
     e += p[k] * (in.time - settings_.time_origin) + p[k + 1];
@@ -131,7 +165,7 @@ double EffectBurgersModel::strain(const ModelInput& in, std::span<const double> 
 }
 
 double EffectBurgersModel::strain_rate(const ModelInput& in, std::span<const double> p,
-                                       std::span<const double> /*y*/,
+                                       std::span<const double> y,
                                        std::span<const double> ydot) const {
   double modulus = p[0];
   if (on_.seating) {
@@ -140,6 +174,11 @@ double EffectBurgersModel::strain_rate(const ModelInput& in, std::span<const dou
   }
   double r = in.stress_rate / modulus + ydot[0] + ydot[1];
   if (on_.drift) r += p[static_cast<std::size_t>(idx_.drift)];
+  if (on_.power_transient && y[idx_.theta] > 0.0) {
+    // Unbounded at the instant of first loading (theta = 0), left out there.
+    const auto k = static_cast<std::size_t>(idx_.transient);
+    r += p[k] * p[k + 1] * std::pow(y[idx_.theta], p[k + 1] - 1.0) * ydot[idx_.theta];
+  }
   return r;
 }
 

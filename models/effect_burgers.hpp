@@ -18,6 +18,14 @@
 //   d eps_K/dt  = (sigma - E_K eps_K)/(eta_K f_T)
 //   dD/dt       = A_D (|sigma|/(sigma_u (1 - D)))^r               (damage_burgers.hpp law,
 //                 sigma_u = 1 MPa, r fixed by the settings; neutral A_D -> 0)
+//   eps_tr      = A (sigma/sigma_ref)^n (t/t_u)^m under constant stress, t_u = 1 h, n fixed by
+//                 the settings (power-law Andrade-type transient, transient.hpp
+//                 power_transient, strain-hardening form through the hardening time theta:
+//                 d theta/dt = (sigma+/sigma_ref)^(n/m)/t_u, eps_tr = A theta^m; neutral A -> 0)
+//   E_K, eta_K  x exp(k_E (|sigma| - sigma_ref)/sigma_u), x exp(k_eta (|sigma| - sigma_ref)/
+//                 sigma_u)   (stress-dependent Kelvin unit of the LUBBY2 kind, transient.hpp
+//                 lubby2, written about sigma_ref so E_K, eta_K keep their meaning there;
+//                 neutral k_E = k_eta = 0)
 // The measurement effect (gauge drift and offset) is additive on the strain output.
 #include <string>
 #include <vector>
@@ -33,10 +41,12 @@ struct EffectSwitches {
   bool arrhenius = false;    // temperature on all viscosities: activation_energy
   bool degradation = false;  // viscosity decay in time: degradation_time
   bool drift = false;        // gauge drift and offset: drift_rate, strain_offset
+  bool power_transient = false;   // transient_amplitude, transient_time_exponent
+  bool stress_transient = false;  // kelvin_modulus_exponent, kelvin_viscosity_exponent
 
   [[nodiscard]] int count() const {
     return int(seating) + int(norton) + int(damage) + int(arrhenius) + int(degradation) +
-           int(drift);
+           int(drift) + int(power_transient) + int(stress_transient);
   }
 };
 
@@ -45,6 +55,7 @@ struct EffectSettings {
   double damage_exponent = 4.0;             // r [-], held fixed (see docs/discovery.md)
   double reference_temperature = 293.15;    // T0 [K]
   double time_origin = 0.0;                 // t0 [s] for drift and degradation
+  double transient_stress_exponent = 1.0;   // n [-] of the power-law transient, held fixed
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
@@ -55,7 +66,9 @@ class EffectBurgersModel final : public CreepModel {
   EffectBurgersModel(EffectSwitches on, EffectSettings settings);
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] std::vector<ParameterSpec> parameters() const override;
-  [[nodiscard]] std::size_t state_size() const override { return on_.damage ? 3 : 2; }
+  [[nodiscard]] std::size_t state_size() const override {
+    return 2 + (on_.damage ? 1 : 0) + (on_.power_transient ? 1 : 0);
+  }
   [[nodiscard]] std::vector<std::string> state_names() const override;
   void rhs(const ModelInput& in, std::span<const double> p, std::span<const double> y,
            std::span<double> ydot) const override;
@@ -74,7 +87,10 @@ class EffectBurgersModel final : public CreepModel {
  private:
   struct Index {
     int seating = -1, norton = -1, damage = -1, arrhenius = -1, degradation = -1, drift = -1;
+    int transient = -1, stress_transient = -1;
+    std::size_t theta = 0;  // state index of the hardening time (power_transient)
   };
+  [[nodiscard]] double kelvin_factor(int k, double sigma, std::span<const double> p) const;
   [[nodiscard]] double viscosity_factor(const ModelInput& in, std::span<const double> p) const;
   [[nodiscard]] double elastic_strain(double sigma, std::span<const double> p) const;
 

@@ -1,6 +1,7 @@
 #pragma once
 // Models by keyword, so CLIs and TOML files can name them: "burgers", "norton_burgers",
-// "damage_burgers".
+// "damage_burgers", and the transient models of transient.hpp: "power_transient",
+// "log_transient", "lubby2", "prony" (5 Kelvin units, fixed times 1e2 ... 1e6 s).
 #include <memory>
 #include <string>
 #include <vector>

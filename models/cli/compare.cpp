@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
               << "/report.md (" << s.seconds << " s)\n";
     for (const auto& mc : s.models)
       std::cout << "  " << mc.fit.model << ": RMSE " << mc.overall.rmse * 100 << " %, R^2 "
-                << mc.overall.r2 << (mc.failed ? ", fails" : "") << "\n";
+                << mc.overall.r2 << ", per-hold log10 rate error " << mc.rate_error
+                << (mc.failed ? ", fails" : "") << "\n";
     for (const auto& mc : s.lateral_models)
       std::cout << "  " << mc.fit.model << ": RMSE " << mc.overall.rmse * 100 << " %, R^2 "
                 << mc.overall.r2 << "\n";

@@ -37,6 +37,15 @@ std::vector<std::string> CompareOptions::validate() const {
   return e;
 }
 
+std::vector<double> hold_log_grid(double duration) {
+  // The last time stops 2 % short of the hold's end: the end is the next ramp's breakpoint,
+  // where a model rate already includes the unloading or loading rate.
+  const double first = std::min(60.0, 0.5 * duration), last = 0.98 * duration;
+  std::vector<double> tau;
+  for (int j = 0; j <= 40; ++j) tau.push_back(first * std::pow(last / first, j / 40.0));
+  return tau;
+}
+
 PiecewiseLinear idealised_history(const std::vector<double>& t, const std::vector<double>& s,
                                   const SegmentationResult& seg) {
   std::vector<double> bt{t.front()}, bv{s.front()};
@@ -108,9 +117,16 @@ void write_file(const fs::path& dir, const std::string& name, const std::string&
   files.push_back(name);
 }
 
+// Start values tried for a model (the best fit is kept): the strain-hardening transients have
+// distinct minima for a weak stress dependence (each hold continues the previous transient)
+// and a strong one (each stress step restarts it).
+int start_variants(const std::string& name) {
+  return name == "power_transient" ? 3 : name == "log_transient" ? 2 : 1;
+}
+
 std::vector<double> start_for(const std::string& name, const FitResult* burgers,
                               const std::vector<double>& bstart, double peak_stress,
-                              double duration) {
+                              double duration, int variant = 0) {
   const std::vector<double> b = burgers ? burgers->values : bstart;
   const auto model = make_model(name);
   const auto specs = model->parameters();
@@ -122,6 +138,30 @@ std::vector<double> start_for(const std::string& name, const FitResult* burgers,
     const double n = 3.0;
     const double rate = peak_stress / b[1];
     p = {b[0], rate / std::pow(peak_stress / kReferenceStress, n), n, b[2], b[3]};
+  } else if (name == "power_transient" || name == "log_transient") {
+    // Norton steady state as norton_burgers; the transient carries the Burgers Kelvin strain
+    // sigma/E_K at the peak stress after about three Kelvin times.
+    const double n = 3.0;
+    const double steady = variant == 0 ? 1.0 : variant == 1 ? 0.3 : 0.1;
+    const double a_n = steady * (peak_stress / b[1]) / std::pow(peak_stress / kReferenceStress, n);
+    const double tau_k = b[3] / b[2], kelvin = peak_stress / b[2];
+    if (name == "power_transient") {
+      const double m = variant == 0 ? 0.35 : 0.3;
+      const double n_tr = variant == 0 ? 1.0 : variant == 1 ? 4.0 : 8.0;
+      const double a = kelvin / (std::pow(peak_stress / kReferenceStress, n_tr) *
+                                 std::pow(3.0 * tau_k / 3600.0, m));
+      p = {b[0], a_n, n, a, n_tr, m};
+    } else {
+      const double rate = variant == 0 ? 10.0 / tau_k : 1e-2;
+      p = {b[0], a_n, n, kelvin * b[0] / (peak_stress * std::log1p(rate * 3.0 * tau_k)), rate};
+    }
+  } else if (name == "lubby2") {
+    p = {b[0], b[1], 0.0, b[2], 0.0, b[3], 0.0};  // Burgers: all stress exponents zero
+  } else if (name == "prony") {
+    // The Burgers Kelvin compliance shared equally by the elements.
+    p = {b[0], b[1]};
+    const std::size_t n = specs.size() - 2;
+    for (std::size_t i = 0; i < n; ++i) p.push_back(static_cast<double>(n) * b[2]);
   } else {
     // Damage slow enough that t_f at the peak stress is 100 record durations (r = 3).
     const double r = 3.0;
@@ -336,10 +376,19 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
   std::stable_partition(order.begin(), order.end(), [](const std::string& m) { return m == "burgers"; });
   for (const auto& name : order) {
     const auto model = make_model(name);
-    const auto start = start_for(name, burgers_fit, bstart, peak, duration);
     ModelComparison mc;
-    mc.fit = name == "burgers" ? fit_burgers_closed_form(history.stress, ft, fy, start, fo)
-                               : fit_model(*model, history, ft, fy, start, fo, sim);
+    for (int v = 0; v < start_variants(name); ++v) {
+      const auto start = start_for(name, burgers_fit, bstart, peak, duration, v);
+      FitResult f = name == "burgers" ? fit_burgers_closed_form(history.stress, ft, fy, start, fo)
+                                      : fit_model(*model, history, ft, fy, start, fo, sim);
+      if (v == 0 || f.rmse < mc.fit.rmse) {
+        const double seconds = mc.fit.seconds;
+        mc.fit = std::move(f);
+        mc.fit.seconds += seconds;
+      } else {
+        mc.fit.seconds += f.seconds;
+      }
+    }
     const SimulationResult pred = simulate(*model, mc.fit.values, history, rec.time, sim);
     std::vector<double> p(rec.size(), std::numeric_limits<double>::quiet_NaN());
     std::copy(pred.strain.begin(), pred.strain.end(), p.begin());
@@ -391,6 +440,59 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     sum.hold_norton_exponent = norton_exponent(sum.holds);
   }
 
+  // Per-hold strain rates on a log-time grid: data by local regression, every model from its
+  // whole-record fit.
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const Stage& st = stages[k];
+    if (st.kind != StageKind::creep_hold || st.end - st.begin < 6) continue;
+    HoldRateCurve c;
+    c.stage = k + 1;
+    c.stress = st.level;
+    c.t_begin = st.t_begin;
+    c.tau = hold_log_grid(rec.time[st.end - 1] - st.t_begin);
+    std::vector<double> tc;
+    for (double tau : c.tau) tc.push_back(st.t_begin + tau);
+    for (double tau : c.tau) {
+      const LocalFit f = local_linear_fit(rec.time, rec.axial_strain, st.t_begin + tau, 0.3 * tau,
+                                          st.begin, st.end);
+      c.data.push_back(f.count >= 5 && f.slope > 0.0 ? f.slope
+                                                     : std::numeric_limits<double>::quiet_NaN());
+    }
+    for (const auto& m : sum.models) {
+      const auto sm = simulate(*make_model(m.fit.model), m.fit.values, history, tc, sim);
+      std::vector<double> r(tc.size(), std::numeric_limits<double>::quiet_NaN());
+      std::copy(sm.strain_rate.begin(), sm.strain_rate.end(), r.begin());
+      c.models.push_back(std::move(r));
+    }
+    sum.hold_rate_curves.push_back(std::move(c));
+  }
+  for (std::size_t mi = 0; mi < sum.models.size(); ++mi) {
+    auto& m = sum.models[mi];
+    double all = 0.0;
+    std::size_t all_n = 0;
+    for (const auto& c : sum.hold_rate_curves) {
+      HoldRateError e;
+      e.stage = c.stage;
+      e.stress = c.stress;
+      double ss = 0.0;
+      for (std::size_t j = 0; j < c.tau.size(); ++j) {
+        const double d = c.data[j], v = c.models[mi][j];
+        if (!(d > 0.0)) continue;
+        // A model rate that is not positive inside a creep hold is counted as 3 decades off.
+        const double err = v > 0.0 ? std::log10(v / d) : -3.0;
+        ss += err * err;
+        ++e.points;
+      }
+      e.rms_log10 = e.points ? std::sqrt(ss / static_cast<double>(e.points))
+                             : std::numeric_limits<double>::quiet_NaN();
+      all += ss;
+      all_n += e.points;
+      m.hold_rates.push_back(e);
+    }
+    m.rate_error = all_n ? std::sqrt(all / static_cast<double>(all_n))
+                         : std::numeric_limits<double>::quiet_NaN();
+  }
+
   // ---- write everything into a temporary sibling, then rename ----
   const fs::path tmp = out.parent_path() / (out.filename().string() + ".tmp-" +
                                             std::to_string(::getpid()));
@@ -435,6 +537,17 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
       write_file(tmp, "stage_errors.csv", c.str(), sum.files);
       write_file(tmp, "stage_errors.md", md_err.str(), sum.files);
     }
+    if (!sum.hold_rate_curves.empty()) {
+      std::ostringstream c;
+      c << "model,stage,stress_MPa,points,rms_log10_rate_error\n";
+      for (const auto& m : sum.models) {
+        for (const auto& e : m.hold_rates)
+          c << m.fit.model << "," << e.stage << "," << fmt(e.stress / 1e6) << "," << e.points
+            << "," << fmt(e.rms_log10) << "\n";
+        c << m.fit.model << ",all,," << "," << fmt(m.rate_error) << "\n";
+      }
+      write_file(tmp, "hold_rate_errors.csv", c.str(), sum.files);
+    }
     // Plot data: strain of data and every model on the record times; rates per creep hold.
     {
       std::ostringstream d;
@@ -456,29 +569,24 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
       r << "# time_since_hold_start_h data_rate_per_s";
       for (const auto& m : sum.models) r << " " << m.fit.model << "_rate_per_s";
       r << "\n";
-      for (const auto& st : stages) {
-        if (st.kind != StageKind::creep_hold) continue;
-        const double t0 = st.t_begin, t1 = rec.time[st.end - 1];
-        std::vector<double> tc;
-        for (int j = 0; j <= 40; ++j) {
-          const double tau = std::min(60.0, 0.5 * (t1 - t0)) * std::pow((t1 - t0) / std::min(60.0, 0.5 * (t1 - t0)), j / 40.0);
-          tc.push_back(t0 + tau);
+      // A blank line separates the holds (one line per hold); two separate gnuplot indices.
+      std::ostringstream hr;
+      hr.precision(6);
+      hr << r.str();
+      for (const auto& c : sum.hold_rate_curves) {
+        for (std::size_t j = 0; j < c.tau.size(); ++j) {
+          std::ostringstream line;
+          // gnuplot reads "nan" as missing.
+          const auto num = [](double v) { return std::isfinite(v) ? fmt(v) : std::string("nan"); };
+          line << c.tau[j] / 3600 << " " << num(c.data[j]);
+          for (const auto& v : c.models) line << " " << num(v[j]);
+          r << line.str() << "\n";
+          hr << line.str() << "\n";
         }
-        std::vector<std::vector<double>> mr;
-        for (const auto& m : sum.models) {
-          const auto s = simulate(*make_model(m.fit.model), m.fit.values, history, tc, sim);
-          mr.push_back(s.strain_rate);
-        }
-        for (std::size_t j = 0; j < tc.size(); ++j) {
-          const double tau = tc[j] - t0;
-          const double hw = 0.3 * tau;
-          const LocalFit f = local_linear_fit(rec.time, rec.axial_strain, tc[j], hw, st.begin, st.end);
-          r << tau / 3600 << " " << (f.count >= 5 ? fmt(f.slope) : "nan");
-          for (const auto& v : mr) r << " " << (j < v.size() ? fmt(v[j]) : "nan");
-          r << "\n";
-        }
-        r << "\n";  // gnuplot: a blank line separates the holds
+        r << "\n";
+        hr << "\n\n";
       }
+      write_file(tmp, "plots/hold_rates.dat", hr.str(), sum.files);
       write_file(tmp, "plots/rates.dat", r.str(), sum.files);
     }
     if (!sum.holds.empty()) {
@@ -529,6 +637,34 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
       const auto has = [&](const std::string& f) {
         return std::find(sum.files.begin(), sum.files.end(), f) != sum.files.end();
       };
+      if (!sum.hold_rate_curves.empty()) {
+        // One log-log panel per creep hold: data rate (points) and every whole-record model.
+        const std::size_t n = sum.hold_rate_curves.size();
+        const std::size_t cols = n <= 3 ? n : (n <= 8 ? (n + 1) / 2 : 3);
+        const std::size_t rows = (n + cols - 1) / cols;
+        std::ostringstream g;
+        g << "set terminal " << term << " size " << 420 * cols << "," << 340 * rows + 60
+          << " noenhanced\nset output 'hold_rates.png'\nset logscale xy\nset format y '%.0e'\n"
+             "set grid\nset key bottom left font ',7'\nset multiplot layout " << rows << ","
+          << cols << " title 'strain rate per creep hold: data (local regression) and "
+             "whole-record fits'\n";
+        for (std::size_t k = 0; k < n; ++k) {
+          const auto& c = sum.hold_rate_curves[k];
+          g << "set title 'stage " << c.stage << ", " << fmt(c.stress / 1e6, 4) << " MPa'\n"
+            << "set xlabel 'time since hold start [h]'\nset ylabel 'rate [1/s]'\n"
+            << "plot 'plots/hold_rates.dat' index " << k
+            << " using 1:2 with points pt 7 ps 0.6 lc rgb 'black' title 'data'";
+          for (std::size_t m = 0; m < sum.models.size(); ++m)
+            g << ", '' index " << k << " using 1:" << m + 3 << " with lines lw 1.5 title '"
+              << sum.models[m].fit.model << "'";
+          g << "\n";
+          if (k == 0) g << "unset key\n";
+        }
+        g << "unset multiplot\n";
+        write_file(tmp, "plots/hold_rates.gp", g.str(), sum.files);
+        run_gnuplot("plots/hold_rates.gp", tmp.string());
+        sum.files.push_back("hold_rates.png");
+      }
       for (const std::string signal : {"axial", "lateral"}) {
         if (!has("plots/holds_" + signal + ".dat")) continue;
         std::ostringstream g;
@@ -600,7 +736,29 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
          << m.fit.iterations << " | " << fmt(m.fit.seconds, 3) << " |\n";
     md << "\nBurgers closed form vs CVODE on the fitted parameters: max difference "
        << fmt(sum.closed_form_vs_cvode, 3) << " (strain).\n\n## Per-stage errors\n\n"
-       << md_err.str() << "\n## Tertiary creep\n\n";
+       << md_err.str() << "\n";
+    if (!sum.hold_rate_curves.empty()) {
+      md << "## Per-hold rate error of the whole-record fits\n\nInside every creep hold, on 41 "
+            "log-spaced times from min(60 s, half the hold) to 98 % of it: RMS of log10(model rate / "
+            "data rate), the data rate by local linear regression over +-0.3 tau (times with a "
+            "non-positive data rate are left out). 0.3 is a factor 2 off on average, 1 a factor "
+            "10. `hold_rate_errors.csv` has the numbers, `hold_rates.png` the curves.\n\n"
+            "| stage | sigma [MPa] |";
+      for (const auto& m : sum.models) md << " " << m.fit.model << " |";
+      md << "\n|---|---|";
+      for (std::size_t i = 0; i < sum.models.size(); ++i) md << "---|";
+      md << "\n";
+      for (std::size_t k = 0; k < sum.hold_rate_curves.size(); ++k) {
+        md << "| " << sum.hold_rate_curves[k].stage << " | "
+           << fmt(sum.hold_rate_curves[k].stress / 1e6, 4) << " |";
+        for (const auto& m : sum.models) md << " " << fmt(m.hold_rates[k].rms_log10, 3) << " |";
+        md << "\n";
+      }
+      md << "| all | |";
+      for (const auto& m : sum.models) md << " **" << fmt(m.rate_error, 3) << "** |";
+      md << "\n\n";
+    }
+    md << "## Tertiary creep\n\n";
     int data_tertiary = 0;
     for (const auto& s : sum.stages) data_tertiary += s.accelerating;
     md << "- reference: " << (data_tertiary ? std::to_string(data_tertiary) +
@@ -675,7 +833,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     if (o.plots)
       md << "![strain vs time](strain_vs_time.png)\n\n![log rate vs log time]"
             "(log_rate_vs_log_time.png)\n\n";
-    for (const std::string f : {"hold_fits_axial.png", "hold_fits_lateral.png", "lateral_vs_time.png"})
+    for (const std::string f : {"hold_rates.png", "hold_fits_axial.png", "hold_fits_lateral.png", "lateral_vs_time.png"})
       if (o.plots && std::find(sum.files.begin(), sum.files.end(), f) != sum.files.end())
         md << "![" << f << "](" << f << ")\n\n";
     if (o.plots) md << "(" << plot_note << ")\n";

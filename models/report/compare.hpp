@@ -16,7 +16,9 @@ namespace creepdem::models {
 
 struct CompareOptions {
   std::string out_dir;
-  std::vector<std::string> models{"burgers", "norton_burgers", "damage_burgers"};
+  std::vector<std::string> models{"burgers",         "norton_burgers", "damage_burgers",
+                                  "power_transient", "log_transient",  "lubby2",
+                                  "prony"};
   RobustLoss loss = RobustLoss::none;
   std::size_t max_fit_points = 2000;  // uniform subsample of the record used by the fits
   bool plots = true;
@@ -29,8 +31,20 @@ struct CompareOptions {
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
+// Strain-rate error of a whole-record fit inside one creep hold, on a log-time grid: RMS over
+// the grid of log10(model rate / data rate). Grid times where the data rate (local linear
+// regression over +-0.3 tau) is not positive, or has fewer than 5 samples, are left out.
+struct HoldRateError {
+  std::size_t stage = 0;  // 1-based stage number
+  double stress = 0.0;    // [Pa]
+  std::size_t points = 0; // grid times used
+  double rms_log10 = 0.0; // [-]; NaN when no grid time is usable
+};
+
 struct ModelComparison {
   FitResult fit;
+  std::vector<HoldRateError> hold_rates;  // one per creep hold
+  double rate_error = 0.0;  // RMS of log10 rate error over every used grid time of every hold
   std::vector<StageFitError> stages;
   StageFitError overall;
   bool failed = false;
@@ -51,12 +65,24 @@ struct HoldComparison {
   HoldFit burgers, damage;
 };
 
+// Data and model strain rates of one creep hold on its log-time grid (the figure's data).
+struct HoldRateCurve {
+  std::size_t stage = 0;
+  double stress = 0.0, t_begin = 0.0;  // [Pa], [s]
+  std::vector<double> tau, data;       // [s] since the hold start, [1/s] (NaN = unusable)
+  std::vector<std::vector<double>> models;  // [1/s], in the order of CompareSummary::models
+};
+
+// Log-time grid of a hold of duration d: 41 times from min(60 s, d/2) to 0.98 d, log-spaced.
+[[nodiscard]] std::vector<double> hold_log_grid(double duration);
+
 struct CompareSummary {
   ReferenceRecord reference;
   SegmentationResult segmentation;
   std::vector<StageSummary> stages;
   std::vector<ModelComparison> models;
   std::vector<HoldComparison> holds;             // axial holds, then lateral ones
+  std::vector<HoldRateCurve> hold_rate_curves;   // axial, one per creep hold
   std::vector<ModelComparison> lateral_models;   // whole-record Burgers on -eps_3
   // Norton exponent implied by the per-hold Burgers fits: slope of log(sigma/eta_M) against
   // log(sigma) over the axial creep holds (1 for a linear material); NaN with < 2 holds.

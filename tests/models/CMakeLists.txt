@@ -34,3 +34,7 @@ creepdem_add_test(NAME models_hold_fit_test
   SOURCES hold_fit_test.cpp
   LIBS creepdem::models
   LABELS verification)
+creepdem_add_test(NAME models_transient_test
+  SOURCES transient_test.cpp
+  LIBS creepdem::models
+  LABELS verification)

@@ -119,11 +119,13 @@ TEST(ModelsCli, CompareOnSaltWritesFiniteReport) {
   const auto dir = scratch("salt");
   const auto out = dir / "report";
   const std::string cmd = std::string(MODELS_COMPARE_EXE) + " --mapping " + kRoot +
-                          "/studies/lab/z3leine.toml --max-fit-points 1000 --max-iterations 25 --out " + out.string();
+                          "/studies/lab/z3leine.toml --max-fit-points 1000 --max-iterations 25 "
+                          "--models burgers norton_burgers damage_burgers power_transient --out " +
+                          out.string();
   ASSERT_EQ(run(cmd), 0);
   for (const char* f : {"report.md", "fit_parameters.csv", "stage_errors.csv", "stage_errors.md",
                         "stages.csv", "stages.md", "strain_vs_time.png",
-                        "log_rate_vs_log_time.png"})
+                        "log_rate_vs_log_time.png", "hold_rate_errors.csv", "hold_rates.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream in(out / "fit_parameters.csv");
   std::string line;
@@ -140,7 +142,16 @@ TEST(ModelsCli, CompareOnSaltWritesFiniteReport) {
     EXPECT_GT(std::stod(value), 0.0) << line;
     ++rows;
   }
-  EXPECT_EQ(rows, 4 + 5 + 6);  // burgers, norton_burgers, damage_burgers
+  EXPECT_EQ(rows, 4 + 5 + 6 + 6);  // burgers, norton_burgers, damage_burgers, power_transient
+  // Per-hold rate errors: 5 creep holds and the whole-record row per model, all finite.
+  std::ifstream hr(out / "hold_rate_errors.csv");
+  std::getline(hr, line);
+  int hold_rows = 0;
+  while (std::getline(hr, line)) {
+    EXPECT_TRUE(std::isfinite(std::stod(line.substr(line.rfind(',') + 1)))) << line;
+    ++hold_rows;
+  }
+  EXPECT_EQ(hold_rows, 4 * (5 + 1));
   std::ifstream e(out / "stage_errors.csv");
   std::getline(e, line);
   while (std::getline(e, line)) {

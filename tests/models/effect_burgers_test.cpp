@@ -122,3 +122,52 @@ TEST(EffectBurgers, InvalidSettingsNameTheKey) {
 }
 
 }  // namespace
+
+namespace {
+
+// The two transient effects: neutral is Burgers; on, each matches its closed form under
+// constant stress (power-law transient added to Burgers; Kelvin unit with the stress-scaled
+// modulus and viscosity).
+TEST(EffectBurgers, TransientEffectsNeutralAndClosedForm) {
+  const auto t = times();
+  const m::EffectSettings set{};  // sigma_ref = 10 MPa, n = 1
+  m::EffectSwitches both;
+  both.power_transient = both.stress_transient = true;
+  {
+    const m::EffectBurgersModel model(both, set);
+    EXPECT_EQ(model.name(), "burgers+power_transient+stress_transient");
+    const std::vector<double> p{kEm, kEtaM, kEk, kEtaK, 1e-12, 0.3, 0.0, 0.0};
+    const auto r = m::simulate(model, p, jump_history(), t, tight());
+    for (std::size_t i = 0; i < t.size(); ++i)
+      EXPECT_NEAR(r.strain[i], burgers(t[i]), 1e-7 * std::abs(burgers(t[i])) + 1e-11) << t[i];
+  }
+  {
+    m::EffectSwitches on;
+    on.power_transient = true;
+    const double a = 3e-4, mm = 0.3;
+    const auto r = m::simulate(m::EffectBurgersModel(on, set),
+                               std::vector<double>{kEm, kEtaM, kEk, kEtaK, a, mm}, jump_history(),
+                               t, tight());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double e = burgers(t[i]) + a * (kSigma / set.norton_reference_stress) *
+                                           std::pow(t[i] / 3600.0, mm);
+      EXPECT_NEAR(r.strain[i], e, 1e-7 * e) << t[i];
+    }
+  }
+  {
+    m::EffectSwitches on;
+    on.stress_transient = true;
+    const double ke = -0.05, kv = 0.03;
+    const auto r = m::simulate(m::EffectBurgersModel(on, set),
+                               std::vector<double>{kEm, kEtaM, kEk, kEtaK, ke, kv}, jump_history(),
+                               t, tight());
+    const double ds = (kSigma - set.norton_reference_stress) / 1e6;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double e = m::burgers_strain(kEm, kEtaM, kEk * std::exp(ke * ds),
+                                         kEtaK * std::exp(kv * ds), jump_history().stress, t[i]);
+      EXPECT_NEAR(r.strain[i], e, 1e-7 * e) << t[i];
+    }
+  }
+}
+
+}  // namespace
