@@ -1,8 +1,8 @@
 // creep: run a creep-test study (studies/README.md) end to end.
 //
 //   creep validate STUDY.toml
-//   creep run STUDY.toml --out DIR [--threads N] [--resume] [--cache DIR]
-//   creep ucs STUDY.toml [--threads N] [--cache DIR] [--series FILE.csv]
+//   creep run STUDY.toml --out DIR [--threads N] [--fixed-threads] [--resume] [--cache DIR]
+//   creep ucs STUDY.toml [--threads N] [--fixed-threads] [--cache DIR] [--series FILE.csv]
 //
 // A run works in DIR.partial/ (checkpoint.h5 every --checkpoint-interval of wall time and at
 // every stage end) and moves the finished results to DIR only at the end, so DIR's previous
@@ -39,13 +39,13 @@ std::string hms(double s) {
   return fmt::format("{}h{:02}m{:02}s", t / 3600, (t / 60) % 60, t % 60);
 }
 
-void print_progress(const study::Progress& p, double elapsed, std::int64_t cycles, double eta) {
-  const double rate = elapsed > 0.0 ? static_cast<double>(cycles) / elapsed : 0.0;
+void print_progress(const study::Progress& p, const study::DriveReport& d) {
   fmt::print(stderr,
              "[stage {} {}] t_DEM {:.4e} s  sigma1 {:7.3f} MPa  eps1 {:.4e}  cracks T {} S {}  "
-             "{:.0f} steps/s  {:.0f} %  ETA {}\n",
+             "{:.0f} steps/s ({} thread{})  {:.0f} %  ETA {}{}\n",
              p.stage, p.phase, p.t_dem, p.sigma1 / 1e6, p.eps1, p.tension_cracks, p.shear_cracks,
-             rate, 100.0 * p.fraction, hms(eta));
+             d.recent_rate, d.threads, d.threads == 1 ? "" : "s", 100.0 * p.fraction, d.eta_upper_bound ? "<= " : "",
+             hms(d.eta_s));
 }
 
 int cmd_validate(const std::string& path) {
@@ -57,7 +57,7 @@ int cmd_validate(const std::string& path) {
 }
 
 int cmd_run(const std::string& path, const std::string& out, bool resume, std::string cache,
-            double checkpoint_interval) {
+            double checkpoint_interval, bool adapt_threads) {
   const study::Study s = study::load_study(path);  // before touching anything on disk
   const fs::path out_dir = fs::absolute(out).lexically_normal();
   const fs::path work = out_dir.string() + ".partial";
@@ -87,10 +87,9 @@ int cmd_run(const std::string& path, const std::string& out, bool resume, std::s
   study::DriveOptions d;
   d.checkpoint_file = ckpt.string();
   d.checkpoint_interval = interval;
-  d.progress = [](const study::Progress& p, double elapsed, std::int64_t cycles, double eta) {
-    print_progress(p, elapsed, cycles, eta);
-  };
-  study::drive_run(*run, d);
+  d.adapt_threads = adapt_threads;
+  d.progress = print_progress;
+  (void)study::drive_run(*run, d);
   const study::RunRecord rec = run->finish();
   const fs::path results = work / "results";
   fs::remove_all(results);
@@ -112,13 +111,13 @@ int cmd_run(const std::string& path, const std::string& out, bool resume, std::s
   return 0;
 }
 
-int cmd_ucs(const std::string& path, const std::string& cache, const std::string& series) {
+int cmd_ucs(const std::string& path, const std::string& cache, const std::string& series, bool adapt_threads) {
   const study::Study s = study::load_study(path);
   // Checked before the run, so a bad path costs no simulation.
   if (!series.empty() && !fs::is_directory(fs::absolute(series).parent_path()))
     throw std::runtime_error("--series '" + series + "': directory does not exist");
   auto log = [](const std::string& m) { fmt::print(stderr, "{}\n", m); };
-  const auto r = study::run_ucs_test(s, {}, {cache.empty() ? ".creepdem-cache" : cache, log});
+  const auto r = study::run_ucs_test(s, {}, {cache.empty() ? ".creepdem-cache" : cache, log, adapt_threads});
   fmt::print("{{\"E_GPa\": {:.4f}, \"E_platen_GPa\": {:.4f}, \"peak_MPa\": {:.4f}, \"strain_at_peak\": {:.6e}, \"tension_cracks\": {}, "
              "\"shear_cracks\": {}, \"steps\": {}, \"seconds\": {:.2f}, \"flat_joints\": {}, \"linear\": {}}}\n",
              r.youngs_modulus / 1e9, r.youngs_modulus_platen / 1e9, r.peak_stress / 1e6, r.strain_at_peak, r.tension_cracks, r.shear_cracks,
@@ -133,7 +132,8 @@ int main(int argc, char** argv) {
   CLI::App app{"creep: bonded-particle DEM creep tests (UCMCT) from a TOML study"};
   app.require_subcommand(1);
   std::string study_path, out, cache, series;
-  bool resume = false;
+  bool resume = false, fixed_threads = false;
+  const std::string fixed_help = "keep the thread count even when other processes load the cores (default: fall back to fewer threads while that is faster, docs/performance.md)";
   int threads = 0;
   double checkpoint_interval = 0.0;
   auto* validate = app.add_subcommand("validate", "check a study file and exit");
@@ -142,12 +142,14 @@ int main(int argc, char** argv) {
   run->add_option("study", study_path, "study TOML")->required();
   run->add_option("--out", out, "result directory (replaced at the end)")->required();
   run->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else OMP_NUM_THREADS or all cores)");
+  run->add_flag("--fixed-threads", fixed_threads, fixed_help);
   run->add_flag("--resume", resume, "continue from <out>.partial/checkpoint.h5");
   run->add_option("--cache", cache, "genesis cache (default <out>/../.creepdem-cache)");
   run->add_option("--checkpoint-interval", checkpoint_interval, "wall seconds between checkpoints (default: study)");
   auto* ucs = app.add_subcommand("ucs", "plain UCS test on the study's specimen (JSON on stdout)");
   ucs->add_option("study", study_path, "study TOML")->required();
   ucs->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else OMP_NUM_THREADS or all cores)");
+  ucs->add_flag("--fixed-threads", fixed_threads, fixed_help);
   ucs->add_option("--cache", cache, "genesis cache (default ./.creepdem-cache)");
   ucs->add_option("--series", series, "also write the sampled curve (sigma1, circle and platen strains, cracks) as CSV");
   CLI11_PARSE(app, argc, argv);
@@ -161,8 +163,8 @@ int main(int argc, char** argv) {
       const study::Study s = study::load_study(study_path);
       if (s.engine.threads > 0) omp_set_num_threads(s.engine.threads);
     }
-    if (*run) return cmd_run(study_path, out, resume, cache, checkpoint_interval);
-    if (*ucs) return cmd_ucs(study_path, cache, series);
+    if (*run) return cmd_run(study_path, out, resume, cache, checkpoint_interval, !fixed_threads);
+    if (*ucs) return cmd_ucs(study_path, cache, series, !fixed_threads);
   } catch (const creepdem::study::StudyError& e) {
     fmt::print(stderr, "creep: {}\n", e.what());
     return 2;

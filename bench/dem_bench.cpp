@@ -17,6 +17,7 @@
 #include "dem/packing_io.hpp"
 #include "dem/simulation.hpp"
 #include "rpt/friction_laws.hpp"
+#include "study/drive_control.hpp"
 
 using namespace creepdem;
 
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   long steps = 2000, warmup = 200;
   int threads = 1;
   double damping = 0.0;
+  bool adapt = false;
   app.add_option("--packing", packing, "CSV x,y,r in metres")->required();
   app.add_option("--model", model, "linear | flatjoint | hybrid")->check(CLI::IsMember({"linear", "flatjoint", "hybrid"}));
   app.add_option("--steps", steps, "timed cycles")->check(CLI::PositiveNumber);
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"free", "walls", "servo"}));
   app.add_option("--damping", damping, "local damping coefficient (protocol: 0)")->check(CLI::Range(0.0, 0.99));
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  app.add_flag("--adapt-threads", adapt, "the run driver's fallback under load (study/drive_control.hpp): between --threads and 1, re-measured every 10 s");
   CLI11_PARSE(app, argc, argv);
   try {
     omp_set_num_threads(threads);
@@ -103,21 +106,37 @@ int main(int argc, char** argv) {
     sim.step(warmup);
     const auto rebuilds0 = sim.rebuild_count();
     double contacts_sum = 0.0;
-    const long chunk = std::max(1L, steps / 10);
+    const long chunk = adapt ? 100 : std::max(1L, steps / 10);
+    // With --adapt-threads the count changes between stretches as in study::drive_run
+    // (stretches of 2 s, probes of 0.5 s, re-probes every 10 s to fit a short benchmark).
+    study::ThreadGovernor governor(threads, 10.0, 0.5);
+    double thread_steps = 0.0;  // sum of threads x steps, for the mean count used
     const auto t0 = std::chrono::steady_clock::now();
+    auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     for (long done = 0; done < steps;) {
-      const long n = std::min(chunk, steps - done);
-      sim.step(n);
-      done += n;
-      contacts_sum += static_cast<double>(sim.active_contact_count() + sim.wall_contact_count()) * n;
+      const int nt = adapt ? governor.threads() : threads;
+      if (nt != omp_get_max_threads()) omp_set_num_threads(nt);
+      const double s0 = now(), len = adapt ? governor.stretch_seconds(2.0) : 0.0;
+      long ran = 0;
+      do {
+        const long n = std::min(chunk, steps - done);
+        sim.step(n);
+        done += n;
+        ran += n;
+        contacts_sum += static_cast<double>(sim.active_contact_count() + sim.wall_contact_count()) * n;
+      } while (adapt && done < steps && now() - s0 < len);
+      thread_steps += static_cast<double>(nt) * static_cast<double>(ran);
+      if (adapt) governor.record(nt, now() - s0, ran, now());
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double contacts = contacts_sum / static_cast<double>(steps);
-    std::printf("{\"packing\": \"%s\", \"model\": \"%s\", \"lateral\": \"%s\", \"threads\": %d, \"particles\": %zu, "
+    std::printf("{\"packing\": \"%s\", \"model\": \"%s\", \"lateral\": \"%s\", \"threads\": %d, \"adapt_threads\": %s, "
+                "\"mean_threads\": %.2f, \"thread_switches\": %d, \"particles\": %zu, "
                 "\"contacts\": %.1f, \"flat_joints\": %zu, \"verlet_pairs\": %zu, \"steps\": %ld, "
                 "\"timestep_s\": %.4e, \"rebuilds\": %lld, \"seconds\": %.4f, "
                 "\"ns_per_contact_step\": %.2f, \"ns_per_particle_step\": %.2f, \"cpu\": \"%s\"}\n",
-                packing.c_str(), model.c_str(), lateral.c_str(), threads, sim.particles().size(), contacts, fj,
+                packing.c_str(), model.c_str(), lateral.c_str(), threads, adapt ? "true" : "false",
+                thread_steps / static_cast<double>(steps), governor.switches(), sim.particles().size(), contacts, fj,
                 sim.pair_count(), steps, sim.timestep(),
                 static_cast<long long>(sim.rebuild_count() - rebuilds0), seconds,
                 1e9 * seconds / (contacts * static_cast<double>(steps)),

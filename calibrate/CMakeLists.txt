@@ -9,6 +9,7 @@ add_library(creepdem_calibrate STATIC
   csv.cpp
   executor.cpp
   evaluator.cpp
+  eta.cpp
   nlopt_adapter.cpp
   ceres_adapter.cpp
   staged.cpp

@@ -194,8 +194,31 @@ CalibrationResult run_calibration(const CalibrationProblem& problem, Model& mode
   for (const auto& p : model.parameters()) res.parameter_units[p.name] = p.unit;
   for (const auto& r : model.responses()) res.response_units[r.name] = r.unit;
 
+  // What each phase expects to cost after it (calibrate/eta.hpp): the strategy's prior until it
+  // says more, and the identifiability stencil at the end (a budget of its own).
+  const std::size_t w = exec->concurrency();
+  const std::size_t pairs = (options.strategy == "staged" || options.strategy == "newton")
+                                ? (options.staged.stages.empty() ? default_stages(problem, space).size()
+                                                                 : options.staged.stages.size())
+                                : 0;
+  const std::size_t roughness_points = options.roughness_probes >= 2 ? options.roughness_probes + 1 : 0;
+  auto strategy_prior = [&] {
+    const double left = static_cast<double>(ev.remaining());
+    if (options.strategy == "newton")  // Jacobian batch, then 1-5 steps (newton.cpp)
+      return batch_work(pairs, w) + lone_work(1.0, 2.0, 5.0);
+    if (options.strategy == "staged") {  // 2-3 rounds per stage, one more sweep at most (staged.cpp)
+      const auto p = static_cast<double>(pairs) * static_cast<double>(rounds(options.staged.probes, w));
+      return lone_work(p, 2.5 * p, 5.0 * p);
+    }
+    WorkEstimate b = lone_work(1.0, left, left);  // joint, nlopt: bounded by the budget only
+    b.budget_bound = true;
+    return b;
+  };
+  if (options.identifiability) ev.expect_later(batch_work(2 * space.size(), w));
+  ev.expect(batch_work(roughness_points, w) + strategy_prior());
   res.noise = estimate_noise(ev, u, seed, options.noise_seeds);
   res.noise_evaluations = ev.evaluations();
+  ev.expect(strategy_prior());
   res.roughness = estimate_roughness(ev, u, seed, options.roughness_probes, options.roughness_step);
   res.roughness_evaluations = ev.evaluations() - res.noise_evaluations;
 
@@ -302,6 +325,8 @@ CalibrationResult run_calibration(const CalibrationProblem& problem, Model& mode
     const double h = options.identifiability_step;
     const auto pts = central_stencil(best.unit, h);
     ev.set_budget(ev.evaluations() + pts.size());
+    ev.expect({});
+    ev.expect_later({});
     const std::size_t before = ev.evaluations();
     const auto es = ev.evaluate(pts, seed, "identifiability");
     res.identifiability_evaluations = ev.evaluations() - before;

@@ -97,6 +97,9 @@ std::vector<TraceEntry> Evaluator::evaluate(const std::vector<std::vector<double
   if (!to_run.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
     std::size_t finished = 0;
+    Running running;
+    running.rounds = rounds(to_run.size(), executor_.concurrency());
+    running.total = to_run.size();
     // Each result goes to the disk cache the moment it exists (a kill loses only the runs still
     // going), and a long batch reports its progress. The cache file is therefore in completion
     // order; lookups do not depend on it, and the trace keeps batch order.
@@ -104,13 +107,14 @@ std::vector<TraceEntry> Evaluator::evaluate(const std::vector<std::vector<double
       if (cache_ != nullptr) cache_->store(identity_, to_run[j], e);
       ++finished;
       if (finished < to_run.size()) {
-        const double batch_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        report_progress(stage, trace_.size() - (to_run.size() - finished), model_runs_ + finished,
-                        model_seconds_ + batch_s);
+        running.finished = finished;
+        running.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report_progress(stage, trace_.size() - (to_run.size() - finished), model_runs_ + finished, &running);
       }
     };
     std::vector<Evaluation> results = executor_.evaluate(model_, to_run, done);
-    model_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double batch_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    round_times_.add(batch_s / static_cast<double>(running.rounds));
     for (std::size_t j = 0; j < results.size(); ++j) trace_[run_slot[j]].evaluation = std::move(results[j]);
     model_runs_ += to_run.size();
   }
@@ -139,12 +143,12 @@ std::vector<TraceEntry> Evaluator::evaluate(const std::vector<std::vector<double
     out.push_back(t);
   }
 
-  report_progress(stage, trace_.size(), model_runs_, model_seconds_);
+  report_progress(stage, trace_.size(), model_runs_, nullptr);
   return out;
 }
 
 void Evaluator::report_progress(const std::string& stage, std::size_t evaluations, std::size_t runs,
-                                double run_seconds) const {
+                                const Running* running) const {
   if (!progress_) return;
   ProgressReport p;
   p.evaluations = evaluations;
@@ -154,13 +158,36 @@ void Evaluator::report_progress(const std::string& stage, std::size_t evaluation
   for (const auto& t : trace_)
     if (t.usable) p.best_misfit = std::min(p.best_misfit, t.misfit);
   p.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  // Batch wall time per run already has the workers' concurrency in it (a full batch of 2 on 2
-  // workers takes one run's time for two runs); dividing by the worker count again, as before
-  // session 8, halved the ETA on two workers. An estimate, exact while batches keep their size:
-  // lone runs (Newton steps) after full batches take longer, full batches after lone runs less.
-  const double per_run = runs > 0 ? run_seconds / static_cast<double>(runs) : 0.0;
-  const std::size_t left = evaluations >= budget_ ? 0 : budget_ - evaluations;
-  p.eta_seconds = per_run * static_cast<double>(left);
+  // The strategy's own expectation, never more than the budget allows (the identifiability
+  // stencil after it has a budget of its own); rounds are the measured waves of concurrent runs.
+  const std::size_t w = executor_.concurrency();
+  const double budget_left = evaluations >= budget_ ? 0.0 : static_cast<double>(budget_ - evaluations);
+  const WorkEstimate work = capped(expected_, budget_left) + later_;
+  RoundTimes times = round_times_;
+  double left_low = 0.0, left_expected = 0.0, left_high = 0.0;
+  if (running != nullptr) {
+    // The batch in progress: its rounds at the measured round times, less its elapsed time.
+    // Before any round was measured, its own finished evaluations time it.
+    const double done_rounds = std::floor(static_cast<double>(running->finished) / static_cast<double>(w));
+    if (times.count == 0) times.add(running->seconds / std::max(1.0, done_rounds));
+    const auto r = static_cast<double>(running->rounds);
+    left_low = r * times.min - running->seconds;
+    left_expected = r * times.mean - running->seconds;
+    left_high = r * times.max - running->seconds;
+    // Past its estimate: at least what its unfinished rounds still need at the shortest time.
+    const double floor_s = std::max(0.0, r - done_rounds - 1.0) * times.min;
+    left_low = std::max(left_low, floor_s);
+    left_expected = std::max(left_expected, floor_s);
+    left_high = std::max(left_high, floor_s);
+  }
+  const EtaRange eta = eta_range(work, times, left_low, left_expected, left_high);
+  p.eta_seconds = eta.expected;
+  p.eta_low_seconds = eta.low;
+  p.eta_high_seconds = eta.high;
+  p.eta_budget_bound = eta.budget_bound;
+  p.eta_text = format_eta(eta);
+  p.evaluations_left = work.evaluations +
+                       (running != nullptr ? static_cast<double>(running->total - running->finished) : 0.0);
   p.stage = stage;
   progress_(p);
 }

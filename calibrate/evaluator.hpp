@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "calibrate/cache.hpp"
+#include "calibrate/eta.hpp"
 #include "calibrate/executor.hpp"
 #include "calibrate/problem.hpp"
 
@@ -35,7 +36,13 @@ struct ProgressReport {
   std::size_t budget = 0;
   double best_misfit = 0.0;         // +inf while none is usable
   double elapsed_seconds = 0.0;
-  double eta_seconds = 0.0;         // estimate: batch wall time per model run * remaining budget
+  // Wall time left, from the work the strategy still expects (Evaluator::expect) times the
+  // measured round times (calibrate/eta.hpp): expected, shortest and longest; < 0 unknown.
+  double eta_seconds = 0.0;
+  double eta_low_seconds = 0.0, eta_high_seconds = 0.0;
+  bool eta_budget_bound = false;    // the strategy has no model of its path: the budget bounds it
+  double evaluations_left = 0.0;    // expected, this phase and the later ones
+  std::string eta_text;             // format_eta: "~12m30s (9m10s-15m40s)"
   std::string stage;
 };
 using ProgressCallback = std::function<void(const ProgressReport&)>;
@@ -76,12 +83,23 @@ class Evaluator {
   [[nodiscard]] const CalibrationProblem& problem() const { return problem_; }
   [[nodiscard]] const ParameterSpace& space() const { return space_; }
   [[nodiscard]] std::size_t concurrency() const { return executor_.concurrency(); }
+  // The work expected after the next batch in the current phase (a strategy says this before
+  // each evaluate call), and after the current phase (the identifiability stencil, set by
+  // run_calibration). Their sum, capped by the budget where the budget applies, and the round
+  // times measured so far make the ETA of each progress report.
+  void expect(const WorkEstimate& after_next_batch) { expected_ = after_next_batch; }
+  void expect_later(const WorkEstimate& after_this_phase) { later_ = after_this_phase; }
+  [[nodiscard]] const RoundTimes& round_times() const { return round_times_; }
 
  private:
-  // One progress line: `evaluations` of the budget done, `runs` of them model runs taking
-  // `run_seconds` of batch wall time.
+  // A batch running: its rounds, evaluations finished and wall seconds so far.
+  struct Running {
+    std::size_t rounds = 0, total = 0, finished = 0;
+    double seconds = 0.0;
+  };
+  // One progress line: `evaluations` of the budget done, `runs` of them model runs.
   void report_progress(const std::string& stage, std::size_t evaluations, std::size_t runs,
-                       double run_seconds) const;
+                       const Running* running) const;
 
   const CalibrationProblem& problem_;
   const ParameterSpace& space_;
@@ -95,7 +113,8 @@ class Evaluator {
   std::unordered_multimap<std::uint64_t, std::size_t> seen_;  // cache_key -> trace index
   std::size_t model_runs_ = 0;
   std::chrono::steady_clock::time_point start_;
-  double model_seconds_ = 0.0;
+  WorkEstimate expected_, later_;
+  RoundTimes round_times_;
 };
 
 }  // namespace creepdem::calibrate

@@ -64,6 +64,16 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     return g;
   };
 
+  // Expected work (calibrate/eta.hpp): the Jacobian batch, then quasi-Newton steps; a step
+  // that fails is halved up to four times, so one attempt costs up to five evaluations.
+  const double prior_high = 5.0;
+  const WorkEstimate jacobian = batch_work(n, ev.concurrency());
+  auto steps_work = [&](double before, double now) {
+    const StepRange k = steps_left(before, now, prior_high, static_cast<double>(ev.remaining()));
+    return lone_work(k.low, k.expected, k.high);
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  ev.expect(jacobian + steps_work(inf, inf));
   TraceEntry cur = ev.evaluate_one(u, seed, "newton:start");
   if (!cur.usable) {
     out.notes.push_back("newton: the start point is not usable (" + cur.evaluation.note + ")");
@@ -82,6 +92,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     p[pj[k]] += h[k];
     pts.push_back(std::move(p));
   }
+  ev.expect(steps_work(inf, merit(cur)));
   auto probes = ev.evaluate(pts, seed, "newton:jacobian");
   // An unusable probe (e.g. a collapsed specimen) is retried on the other side.
   {
@@ -119,6 +130,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     if (merit(p) < merit(cur)) { cur = p; u = p.unit; }
 
   double shrink = 1.0;
+  double merit_before = inf;  // merit before the last accepted step
   while (ev.remaining() > 0 && !all_within(cur)) {
     const std::vector<double> g = paired(cur);
     std::vector<double> d;
@@ -146,6 +158,11 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       break;
     }
     ++out.iterations;
+    {
+      // After this step: the steps the merit history predicts, less this one.
+      const StepRange k = steps_left(merit_before, merit(cur), prior_high, static_cast<double>(ev.remaining()));
+      ev.expect(lone_work(std::max(0.0, k.low - 1.0), std::max(0.0, k.expected - 1.0), std::max(0.0, k.high - 1.0)));
+    }
     const TraceEntry e = ev.evaluate_one(p, seed, "newton:step");
     if (!e.usable) {
       if (e.evaluation.note == "budget exhausted") break;
@@ -166,6 +183,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       for (std::size_t k = 0; k < n; ++k) J[i][k] += c * step[k];
     }
     if (merit(e) < merit(cur)) {
+      merit_before = merit(cur);
       cur = e;
       u = p;
       shrink = 1.0;
@@ -178,6 +196,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       }
     }
   }
+  ev.expect({});
   out.converged = all_within(cur);
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -114,7 +115,31 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
   std::map<std::string, double> slope;  // d g / d u per stage parameter, kept across sweeps
 
   auto all_within = [&](const TraceEntry& e) { return entry_within(tol, e); };
+  // Expected work (calibrate/eta.hpp), in rounds of `probes` points. A stage not yet started
+  // whose target is out of tolerance: 1-2 rounds with a remembered slope (a Newton step on it,
+  // then a secant), 2-3 without (probe, secant, secant), at most max_evaluations_per_stage;
+  // the running stage from its residual history (steps_left). Gauss-Seidel may need another
+  // sweep (cross-couplings): none expected, one of two rounds per stage at most.
+  const double per_round = static_cast<double>(rounds(o.probes, ev.concurrency()));
+  const double cap = static_cast<double>(o.max_evaluations_per_stage);
+  auto work = [&](double low, double expected, double high) {
+    WorkEstimate w = lone_work(low * per_round, expected * per_round, high * per_round);
+    w.evaluations = expected * static_cast<double>(o.probes);
+    return w;
+  };
+  auto later_stages = [&](std::size_t from, std::size_t sweep, const TraceEntry& at) {
+    WorkEstimate w;
+    for (std::size_t k = from; k < stages.size(); ++k) {
+      const std::size_t t = problem.target_index(stages[k].target);
+      if (at.usable && std::abs(at.residuals[t]) <= tol[t]) continue;
+      const bool known = slope.count(stages[k].parameter) > 0;
+      w += work(1.0, known ? 1.5 : 2.5, std::min(cap, known ? 2.0 : 3.0));
+    }
+    if (sweep + 1 < o.max_sweeps) w += work(0.0, 0.0, 2.0 * static_cast<double>(stages.size()));
+    return w;
+  };
 
+  ev.expect(later_stages(0, 0, {}));
   TraceEntry cur = ev.evaluate_one(u, seed, "staged:start");
   for (std::size_t sweep = 0; sweep < o.max_sweeps; ++sweep) {
     if (all_within(cur)) {
@@ -122,7 +147,8 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       break;
     }
     ++out.sweeps;
-    for (const auto& st : stages) {
+    for (std::size_t si = 0; si < stages.size(); ++si) {
+      const auto& st = stages[si];
       const std::size_t j = space.index(st.parameter);
       const std::size_t t = problem.target_index(st.target);
       const std::string label = "staged:" + st.parameter;
@@ -158,6 +184,17 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
           auto p = u;
           p[j] = std::clamp(c, 0.0, 1.0);
           pts.push_back(std::move(p));
+        }
+        {
+          // This stage after this round (its two best residuals in tolerance units), then the rest.
+          auto v = hist;
+          std::sort(v.begin(), v.end(), [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
+          const double tt = std::max(tol[t], 1e-12);
+          const double now = std::abs(v[0].g) / tt;
+          const double before = v.size() > 1 ? std::abs(v[1].g) / tt : std::numeric_limits<double>::infinity();
+          const StepRange k = steps_left(before, now, 3.0, cap - static_cast<double>(used) / static_cast<double>(o.probes));
+          ev.expect(work(std::max(0.0, k.low - 1.0), std::max(0.0, k.expected - 1.0), std::max(0.0, k.high - 1.0)) +
+                    later_stages(si + 1, sweep, cur));
         }
         const auto res = ev.evaluate(pts, seed, label);
         used += res.size();
@@ -222,6 +259,7 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     }
     if (ev.remaining() == 0) break;
   }
+  ev.expect({});
   out.converged = all_within(cur);
   return out;
 }

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "study/drive_control.hpp"
 #include "study/genesis.hpp"
 #include "study/ucmct.hpp"
 
@@ -18,22 +19,34 @@ void write_run_checkpoint(const std::string& file, const UcmctRun& run);
 // study (engine and contact settings are checked by the engine's restore).
 [[nodiscard]] std::unique_ptr<UcmctRun> read_run_checkpoint(const Study& study, const std::string& file);
 
+// What the driver reports with each progress line.
+struct DriveReport {
+  double elapsed_s = 0;        // wall time since driving started
+  std::int64_t cycles = 0;     // cycles run since then
+  double recent_rate = 0;      // cycles/s over the last RecentRate window (0 unknown)
+  double eta_s = -1;           // steps_left / recent_rate; 0 finished, < 0 unknown
+  bool eta_upper_bound = false;  // Progress::steps_left_upper_bound
+  int threads = 1;             // OpenMP threads of the last stretch
+};
+
 struct DriveOptions {
   std::string checkpoint_file;       // empty: no checkpoints
   double checkpoint_interval = 120;  // wall seconds (and at every stage end)
   double print_every = 5;            // wall seconds between progress callbacks
-  // Progress with the wall time since driving started, the cycles run since then and the
-  // estimated wall time left (from the progress made since driving started; < 0 unknown).
-  std::function<void(const Progress&, double elapsed_s, std::int64_t cycles, double eta_s)> progress;
+  std::size_t rate_window = 12;      // reports in the ETA's rate window
+  // Thread fallback under load (ThreadGovernor): between omp_get_max_threads() at the start
+  // and 1; off runs every cycle with the count found at the start.
+  bool adapt_threads = true;
+  double thread_reprobe_interval = 60;  // wall seconds between re-measurements of the others
+  double thread_probe_seconds = 2;      // wall length of one probe
+  std::function<void(const Progress&, const DriveReport&)> progress;
 };
 
-// Wall seconds left, extrapolated from the progress made since driving started, so a resumed
-// run is timed by its own speed and not by the fraction its earlier life completed:
-// elapsed_s * (1 - fraction_now) / (fraction_now - fraction_at_start). 0 when finished, -1 when
-// nothing has been done yet (unknown).
-[[nodiscard]] double remaining_wall_time(double elapsed_s, double fraction_at_start, double fraction_now);
-
-// Advances `run` until done; writes a final checkpoint too.
-void drive_run(UcmctRun& run, const DriveOptions& options);
+// Advances `run` until done; writes a final checkpoint too. The ETA is the schedule's cycles
+// left (Progress::steps_left) over the cycles/s of the last `rate_window` stretches. With
+// adapt_threads the OpenMP thread count of the calling thread may change between stretches
+// (restored at the end); results are bit-identical for any count. Returns the report of the
+// last stretch.
+DriveReport drive_run(UcmctRun& run, const DriveOptions& options);
 
 }  // namespace creepdem::study

@@ -1,4 +1,5 @@
 #include "study/ucmct.hpp"
+#include "study/run_driver.hpp"
 
 #include <unistd.h>
 
@@ -437,13 +438,17 @@ AdvanceResult UcmctRun::advance(double wall_seconds) {
   return res;
 }
 
+double UcmctRun::planning_time_scale() const {
+  if (time_scale_ > 0.0) return time_scale_;
+  if (!study_.test.stages.empty() && study_.test.stages[0].lab_duration > 0.0)
+    return study_.test.time_scale.max_stage1_dem_time / study_.test.stages[0].lab_duration;
+  return 0.0;
+}
+
 double UcmctRun::planned_total() const {
   const double rate = study_.test.loading_strain_rate;
   const double e = study_.contacts.linear.effective_modulus;
-  double ts = time_scale_;
-  const auto& tsp = study_.test.time_scale;
-  if (!(ts > 0.0) && !study_.test.stages.empty() && study_.test.stages[0].lab_duration > 0.0)
-    ts = tsp.max_stage1_dem_time / study_.test.stages[0].lab_duration;
+  const double ts = planning_time_scale();
   double t = 0.0, prev = study_.test.initial_stress;
   for (const auto& st : study_.test.stages) {
     t += std::max(0.0, st.stress - prev) / (e * rate) + st.lab_duration * ts;
@@ -451,6 +456,42 @@ double UcmctRun::planned_total() const {
   }
   if (study_.test.continue_to_failure) t += 0.3 * std::max(prev, 1e6) / (e * rate);
   return t;
+}
+
+double UcmctRun::planned_remaining() const {
+  if (phase_ == Phase::done) return 0.0;
+  const auto& test = study_.test;
+  const double rate = test.loading_strain_rate;
+  const double e = study_.contacts.linear.effective_modulus;
+  const double ts = planning_time_scale();
+  const auto n = static_cast<std::int32_t>(num_stages(study_));
+  const double final_ramp = 0.3 * std::max(n > 0 ? test.stages.back().stress : test.initial_stress, 1e6) / (e * rate);
+  const double t = sim_.time();
+  if (phase_ == Phase::post_failure) {
+    // Ends after failure.post_failure_strain more strain (or a drop, or a hold's length).
+    const double by_strain = std::max(0.0, fail_eps_ + test.failure.post_failure_strain - eps1_) / rate;
+    return record_.failure.during == StageKind::loading ? by_strain
+                                                        : std::min(by_strain, std::max(0.0, hold_dem_ - (t - fail_t_)));
+  }
+  double left = 0.0;
+  double prev = 0.0;  // stress at the end of the current stage
+  if (phase_ == Phase::creep) {
+    left += std::max(0.0, hold_dem_ - (t - t_phase_));
+    prev = target_;
+  } else if (std::isfinite(target_)) {  // a ramp to a stage stress, then its hold
+    left += std::max(0.0, target_ - sigma1_) / (e * rate);
+    if (stage_ >= 1 && stage_ <= n) left += test.stages[static_cast<std::size_t>(stage_ - 1)].lab_duration * ts;
+    prev = target_;
+  } else {  // the open final ramp
+    return std::max(0.0, final_ramp - (t - t_phase_));
+  }
+  for (std::int32_t k = std::max(stage_ + 1, 1); k <= n; ++k) {
+    const auto& st = test.stages[static_cast<std::size_t>(k - 1)];
+    left += std::max(0.0, st.stress - prev) / (e * rate) + st.lab_duration * ts;
+    prev = st.stress;
+  }
+  if (test.continue_to_failure) left += final_ramp;
+  return left;
 }
 
 Progress UcmctRun::progress() const {
@@ -471,6 +512,10 @@ Progress UcmctRun::progress() const {
   const double t_start = record_.stages.empty() ? 0.0 : record_.stages.front().t_dem_start;
   const double total = planned_total();
   p.fraction = phase_ == Phase::done ? 1.0 : (total > 0.0 ? std::min(0.99, (p.t_dem - t_start) / total) : 0.0);
+  const double dt = sim_.timestep();
+  p.steps_left = dt > 0.0 ? planned_remaining() / dt : 0.0;
+  p.steps_left_upper_bound = phase_ != Phase::done && !(time_scale_ > 0.0) &&
+                             study_.test.time_scale.mode == TimeScaleMode::lab_stage1_creep_strain;
   return p;
 }
 
@@ -517,7 +562,9 @@ double ucs_modulus(const RunRecord& r, double SeriesRow::*strain) {
 RunRecord run_study(const Study& study, const RunOptions& opt) {
   const Sample sample = make_sample(study, {opt.cache_dir, opt.log});
   UcmctRun run(study, sample);
-  while (!run.done()) (void)run.advance(kInf);
+  DriveOptions d;
+  d.adapt_threads = opt.adapt_threads;  // fewer threads while other processes hold the cores
+  (void)drive_run(run, d);
   return run.finish();
 }
 

@@ -40,6 +40,13 @@ struct Progress {
   double t_dem = 0, sigma1 = 0, eps1 = 0;
   std::int64_t tension_cracks = 0, shear_cracks = 0, steps = 0;
   double fraction = 0;          // of the planned DEM time (estimate)
+  // Cycles left in the remaining schedule at the current time step: the rest of the current
+  // ramp or hold, then every later stage's ramp (stress rise / (E* * strain rate)) and hold,
+  // and the final loading; an estimate, since a specimen that fails early ends sooner.
+  double steps_left = 0;
+  // The holds are timed by the search limit max_stage1_dem_s while the stage-1 time scale is
+  // not yet known (lab_stage1_creep_strain): steps_left is then an upper bound.
+  bool steps_left_upper_bound = false;
 };
 
 enum class AdvanceResult { budget, stage_end, done };
@@ -79,6 +86,10 @@ class UcmctRun {
   void set_servo(double stress);
   void end_stage_record();
   [[nodiscard]] double planned_total() const;
+  // DEM time left in the schedule from the current state (Progress::steps_left).
+  [[nodiscard]] double planned_remaining() const;
+  // t_DEM / t_lab for the planning of holds: the known scale, else the search limit's.
+  [[nodiscard]] double planning_time_scale() const;
   [[nodiscard]] double platen_gap() const;
 
   const Study& study_;
@@ -107,6 +118,7 @@ class UcmctRun {
 struct RunOptions {
   std::string cache_dir;
   std::function<void(const std::string&)> log;
+  bool adapt_threads = true;  // DriveOptions::adapt_threads (fewer threads under load)
 };
 [[nodiscard]] RunRecord run_study(const Study& study, const RunOptions& opt = {});
 

@@ -275,13 +275,16 @@ int main(int argc, char** argv) {
                  st.name.c_str(), opt.strategy.c_str(), opt.max_evaluations, opt.workers, per_eval_text.c_str(),
                  default_threads);
     auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
+    const bool ucmct_after = cf.run_ucmct && !no_ucmct;
     const auto progress = [&](const calibrate::ProgressReport& p) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last < std::chrono::seconds(2) && p.evaluations < p.budget) return;
       last = now;
-      std::fprintf(stderr, "calibrate: [%s] evaluation %zu/%zu (%zu run), best misfit %.4g, elapsed %s, ETA ~%s\n",
-                   p.stage.c_str(), p.evaluations, p.budget, p.model_runs, p.best_misfit, hms(p.elapsed_seconds).c_str(),
-                   hms(p.eta_seconds).c_str());
+      // The ETA covers the evaluations the strategy still expects (calibrate/eta.hpp), not the
+      // creep test that follows them.
+      std::fprintf(stderr, "calibrate: [%s] evaluation %zu/%zu (%zu run), ~%.0f left, best misfit %.4g, elapsed %s, ETA %s%s\n",
+                   p.stage.c_str(), p.evaluations, p.budget, p.model_runs, p.evaluations_left, p.best_misfit,
+                   hms(p.elapsed_seconds).c_str(), p.eta_text.c_str(), ucmct_after ? " + creep test" : "");
     };
     const calibrate::CalibrationResult r = calibrate::run_calibration(cf.problem, model, opt, progress);
 #ifdef CREEPDEM_HAVE_MPI
@@ -328,13 +331,13 @@ int main(int argc, char** argv) {
       study::DriveOptions d;
       d.checkpoint_file = ckpt.string();
       d.checkpoint_interval = calibrated.output.checkpoint_interval;
-      d.progress = [](const study::Progress& p, double elapsed, std::int64_t cycles, double eta) {
-        std::fprintf(stderr, "creep test: [stage %d %s] t_DEM %.4e s  sigma1 %.3f MPa  eps1 %.4e  cracks T %lld S %lld  %.0f steps/s  %.0f %%  ETA %s\n",
+      d.progress = [](const study::Progress& p, const study::DriveReport& r) {
+        std::fprintf(stderr, "creep test: [stage %d %s] t_DEM %.4e s  sigma1 %.3f MPa  eps1 %.4e  cracks T %lld S %lld  %.0f steps/s (%d thread%s)  %.0f %%  ETA %s%s\n",
                      p.stage, p.phase.c_str(), p.t_dem, p.sigma1 / 1e6, p.eps1, static_cast<long long>(p.tension_cracks),
-                     static_cast<long long>(p.shear_cracks), elapsed > 0.0 ? static_cast<double>(cycles) / elapsed : 0.0,
-                     100.0 * p.fraction, hms(eta).c_str());
+                     static_cast<long long>(p.shear_cracks), r.recent_rate, r.threads, r.threads == 1 ? "" : "s",
+                     100.0 * p.fraction, r.eta_upper_bound ? "<= " : "", hms(r.eta_s).c_str());
       };
-      study::drive_run(*run, d);
+      (void)study::drive_run(*run, d);
       const study::RunRecord rec = run->finish();
       fs::create_directories(work / "ucmct");
       study::write_outputs((work / "ucmct").string(), rec);

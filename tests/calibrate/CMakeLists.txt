@@ -8,6 +8,10 @@ creepdem_add_test(NAME calibrate_strategy_test
   SOURCES strategy_test.cpp
   LIBS creepdem::calibrate
   LABELS verification)
+creepdem_add_test(NAME calibrate_eta_test
+  SOURCES eta_test.cpp
+  LIBS creepdem::calibrate
+  LABELS unit verification)
 creepdem_add_test(NAME calibrate_optimizer_test
   SOURCES optimizer_test.cpp
   LIBS creepdem::calibrate

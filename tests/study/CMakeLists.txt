@@ -2,6 +2,7 @@
 # exact resume, LM-ratio comparison (quick specimen in CI; sample1 specimen slow).
 creepdem_add_test(NAME study_file_test SOURCES study_file_test.cpp LIBS creepdem::study LABELS unit)
 creepdem_add_test(NAME study_genesis_test SOURCES genesis_test.cpp LIBS creepdem::study creepdem::io LABELS unit)
+creepdem_add_test(NAME study_drive_control_test SOURCES drive_control_test.cpp LIBS creepdem::study LABELS unit)
 creepdem_add_test(NAME study_run_test SOURCES run_test.cpp LIBS creepdem::study creepdem::io LABELS studies)
 creepdem_add_test(NAME study_lm_ratio_quick_test SOURCES lm_ratio_quick_test.cpp LIBS creepdem::study LABELS studies TIMEOUT 600)
 creepdem_add_test(NAME study_lm_ratio_test SOURCES lm_ratio_test.cpp LIBS creepdem::study LABELS studies slow TIMEOUT 1800)

@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
+
+#include <omp.h>
 
 #include "helpers.hpp"
 #include "io/h5_archive.hpp"
@@ -112,17 +115,6 @@ TEST(StudyRun, UcsTestReportsModulusAndPeak) {
   EXPECT_GT(q.peak_stress, r.peak_stress);
 }
 
-// ETA from the speed since driving started: a run resumed at 50 % that reached 75 % in 10 s
-// needs 10 s more, not the 3.3 s the run's whole fraction over the same 10 s would give.
-TEST(StudyRun, RemainingWallTimeIsExtrapolatedFromTheProgressSinceTheRestart) {
-  EXPECT_DOUBLE_EQ(remaining_wall_time(10.0, 0.0, 0.5), 10.0);
-  EXPECT_DOUBLE_EQ(remaining_wall_time(10.0, 0.5, 0.75), 10.0);
-  EXPECT_DOUBLE_EQ(remaining_wall_time(30.0, 0.0, 0.25), 90.0);
-  EXPECT_EQ(remaining_wall_time(5.0, 0.4, 0.4), -1.0);  // no progress yet: unknown
-  EXPECT_EQ(remaining_wall_time(0.0, 0.0, 0.0), -1.0);
-  EXPECT_EQ(remaining_wall_time(12.0, 0.3, 1.0), 0.0);  // finished
-}
-
 // The shared driver (creep run, calibrate's creep test): a run checkpointed at its first stage
 // end, read back and driven to the end equals the uninterrupted run bit for bit; the final
 // checkpoint is written; progress is reported.
@@ -130,7 +122,7 @@ TEST(StudyRun, DriverResumesFromItsCheckpointBitIdentical) {
   const Study s = tiny_study();
   const Sample sample = make_sample(s);
   UcmctRun a(s, sample);
-  drive_run(a, {});
+  (void)drive_run(a, {});
   const std::string dir = temp_dir("driver");
   const std::string file = dir + "/ckpt.h5";
   UcmctRun b(s, sample);
@@ -139,19 +131,23 @@ TEST(StudyRun, DriverResumesFromItsCheckpointBitIdentical) {
   auto c = read_run_checkpoint(s, file);
   int calls = 0;
   const double resumed_at = c->progress().fraction;
+  const std::int64_t resumed_steps = c->progress().steps;
   Progress last;
   double last_eta = -2.0;
   DriveOptions o;
   o.checkpoint_file = file;
   o.print_every = 0.0;
-  o.progress = [&](const Progress& p, double el, std::int64_t cycles, double eta) {
+  o.progress = [&](const Progress& p, const DriveReport& d) {
     ++calls;
-    EXPECT_GE(cycles, 0);
-    EXPECT_EQ(eta, remaining_wall_time(el, resumed_at, p.fraction));  // timed from the restart
+    EXPECT_EQ(d.cycles, p.steps - resumed_steps);  // counted from the restart
+    EXPECT_GE(d.recent_rate, 0.0);
+    if (p.phase != "done" && d.recent_rate > 0.0 && p.steps_left > 0.0) {
+      EXPECT_DOUBLE_EQ(d.eta_s, p.steps_left / d.recent_rate);
+    }
     last = p;
-    last_eta = eta;
+    last_eta = d.eta_s;
   };
-  drive_run(*c, o);
+  (void)drive_run(*c, o);
   EXPECT_GT(calls, 0);
   EXPECT_GT(resumed_at, 0.0);
   EXPECT_EQ(last.phase, "done");  // the last report is the finished run, with nothing left
@@ -164,4 +160,85 @@ TEST(StudyRun, DriverResumesFromItsCheckpointBitIdentical) {
   other.contacts.linear.effective_modulus *= 2.0;
   EXPECT_THROW((void)read_run_checkpoint(other, file), std::exception);  // another study's run
   std::filesystem::remove_all(dir);
+}
+
+// The thread fallback changes the OpenMP thread count between chunks; the engine's results are
+// bit-identical for any count, so a run that switches between 1 and 2 threads at every
+// stretch ends in the same state as one on a fixed count (the quick specimen: its contact
+// loops are long enough to run on two threads).
+TEST(StudyRun, ThreadCountSwitchMidRunGivesTheSameState) {
+  const Study s = load_study("studies/quick.toml");
+  const std::string dir = temp_dir("threads");
+  const Sample sample = make_sample(s, {dir, {}});
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  UcmctRun fixed(s, sample);
+  for (int k = 0; k < 6; ++k) (void)fixed.advance(0.3);
+  UcmctRun switched(s, sample);
+  int k = 0;
+  while (switched.simulation().step_count() < fixed.simulation().step_count()) {
+    omp_set_num_threads(1 + (k++ % 2));
+    (void)switched.advance(0.05);
+  }
+  omp_set_num_threads(1);
+  while (fixed.simulation().step_count() < switched.simulation().step_count()) (void)fixed.advance(0.0);
+  ASSERT_EQ(fixed.simulation().step_count(), switched.simulation().step_count());
+  EXPECT_GT(k, 3);
+  EXPECT_TRUE(fixed.sim_archive().reals == switched.sim_archive().reals);
+  EXPECT_TRUE(fixed.sim_archive().ints == switched.sim_archive().ints);
+  EXPECT_TRUE(fixed.runner_archive().reals == switched.runner_archive().reals);
+  omp_set_num_threads(before);
+  std::filesystem::remove_all(dir);
+}
+
+// The driver with the fallback on and re-probing at every stretch (the most switching it can
+// do) gives the same record and state as one thread throughout, and restores the caller's count.
+TEST(StudyRun, DriverWithThreadFallbackIsBitIdentical) {
+  const Study s = tiny_study();
+  const Sample sample = make_sample(s);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  UcmctRun a(s, sample);
+  DriveOptions off;
+  off.adapt_threads = false;
+  (void)drive_run(a, off);
+  omp_set_num_threads(2);
+  UcmctRun b(s, sample);
+  DriveOptions on;
+  on.print_every = 0.2;
+  on.thread_reprobe_interval = 0.0;
+  on.thread_probe_seconds = 0.1;
+  std::set<int> used;
+  on.progress = [&](const Progress&, const DriveReport& d) { used.insert(d.threads); };
+  (void)drive_run(b, on);
+  EXPECT_EQ(omp_get_max_threads(), 2);
+  EXPECT_EQ(used.size(), 2u);  // both counts ran
+  EXPECT_TRUE(a.sim_archive().reals == b.sim_archive().reals);
+  EXPECT_TRUE(a.sim_archive().ints == b.sim_archive().ints);
+  EXPECT_EQ(a.record().series.size(), b.record().series.size());
+  omp_set_num_threads(before);
+}
+
+// Progress::steps_left is the schedule's cycles left: during a hold it falls by exactly the
+// cycles run (fixed time step), and the finished run has none left.
+TEST(StudyRun, StepsLeftCountsDownTheSchedule) {
+  const Study s = tiny_study();
+  const Sample sample = make_sample(s);
+  UcmctRun run(s, sample);
+  const Progress p0 = run.progress();
+  EXPECT_GT(p0.steps_left, 0.0);
+  EXPECT_FALSE(p0.steps_left_upper_bound);  // friction_rate_scale: the holds are known
+  while (run.progress().phase != "creep") (void)run.advance(0.0);
+  (void)run.advance(0.0);
+  const Progress p1 = run.progress();
+  (void)run.advance(0.0);
+  const Progress p2 = run.progress();
+  ASSERT_EQ(p2.phase, "creep");
+  ASSERT_EQ(p2.stage, p1.stage);
+  EXPECT_NEAR(p1.steps_left - p2.steps_left, static_cast<double>(p2.steps - p1.steps), 1e-6 * p1.steps_left);
+  // A hold and what follows it: at least the rest of this hold's cycles.
+  const double dt = run.simulation().timestep();
+  EXPECT_GE(p2.steps_left * dt, 0.0);
+  while (!run.done()) (void)run.advance(1e9);
+  EXPECT_EQ(run.progress().steps_left, 0.0);
 }
