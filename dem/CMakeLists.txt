@@ -3,6 +3,7 @@ add_library(creepdem_dem STATIC
   linear_model.cpp
   simulation.cpp
   checkpoint.cpp
+  checkpoint_check.cpp
   packing_io.cpp
   flat_joint.cpp
   hybrid_assignment.cpp)

@@ -2,6 +2,7 @@
 // archive, so a restored simulation continues bit-identically.
 #include <algorithm>
 
+#include "dem/checkpoint_check.hpp"
 #include "dem/simulation.hpp"
 
 namespace creepdem::dem {
@@ -127,6 +128,7 @@ Archive Simulation::checkpoint() const {
 }
 
 void Simulation::restore(const Archive& a) {
+  check_archive_indices(a);
   if (a.text("format") != "creepdem-dem-checkpoint-1")
     throw InputError("restore: unknown checkpoint format '" + a.text("format") + "'");
   if (a.real("settings/values") != settings_vector(settings_, lm_, wall_lm_, wall_friction_.mu) ||

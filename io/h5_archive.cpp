@@ -3,8 +3,12 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <bit>
+#include <cstdio>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
+#include <type_traits>
 #include <filesystem>
 #include <optional>
 #include <set>
@@ -29,24 +33,75 @@ std::string join_messages(const std::string& head, const std::vector<std::string
   return m;
 }
 
+// FNV-1a, 64 bit (Fowler, Noll, Vo; IETF draft-eastlake-fnv): every step is a bijection of
+// the state, so any single changed byte changes the result.
+class Fnv64 {
+ public:
+  void bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ p[i]) * 0x100000001b3ULL;
+  }
+  void text(const std::string& s) {
+    const std::uint64_t n = s.size();
+    bytes(&n, sizeof n);
+    bytes(s.data(), s.size());
+  }
+  [[nodiscard]] std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+// Checksum of one dataset: its kind, its values' bytes (IEEE doubles and int64 as stored in
+// memory, little-endian on every platform io/ supports) and its unit.
+template <class T>
+std::uint64_t dataset_checksum(char kind, const T& values, const dem::Archive& a, const std::string& key) {
+  Fnv64 h;
+  h.bytes(&kind, 1);
+  if constexpr (std::is_same_v<T, std::string>) {
+    h.text(values);
+  } else {
+    const std::uint64_t n = values.size();
+    h.bytes(&n, sizeof n);
+    h.bytes(values.data(), values.size() * sizeof(typename T::value_type));
+  }
+  const auto it = a.units.find(key);
+  h.text(it == a.units.end() ? std::string("\x01no-unit") : it->second);
+  return h.value();
+}
+
+// Checksum of the archive as a whole: every key with its dataset checksum, so that a renamed,
+// added or missing dataset is caught as well as a changed one.
+std::uint64_t archive_checksum(const dem::Archive& a) {
+  Fnv64 h;
+  for (const auto& [k, v] : a.reals) { h.text("r" + k); const auto c = dataset_checksum('r', v, a, k); h.bytes(&c, sizeof c); }
+  for (const auto& [k, v] : a.ints) { h.text("i" + k); const auto c = dataset_checksum('i', v, a, k); h.bytes(&c, sizeof c); }
+  for (const auto& [k, v] : a.texts) { h.text("t" + k); const auto c = dataset_checksum('t', v, a, k); h.bytes(&c, sizeof c); }
+  return h.value();
+}
+
+std::int64_t as_attribute(std::uint64_t c) { return std::bit_cast<std::int64_t>(c); }
+
 void write_into(h5::File& f, const std::string& group, const dem::Archive& a) {
   h5::Group root = f.root();
   h5::Group g = group == "/" ? std::move(root) : root.create_group(group.substr(1));
-  const auto tag_units = [&](h5::Dataset& d, const std::string& key) {
+  const auto tag = [&](h5::Dataset& d, const std::string& key, std::uint64_t checksum) {
     if (auto it = a.units.find(key); it != a.units.end()) d.write_text_attribute("units", it->second);
+    d.write_int64_attribute(kChecksumAttribute, as_attribute(checksum));
   };
   for (const auto& [key, v] : a.reals) {
     h5::Dataset d = g.write_reals(key, v);
-    tag_units(d, key);
+    tag(d, key, dataset_checksum('r', v, a, key));
   }
   for (const auto& [key, v] : a.ints) {
     h5::Dataset d = g.write_ints(key, v);
-    tag_units(d, key);
+    tag(d, key, dataset_checksum('i', v, a, key));
   }
   for (const auto& [key, v] : a.texts) {
     h5::Dataset d = g.write_text(key, v);
-    tag_units(d, key);
+    tag(d, key, dataset_checksum('t', v, a, key));
   }
+  g.write_int64_attribute(kArchiveChecksumAttribute, as_attribute(archive_checksum(a)));
 }
 
 [[noreturn]] void throw_os(const std::string& file, const std::string& operation, int err) {
@@ -194,30 +249,48 @@ void write_archives(const std::string& file,
 
 namespace {
 
-void read_tree(const h5::Group& g, const std::string& prefix, dem::Archive& a) {
+[[noreturn]] void corrupted(const std::string& file, const std::string& object, const std::string& why) {
+  throw H5Error(file, object, "verify checksum", why + ": the file is corrupted or was changed after it was written; refusing it");
+}
+
+std::string hex(std::uint64_t v) {
+  char buf[19];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+void read_tree(const h5::Group& g, const std::string& prefix, dem::Archive& a, Checksum mode) {
   for (const auto& [name, member] : g.members()) {
     const std::string key = prefix.empty() ? name : prefix + "/" + name;
     if (member == h5::Group::Member::group) {
-      read_tree(g.open_group(name), key, a);
+      read_tree(g.open_group(name), key, a, mode);
       continue;
     }
     if (member != h5::Group::Member::dataset) continue;
     const h5::Dataset d = g.open_dataset(name);
+    std::uint64_t computed = 0;
+    if (d.has_attribute("units")) a.units[key] = d.read_text_attribute("units");
     switch (d.type()) {
-      case h5::Dataset::Type::real: a.reals[key] = d.read_reals(); break;
-      case h5::Dataset::Type::integer: a.ints[key] = d.read_ints(); break;
-      case h5::Dataset::Type::text: a.texts[key] = d.read_text(); break;
+      case h5::Dataset::Type::real: computed = dataset_checksum('r', a.reals[key] = d.read_reals(), a, key); break;
+      case h5::Dataset::Type::integer: computed = dataset_checksum('i', a.ints[key] = d.read_ints(), a, key); break;
+      case h5::Dataset::Type::text: computed = dataset_checksum('t', a.texts[key] = d.read_text(), a, key); break;
       case h5::Dataset::Type::other:
         throw H5Error(d.file_path(), d.path(), "read archive",
                       "datatype is neither float, integer nor string");
     }
-    if (d.has_attribute("units")) a.units[key] = d.read_text_attribute("units");
+    if (d.has_attribute(kChecksumAttribute)) {
+      const auto stored = std::bit_cast<std::uint64_t>(d.read_int64_attribute(kChecksumAttribute));
+      if (stored != computed)
+        corrupted(d.file_path(), d.path(), "dataset checksum " + hex(computed) + " differs from the stored " + hex(stored));
+    } else if (mode == Checksum::required) {
+      corrupted(d.file_path(), d.path(), std::string("dataset has no ") + kChecksumAttribute + " attribute");
+    }
   }
 }
 
 }  // namespace
 
-dem::Archive read_archive(const std::string& file, const std::string& root_group) {
+dem::Archive read_archive(const std::string& file, const std::string& root_group, Checksum mode) {
   if (auto why = detail::group_problem(root_group)) {
     throw std::invalid_argument("read_archive('" + file + "'): group '" + root_group + "': " +
                                 *why);
@@ -227,7 +300,17 @@ dem::Archive read_archive(const std::string& file, const std::string& root_group
     const h5::File f = h5::File::open_read(file);
     const h5::Group root = f.root();
     dem::Archive a;
-    read_tree(root.open_group(name.substr(1)), "", a);
+    const h5::Group g = root.open_group(name.substr(1));
+    read_tree(g, "", a, mode);
+    if (g.has_attribute(kArchiveChecksumAttribute)) {
+      const auto stored = std::bit_cast<std::uint64_t>(g.read_int64_attribute(kArchiveChecksumAttribute));
+      const std::uint64_t computed = archive_checksum(a);
+      if (stored != computed)
+        corrupted(file, name, "archive checksum over the keys " + hex(computed) + " differs from the stored " + hex(stored) +
+                                  " (a dataset was renamed, added or removed)");
+    } else if (mode == Checksum::required) {
+      corrupted(file, name, std::string("group has no ") + kArchiveChecksumAttribute + " attribute");
+    }
     return a;
   } catch (const H5Error& e) {
     if (!e.object().empty()) throw;

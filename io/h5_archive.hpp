@@ -30,10 +30,21 @@ void write_archive(const std::string& file, const dem::Archive& a,
 void write_archives(const std::string& file,
                     const std::vector<std::pair<std::string, const dem::Archive*>>& groups);
 
+// Integrity: write_archives stores on every dataset an FNV-1a 64-bit checksum of its kind,
+// bytes and unit (int64 attribute kChecksumAttribute), and on every archive's group one over
+// all its keys and dataset checksums (kArchiveChecksumAttribute). read_archive recomputes both
+// and throws H5Error naming the file and the dataset (operation "verify checksum") on any
+// difference. Files without checksums (older versions, other writers) are read unverified
+// unless Checksum::required.
+inline constexpr const char* kChecksumAttribute = "fnv1a64";
+inline constexpr const char* kArchiveChecksumAttribute = "fnv1a64_archive";
+enum class Checksum { verify_if_present, required };
+
 // Everything below `root_group` (datasets and their `units`), keys relative to it. Numbers
 // come back bit-identical; other attributes, soft links and named datatypes are ignored.
 // Errors name the file and the group.
 [[nodiscard]] dem::Archive read_archive(const std::string& file,
-                                        const std::string& root_group = "/");
+                                        const std::string& root_group = "/",
+                                        Checksum mode = Checksum::verify_if_present);
 
 }  // namespace creepdem::io

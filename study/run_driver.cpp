@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
+#include <string>
 
 #include "io/h5_archive.hpp"
 #include "study/record_io.hpp"
@@ -16,8 +18,18 @@ void write_run_checkpoint(const std::string& file, const UcmctRun& run) {
 }
 
 std::unique_ptr<UcmctRun> read_run_checkpoint(const Study& study, const std::string& file) {
-  return std::make_unique<UcmctRun>(study, io::read_archive(file, "/sim"), io::read_archive(file, "/runner"),
-                                    unpack_record(io::read_archive(file, "/record")));
+  // Every checkpoint this version writes carries checksums; one without is not trusted.
+  constexpr auto verify = io::Checksum::required;
+  const dem::Archive sim = io::read_archive(file, "/sim", verify);
+  const dem::Archive runner = io::read_archive(file, "/runner", verify);
+  const dem::Archive record = io::read_archive(file, "/record", verify);
+  try {
+    return std::make_unique<UcmctRun>(study, sim, runner, unpack_record(record));
+  } catch (const dem::InputError& e) {
+    throw dem::InputError(file + ": " + e.what());
+  } catch (const std::out_of_range& e) {
+    throw dem::InputError(file + ": inconsistent checkpoint (" + std::string(e.what()) + ")");
+  }
 }
 
 double remaining_wall_time(double elapsed_s, double fraction_at_start, double fraction_now) {

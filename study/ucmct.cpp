@@ -8,6 +8,8 @@
 #include <ctime>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "creepdem/version.hpp"
 
@@ -34,6 +36,55 @@ double median(std::vector<double> v) {
 }
 
 std::size_t num_stages(const Study& s) { return s.test.stages.size(); }
+
+// Bounds of the runner's indices before the resumed run uses them (the engine's own arrays
+// are checked by dem::check_archive_indices in Simulation::restore): a ball index outside the
+// specimen would be read out of bounds by measure(), a stage outside the schedule would index
+// past test.stages, and a stage that disagrees with the record would run a schedule with a
+// stage missing while reporting every stage completed.
+void check_runner_state(const Study& study, const dem::Archive& sim, const std::vector<double>& v,
+                        const std::vector<std::int64_t>& i, const RunRecord& record) {
+  std::vector<std::string> e;
+  const auto n = static_cast<std::int64_t>(num_stages(study));
+  if (v.size() != 15) e.push_back("runner values has " + std::to_string(v.size()) + " entries, expected 15");
+  if (i.size() != 6) e.push_back("runner ints has " + std::to_string(i.size()) + " entries, expected 6");
+  if (!e.empty()) dem::throw_if_invalid("resume: runner state", e);
+  const auto balls = static_cast<std::int64_t>(sim.real("particles/x").size());
+  const std::int64_t walls = static_cast<std::int64_t>(sim.integer("walls/motion_contacts").size() / 2);
+  const auto bad = [&](const std::string& what, std::int64_t q, const std::string& range) {
+    e.push_back(what + " = " + std::to_string(q) + " is outside " + range);
+  };
+  if (i[0] < 0 || i[0] > 3) bad("phase", i[0], "[0, 3] (loading, creep, post-failure, done)");
+  if (i[1] < 0 || i[1] > n + 1) bad("stage", i[1], "[0, " + std::to_string(n + 1) + "] of this study's schedule");
+  for (int g : {2, 3})
+    if (i[g] < 0 || i[g] >= balls) bad(g == 2 ? "left gage ball" : "right gage ball", i[g], "the " + std::to_string(balls) + " particles");
+  if (i[4] < 0) bad("log-sample index", i[4], "[0, inf)");
+  if (i[5] < 0) bad("creep-rate window count", i[5], "[0, inf)");
+  if (walls <= kTopPlaten) e.push_back("the engine has " + std::to_string(walls) + " walls, the platens need " + std::to_string(kTopPlaten + 1));
+  const auto& circle_offsets = sim.integer("circles/member_offsets");
+  if (circle_offsets.size() < 2) e.push_back("the engine has no measurement circle");
+  // h0, time scale: finite and positive (time scale 0 = not yet known); the others finite,
+  // except target (infinite on the open final loading) and the minimum creep rate (infinite
+  // until the first window).
+  if (!(std::isfinite(v[0]) && v[0] > 0.0)) e.push_back("platen gap h0 = " + dem::format_value(v[0]) + " is not finite and > 0");
+  if (!(std::isfinite(v[14]) && v[14] >= 0.0)) e.push_back("time scale = " + dem::format_value(v[14]) + " is not finite and >= 0");
+  for (std::size_t k = 1; k < 14; ++k)
+    if (k != 1 && k != 10 && !std::isfinite(v[k])) e.push_back("runner value " + std::to_string(k) + " = " + dem::format_value(v[k]) + " is not finite");
+  const std::int64_t stage = sim.integer("clock/stage").at(0);
+  if (i[0] != 3 && stage != i[1]) e.push_back("engine stage " + std::to_string(stage) + " differs from the runner's stage " + std::to_string(i[1]));
+  if (record.stages.empty()) {
+    e.push_back("the record holds no stage");
+  } else {
+    for (std::size_t k = 0; k < record.stages.size(); ++k) {
+      const auto& st = record.stages[k];
+      if (st.index < 0 || st.index > n + 1) bad("record stage " + std::to_string(k) + " index", st.index, "the schedule");
+      if (k > 0 && st.index < record.stages[k - 1].index) e.push_back("record stages go back from " + std::to_string(record.stages[k - 1].index) + " to " + std::to_string(st.index));
+    }
+    if (i[0] != 3 && record.stages.back().index != i[1])
+      e.push_back("the record's last stage " + std::to_string(record.stages.back().index) + " differs from the runner's stage " + std::to_string(i[1]));
+  }
+  dem::throw_if_invalid("resume: runner state", e);
+}
 
 }  // namespace
 
@@ -106,6 +157,7 @@ UcmctRun::UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archi
     throw std::runtime_error("resume: the checkpoint was written for a different study file");
   const auto& v = r.real("values");
   const auto& i = r.integer("ints");
+  check_runner_state(study, sim, v, i, record_);
   std::size_t k = 0;
   for (double* d : {&h0_, &target_, &hold_dem_, &t_phase_, &eps_phase_, &next_sample_, &peak_, &peak_eps_,
                     &win_t_, &win_eps_, &min_rate_, &min_rate_eps_, &fail_eps_, &fail_t_, &time_scale_})
