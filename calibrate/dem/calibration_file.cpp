@@ -71,7 +71,15 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
   auto real = [&](const toml::table& t, const std::string& path, const char* key, double& dst) {
     const toml::node* n = t.get(key);
     if (!n) return false;
-    if (auto v = n->value<double>()) { dst = *v; return true; }
+    if (auto v = n->value<double>()) {
+      // TOML spells nan and inf; no bound, target or tolerance may be either.
+      if (!std::isfinite(*v)) {
+        err.push_back(at(src, *n) + ": key '" + path + key + "' = " + num(*v) + ": must be a finite number");
+        return false;
+      }
+      dst = *v;
+      return true;
+    }
     err.push_back(at(src, *n) + ": key '" + path + key + "' must be a number");
     return false;
   };

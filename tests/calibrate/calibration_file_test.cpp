@@ -90,6 +90,33 @@ initial = 30
   EXPECT_NE(e.find("unknown parameter 'calibration.parameters.friction_deg'"), std::string::npos) << e;
 }
 
+// TOML spells nan and inf: every one in bounds, targets, tolerances and ties is named by line.
+TEST(CalibrationFile, NonFiniteNumbersAreErrorsWithFileLineAndKey) {
+  const std::string e = errors_of(R"(
+[calibration]
+[calibration.targets]
+youngs_modulus_GPa = inf
+[calibration.tolerances]
+youngs_modulus_percent = nan
+[calibration.parameters.effective_modulus_GPa]
+initial = 30
+lower = nan
+upper = +inf
+[calibration.parameters.cohesion_MPa]
+initial = -inf
+lower = 1
+upper = 60
+[calibration.ties]
+tensile_strength_per_cohesion = nan
+)");
+  EXPECT_NE(e.find("t.toml:4: key 'calibration.targets.youngs_modulus_GPa' = inf: must be a finite number"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:6: key 'calibration.tolerances.youngs_modulus_percent' = nan: must be a finite number"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:9: key 'calibration.parameters.effective_modulus_GPa.lower' = nan: must be a finite number"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:10: key 'calibration.parameters.effective_modulus_GPa.upper' = inf: must be a finite number"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:12: key 'calibration.parameters.cohesion_MPa.initial' = -inf: must be a finite number"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:16: key 'calibration.ties.tensile_strength_per_cohesion' = nan: must be a finite number"), std::string::npos) << e;
+}
+
 TEST(CalibrationFile, MissingTablesAreNamed) {
   EXPECT_NE(errors_of("name = 'x'\n").find("no [calibration] table"), std::string::npos);
   const std::string e = errors_of("[calibration]\nworkers = 0\n");
