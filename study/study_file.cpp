@@ -11,6 +11,8 @@
 #include <set>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <toml++/toml.h>
 
 namespace creepdem::study {
@@ -51,6 +53,23 @@ struct Range {
 const Range kPositive{0.0, kInf, true, false};
 const Range kNonNegative{0.0, kInf, false, false};
 const Range kAny{};
+
+// Input files are read whole; a device, a FIFO or a huge file is refused before reading, so
+// that "/dev/zero" or a mistyped path cannot make the reader run without bound.
+constexpr std::uintmax_t kMaxInputBytes = 16u << 20;
+
+std::string input_file_problem(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) return "";  // the open reports it
+  if (!std::filesystem::is_regular_file(st)) return "is not a regular file";
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxInputBytes)
+    return "is " + std::to_string(size) + " bytes, more than the " + std::to_string(kMaxInputBytes) +
+           " a study or schedule file may have";
+  return "";
+}
+
 Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Range open(double lo, double hi) { return {lo, hi, true, true}; }
@@ -383,6 +402,10 @@ void read_genesis(Reader& top, GenesisSpec& g) {
 // stresses and holds; its initial stress is used when the study does not give one.
 void read_schedule(const std::string& path, TestSpec& test, std::vector<std::string>& errors,
                    std::optional<double>& schedule_initial) {
+  if (const std::string why = input_file_problem(path); !why.empty()) {
+    errors.push_back(path + ": the schedule file " + why);
+    return;
+  }
   std::ifstream in(path);
   if (!in) {
     errors.push_back(path + ": cannot open the schedule file");
@@ -529,6 +552,87 @@ void read_output(Reader& top, OutputSpec& o) {
   r.finish();
 }
 
+// Scale of the work a study asks for, estimated from its geometry and schedule before any
+// simulation, so that a unit slip (radius 1e-9 mm, width 1e300 mm, t_dem_per_t_lab 1e-300)
+// is an error naming the keys and not a crash, an empty specimen or a run without end.
+constexpr double kMinBalls = 20;       // two gage balls, a measurement circle and contacts
+constexpr double kMaxBalls = 1e7;      // also particle_count's limit
+constexpr double kBytesPerBall = 2048; // particle arrays, ~3 contacts, neighbour lists, snapshots
+constexpr double kMaxSteps = 1e10;     // ~4 days at 30,000 steps/s
+constexpr double kMinSpanRadii = 3;    // specimen width and height in mean ball radii
+constexpr double kMaxSpanRadii = 1e5;
+
+void check_scale(const Study& s, const std::string& source, std::vector<std::string>& errors) {
+  const auto& sm = s.sample;
+  if (!(sm.width > 0 && sm.height > 0 && sm.radius_min > 0 && sm.radius_ratio >= 1 && sm.density > 0)) return;
+  const double a = sm.radius_min, b = sm.radius_max();
+  const double er2 = (a * a + a * b + b * b) / 3.0;  // E[R^2], R uniform in [a, b]
+  double n = 0.0, r_mean = std::sqrt(er2);
+  const std::string geometry = "width_mm = " + fmt_num(sm.width * 1e3) + ", height_mm = " + fmt_num(sm.height * 1e3) +
+                               ", radius_min_mm = " + fmt_num(sm.radius_min * 1e3);
+  if (sm.particle_count > 0) {
+    n = sm.particle_count;
+    r_mean = std::sqrt(0.84 * sm.width * sm.height / (dem::kPi * n));  // genesis scales radii to fill
+  } else if (sm.porosity > 0.0) {
+    n = (1.0 - sm.porosity) * sm.width * sm.height / (dem::kPi * er2);  // genesis_particle_count
+  } else {
+    return;
+  }
+  const double span = std::min(sm.width, sm.height) / r_mean, span_max = std::max(sm.width, sm.height) / r_mean;
+  if (!(n >= kMinBalls && n <= kMaxBalls)) {
+    errors.push_back(source + ": key 'sample' (" + geometry + "): gives about " + fmt_num(n) +
+                     " balls: must be between " + fmt_num(kMinBalls) + " and " + fmt_num(kMaxBalls));
+    return;
+  }
+  if (!(span >= kMinSpanRadii && span_max <= kMaxSpanRadii)) {
+    errors.push_back(source + ": key 'sample' (" + geometry + "): the specimen spans " + fmt_num(span) + " to " +
+                     fmt_num(span_max) + " mean ball radii: must be between " + fmt_num(kMinSpanRadii) + " and " +
+                     fmt_num(kMaxSpanRadii));
+    return;
+  }
+  const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES)), page = static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (pages > 0 && page > 0 && n * kBytesPerBall > pages * page)
+    errors.push_back(source + ": key 'sample' (" + geometry + "): about " + fmt_num(n) + " balls need about " +
+                     fmt_num(n * kBytesPerBall / 1e9) + " GB, more than this machine's " + fmt_num(pages * page / 1e9) +
+                     " GB of memory");
+
+  // Steps: DEM time of the schedule over a time step estimate sqrt(m / kn) of the smallest ball
+  // (2D disk of unit thickness, kn ~ E*), an upper bound of the engine's step (which has a
+  // safety factor below 1), so the step count below is a lower bound.
+  const auto& t = s.test;
+  const double e_star = s.contacts.linear.effective_modulus;
+  if (!(e_star > 0.0) || !(t.loading_strain_rate > 0.0)) return;
+  const double dt = std::sqrt(sm.density * dem::kPi * a * a / e_star);
+  double ts = 0.0;  // t_DEM / t_lab
+  switch (t.time_scale.mode) {
+    case TimeScaleMode::given: ts = t.time_scale.t_dem_per_t_lab; break;
+    case TimeScaleMode::friction_rate_scale: ts = 1.0 / s.contacts.friction.rate_scale(); break;
+    case TimeScaleMode::lab_stage1_creep_strain:
+      if (!t.stages.empty() && t.stages[0].lab_duration > 0.0) ts = t.time_scale.max_stage1_dem_time / t.stages[0].lab_duration;
+      break;
+  }
+  double t_dem = 0.0, prev = t.initial_stress;
+  const double chunk = t.chunk_steps * dt;
+  for (std::size_t k = 0; k < t.stages.size(); ++k) {
+    const auto& st = t.stages[k];
+    t_dem += std::max(0.0, st.stress - prev) / (e_star * t.loading_strain_rate) + st.lab_duration * ts;
+    prev = st.stress;
+    // A hold shorter than one control chunk is over before the servo acts: its creep is not
+    // measured although the stage is reported complete.
+    if (st.lab_duration > 0.0 && t.time_scale.mode == TimeScaleMode::given && st.lab_duration * ts < chunk)
+      errors.push_back(source + ": key 'test.time_scale.t_dem_per_t_lab' = " + fmt_num(ts) + ": stage " +
+                       std::to_string(k + 1) + "'s hold of " + fmt_num(st.lab_duration / 3600.0) + " h lasts " +
+                       fmt_num(st.lab_duration * ts) + " s of DEM time, less than one control chunk (chunk_steps = " +
+                       std::to_string(t.chunk_steps) + " steps of about " + fmt_num(dt) + " s)");
+  }
+  if (t.continue_to_failure) t_dem += t.failure.strain_limit / t.loading_strain_rate;
+  const double steps = t_dem / dt;
+  if (!(steps <= kMaxSteps))
+    errors.push_back(source + ": key 'test' (time_scale, loading_strain_rate_per_s, stage durations): the schedule "
+                     "needs at least " + fmt_num(steps) + " DEM steps (" + fmt_num(t_dem) + " s of DEM time at a step of "
+                     "about " + fmt_num(dt) + " s): more than " + fmt_num(kMaxSteps));
+}
+
 }  // namespace
 
 StudyError::StudyError(const std::string& file, std::vector<std::string> messages)
@@ -612,6 +716,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     errors.push_back(source + ": key 'test.measurement_radius_mm' = " +
                      fmt_num(s.test.measurement_radius * 1e3) +
                      ": the circle must fit inside the sample width");
+  if (errors.empty()) check_scale(s, source, errors);
   if (s.test.time_scale.mode == TimeScaleMode::friction_rate_scale &&
       s.contacts.friction.law == "constant")
     errors.push_back(source + ": key 'test.time_scale.mode' = 'friction_rate_scale': needs an RPT "
@@ -621,6 +726,8 @@ Study parse_study(const std::string& text, const std::string& source, const std:
 }
 
 Study load_study(const std::string& path) {
+  if (const std::string why = input_file_problem(path); !why.empty())
+    throw StudyError(path, {path + ": the study file " + why});
   std::ifstream in(path);
   if (!in) throw StudyError(path, {path + ": cannot open the study file"});
   std::stringstream ss;
