@@ -3,6 +3,7 @@ add_library(creepdem_dem STATIC
   contact_models/linear.cpp
   simulation.cpp
   checkpoint.cpp
+  checkpoint_check.cpp
   packing_io.cpp
   contact_models/flat_joint.cpp
   hybrid_assignment.cpp)

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "dem/archive_fields.hpp"
+#include "dem/checkpoint_check.hpp"
 #include "dem/simulation.hpp"
 
 namespace creepdem::dem {
@@ -84,6 +85,7 @@ Archive Simulation::checkpoint() const {
 }
 
 void Simulation::restore(const Archive& a) {
+  check_archive_indices(a);
   if (a.text("format") != kFormat)
     throw InputError("restore: checkpoint format '" + a.text("format") + "' is not " + kFormat +
                      " (written by another version; rerun from the start)");
