@@ -55,7 +55,7 @@ add_library(creepdem::version ALIAS creepdem_version)
 include(CTest)
 enable_testing()
 
-# The list exists so that one part can be built while another is being rewritten.
+# Parts and test areas to build; a subset (e.g. -DCREEPDEM_PARTS="rpt;dem;io") builds faster.
 set(CREEPDEM_PARTS "rpt;dem;io;models;discovery;calibrate;study;apps;bench" CACHE STRING "Parts to build")
 set(CREEPDEM_TEST_AREAS "dem;fj;rpt;io;models;discovery;study;study_results;calibrate" CACHE STRING "Test areas to build")
 foreach(part ${CREEPDEM_PARTS})

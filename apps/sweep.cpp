@@ -2,9 +2,9 @@
 // sensitivity of the seed's Fig. 8: `sweep STUDY.toml` runs the creep test at
 // target_lm_to_fj_ratio = 0, 0.05, 0.10, 0.175, 0.25 and plots the creep strain of the first
 // hold against t / stage duration, one curve per ratio. `--parameter KEY --values a,b,c` sweeps
-// any parameter the calibration overrides (effective_modulus_GPa, cohesion_MPa,
-// tensile_strength_MPa, control_gap_mm; temperature_K of the RPT law); `--test ucs` uses the UCS test instead of the creep
-// test. Evaluations run on --workers local threads, or on the ranks of `mpirun -n K sweep ...`
+// any parameter of the table in calibrate/dem/parameters.hpp (effective_modulus_GPa,
+// cohesion_MPa, tensile_strength_MPa, control_gap_mm; temperature_K of the RPT law, creep test
+// only); `--test ucs` uses the UCS test instead of the creep test. Evaluations run on --workers local threads, or on the ranks of `mpirun -n K sweep ...`
 // (same CSVs as one process), and are cached like calibration evaluations.
 //
 // Output (written in DIR.partial/, renamed to DIR at the end; bad input touches nothing):
@@ -25,6 +25,7 @@
 #include "calibrate/dem/dem_model.hpp"
 #include "calibrate/dem/executor_choice.hpp"
 #include "calibrate/dem/lm_ratio_sweep.hpp"
+#include "calibrate/dem/parameters.hpp"
 #include "calibrate/errors.hpp"
 #include "study/gnuplot.hpp"
 #include "study/study_file.hpp"
@@ -77,8 +78,7 @@ int main(int argc, char** argv) {
   bool through = false, no_cache = false, validate_only = false, no_figure = false;
   app.add_option("study", study_path, "study TOML")->required();
   app.add_option("--parameter", parameter,
-                 "swept key: target_lm_to_fj_ratio (default), effective_modulus_GPa, cohesion_MPa, "
-                 "tensile_strength_MPa, control_gap_mm, temperature_K");
+                 "swept key (default target_lm_to_fj_ratio), one of " + cd::parameter_keys());
   app.add_option("--values", values_text, "comma-separated values in the key's unit (default for the ratio: 0,0.05,0.10,0.175,0.25)");
   app.add_option("--seeds", seeds_text, "comma-separated specimen seeds (default: the study's seed)");
   app.add_option("--test", test, "creep (UCMCT, default) | ucs")->check(CLI::IsMember({"creep", "ucs"}));

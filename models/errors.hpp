@@ -1,15 +1,18 @@
 #pragma once
 // Exceptions thrown by the models library. Input problems (bad parameters, malformed files)
-// are InputError; numerical failures inside CVODE or Ceres are SolverError. CLIs catch both
-// and exit non-zero.
+// are InputError, one branch of the project's input errors (dem::InputError is the base, as
+// for study::StudyError and calibrate::InputError); numerical failures inside CVODE or Ceres
+// are SolverError. CLIs catch both and exit non-zero.
 #include <stdexcept>
 #include <string>
 
+#include "dem/conventions.hpp"
+
 namespace creepdem::models {
 
-class InputError : public std::invalid_argument {
+class InputError : public ::creepdem::dem::InputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using ::creepdem::dem::InputError::InputError;
 };
 
 class SolverError : public std::runtime_error {

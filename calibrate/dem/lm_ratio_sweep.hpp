@@ -4,8 +4,8 @@
 // time, one curve per ratio) and sweeps of any parameter the calibration layer overrides
 // (study::ParameterOverrides), with the creep test (UCMCT) or the UCS test as the model.
 //
-// The swept parameter is named as in a study file, with its unit suffix
-// (`effective_modulus_GPa`, `cohesion_MPa`, `tensile_strength_MPa`, `control_gap_mm`,
+// The swept parameter is named by its key in calibrate/dem/parameters.hpp, with its unit
+// suffix (`effective_modulus_GPa`, `cohesion_MPa`, `tensile_strength_MPa`, `control_gap_mm`,
 // `target_lm_to_fj_ratio`, `temperature_K` of the RPT law, creep test only); inside
 // everything is SI. A ratio of 0 means g_c = g_i (every pair
 // within the installation gap is a flat joint, studies/README.md), since a solved g_c cannot
@@ -22,7 +22,8 @@
 
 namespace creepdem::calibrate::dem {
 
-// One sweepable study parameter: the user-facing key (unit-suffixed) and the model's name.
+// One sweepable study parameter: the user-facing key (unit-suffixed) and the model's name,
+// derived from the entries of calibrate/dem/parameters.hpp.
 struct SweepParameter {
   std::string key;       // "cohesion_MPa"
   std::string name;      // "cohesion" (Model parameter, SI)

@@ -6,6 +6,7 @@
 
 #include "models/burgers_closed_form.hpp"
 #include "models/effect_burgers.hpp"
+#include "models/errors.hpp"
 #include "models/simulate.hpp"
 
 namespace {
@@ -116,7 +117,7 @@ TEST(EffectBurgers, InvalidSettingsNameTheKey) {
   try {
     const m::EffectBurgersModel model(m::EffectSwitches{}, s);
     FAIL() << "expected InputError";
-  } catch (const std::invalid_argument& e) {
+  } catch (const m::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("effects.damage_exponent"), std::string::npos);
   }
 }
