@@ -75,7 +75,7 @@ std::pair<double, double> mean_and_std_dev(const std::vector<double>& v) {
 // step * d, d uniform in [-1, 1], reflected at a bound), on the calibration specimen, in one
 // batch. So close that the smooth response cannot change: their scatter is the roughness the
 // optimiser meets on this packing (on sample2, 0.03 % in E* moved sigma_peak by 1.2 %,
-// docs/calibrate.md "Roughness").
+// docs/calibrate.md "Roughness probe").
 RoughnessEstimate estimate_roughness(Evaluator& ev, const std::vector<double>& u, std::uint64_t seed,
                                      std::size_t n, double step) {
   RoughnessEstimate re;

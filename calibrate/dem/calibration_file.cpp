@@ -139,7 +139,7 @@ CalibrationFile read_calibration(const std::string& text, const std::string& src
     }
   }
   // Tolerances: percent of a target's value, replacing the default 1 %. Meant for a response
-  // that is rough on one packing at the scale of 1 % (docs/calibrate.md, "Roughness").
+  // that is rough on one packing at the scale of 1 % (docs/calibrate.md, "Roughness probe").
   if (const toml::node* tn = cal->get("tolerances")) {
     const toml::table* tt = tn->as_table();
     if (!tt) err.push_back(at(src, *tn) + ": 'calibration.tolerances' must be a table");
