@@ -48,7 +48,13 @@ TEST(StudyFile, UnitsAreConvertedToSi) {
   EXPECT_DOUBLE_EQ(s.sample.width, 20.0e-3);
   EXPECT_DOUBLE_EQ(s.contacts.linear.effective_modulus, 34.15e9);
   EXPECT_DOUBLE_EQ(s.contacts.flat_joint.cohesion, 49.48e6);
-  EXPECT_NEAR(s.contacts.flat_joint.friction_angle, 30.0 * 3.14159265358979323846 / 180.0, 1e-15);
+  // The shipped reading of the seed's Table 4: phi_b = 0 (PFC fj_fa default), ball friction 30 deg.
+  EXPECT_EQ(s.contacts.flat_joint.friction_angle, 0.0);
+  EXPECT_DOUBLE_EQ(s.contacts.friction.mu_max, 0.577);
+  std::string t = read_text("studies/quick.toml");
+  replace(t, "friction_angle_deg = 0 ", "friction_angle_deg = 30 ");
+  EXPECT_NEAR(parse_study(t, "phi30.toml", "studies").contacts.flat_joint.friction_angle,
+              30.0 * 3.14159265358979323846 / 180.0, 1e-15);
   EXPECT_DOUBLE_EQ(s.test.stages.at(0).lab_duration, 100.0 * 3600.0);
   EXPECT_DOUBLE_EQ(s.genesis.isotropic_stress, 0.363e6);
   EXPECT_DOUBLE_EQ(s.contacts.friction.eyring.jump_distance, 0.3e-9);
