@@ -3,6 +3,8 @@
 //   creep validate STUDY.toml
 //   creep run STUDY.toml --out DIR [--threads N] [--resume] [--cache DIR]
 //   creep ucs STUDY.toml [--threads N] [--cache DIR] [--series FILE.csv]
+//   creep tension|brazilian STUDY.toml [--threads N] [--cache DIR] [--series FILE.csv]
+//   creep biaxial STUDY.toml --confining-MPa 0,5,10 [--threads N] [--cache DIR] [--series FILE.csv]
 //
 // A run works in DIR.partial/ (checkpoint.h5 every --checkpoint-interval of wall time and at
 // every stage end) and moves the finished results to DIR only at the end, so DIR's previous
@@ -10,7 +12,9 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -23,6 +27,7 @@
 #include "study/record_io.hpp"
 #include "study/results.hpp"
 #include "study/run_driver.hpp"
+#include "study/standard_tests.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
 
@@ -127,6 +132,55 @@ int cmd_ucs(const std::string& path, const std::string& cache, const std::string
   return 0;
 }
 
+std::string standard_json(const study::StandardTestResult& r) {
+  return fmt::format("{{\"test\": \"{}\", \"sigma3_MPa\": {:.4f}, \"peak_MPa\": {:.4f}, \"strain_at_peak\": {:.6e}, "
+                     "\"modulus_GPa\": {:.4f}, \"modulus_circle_GPa\": {:.4f}, \"mean_lateral_error\": {:.3e}, \"max_lateral_error\": {:.3e}, "
+                     "\"peak_force_N_per_m\": {:.2f}, \"diameter_mm\": {:.3f}, \"balls\": {}, "
+                     "\"tension_cracks\": {}, \"shear_cracks\": {}, \"steps\": {}, \"seconds\": {:.2f}}}",
+                     r.kind, r.confining_stress / 1e6, r.peak_stress / 1e6, r.strain_at_peak, r.modulus / 1e9,
+                     r.modulus_circle / 1e9, r.mean_lateral_error, r.max_lateral_error, r.peak_force, r.diameter * 1e3, r.balls,
+                     r.tension_cracks, r.shear_cracks, r.steps, r.wall_seconds);
+}
+
+// tension | brazilian | biaxial: JSON on stdout; the biaxial form adds the envelopes when at
+// least two confining stresses were run.
+int cmd_standard(const std::string& kind, const std::string& path, const std::string& cache,
+                 const std::string& series, const std::vector<double>& confining_mpa) {
+  const study::Study s = study::load_study(path);
+  if (!series.empty() && !fs::is_directory(fs::absolute(series).parent_path()))
+    throw std::runtime_error("--series '" + series + "': directory does not exist");
+  for (double c : confining_mpa)
+    if (!(c >= 0.0) || !std::isfinite(c))
+      throw std::runtime_error(fmt::format("--confining-MPa {}: every confining stress must be finite and >= 0", c));
+  auto log = [](const std::string& m) { fmt::print(stderr, "{}\n", m); };
+  const study::RunOptions opt{cache.empty() ? ".creepdem-cache" : cache, log};
+  std::vector<study::StandardTestResult> results;
+  if (kind == "tension") results.push_back(study::run_tension_test(s, {}, opt));
+  else if (kind == "brazilian") results.push_back(study::run_brazilian_test(s, {}, opt));
+  else
+    for (double c : confining_mpa) {
+      results.push_back(study::run_biaxial_test(s, c * 1e6, {}, opt));
+      fmt::print(stderr, "creep: biaxial sigma3 {:.3f} MPa: peak sigma1 {:.3f} MPa\n", c, results.back().peak_stress / 1e6);
+    }
+  std::string out = "{\"tests\": [";
+  for (std::size_t k = 0; k < results.size(); ++k) out += (k ? ", " : "") + standard_json(results[k]);
+  out += "]";
+  if (kind == "biaxial" && results.size() >= 2) {
+    std::vector<double> s3, s1;
+    for (const auto& r : results) { s3.push_back(r.confining_stress); s1.push_back(r.peak_stress); }
+    const auto mc = study::fit_mohr_coulomb(s3, s1);
+    out += fmt::format(", \"mohr_coulomb\": {{\"cohesion_MPa\": {:.4f}, \"friction_angle_deg\": {:.3f}, "
+                       "\"intercept_MPa\": {:.4f}, \"slope\": {:.4f}, \"r2\": {:.5f}}}",
+                       mc.cohesion / 1e6, mc.friction_angle * 180.0 / std::numbers::pi, mc.intercept / 1e6, mc.slope, mc.r2);
+    const auto hb = study::fit_hoek_brown(s3, s1);
+    out += fmt::format(", \"hoek_brown\": {{\"sigma_c_MPa\": {:.4f}, \"m_i\": {:.4f}, \"r2\": {:.5f}}}",
+                       hb.sigma_c / 1e6, hb.m_i, hb.r2);
+  }
+  fmt::print("{}}}\n", out);
+  if (!series.empty()) study::write_text_file(series, study::standard_series_csv(results));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,6 +204,22 @@ int main(int argc, char** argv) {
   ucs->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else OMP_NUM_THREADS or all cores)");
   ucs->add_option("--cache", cache, "genesis cache (default ./.creepdem-cache)");
   ucs->add_option("--series", series, "also write the sampled curve (sigma1, circle and platen strains, cracks) as CSV");
+  std::vector<double> confining;
+  std::vector<CLI::App*> standard;
+  for (const char* k : {"tension", "brazilian", "biaxial"}) {
+    const std::string help = std::string(k) == "tension"   ? "direct tension between grips (JSON on stdout)"
+                             : std::string(k) == "brazilian" ? "diametral compression of a disc cut from the specimen (JSON on stdout)"
+                                                              : "confined compression at each --confining-MPa, with the strength envelopes (JSON on stdout)";
+    auto* c = app.add_subcommand(k, help);
+    c->add_option("study", study_path, "study TOML")->required();
+    c->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else OMP_NUM_THREADS or all cores)");
+    c->add_option("--cache", cache, "genesis cache (default ./.creepdem-cache)");
+    c->add_option("--series", series, "also write the sampled curves as CSV");
+    if (std::string(k) == "biaxial")
+      c->add_option("--confining-MPa", confining, "confining stresses sigma3 [MPa], comma separated")
+          ->required()->delimiter(',');
+    standard.push_back(c);
+  }
   CLI11_PARSE(app, argc, argv);
   try {
     if (threads > 0) omp_set_num_threads(threads);
@@ -163,6 +233,8 @@ int main(int argc, char** argv) {
     }
     if (*run) return cmd_run(study_path, out, resume, cache, checkpoint_interval);
     if (*ucs) return cmd_ucs(study_path, cache, series);
+    for (auto* c : standard)
+      if (*c) return cmd_standard(c->get_name(), study_path, cache, series, confining);
   } catch (const creepdem::study::StudyError& e) {
     fmt::print(stderr, "creep: {}\n", e.what());
     return 2;

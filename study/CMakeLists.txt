@@ -1,6 +1,6 @@
 # study: sample genesis, the UCMCT/UCS protocols, study files, and (when present) the results
 # and report writers of study/results.* and study/report.*, which are developed in parallel.
-set(CREEPDEM_STUDY_SOURCES study_file.cpp genesis.cpp ucmct.cpp record_io.cpp run_driver.cpp)
+set(CREEPDEM_STUDY_SOURCES study_file.cpp genesis.cpp ucmct.cpp record_io.cpp run_driver.cpp standard_tests.cpp)
 set(CREEPDEM_STUDY_RESULTS_FILES results.cpp report.cpp gnuplot.cpp)
 set(CREEPDEM_STUDY_HAVE_RESULTS ON)
 foreach(f ${CREEPDEM_STUDY_RESULTS_FILES})

@@ -8,3 +8,5 @@ creepdem_add_test(NAME study_lm_ratio_test SOURCES lm_ratio_test.cpp LIBS creepd
 creepdem_add_test(NAME study_cli_test SOURCES cli_test.cpp LIBS creepdem::study LABELS studies)
 target_compile_definitions(study_cli_test PRIVATE CREEP_EXE="$<TARGET_FILE:creep>")
 add_dependencies(study_cli_test creep)
+# Standard bonded-material tests: closed-form boundary checks and the quick specimen.
+creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp LIBS creepdem::study LABELS verification studies TIMEOUT 900)
