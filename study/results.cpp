@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -297,11 +298,19 @@ RunRecord record_from_archive(const dem::Archive& a) {
   g.cache_key = r.text("genesis/cache_key");
 
   std::vector<std::string> series_keys;
-  for (const auto& c : kSeriesColumns) series_keys.push_back(std::string("time_series/") + c[0]);
+  std::vector<std::size_t> present;
+  for (std::size_t c = 0; c < kSeriesColumns.size(); ++c) {
+    const std::string key = std::string("time_series/") + kSeriesColumns[c][0];
+    // sigma3 came with confined creep: a record without it is uniaxial (sigma3 = 0).
+    if (std::string_view(kSeriesColumns[c][0]) == "sigma3" && !a.reals.count(key)) continue;
+    series_keys.push_back(key);
+    present.push_back(c);
+  }
   r.same_length(series_keys);
   rec.series.resize(r.length(series_keys.front()));
-  for (std::size_t c = 0; c < kSeriesColumns.size(); ++c) {
-    const auto& col = r.reals(series_keys[c]);
+  for (std::size_t k = 0; k < present.size(); ++k) {
+    const std::size_t c = present[k];
+    const auto& col = r.reals(series_keys[k]);
     for (std::size_t i = 0; i < col.size(); ++i) rec.series[i].*kSeriesMembers[c] = col[i];
   }
 

@@ -35,12 +35,13 @@ struct SeriesRow {
   double wall_top_y = 0, wall_bottom_y = 0;  // [m]
   double tension_cracks = 0, shear_cracks = 0;
   double kinetic = 0, strain_energy = 0, slip = 0, damping = 0, boundary_work = 0;  // [J]
+  double sigma3 = 0;          // lateral stress from the confining walls [Pa] (0: uniaxial)
 };
-inline constexpr std::array<std::array<const char*, 2>, 17> kSeriesColumns{{
+inline constexpr std::array<std::array<const char*, 2>, 18> kSeriesColumns{{
     {"t_dem", "s"}, {"t_lab", "s"}, {"stage", "1"}, {"sigma1", "Pa"}, {"eps1", "1"},
     {"eps3", "1"}, {"eps1_platen", "1"}, {"width", "m"}, {"wall_top_y", "m"},
     {"wall_bottom_y", "m"}, {"tension_cracks", "1"}, {"shear_cracks", "1"}, {"kinetic", "J"},
-    {"strain_energy", "J"}, {"slip", "J"}, {"damping", "J"}, {"boundary_work", "J"}}};
+    {"strain_energy", "J"}, {"slip", "J"}, {"damping", "J"}, {"boundary_work", "J"}, {"sigma3", "Pa"}}};
 // Member of SeriesRow for each entry of kSeriesColumns, same order.
 inline constexpr std::array<double SeriesRow::*, kSeriesColumns.size()> kSeriesMembers{
     &SeriesRow::t_dem,          &SeriesRow::t_lab,         &SeriesRow::stage,
@@ -48,7 +49,7 @@ inline constexpr std::array<double SeriesRow::*, kSeriesColumns.size()> kSeriesM
     &SeriesRow::eps1_platen,    &SeriesRow::width,         &SeriesRow::wall_top_y,
     &SeriesRow::wall_bottom_y,  &SeriesRow::tension_cracks, &SeriesRow::shear_cracks,
     &SeriesRow::kinetic,        &SeriesRow::strain_energy, &SeriesRow::slip,
-    &SeriesRow::damping,        &SeriesRow::boundary_work};
+    &SeriesRow::damping,        &SeriesRow::boundary_work, &SeriesRow::sigma3};
 
 enum class StageKind : std::uint8_t { loading = 0, creep = 1 };
 

@@ -382,7 +382,7 @@ void read_genesis(Reader& top, GenesisSpec& g) {
 // A lab schedule file (studies/lab/*_schedule.toml, written by the lab-data side): the stage
 // stresses and holds; its initial stress is used when the study does not give one.
 void read_schedule(const std::string& path, TestSpec& test, std::vector<std::string>& errors,
-                   std::optional<double>& schedule_initial) {
+                   std::optional<double>& schedule_initial, std::optional<double>& schedule_sigma3) {
   std::ifstream in(path);
   if (!in) {
     errors.push_back(path + ": cannot open the schedule file");
@@ -407,6 +407,7 @@ void read_schedule(const std::string& path, TestSpec& test, std::vector<std::str
   r.string("description", false);
   r.number("ramp_rate_MPa_per_s", 1e6, kPositive, false);  // lab ramp: DEM uses its own rate
   schedule_initial = r.number("initial_stress_MPa", 1e6, kNonNegative, false);
+  schedule_sigma3 = r.number("confining_stress_MPa", 1e6, kNonNegative, false);
   const auto total = r.number("total_duration_h", 3600.0, kPositive, false);
   const toml::array* st = r.array("stage", true);
   r.finish();
@@ -438,6 +439,7 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
   if (!t) return;
   Reader r(*t, "test", top.file(), top.errors());
   const auto sigma_i = r.number("initial_stress_MPa", 1e6, kNonNegative, false);
+  const auto sigma3 = r.number("confining_stress_MPa", 1e6, kNonNegative, false);
   test.loading_strain_rate = r.required("loading_strain_rate_per_s", 1.0, open(0.0, 10.0));
   test.measurement_radius = r.required("measurement_radius_mm", 1e-3, kPositive);
   test.continue_to_failure = r.boolean("continue_to_failure", true).value_or(false);
@@ -447,13 +449,18 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
   test.chunk_steps = static_cast<int>(r.integer("chunk_steps", 1, 100000, false).value_or(test.chunk_steps));
   const bool hf = r.has("schedule_file"), hs = r.has("stage");
   if (hf == hs) r.error_here("stage", "give exactly one of schedule_file and [[test.stage]]");
-  std::optional<double> schedule_initial;
+  std::optional<double> schedule_initial, schedule_sigma3;
   if (const auto f = r.string("schedule_file", false)) {
     std::filesystem::path p(*f);
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
     test.schedule_file = p.lexically_normal().string();
-    read_schedule(test.schedule_file, test, top.errors(), schedule_initial);
+    read_schedule(test.schedule_file, test, top.errors(), schedule_initial, schedule_sigma3);
   }
+  // sigma3 from the study or the schedule (a triaxial lab record's); both must agree.
+  if (sigma3 && schedule_sigma3 && std::fabs(*sigma3 - *schedule_sigma3) > 1e-9 * std::max(*sigma3, *schedule_sigma3))
+    r.error_here("confining_stress_MPa", "differs from the schedule file's confining_stress_MPa = " +
+                                             fmt_num(*schedule_sigma3 / 1e6));
+  test.confining_stress = sigma3 ? *sigma3 : schedule_sigma3.value_or(0.0);
   if (const toml::array* st = r.array("stage", false)) {
     for (std::size_t k = 0; k < st->size(); ++k) {
       const toml::table* tt = (*st)[k].as_table();
@@ -480,6 +487,8 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
                                 " MPa must exceed the previous stage's");
   if (!test.stages.empty() && !(test.stages[0].stress > test.initial_stress))
     r.error_here("initial_stress_MPa", "must be below the first stage stress");
+  if (!test.stages.empty() && !(test.stages[0].stress > test.confining_stress))
+    r.error_here("confining_stress_MPa", "must be below the first stage stress (stages give sigma1)");
   if (test.stages.empty() && !test.continue_to_failure)
     r.error_here("stage", "no stages and continue_to_failure = false: nothing to run");
 

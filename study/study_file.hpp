@@ -114,6 +114,9 @@ struct FailureSpec {                // [test.failure], detection numerics
 
 struct TestSpec {                   // [test]
   double initial_stress = 0;        // sigma_i [Pa]
+  // sigma3 [Pa] held by servoed lateral walls (0: uniaxial, no lateral walls); stage stresses
+  // are sigma1. Optional in [test] and in the schedule file.
+  double confining_stress = 0;
   double loading_strain_rate = 0;   // [1/s], both platens together
   std::vector<StageSpec> stages;
   std::string schedule_file;        // resolved path, empty when stages are inline

@@ -18,6 +18,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr const char* kRunnerFormat = "creepdem-ucmct-runner-1";
+// Confining walls of a test with test.confining_stress > 0, added after the two platens.
+constexpr std::int32_t kLeftConfining = 2, kRightConfining = 3;
+constexpr double kConfiningWallExtent = 1.2;  // wall length / platen gap: covers the corners
 
 
 std::string host_name() {
@@ -78,6 +81,7 @@ UcmctRun::UcmctRun(const Study& study, const Sample& sample)
   const double cy = 0.5 * (w[kTopPlaten].y0 + w[kBottomPlaten].y0);
   sim_.add_measurement_circle(cx, cy, study.test.measurement_radius);
   h0_ = platen_gap();
+  if (confined()) add_confining_walls();
   const auto& ts = study.test.time_scale;
   switch (ts.mode) {
     case TimeScaleMode::given:
@@ -134,10 +138,53 @@ double UcmctRun::platen_gap() const {
   return w[kTopPlaten].y0 - w[kBottomPlaten].y0;
 }
 
+bool UcmctRun::confined() const { return study_.test.confining_stress > 0.0; }
+
+// Two vertical servo walls touching the specimen's outer balls, longer than the platen gap so
+// that the corners stay closed; they hold sigma3 = wall force / platen gap (hold_confinement).
+void UcmctRun::add_confining_walls() {
+  const auto& p = sim_.particles();
+  double xmin = kInf, xmax = -kInf;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    xmin = std::min(xmin, p.x[i] - p.r[i]);
+    xmax = std::max(xmax, p.x[i] + p.r[i]);
+  }
+  const auto& w = sim_.walls();
+  const double yb = w[kBottomPlaten].y0, yt = w[kTopPlaten].y0, ext = 0.5 * (kConfiningWallExtent - 1.0) * (yt - yb);
+  for (const std::int32_t k : {kLeftConfining, kRightConfining}) {
+    dem::Wall c;
+    c.x0 = c.x1 = k == kLeftConfining ? xmin : xmax;
+    c.y0 = yb - ext;
+    c.y1 = yt + ext;
+    c.motion = dem::WallMotion::servo;
+    c.servo_dir_x = k == kLeftConfining ? 1.0 : -1.0;
+    if (sim_.add_wall(c) != k) throw std::runtime_error("ucmct: the genesis specimen must have exactly two walls");
+  }
+  hold_confinement();
+}
+
+void UcmctRun::hold_confinement() {
+  if (!confined()) return;
+  auto& w = sim_.walls();
+  const double vmax = study_.test.servo_max_speed_factor * 0.5 * study_.test.loading_strain_rate * h0_;
+  for (const std::int32_t k : {kLeftConfining, kRightConfining}) {
+    auto& c = w[static_cast<std::size_t>(k)];
+    // The engine measures wall stress over the wall length; sigma3 is over the platen gap.
+    c.servo_target = study_.test.confining_stress * platen_gap() / c.length();
+    c.servo_gain = study_.test.servo_gain;
+    c.servo_max_speed = vmax;
+  }
+}
+
 void UcmctRun::measure() {
   const auto& w = sim_.walls();
   const auto& p = sim_.particles();
-  width_ = (p.x[gage_right_] + p.r[gage_right_]) - (p.x[gage_left_] - p.r[gage_left_]);
+  if (confined()) {
+    width_ = w[kRightConfining].x0 - w[kLeftConfining].x0;
+    sigma3_ = 0.5 * (w[kRightConfining].force_x - w[kLeftConfining].force_x) / platen_gap();
+  } else {
+    width_ = (p.x[gage_right_] + p.r[gage_right_]) - (p.x[gage_left_] - p.r[gage_left_]);
+  }
   // Balls push the top platen up (+y) and the bottom one down: both halves are compressive.
   sigma1_ = 0.5 * (w[kTopPlaten].force_y - w[kBottomPlaten].force_y) / width_;
   const auto& c = sim_.circle(0);
@@ -174,7 +221,8 @@ void UcmctRun::start_loading(std::int32_t stage) {
   phase_ = Phase::loading;
   stage_ = stage;
   if (stage == 0) {
-    target_ = study_.test.initial_stress;
+    // Confined: sigma1 first reaches sigma3 (a stage-0 target below it would be extension).
+    target_ = std::max(study_.test.initial_stress, study_.test.confining_stress);
   } else if (stage <= n) {
     const auto& st = study_.test.stages[static_cast<std::size_t>(stage - 1)];
     const bool last_open = stage == n && study_.test.continue_to_failure && st.lab_duration == 0.0;
@@ -266,6 +314,7 @@ void UcmctRun::fail(StageKind during, const std::string& why) {
 
 void UcmctRun::control() {
   measure();
+  hold_confinement();
   const auto& fs = study_.test.failure;
   const double t = sim_.time();
   if (phase_ == Phase::loading) {
@@ -393,6 +442,7 @@ void UcmctRun::sample_row(bool force) {
   r.slip = e.slip;
   r.damping = e.damping;
   r.boundary_work = e.boundary_work;
+  r.sigma3 = sigma3_;
   record_.series.push_back(r);
 }
 

@@ -18,6 +18,10 @@
 //    stage 1, then used for every later stage. If the strain is not reached within
 //    max_stage1_dem_s, the ratio at that limit is used and the record says it is a lower bound.
 //
+// With test.confining_stress = sigma3 > 0, two servoed vertical walls hold the lateral stress
+// (wall force / platen gap) at sigma3 from the start; stage 0 loads to max(sigma_i, sigma3), the
+// stage stresses are sigma1, and sigma1 is the platen force over the wall distance.
+//
 // Control decisions are taken every `chunk_steps` cycles from the state at the chunk end, so
 // a run restored from a checkpoint (taken between chunks) continues bit-identically.
 #include <cstdint>
@@ -76,6 +80,9 @@ class UcmctRun {
   void snapshot();
   void fail(StageKind during, const std::string& why);
   void set_platen_velocity();
+  [[nodiscard]] bool confined() const;
+  void add_confining_walls();
+  void hold_confinement();   // lateral servo targets for the current platen gap
   void set_servo(double stress);
   void end_stage_record();
   [[nodiscard]] double planned_total() const;
@@ -100,7 +107,7 @@ class UcmctRun {
   double time_scale_ = 0;           // 0 = not yet known
   bool stage_end_flag_ = false;
   // Measured at the last chunk end (not state: recomputed from the engine).
-  double sigma1_ = 0, eps1_ = 0, eps3_ = 0, width_ = 0;
+  double sigma1_ = 0, eps1_ = 0, eps3_ = 0, width_ = 0, sigma3_ = 0;
 };
 
 // Runs a whole study on its (cached) specimen, reporting progress.

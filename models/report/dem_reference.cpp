@@ -84,12 +84,18 @@ ReferenceRecord DemResultReader::read() const {
   LabRecord& rec = r.record;
   rec.source = file_;
   const auto& td = column("t_dem");
+  // A confined run (test.confining_stress) records the walls' sigma3; older or uniaxial
+  // records have no such column or zeros, and stay uniaxial (compare then uses sigma1).
+  const auto s3_it = a.reals.find("sigma3");
+  const bool confined = s3_it != a.reals.end() && s3_it->second.size() == t.size() &&
+                        std::any_of(s3_it->second.begin(), s3_it->second.end(), [](double v) { return v != 0.0; });
   std::vector<double> kept_dem;  // DEM time of every kept row, for the stage ranges below
   // Rows sampled at the same lab time (stage switches) keep the last one: time must increase.
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (!std::isfinite(t[k]) || !std::isfinite(s[k]) || !std::isfinite(e1[k])) continue;
     if (!rec.time.empty() && !(t[k] > rec.time.back())) {
       rec.axial_stress.back() = s[k]; rec.axial_strain.back() = e1[k]; rec.lateral_strain.back() = e3[k];
+      if (confined) rec.confining_stress.back() = s3_it->second[k];
       kept_dem.back() = td[k];
       ++rec.dropped_duplicates;
       continue;
@@ -98,6 +104,7 @@ ReferenceRecord DemResultReader::read() const {
     rec.axial_stress.push_back(s[k]);
     rec.axial_strain.push_back(e1[k]);
     rec.lateral_strain.push_back(e3[k]);  // both compression positive: lateral extension is negative
+    if (confined) rec.confining_stress.push_back(s3_it->second[k]);
     rec.line.push_back(k + 1);
     kept_dem.push_back(td[k]);
   }

@@ -1,0 +1,81 @@
+// Confined creep (test.confining_stress): the UCMCT with servoed lateral walls, its sigma3
+// column, and the DEM reference reader that compare and discover use on it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "helpers.hpp"
+#include "models/report/reference.hpp"
+#include "study/record_io.hpp"
+#include "study/results.hpp"
+#include "study/study_file.hpp"
+#include "study/ucmct.hpp"
+
+using namespace creepdem;
+using namespace creepdem::study;
+
+namespace {
+Study confined(double sigma3_mpa) {
+  std::string t = study::testing::tiny_text();
+  study::testing::replace(t, "initial_stress_MPa = 0.5 ", "initial_stress_MPa = 0.5\nconfining_stress_MPa = " +
+                                                      std::to_string(sigma3_mpa) + " ");
+  return parse_study(t, "tiny_confined.toml", "studies");
+}
+}  // namespace
+
+TEST(ConfinedCreep, LateralStressHeldDuringEveryHold) {
+  const double s3 = 2e6;
+  const Study s = confined(2.0);
+  ASSERT_DOUBLE_EQ(s.test.confining_stress, s3);
+  const RunRecord r = run_study(s, {study::testing::temp_dir("confined"), {}});
+  int holds = 0;
+  for (const auto& st : r.stages) {
+    if (st.kind != StageKind::creep) continue;
+    ++holds;
+    double mean = 0, worst = 0;
+    std::size_t n = 0;
+    for (const auto& row : r.series) {
+      if (row.t_dem < st.t_dem_start || row.t_dem > st.t_dem_end) continue;
+      const double e = std::fabs(row.sigma3 - s3) / s3;
+      mean += e;
+      worst = std::max(worst, e);
+      ++n;
+    }
+    ASSERT_GT(n, 5u);
+    // Within 1 % on average over the hold, 5 % at any sampled row (crack waves).
+    EXPECT_LT(mean / static_cast<double>(n), 0.01) << "stage " << st.index;
+    EXPECT_LT(worst, 0.05) << "stage " << st.index;
+    EXPECT_GT(st.eps1_end - st.eps1_start, 0.0) << "stage " << st.index;  // it creeps
+  }
+  EXPECT_EQ(holds, 3);
+  // The DEM reference reader sees a triaxial record: sigma3 present, compare uses the deviator.
+  const auto dir = study::testing::temp_dir("confined-out");
+  write_outputs(dir, r);
+  const auto ref = models::make_reference_reader("dem", dir + "/results.h5", "")->read();
+  ASSERT_TRUE(ref.record.has_confining());
+  const auto q = ref.record.deviator();
+  ASSERT_EQ(q.size(), ref.record.size());
+  const std::size_t last = q.size() - 1;
+  EXPECT_NEAR(q[last], ref.record.axial_stress[last] - ref.record.confining_stress[last], 1e-6);
+}
+
+TEST(ConfinedCreep, UniaxialUnlessTheStudyGivesSigma3) {
+  const Study s = parse_study(study::testing::tiny_text(), "tiny.toml", "studies");
+  EXPECT_EQ(s.test.confining_stress, 0.0);
+}
+
+TEST(ConfinedCreep, StudyAndScheduleSigma3MustAgreeAndStayBelowTheFirstStage) {
+  std::string t = study::testing::tiny_text();
+  study::testing::replace(t, "initial_stress_MPa = 0.5 ", "initial_stress_MPa = 0.5\nconfining_stress_MPa = 4.0 ");
+  try {
+    (void)parse_study(t, "bad.toml", "studies");
+    FAIL() << "sigma3 above the first stage accepted";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("confining_stress_MPa"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.toml"), std::string::npos) << e.what();
+  }
+  std::string n = study::testing::tiny_text();
+  study::testing::replace(n, "initial_stress_MPa = 0.5 ", "initial_stress_MPa = 0.5\nconfining_stress_MPa = -1 ");
+  EXPECT_THROW((void)parse_study(n, "neg.toml", "studies"), StudyError);
+}
