@@ -17,3 +17,5 @@ target_compile_definitions(study_disk_full_test PRIVATE CREEP_EXE="$<TARGET_FILE
 add_dependencies(study_disk_full_test creep)
 creepdem_add_test(NAME study_checkpoint_integrity_test SOURCES checkpoint_integrity_test.cpp LIBS creepdem::study creepdem::io LABELS regression)
 creepdem_add_test(NAME study_scale_test SOURCES study_scale_test.cpp LIBS creepdem::study LABELS unit)
+# Standard bonded-material tests: closed-form boundary checks and the quick specimen.
+creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp confined_creep_test.cpp LIBS creepdem::study creepdem::models LABELS verification studies TIMEOUT 900)
