@@ -5,6 +5,7 @@ add_library(creepdem_dem STATIC
   checkpoint.cpp
   packing_io.cpp
   contact_models/flat_joint.cpp
+  contact_models/parallel_bond.cpp
   hybrid_assignment.cpp)
 target_include_directories(creepdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX creepdem::rpt)

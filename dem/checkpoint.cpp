@@ -29,11 +29,9 @@ std::vector<double> settings_vector(const EngineSettings& s, const LinearParams&
 }
 }  // namespace
 
-constexpr const char* kFormat = "creepdem-dem-checkpoint-2";
-
 Archive Simulation::checkpoint() const {
   Archive a;
-  a.texts["format"] = kFormat;
+  a.texts["format"] = kCheckpointFormat;
   a.reals["settings/values"] = settings_vector(settings_, neighbour_set().params, wall_lm_, wall_friction_.mu);
   a.texts["settings/friction_law"] = rpt::to_string(friction_);
   // Stress corrosion can be switched between cycles, so it is state, not a fixed setting.
@@ -84,8 +82,8 @@ Archive Simulation::checkpoint() const {
 }
 
 void Simulation::restore(const Archive& a) {
-  if (a.text("format") != kFormat)
-    throw InputError("restore: checkpoint format '" + a.text("format") + "' is not " + kFormat +
+  if (a.text("format") != kCheckpointFormat)
+    throw InputError("restore: checkpoint format '" + a.text("format") + "' is not " + kCheckpointFormat +
                      " (written by another version; rerun from the start)");
   if (a.real("settings/values") != settings_vector(settings_, neighbour_set().params, wall_lm_, wall_friction_.mu) ||
       a.integer("settings/friction_law_index").at(0) != static_cast<std::int64_t>(friction_.index()))

@@ -30,6 +30,10 @@
 
 namespace creepdem::dem {
 
+// Name and version of the checkpoint layout (Simulation::checkpoint); part of the genesis cache
+// keys, so cached specimens of another layout are rebuilt rather than rejected.
+inline constexpr const char* kCheckpointFormat = "creepdem-dem-checkpoint-2";
+
 enum class WallMotion : std::uint8_t { fixed = 0, velocity = 1, servo = 2 };
 
 // A straight wall segment from (x0,y0) to (x1,y1); balls touch it from either side.

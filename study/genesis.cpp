@@ -34,6 +34,7 @@ class KeyText {
     s_ += ';';
     return *this;
   }
+  KeyText& add(const std::string& name, double v) { return add(name.c_str(), v); }
   KeyText& add(const char* name, const std::string& v) {
     s_ += name;
     s_ += '=';
@@ -53,9 +54,15 @@ std::string hex64(std::uint64_t h) {
   return buf;
 }
 
+// Every field of a parameter struct, from the model's field list (kParamFields): a field added
+// to the list changes the key, so no cached specimen is reused with a stale value.
+template <class P, class Fields>
+void add_fields(KeyText& k, const std::string& prefix, const P& p, const Fields& fields) {
+  dem::for_each_field(fields, [&](const auto& f) { k.add(prefix + "." + f.name, static_cast<double>(p.*f.member)); });
+}
+
 void add_linear(KeyText& k, const char* p, const dem::LinearParams& l) {
-  k.add(p, l.effective_modulus).add(p, l.stiffness_ratio).add(p, l.normal_damping_ratio)
-      .add(p, l.shear_damping_ratio);
+  add_fields(k, p, l, dem::LinearContact::kParamFields);
 }
 
 // The linear model of the packing steps (genesis.packing_modulus, else contacts.linear).
@@ -73,6 +80,7 @@ dem::Simulation make_packing_simulation(const Study& s) {
 std::string packing_text(const Study& s) {
   KeyText k;
   k.add("algorithm", static_cast<double>(kGenesisAlgorithmVersion)).add("version", kVersion);
+  k.add("checkpoint", dem::kCheckpointFormat);
   k.add("seed", static_cast<double>(s.seed));
   k.add("damping", s.engine.local_damping).add("safety", s.engine.timestep_safety)
       .add("skin", s.engine.skin);
@@ -97,11 +105,16 @@ std::string sample_text(const Study& s) {
   KeyText k;
   k.add("packing", packing_cache_key(s));
   add_linear(k, "lm", s.contacts.linear);  // bonding switches to it (packing_modulus)
-  const auto& f = s.contacts.flat_joint;
-  k.add("E", f.effective_modulus).add("kappa", f.stiffness_ratio).add("st", f.tensile_strength)
-      .add("c", f.cohesion).add("phi", f.friction_angle).add("lambda", f.radius_multiplier)
-      .add("nr", f.num_elements).add("pb", f.bonded_fraction).add("pg", f.gapped_fraction)
-      .add("gi", f.initial_gap);
+  std::visit(
+      [&](const auto& bp) {
+        dem::each_model([&]<class M>() {
+          if constexpr (std::is_same_v<std::decay_t<decltype(bp)>, typename M::Params>) {
+            k.add("bond_model", std::string(M::kName));
+            add_fields(k, std::string(M::kName), bp, M::kParamFields);
+          }
+        });
+      },
+      s.contacts.bonds());
   const auto& fr = s.contacts.friction;
   k.add("mu", fr.mu).add("T", fr.eyring.temperature).add("lam", fr.eyring.jump_distance)
       .add("dF", fr.eyring.activation_energy).add("n1", fr.eyring.bonds_per_newton)
@@ -200,7 +213,7 @@ class Genesis {
     sim_.set_linear_model(s_.contacts.linear);  // packing_modulus applies to steps 1-3 only
     dem::Rng rb(s_.seed, "genesis.bonds");
     sim_.set_friction(s_.contacts.friction.make_law());
-    const dem::HybridCounts c = sim_.install_flat_joints(s_.contacts.flat_joint, gc, g.installation_gap, rb);
+    const dem::HybridCounts c = sim_.install_bonds(s_.contacts.bonds(), gc, g.installation_gap, rb);
     if (g.stress_free_linear_contacts) {
       const std::size_t n = sim_.make_linear_contacts_stress_free();
       log("genesis: " + std::to_string(n) + " touching linear pairs start from zero force");

@@ -293,7 +293,25 @@ void read_contacts(Reader& top, ContactsSpec& c) {
     c.wall_friction = wr.required("friction", 1.0, kNonNegative);
     wr.finish();
   }
-  if (const toml::table* ft = r.table("flat_joint", true)) {
+  // One bond model for the bonded pairs: [contacts.flat_joint] or [contacts.parallel_bond].
+  const bool parallel_bond = r.has("parallel_bond");
+  if (parallel_bond && r.has("flat_joint"))
+    r.error_here("parallel_bond", "give one of contacts.flat_joint and contacts.parallel_bond");
+  if (const toml::table* pt = r.table("parallel_bond", false)) {
+    Reader pr(*pt, "contacts.parallel_bond", top.file(), top.errors());
+    dem::ParallelBondParams p;
+    p.effective_modulus = pr.required("effective_modulus_GPa", 1e9, kPositive);
+    p.stiffness_ratio = pr.required("stiffness_ratio", 1.0, kPositive);
+    p.bond_effective_modulus = pr.required("bond_effective_modulus_GPa", 1e9, kPositive);
+    p.bond_stiffness_ratio = pr.required("bond_stiffness_ratio", 1.0, kPositive);
+    p.tensile_strength = pr.required("tensile_strength_MPa", 1e6, kNonNegative);
+    p.cohesion = pr.required("cohesion_MPa", 1e6, kNonNegative);
+    p.friction_angle = pr.number_or("friction_angle_deg", kDeg, closed(0.0, 89.0), 0.0);
+    p.radius_multiplier = pr.required("radius_multiplier", 1.0, open_closed(0.0, 1.0));
+    pr.finish();
+    c.parallel_bond = p;
+  }
+  if (const toml::table* ft = r.table("flat_joint", !parallel_bond)) {
     Reader fr(*ft, "contacts.flat_joint", top.file(), top.errors());
     auto& f = c.flat_joint;
     f.effective_modulus = fr.required("effective_modulus_GPa", 1e9, kPositive);

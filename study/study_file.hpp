@@ -10,6 +10,7 @@
 
 #include "dem/contact_models/flat_joint.hpp"
 #include "dem/contact_models/linear.hpp"
+#include "dem/contact_models/registry.hpp"
 #include "dem/simulation.hpp"
 #include "dem/stress_corrosion.hpp"
 #include "rpt/friction_laws.hpp"
@@ -57,6 +58,13 @@ struct ContactsSpec {
   dem::LinearParams wall;           // ball-wall LM
   double wall_friction = 0;         // walls are frictionless in the seed (vessel and platens)
   dem::FlatJointParams flat_joint;
+  // [contacts.parallel_bond]: given instead of [contacts.flat_joint], the bonded pairs of the
+  // hybrid assignment get linear parallel bonds (dem/contact_models/parallel_bond.hpp).
+  std::optional<dem::ParallelBondParams> parallel_bond;
+  // The parameters of the bond model the hybrid assignment installs.
+  [[nodiscard]] dem::BondParams bonds() const {
+    return parallel_bond ? dem::BondParams{*parallel_bond} : dem::BondParams{flat_joint};
+  }
   FrictionSpec friction;
   // [contacts.stress_corrosion]: FJ bond corrosion (Potyondy 2007 PSC analogue), applied to
   // the test after genesis; enabled only when the table is present. rate is per DEM second.

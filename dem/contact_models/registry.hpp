@@ -9,6 +9,7 @@
 
 #include "dem/contact_models/flat_joint.hpp"
 #include "dem/contact_models/linear.hpp"
+#include "dem/contact_models/parallel_bond.hpp"
 #include "dem/contact_set.hpp"
 
 namespace creepdem::dem {
@@ -22,9 +23,17 @@ struct ModelList {
 };
 
 using ContactModels = ModelList<LinearContact,
-                                FlatJointContact>;
+                                FlatJointContact,
+                                ParallelBondContact>;
 
 using ContactSets = ContactModels::Sets;
+
+// Calls f.template operator()<M>() for every model of the registry, in order.
+template <class F>
+void each_model(F&& f) {
+  [&]<class... S>(std::tuple<S...>*) { (f.template operator()<typename S::Model>(), ...); }(
+      static_cast<ContactSets*>(nullptr));
+}
 using BondParams = ContactModels::BondParams;
 
 }  // namespace creepdem::dem

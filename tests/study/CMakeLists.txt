@@ -8,3 +8,4 @@ creepdem_add_test(NAME study_lm_ratio_test SOURCES lm_ratio_test.cpp LIBS creepd
 creepdem_add_test(NAME study_cli_test SOURCES cli_test.cpp LIBS creepdem::study LABELS studies)
 target_compile_definitions(study_cli_test PRIVATE CREEP_EXE="$<TARGET_FILE:creep>")
 add_dependencies(study_cli_test creep)
+creepdem_add_test(NAME study_parallel_bond_test SOURCES parallel_bond_study_test.cpp LIBS creepdem::study LABELS studies)
