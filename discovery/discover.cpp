@@ -295,15 +295,29 @@ m::PiecewiseLinear ramp_fitted_history(const std::vector<double>& t, const std::
       sy += q[i];
       sty += t[i] * q[i];
     }
-    double t_up = a.t_last, t_down = b.t_first;
+    // The ramp lies between the last sample still at level a and the first already at b: a
+    // logger sampling slower than the ramp puts no sample on it, and the ramp is then at most
+    // as long as that gap (not the span to the first sample of the segmented hold).
+    double lo = a.t_last, hi = b.t_first;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] <= a.t_last || t[i] >= b.t_first) continue;
+      if (std::abs(q[i] - a.level) < band) lo = std::max(lo, t[i]);
+      if (std::abs(q[i] - b.level) < band) hi = std::min(hi, t[i]);
+    }
+    double t_up = lo, t_down = hi;
     const double det = s0 * s2 - s1 * s1;
     if (s0 >= 2 && det > 0.0) {
       const double slope = (s0 * sty - s1 * sy) / det;
       const double icpt = (sy - slope * s1) / s0;
       if (slope * step > 0.0) {
-        t_up = std::clamp((a.level - icpt) / slope, a.t_last, b.t_first);
-        t_down = std::clamp((b.level - icpt) / slope, t_up, b.t_first);
+        t_up = std::clamp((a.level - icpt) / slope, lo, hi);
+        t_down = std::clamp((b.level - icpt) / slope, t_up, hi);
       }
+    }
+    // A degenerate line (zero length) falls back to the bounds, so the breakpoints increase.
+    if (!(t_down > t_up)) {
+      t_up = lo;
+      t_down = hi > lo ? hi : b.t_first;
     }
     add(t_up, a.level);
     add(t_down, b.level);
@@ -381,7 +395,14 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
     c.effect = effect;
     c.not_applicable = why;
     if (why.empty()) {
-      c.fit = base.fit(effect, g.t, g.y, &res.base_fit);
+      // A candidate whose fit fails (the solver names why) is reported, not fatal.
+      try {
+        c.fit = base.fit(effect, g.t, g.y, &res.base_fit);
+      } catch (const m::SolverError& e) {
+        c.not_applicable = std::string("fit failed: ") + e.what();
+        res.candidates.push_back(std::move(c));
+        continue;
+      }
       const auto cr = residuals(base.predict(c.fit, g.t), g.y);
       const Score s = score(res.base_fit.sse, c.fit.sse, cr, res.info_of(effect).extra_parameters,
                             o.correlated_noise);
@@ -390,11 +411,15 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
       c.tau_int = s.tau;
       c.pass_bic = c.delta_bic > o.bic_threshold;
       if (c.pass_bic && n_holds >= 2) {
-        if (heldout_base < 0.0) heldout_base = heldout_sse(std::nullopt, res.base_fit);
-        c.heldout_done = true;
-        c.heldout_base = heldout_base;
-        c.heldout_candidate = heldout_sse(effect, c.fit);
-        c.pass_heldout = c.heldout_candidate < c.heldout_base;
+        try {
+          if (heldout_base < 0.0) heldout_base = heldout_sse(std::nullopt, res.base_fit);
+          c.heldout_done = true;
+          c.heldout_base = heldout_base;
+          c.heldout_candidate = heldout_sse(effect, c.fit);
+          c.pass_heldout = c.heldout_candidate < c.heldout_base;
+        } catch (const m::SolverError&) {
+          c.heldout_candidate = std::numeric_limits<double>::quiet_NaN();  // counts as no gain
+        }
       }
     }
     res.candidates.push_back(std::move(c));
@@ -422,8 +447,14 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
       const auto e = block_resample(cr, block, [&rng] { return rng.uniform(); });
       std::vector<double> ys(g.t.size());
       for (std::size_t i = 0; i < ys.size(); ++i) ys[i] = pred[i] - e[i];
-      const EffectFit fb = base.fit(std::nullopt, g.t, ys, &res.base_fit);
-      const EffectFit fc = base.fit(c.effect, g.t, ys, &c.fit);
+      EffectFit fb, fc;
+      try {
+        fb = base.fit(std::nullopt, g.t, ys, &res.base_fit);
+        fc = base.fit(c.effect, g.t, ys, &c.fit);
+      } catch (const m::SolverError&) {
+        ++b.resamples;  // a resample whose fit fails does not accept
+        continue;
+      }
       const auto rc = residuals(base.predict(fc, g.t), ys);
       const Score s = score(fb.sse, fc.sse, rc, inf.extra_parameters, o.correlated_noise);
       const double v = fc.value(inf.parameter);

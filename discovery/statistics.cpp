@@ -239,8 +239,17 @@ Regression gls_regression(std::span<const double> y, const std::vector<std::vect
     cols.push_back(prewhiten(z, phi));
     out.names.push_back(names[c]);
   }
+  // Without a solution every kept covariate still gets an entry (NaN), so callers can index
+  // the result by names (a report once read past the empty vectors).
+  const auto undetermined = [&out] {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (auto* v : {&out.coefficient, &out.std_error, &out.t, &out.p}) v->assign(out.names.size(), nan);
+    out.wald = nan;
+    out.wald_p = nan;
+    return out;
+  };
   const std::size_t k = cols.size() + 1;
-  if (n <= k + 2) return out;
+  if (n <= k + 2) return undetermined();
   const std::vector<double> yw = prewhiten(y, phi);
   std::vector<double> one(n, 1.0);
   cols.insert(cols.begin(), prewhiten(one, phi));
@@ -251,7 +260,7 @@ Regression gls_regression(std::span<const double> y, const std::vector<std::vect
     for (std::size_t i = 0; i < n; ++i) xty[a] += cols[a][i] * yw[i];
   }
   std::vector<double> beta = xty;
-  if (!solve_dense(xtx, beta, k)) return out;
+  if (!solve_dense(xtx, beta, k)) return undetermined();
   double ss = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     double f = 0.0;
@@ -265,7 +274,7 @@ Regression gls_regression(std::span<const double> y, const std::vector<std::vect
   for (std::size_t c = 0; c < k; ++c) {
     std::vector<double> e(k, 0.0);
     e[c] = 1.0;
-    if (!solve_dense(xtx, e, k)) return out;
+    if (!solve_dense(xtx, e, k)) return undetermined();
     for (std::size_t r = 0; r < k; ++r) inv[r * k + c] = e[r];
   }
   const std::size_t m = k - 1;

@@ -131,7 +131,8 @@ Space make_space(std::vector<ParameterSpec> specs, const std::vector<double>& st
 
 // Bounds, fixed subset, solve, covariance; fills everything but the model-specific fields.
 FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& space,
-                const FitOptions& o, double scale, std::size_t n_points) {
+                const FitOptions& o, double scale, std::size_t n_points,
+                const std::string& what) {
   const auto t0 = std::chrono::steady_clock::now();
   double* block = u.data();
   for (std::size_t i = 0; i < u.size(); ++i) {
@@ -156,6 +157,12 @@ FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& sp
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
 
+  // Without a usable solution (e.g. the model cannot be evaluated at the start values) there
+  // is no fit to report, and Ceres' covariance must not be asked for one.
+  if (!summary.IsSolutionUsable())
+    throw SolverError(what + " fit failed: " + summary.message +
+                      " (the model could not be evaluated at the start values or during the "
+                      "solve; see the model's parameter bounds and the load history)");
   FitResult r;
   r.num_residuals = n_points;
   r.iterations = static_cast<int>(summary.iterations.size());
@@ -170,17 +177,33 @@ FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& sp
   }
   // Residual variance from the plain (non-robust) residuals of the final evaluation.
   double ss = 0.0;
+  bool evaluated = false;
   {
     double cost = 0.0;
     std::vector<double> res;
     ceres::Problem::EvaluateOptions eo;
     eo.apply_loss_function = false;
-    problem.Evaluate(eo, &cost, &res, nullptr, nullptr);
+    evaluated = problem.Evaluate(eo, &cost, &res, nullptr, nullptr) && res.size() == n_points;
     for (double v : res) ss += v * v;
   }
+  if (!evaluated || !std::isfinite(ss))
+    throw SolverError(what + " fit failed: the residuals at the solution are not finite or "
+                      "cannot be evaluated (" + summary.BriefReport() + ")");
   r.rmse = std::sqrt(ss / static_cast<double>(std::max<std::size_t>(n_points, 1))) * scale;
   r.std_errors.assign(u.size(), std::numeric_limits<double>::quiet_NaN());
+  // The covariance needs a finite Jacobian at the solution; check it first (Ceres' dense SVD
+  // is not guarded against NaN or inf entries).
+  bool jacobian_finite = false;
   if (n_free > 0 && n_points > n_free) {
+    double cost = 0.0;
+    ceres::CRSMatrix jac;
+    ceres::Problem::EvaluateOptions eo;
+    eo.apply_loss_function = false;
+    jacobian_finite = problem.Evaluate(eo, &cost, nullptr, nullptr, &jac) &&
+                      std::all_of(jac.values.begin(), jac.values.end(),
+                                  [](double v) { return std::isfinite(v); });
+  }
+  if (jacobian_finite) {
     ceres::Covariance::Options co;
     co.algorithm_type = ceres::DENSE_SVD;
     co.num_threads = 1;
@@ -380,7 +403,7 @@ FitResult fit_burgers_closed_form(const PiecewiseLinear& stress, std::span<const
         new BurgersPointResidual{&stress, times[i], strain[i], 1.0 / scale});
     problem.AddResidualBlock(cost, make_loss(o, a).release(), u.data());
   }
-  FitResult r = solve(problem, u, space, o, scale, times.size());
+  FitResult r = solve(problem, u, space, o, scale, times.size(), model.name());
   r.model = model.name();
   r.method = "closed_form_autodiff";
   return r;
@@ -404,7 +427,7 @@ FitResult fit_model(const CreepModel& model, const LoadHistory& history,
       new CvodeRecordCost(model, history, times, strain, space, simulation, scale, loss.get(),
                            o.post_failure_rate),
       nullptr, u.data());
-  FitResult r = solve(problem, u, space, o, scale, times.size());
+  FitResult r = solve(problem, u, space, o, scale, times.size(), model.name());
   if (o.loss != RobustLoss::none) {
     // solve() measured the transformed residuals; report the plain RMSE instead.
     std::vector<double> p = r.values;
@@ -473,7 +496,7 @@ HoldFit fit_hold_from(HoldForm form, double sigma, std::span<const double> tau,
   };
   if (form == HoldForm::burgers) add.template operator()<HoldForm::burgers>();
   else add.template operator()<HoldForm::damage_burgers>();
-  const FitResult r = solve(problem, u, space, oo, scale, tau.size());
+  const FitResult r = solve(problem, u, space, oo, scale, tau.size(), std::string("hold_") + to_string(form));
   HoldFit h;
   h.form = form;
   h.names = r.names;

@@ -46,10 +46,26 @@ PiecewiseLinear idealised_history(const std::vector<double>& t, const std::vecto
       bv.push_back(value);
     }
   };
-  for (const auto& st : seg.stages) {
+  for (std::size_t k = 0; k < seg.stages.size(); ++k) {
+    const Stage& st = seg.stages[k];
     if (!is_hold(st.kind)) continue;
-    add(st.t_begin, st.level);
-    add(t[st.end - 1], st.level);
+    // Samples of the neighbouring ramps already (or still) at this hold's level belong to it:
+    // a logger slower than the ramp puts no sample on the ramp, which then lies inside the
+    // gap between two samples, not across the whole segmented ramp stage.
+    std::size_t first = st.begin, last = st.end - 1;
+    if (k > 0 && !is_hold(seg.stages[k - 1].kind)) {
+      const double step = std::abs(st.level - s[seg.stages[k - 1].begin > 0 ? seg.stages[k - 1].begin - 1 : 0]);
+      const double b = std::max(4.0 * seg.noise, 0.05 * step);
+      while (first > seg.stages[k - 1].begin && std::abs(s[first - 1] - st.level) < b) --first;
+    }
+    if (k + 1 < seg.stages.size() && !is_hold(seg.stages[k + 1].kind)) {
+      const Stage& r = seg.stages[k + 1];
+      const double step = std::abs(st.level - s[r.end - 1]);
+      const double b = std::max(4.0 * seg.noise, 0.05 * step);
+      while (last + 1 < r.end && std::abs(s[last + 1] - st.level) < b) ++last;
+    }
+    add(t[first], st.level);
+    add(t[last], st.level);
   }
   // A record ending on a ramp follows it to its last sample.
   if (!seg.stages.empty() && !is_hold(seg.stages.back().kind)) add(t.back(), s.back());

@@ -84,6 +84,10 @@ ReferenceRecord DemResultReader::read() const {
   LabRecord& rec = r.record;
   rec.source = file_;
   const auto& td = column("t_dem");
+  if (td.size() != t.size())
+    throw InputError(file_ + ": /time_series/t_dem has " + std::to_string(td.size()) +
+                     " rows but t_lab has " + std::to_string(t.size()) +
+                     " (columns must have equal lengths)");
   std::vector<double> kept_dem;  // DEM time of every kept row, for the stage ranges below
   // Rows sampled at the same lab time (stage switches) keep the last one: time must increase.
   for (std::size_t k = 0; k < t.size(); ++k) {

@@ -53,3 +53,8 @@ if(TARGET creepdem::study)
     TIMEOUT 3600)
   target_compile_definitions(discovery_dem_hidden_effect_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# Fixed-interval logging (ramps between samples) and extreme inputs given to the library.
+creepdem_add_test(NAME discovery_robust_test
+  SOURCES robust_test.cpp
+  LIBS creepdem::discovery
+  LABELS regression)

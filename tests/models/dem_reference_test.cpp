@@ -67,3 +67,57 @@ TEST(DemReference, ReadsTheTimeSeriesOnTheLabClock) {
   EXPECT_THROW((void)models::make_reference_reader("dem", "", ""), models::InputError);
   std::filesystem::remove_all(dir);
 }
+
+// Any /time_series or /stages column shorter or longer than the others is refused with the file
+// named (a short t_dem was once read past its end).
+TEST(DemReference, ColumnsOfUnequalLengthAreRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / "creepdem_dem_reference_lengths";
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "results.h5").string();
+  const std::size_t n = 40;
+  std::vector<double> t(n), s(n, 3.3e6), e(n), td(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    t[k] = 100.0 * static_cast<double>(k);
+    e[k] = 1e-4 + 1e-7 * static_cast<double>(k);
+    td[k] = t[k] / 1e6;
+  }
+  const std::vector<std::string> series{"t_lab", "sigma1", "eps1", "eps3", "t_dem"};
+  int refused = 0, cases = 0;
+  for (const auto& victim : series) {
+    for (const std::size_t len : {std::size_t{1}, n / 2, n - 1, n + 7}) {
+      dem::Archive a;
+      for (const auto& c : series) {
+        const std::vector<double>& src = c == "t_lab" ? t : c == "sigma1" ? s : c == "t_dem" ? td : e;
+        std::vector<double> v = src;
+        if (c == victim) v.resize(len, src.back() + 1.0);
+        a.reals["time_series/" + c] = v;
+      }
+      a.ints["stages/kind"] = {0, 1};
+      a.reals["stages/target_stress"] = {3.3e6, 3.3e6};
+      a.reals["stages/t_dem_start"] = {0.0, 1e-3};
+      io::write_archive(file, a);
+      ++cases;
+      try {
+        (void)models::make_reference_reader("dem", file, "")->read();
+      } catch (const models::InputError& x) {
+        EXPECT_NE(std::string(x.what()).find(file), std::string::npos) << x.what();
+        ++refused;
+      }
+    }
+  }
+  EXPECT_EQ(refused, cases);
+  for (const char* victim : {"kind", "target_stress", "t_dem_start"}) {
+    dem::Archive a;
+    for (const auto& c : series)
+      a.reals["time_series/" + c] = c == "t_lab" ? t : c == "sigma1" ? s : c == "t_dem" ? td : e;
+    a.ints["stages/kind"] = {0, 1};
+    a.reals["stages/target_stress"] = {3.3e6, 3.3e6};
+    a.reals["stages/t_dem_start"] = {0.0, 1e-3};
+    if (std::string(victim) == "kind") a.ints["stages/kind"] = {0};
+    else a.reals["stages/" + std::string(victim)] = {0.0};
+    io::write_archive(file, a);
+    EXPECT_THROW((void)models::make_reference_reader("dem", file, "")->read(), models::InputError)
+        << victim;
+  }
+  std::filesystem::remove_all(dir);
+}
