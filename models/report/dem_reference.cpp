@@ -84,6 +84,10 @@ ReferenceRecord DemResultReader::read() const {
   LabRecord& rec = r.record;
   rec.source = file_;
   const auto& td = column("t_dem");
+  if (td.size() != t.size())
+    throw InputError(file_ + ": /time_series/t_dem has " + std::to_string(td.size()) +
+                     " rows but t_lab has " + std::to_string(t.size()) +
+                     " (columns must have equal lengths)");
   // A confined run (test.confining_stress) records the walls' sigma3; older or uniaxial
   // records have no such column or zeros, and stay uniaxial (compare then uses sigma1).
   const auto s3_it = a.reals.find("sigma3");
