@@ -224,6 +224,16 @@ class Genesis {
     }
     report_.equilibrium_ratio = ratio;
     log("genesis: released, equilibrium ratio " + std::to_string(ratio) + " after " + std::to_string(cycles) + " cycles");
+    // Above the target the specimen is only slow to settle; at a mean unbalanced force of a
+    // tenth of the mean contact force (or a non-finite one) it is moving, not released, and a
+    // test on it measures that motion (it once reached 3.4e14 and then sat at 99 %).
+    if (!(ratio < kMaxReleasedEquilibriumRatio))
+      throw dem::InputError("genesis: the released specimen is not in equilibrium: equilibrium ratio " +
+                            dem::format_value(ratio) + " after " + std::to_string(cycles) +
+                            " cycles (genesis.max_equilibrium_cycles), must be < " +
+                            dem::format_value(kMaxReleasedEquilibriumRatio) + " (target genesis.equilibrium_ratio = " +
+                            dem::format_value(g.equilibrium_ratio) + "); the packing is unstable: check the time step "
+                            "(engine.timestep_safety), the stiffnesses, the density and the gaps");
     // Mean coordination of ball-ball contacts: flat joints that carry force or are bonded (even
     // when open), and touching linear pairs, whether or not they carry force (a stress-free LM
     // pair is a contact at zero force).

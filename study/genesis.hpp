@@ -23,6 +23,9 @@ inline constexpr int kGenesisAlgorithmVersion = 2;  // 2: forces refreshed witho
 // Wall indices in every genesis checkpoint after release: the two platens.
 inline constexpr std::int32_t kBottomPlaten = 0;
 inline constexpr std::int32_t kTopPlaten = 1;
+// Largest equilibrium ratio (mean unbalanced force / mean contact force) a released specimen
+// may keep after genesis.max_equilibrium_cycles; above it make_sample throws.
+inline constexpr double kMaxReleasedEquilibriumRatio = 0.1;
 
 struct GenesisReport {
   GenesisSummary summary;          // what the run record carries

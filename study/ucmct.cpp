@@ -318,6 +318,12 @@ void UcmctRun::fail(StageKind during, const std::string& why) {
 
 void UcmctRun::control() {
   measure();
+  // A diverged engine (non-finite forces or positions) would otherwise run to the strain limit
+  // or forever with NaN comparisons all false.
+  if (!std::isfinite(sigma1_) || !std::isfinite(eps1_) || !std::isfinite(eps3_) || !std::isfinite(width_))
+    throw std::runtime_error("the simulation diverged at t_DEM = " + std::to_string(sim_.time()) + " s in stage " +
+                             std::to_string(stage_) + ": sigma1 = " + std::to_string(sigma1_) + " Pa, eps1 = " +
+                             std::to_string(eps1_) + " (check engine.timestep_safety and the contact stiffnesses)");
   const auto& fs = study_.test.failure;
   const double t = sim_.time();
   if (phase_ == Phase::loading) {

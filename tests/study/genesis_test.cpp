@@ -150,3 +150,22 @@ TEST(StudyGenesis, SoftPackingNeedsStressFreeLinearContacts) {
   EXPECT_NEAR(g.mean_coordination, installed, 0.02 * installed);
   EXPECT_NE(sample_cache_key(s), [&] { Study t = s; t.genesis.stress_free_linear_contacts = false; return sample_cache_key(t); }());
 }
+
+// A specimen that is still moving after genesis.max_equilibrium_cycles is a clear failure, not
+// a log line before a test on a moving packing: here no release cycle is allowed, so the
+// ratio stays at its start value 1 (>= kMaxReleasedEquilibriumRatio).
+TEST(StudyGenesis, ASpecimenOutOfEquilibriumAfterReleaseIsAnError) {
+  std::string t = creepdem::study::testing::tiny_text();
+  creepdem::study::testing::replace(t, "[genesis]\n", "[genesis]\nmax_equilibrium_cycles = 0\n");
+  const Study s = parse_study(t, "tiny.toml", "studies");
+  const std::string dir = creepdem::study::testing::temp_dir("genesis-eq");
+  try {
+    (void)make_sample(s, {dir, {}});
+    ADD_FAILURE() << "a specimen out of equilibrium was accepted";
+  } catch (const creepdem::dem::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("not in equilibrium: equilibrium ratio 1 after 0 cycles"), std::string::npos) << m;
+    EXPECT_NE(m.find("must be < 0.1"), std::string::npos) << m;
+  }
+  std::filesystem::remove_all(dir);
+}
