@@ -42,6 +42,10 @@ creepdem_add_test(NAME calibrate_file_test
   SOURCES calibration_file_test.cpp
   LIBS creepdem::calibrate_dem OpenMP::OpenMP_CXX
   LABELS unit)
+creepdem_add_test(NAME calibrate_fuzz_test
+  SOURCES calibration_fuzz_test.cpp
+  LIBS creepdem::calibrate_dem
+  LABELS property)
 
 # sweep (calibrate/dem/lm_ratio_sweep.hpp, apps/sweep.cpp): input checks (no DEM run, CLI
 # included), and the LM-ratio sweep on the quick specimen with the mpirun -n 2 comparison.

@@ -16,3 +16,4 @@ target_compile_definitions(study_disk_full_test PRIVATE CREEP_EXE="$<TARGET_FILE
 add_dependencies(study_disk_full_test creep)
 creepdem_add_test(NAME study_checkpoint_integrity_test SOURCES checkpoint_integrity_test.cpp LIBS creepdem::study creepdem::io LABELS regression)
 creepdem_add_test(NAME study_scale_test SOURCES study_scale_test.cpp LIBS creepdem::study LABELS unit)
+creepdem_add_test(NAME study_fuzz_test SOURCES study_fuzz_test.cpp LIBS creepdem::study LABELS property)
