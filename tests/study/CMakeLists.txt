@@ -20,3 +20,4 @@ creepdem_add_test(NAME study_scale_test SOURCES study_scale_test.cpp LIBS creepd
 # Standard bonded-material tests: closed-form boundary checks and the quick specimen.
 creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp confined_creep_test.cpp LIBS creepdem::study creepdem::models LABELS verification studies TIMEOUT 900)
 creepdem_add_test(NAME study_parallel_bond_test SOURCES parallel_bond_study_test.cpp LIBS creepdem::study LABELS studies)
+creepdem_add_test(NAME study_fuzz_test SOURCES study_fuzz_test.cpp LIBS creepdem::study LABELS property)
