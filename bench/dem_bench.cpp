@@ -1,5 +1,5 @@
 // dem-bench: whole-engine cost per contact-step on a reference packing, printed as one JSON
-// object. Protocol (issue 2 / shared/bench/README.md): platens above and below the packing
+// object. Protocol (docs/performance.md, "How to reproduce"): platens above and below the packing
 // move toward each other at 0.003 m/s each, lateral sides free, LM with E* = 34.15 GPa,
 // kappa* = 1.8, mu = 0.577, no damping, rho = 2737, timestep from the stable-step estimate.
 // --model flatjoint puts flat joints on every pair within the installation gap; --model hybrid
