@@ -45,8 +45,10 @@ void print_errors(bool root, const std::vector<std::string>& errors) {
 
 void print_table(const cd::SweepPlan& plan, const calibrate::SweepResult& r) {
   const cd::SweepParameter* p = cd::find_sweep_parameter(plan.parameter);
+  const cd::ReportUnit gap = cd::report_unit("control_gap");
+  const std::string gap_label = std::string("g_c [") + gap.label + "]";
   std::fprintf(stderr, "sweep: %-22s %6s %5s %12s %11s  creep strain per hold\n", p->key.c_str(), "seed", "LM",
-               "ratio", "g_c [mm]");
+               "ratio", gap_label.c_str());
   for (const auto& row : r.rows) {
     const auto& m = row.evaluation.responses;
     auto get = [&](const std::string& k) { const auto it = m.find(k); return it == m.end() ? NAN : it->second; };
@@ -56,7 +58,7 @@ void print_table(const cd::SweepPlan& plan, const calibrate::SweepResult& r) {
     std::fprintf(stderr, "sweep: %-22.6g %6llu %5.0f %12.5g %11.4g %s%s%s\n", row.value / p->to_si,
                  static_cast<unsigned long long>(row.specimen_seed), get("linear_contacts"),
                  get(plan.test == cd::SweepTest::creep ? "lm_to_fj_ratio_reached" : "lm_to_fj_ratio"),
-                 get("control_gap") * 1e3, holds.c_str(), row.evaluation.feasible ? "" : " INFEASIBLE: ",
+                 get("control_gap") * gap.factor, holds.c_str(), row.evaluation.feasible ? "" : " INFEASIBLE: ",
                  row.evaluation.note.c_str());
   }
 }
