@@ -56,6 +56,12 @@ struct ContinuumBaseOptions {
   double relative_tolerance = 1e-8;    // CVODE
   int max_iterations = 300;            // Ceres, per fit
   double min_temperature_range = 0.5;  // [K] below which the Arrhenius effect is not testable
+  // Effects named in earlier steps of an iterative discovery: part of the base configuration,
+  // switched on in every fit (the candidate is added on top of them).
+  std::vector<Effect> included;
+  // Start of a fit without a warm fit, by parameter name (the previous step's final fit);
+  // names not listed start as usual.
+  std::vector<std::pair<std::string, double>> start_by_name;
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
@@ -67,7 +73,7 @@ class ContinuumBase final : public BaseModel {
   // the effects' start values.
   ContinuumBase(models::LoadHistory history, std::vector<double> start, double peak_stress,
                 double duration, ContinuumBaseOptions options);
-  [[nodiscard]] std::string name() const override { return options_.base; }
+  [[nodiscard]] std::string name() const override;
   [[nodiscard]] std::vector<std::pair<Effect, std::string>> effects() const override;
   [[nodiscard]] EffectFit fit(std::optional<Effect> effect, std::span<const double> t,
                               std::span<const double> y, const EffectFit* warm) const override;
@@ -77,6 +83,8 @@ class ContinuumBase final : public BaseModel {
  private:
   [[nodiscard]] std::vector<double> start_values(std::optional<Effect> effect,
                                                  const EffectFit* warm) const;
+  // Switches of the base, the included effects and the candidate.
+  [[nodiscard]] models::EffectSwitches switches(std::optional<Effect> effect) const;
   models::LoadHistory history_;
   std::vector<double> start_;
   double peak_stress_, duration_;

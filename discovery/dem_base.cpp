@@ -147,6 +147,10 @@ std::vector<std::pair<Effect, std::string>> DemBase::effects() const {
         if (study_.contacts.friction.law == "constant")
           why = "the friction law is constant: no temperature in the DEM";
         break;
+      case Effect::power_transient:
+      case Effect::stress_transient:
+        why = "no DEM switch: the transient creep of the DEM is the RPT friction law's own";
+        break;
       case Effect::degradation:
       case Effect::drift: break;
     }

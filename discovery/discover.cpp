@@ -38,6 +38,7 @@ std::vector<std::string> DiscoveryOptions::validate() const {
   if (!(relative_tolerance > 0.0 && relative_tolerance < 1e-3))
     e.push_back("discovery.relative_tolerance must be in (0, 1e-3)");
   if (max_iterations <= 0) e.push_back("discovery.max_iterations must be > 0");
+  if (max_effects < 1) e.push_back("discovery.max_effects must be >= 1");
   if (!(damage_exponent > 0.0)) e.push_back("discovery.damage_exponent must be > 0");
   if (!(temperature_bin > 0.0)) e.push_back("discovery.temperature_bin must be > 0");
   return e;
@@ -479,6 +480,16 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
   }
   res.rmse_before = res.before.rmse;
   res.rmse_after = res.after.rmse;
+  DiscoveryRound round;
+  round.base = base.name();
+  round.candidates = res.candidates;
+  round.named = res.named;
+  round.competing = res.competing;
+  round.rmse_before = res.rmse_before;
+  round.rmse_after = res.rmse_after;
+  for (const auto& g : res.gap) round.stage_rmse_after.push_back(g.rmse_after);
+  res.rounds.push_back(std::move(round));
+  if (res.named) res.named_sequence.push_back(*res.named);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
 }
@@ -549,9 +560,33 @@ DiscoveryResult discover(const m::LabRecord& rec, const m::SegmentationSettings&
   bo.effects.damage_exponent = o.damage_exponent;
   bo.effects.reference_temperature = temp_mean;
   bo.effects.time_origin = rec.time.front();
-  const ContinuumBase base(history, m::burgers_start_values(rec, summary), peak,
-                           rec.time.back() - rec.time.front(), bo);
-  return run_discovery(base, rec, seg, summary, o);
+  const std::vector<double> start = m::burgers_start_values(rec, summary);
+  const double duration = rec.time.back() - rec.time.front();
+  DiscoveryResult res = run_discovery(ContinuumBase(history, start, peak, duration, bo), rec, seg,
+                                      summary, o);
+  // Iterate: the named effect joins the base, which is re-fitted (from the step's final fit)
+  // and localised again, and the remaining candidates are scored against it.
+  DiscoveryResult last = res;
+  while (last.named && res.named_sequence.size() < o.max_effects) {
+    bo.included = res.named_sequence;
+    bo.start_by_name.clear();
+    for (std::size_t i = 0; i < last.final_fit.names.size(); ++i)
+      bo.start_by_name.emplace_back(last.final_fit.names[i], last.final_fit.values[i]);
+    last = run_discovery(ContinuumBase(history, start, peak, duration, bo), rec, seg, summary, o);
+    res.seconds += last.seconds;
+    res.rounds.push_back(last.rounds.front());
+    if (!last.named) break;
+    res.named_sequence.push_back(*last.named);
+    res.final_fit = last.final_fit;
+    res.prediction_after = last.prediction_after;
+    res.after = last.after;
+    res.rmse_after = last.rmse_after;
+    for (std::size_t k = 0; k < res.gap.size() && k < last.gap.size(); ++k) {
+      res.gap[k].rmse_after = last.gap[k].rmse_after;
+      res.gap[k].bias_after = last.gap[k].bias_after;
+    }
+  }
+  return res;
 }
 
 }  // namespace creepdem::discovery

@@ -33,6 +33,10 @@ struct DiscoveryOptions {
   double temperature_bin = 2.0 * 3600; // [s] bin of the temperature history's breakpoints
   bool correlated_noise = true;        // N_eff = N/tau_int in the BIC; false = plain N (the
                                        // uncorrected criterion, kept to show what it does)
+  // Iterative discovery (continuum bases): after an effect is named it joins the base, which
+  // is re-fitted and localised again, until no candidate is accepted or this many effects are
+  // named. 1 = a single step.
+  std::size_t max_effects = 3;
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
@@ -91,6 +95,17 @@ struct GapRow {
   double rmse_before = 0.0, rmse_after = 0.0, bias_before = 0.0, bias_after = 0.0;
 };
 
+// One round of an iterative discovery: the base (with the effects named before it), its
+// candidates, what was named, and the gap after the round.
+struct DiscoveryRound {
+  std::string base;                     // e.g. "burgers+norton"
+  std::vector<CandidateScore> candidates;
+  std::optional<Effect> named;          // nullopt: the round that stopped the sequence
+  std::vector<Effect> competing;
+  double rmse_before = 0.0, rmse_after = 0.0;  // [-] whole record, this round's base / result
+  std::vector<double> stage_rmse_after;        // [-] per stage, after this round
+};
+
 struct DiscoveryResult {
   std::string base;
   std::size_t fit_points = 0;
@@ -109,6 +124,11 @@ struct DiscoveryResult {
   double rmse_before = 0.0, rmse_after = 0.0;  // [-] whole record
   double seconds = 0.0;
   std::vector<EffectInfo> effect_infos;        // the base's realisation of each effect
+  // Iterative discovery: every round in order (the first is the one above), and the effects
+  // named, in order. final_fit, prediction_after, after, gap and rmse_after then describe the
+  // model with all of them.
+  std::vector<DiscoveryRound> rounds;
+  std::vector<Effect> named_sequence;
   // The base's EffectInfo of e (the library's if the base gave none).
   [[nodiscard]] const EffectInfo& info_of(Effect e) const;
 };

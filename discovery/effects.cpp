@@ -20,6 +20,12 @@ const std::vector<EffectInfo>& effect_library() {
        "degradation_time", "s", true, 0.0, 1},
       {Effect::drift, "drift", "measurement: gauge drift linear in time plus offset",
        "drift_rate", "1/s", false, 0.0, 2},
+      {Effect::power_transient, "power_transient",
+       "power-law (Andrade) transient eps_tr = A (s/s_ref)^n (t/1 h)^m, strain hardening",
+       "transient_amplitude", "-", true, 0.0, 2},
+      {Effect::stress_transient, "stress_transient",
+       "stress-dependent transient (LUBBY2 Kelvin unit): E_K, eta_K x exp(k (s - s_ref)/1 MPa)",
+       "kelvin_modulus_exponent", "-", false, 0.0, 2},
   };
   return lib;
 }
@@ -52,6 +58,8 @@ models::EffectSwitches switches_for(const std::string& base, std::optional<Effec
     case Effect::arrhenius: s.arrhenius = true; break;
     case Effect::degradation: s.degradation = true; break;
     case Effect::drift: s.drift = true; break;
+    case Effect::power_transient: s.power_transient = true; break;
+    case Effect::stress_transient: s.stress_transient = true; break;
   }
   return s;
 }

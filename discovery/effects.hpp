@@ -9,7 +9,9 @@
 
 namespace creepdem::discovery {
 
-enum class Effect { seating, norton, damage, arrhenius, degradation, drift };
+enum class Effect {
+  seating, norton, damage, arrhenius, degradation, drift, power_transient, stress_transient
+};
 
 struct EffectInfo {
   Effect effect;

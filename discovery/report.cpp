@@ -216,6 +216,30 @@ std::string summary_json(const DiscoveryResult& r, const ReportInfo& ri) {
   j.key("competing").begin_array();
   for (Effect e : r.competing) j.value(r.info_of(e).key);
   j.end_array();
+  j.key("named_sequence").begin_array();
+  for (Effect e : r.named_sequence) j.value(r.info_of(e).key);
+  j.end_array();
+  j.key("sequence").begin_array();
+  for (const auto& rd : r.rounds) {
+    j.begin_object().key("base").value(rd.base).key("named");
+    if (rd.named) j.value(r.info_of(*rd.named).key);
+    else j.value("none");
+    double dbic = std::nan("");
+    for (const auto& c : rd.candidates)
+      if (rd.named && c.effect == *rd.named) dbic = c.delta_bic;
+    j.key("delta_bic").value(dbic).key("rmse_before").value(rd.rmse_before).key("rmse_after")
+        .value(rd.rmse_after).key("competing").begin_array();
+    for (Effect e : rd.competing) j.value(r.info_of(e).key);
+    j.end_array().key("candidates").begin_array();
+    for (const auto& c : rd.candidates)
+      j.begin_object().key("effect").value(r.info_of(c.effect).key).key("delta_bic")
+          .value(c.not_applicable.empty() ? c.delta_bic : std::nan("")).key("verdict")
+          .value(c.verdict()).end_object();
+    j.end_array().key("stage_rmse_after").begin_array();
+    for (double v : rd.stage_rmse_after) j.value(v);
+    j.end_array().end_object();
+  }
+  j.end_array();
   j.key("final_fit");
   fit_json(j, r.final_fit);
   j.key("localisation_after");
@@ -267,6 +291,43 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
   } else {
     md << "**No significant missing effect** (no candidate passed Delta BIC > threshold, the "
           "held-out check and the block bootstrap).\n\n";
+  }
+  if (!r.rounds.empty()) {
+    md << "## Sequence\n\nEach named effect joins the base, which is re-fitted and localised "
+          "again; the search stops when no candidate is accepted";
+    md << ".\n\n| step | base | named | Delta BIC | competing | record RMSE before → after [%] |\n"
+          "|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < r.rounds.size(); ++k) {
+      const auto& rd = r.rounds[k];
+      double dbic = std::nan("");
+      for (const auto& c : rd.candidates)
+        if (rd.named && c.effect == *rd.named) dbic = c.delta_bic;
+      std::string comp;
+      for (Effect e : rd.competing) comp += (comp.empty() ? "" : ", ") + std::string(r.info_of(e).key);
+      md << "| " << k + 1 << " | " << rd.base << " | "
+         << (rd.named ? "**" + std::string(r.info_of(*rd.named).key) + "**" : std::string("none"))
+         << " | " << (rd.named ? num(dbic, 4) : std::string("")) << " | " << comp << " | "
+         << num(rd.rmse_before * pct, 4) << " → " << num(rd.rmse_after * pct, 4) << " |\n";
+    }
+    if (r.rounds.size() > 1) {
+      md << "\nPer-stage RMSE [%] of the base and after each step:\n\n| stage | kind | base |";
+      for (std::size_t k = 0; k < r.rounds.size(); ++k)
+        if (r.rounds[k].named) md << " + " << r.info_of(*r.rounds[k].named).key << " |";
+      md << "\n|---|---|---|";
+      for (const auto& rd : r.rounds)
+        if (rd.named) md << "---|";
+      md << "\n";
+      for (std::size_t g = 0; g < r.gap.size(); ++g) {
+        md << "| " << r.gap[g].stage << " | " << m::to_string(r.gap[g].kind) << " | "
+           << num(r.gap[g].rmse_before * pct, 3) << " |";
+        for (const auto& rd : r.rounds)
+          if (rd.named)
+            md << " " << (g < rd.stage_rmse_after.size() ? num(rd.stage_rmse_after[g] * pct, 3) : "")
+               << " |";
+        md << "\n";
+      }
+    }
+    md << "\n";
   }
   const auto& n = r.before.noise;
   md << "## Localisation (base model)\n\nNoise from the record (base residuals detrended per "

@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "DEM base: no line per DEM run on stderr");
   app.add_option("--out", out, "output directory (replaced atomically)")->required();
   app.add_option("--effects", o.effects, "candidate effects (default: the whole library)");
+  app.add_option("--max-effects", o.max_effects,
+                 "iterate: name, add, re-fit and localise again, up to this many effects")
+      ->capture_default_str();
   app.add_option("--max-fit-points", o.max_fit_points, "samples used by the fits")
       ->capture_default_str();
   app.add_option("--bic-threshold", o.bic_threshold, "accept only if Delta BIC exceeds this")

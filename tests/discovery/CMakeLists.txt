@@ -53,3 +53,13 @@ if(TARGET creepdem::study)
     TIMEOUT 3600)
   target_compile_definitions(discovery_dem_hidden_effect_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# The transient-effect and two-effect cases of discovery_hidden_effect_test take minutes each
+# (8 candidates, two or three rounds): label them slow, after the helper's labels.
+set(_transient_labels ${CMAKE_CURRENT_BINARY_DIR}/discovery_hidden_transient_labels.cmake)
+file(WRITE ${_transient_labels}
+  "foreach(t IN LISTS discovery_hidden_effect_test_TESTS)\n"
+  "  if(t MATCHES \"transient|TwoEffects\")\n"
+  "    set_tests_properties(\${t} PROPERTIES LABELS slow TIMEOUT 3600)\n"
+  "  endif()\n"
+  "endforeach()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_transient_labels})
