@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Install creepdem's Debian dependencies (idempotent) and build it in Release.
-# Usage: scripts/setup.sh [--no-build]
+# Usage: [WITH_LAMMPS=1] scripts/setup.sh [--no-build]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 pkgs=(build-essential cmake pkg-config
       libeigen3-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libsundials-dev
       libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
       libcli11-dev libfmt-dev libspdlog-dev libopenmpi-dev openmpi-bin gnuplot-nox)
+# WITH_LAMMPS=1: also the LAMMPS peer of the benchmarks (scripts/bench.sh, scripts/bench_lammps.sh).
+[ -n "${WITH_LAMMPS:-}" ] && pkgs+=(lammps)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

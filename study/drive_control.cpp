@@ -31,6 +31,9 @@ ThreadGovernor::ThreadGovernor(int max_threads, double reprobe_interval_s, doubl
   }
   measured_.resize(candidates_.size());
   chosen_ = current_ = candidates_.front();
+  // A first round measures every count for one probe each (the chosen one first), so a run
+  // started on a loaded machine leaves a slow count after one probe rather than one stretch.
+  if (candidates_.size() > 1) probing_ = candidates_;
 }
 
 ThreadGovernor::Measured& ThreadGovernor::of(int threads) {
@@ -39,7 +42,7 @@ ThreadGovernor::Measured& ThreadGovernor::of(int threads) {
 }
 
 double ThreadGovernor::stretch_seconds(double normal_s) const {
-  return current_ != chosen_ ? std::min(probe_, normal_s) : normal_s;
+  return probing_.empty() ? normal_s : std::min(probe_, normal_s);
 }
 
 void ThreadGovernor::record(int threads, double wall_s, std::int64_t cycles, double now_s) {

@@ -32,12 +32,13 @@ class RecentRate {
 };
 
 // Chooses the OpenMP thread count of the next stretch of cycles from the cycles/s measured
-// with each count. A team of T threads needs T cores at every barrier: with another process on
-// one core, each barrier waits for a descheduled thread, and two threads ran 10-35x slower than
-// alone (docs/performance.md, "Under load"). The engine's results are bit-identical for any
-// thread count, so the count may change between chunks.
+// with each count. A team of T threads needs T cores at every barrier: with other processes on
+// the cores, libgomp's spin-wait at each barrier burns the core a descheduled partner needs,
+// and two threads ran 9-25x slower than one (docs/performance.md, "Under load"). The engine's
+// results are bit-identical for any thread count, so the count may change between chunks.
 //
-// Candidates: max_threads, max_threads / 2, ..., 1. The chosen count runs until one of the
+// Candidates: max_threads, max_threads / 2, ..., 1. A first round runs each for `probe_s`
+// and keeps the fastest. The chosen count then runs until one of the
 // others' measurement is older than `reprobe_interval_s`, or until its own rate falls below
 // half of its previous stretch (the load came); then every stale candidate runs for
 // `probe_s`, and the fastest measured in this round is kept. A candidate replaces the current

@@ -156,3 +156,17 @@ TEST(ThreadGovernor, HysteresisKeepsTheChoiceOnNearTies) {
   EXPECT_EQ(g.chosen(), 2);
   EXPECT_EQ(g.switches(), 0);
 }
+
+// Started on a loaded machine: the first round measures both counts for one probe each, so
+// the slow count costs one probe (2 s), not a whole stretch.
+TEST(ThreadGovernor, StartedUnderLoadLeavesTheSlowCountAfterOneProbe) {
+  ThreadGovernor g(2, 60.0, 2.0);
+  EXPECT_EQ(g.threads(), 2);
+  EXPECT_EQ(g.stretch_seconds(5.0), 2.0);  // a probe
+  double now = 0.0;
+  (void)simulate(g, now, 4.0, [](int t, double) { return t == 2 ? 230.0 : 3000.0; });
+  EXPECT_EQ(now, 4.0);
+  EXPECT_EQ(g.chosen(), 1);
+  EXPECT_EQ(g.threads(), 1);
+  EXPECT_EQ(g.stretch_seconds(5.0), 5.0);  // a normal stretch
+}
