@@ -1,12 +1,13 @@
 #include "dem/checkpoint_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "dem/conventions.hpp"
-#include "dem/flat_joint.hpp"
+#include "dem/contact_models/flat_joint.hpp"
 
 namespace creepdem::dem {
 
@@ -104,23 +105,42 @@ void check_archive_indices(const Archive& a) {
   if (const auto* v = c.ints("clock/flags"); c.size("clock/flags", v, 3, "neighbours, forces, fixed dt"))
     c.range("clock/flags", v, 0, 1, "0 or 1");
 
-  // Walls: 18 reals and 2 integers each.
-  const auto* wi = c.ints("walls/motion_contacts");
-  const std::size_t nw = wi ? wi->size() / 2 : 0;
-  if (wi && wi->size() % 2 != 0) c.error("walls/motion_contacts has an odd number of values");
-  c.size("walls/state", c.reals("walls/state"), 18 * nw, "18 per wall");
-  c.finite("walls/state", c.reals("walls/state"));
-  c.range("walls/motion_contacts", wi, 0, 2, "a wall motion (0 fixed, 1 velocity, 2 servo)", 2, 0);
-  c.range("walls/motion_contacts", wi, 0, INT32_MAX, "a contact count >= 0", 2, 1);
+  // Walls: one array per field of kWallFields (dem/simulation.hpp), walls/count of each.
+  std::int64_t nw = 0;
+  if (const auto* v = c.ints("walls/count"); c.size("walls/count", v, 1, "a scalar")) {
+    c.range("walls/count", v, 0, INT32_MAX, ">= 0");
+    nw = std::max<std::int64_t>(0, v->front());
+  }
+  if (const auto* v = c.ints("walls/motion"); c.size("walls/motion", v, static_cast<std::size_t>(nw), "one per wall"))
+    c.range("walls/motion", v, 0, 2, "a wall motion (0 fixed, 1 velocity, 2 servo)");
+  if (const auto* v = c.ints("walls/active_contacts"); c.size("walls/active_contacts", v, static_cast<std::size_t>(nw), "one per wall"))
+    c.range("walls/active_contacts", v, 0, INT32_MAX, "a contact count >= 0");
+  for (const char* k : {"walls/x0", "walls/y0", "walls/x1", "walls/y1", "walls/vx", "walls/vy", "walls/servo_target",
+                        "walls/stress", "walls/ref_x0", "walls/ref_y0"}) {
+    const auto* v = c.reals(k);
+    if (c.size(k, v, static_cast<std::size_t>(nw), "one per wall")) c.finite(k, v);
+  }
 
-  // Ball-ball pairs.
-  const auto* pi = c.ints("pairs/i");
-  const std::size_t npairs = pi ? pi->size() : 0;
-  c.size("pairs/j", c.ints("pairs/j"), npairs, "one per pair");
-  for (const char* k : {"pairs/kn", "pairs/ks", "pairs/fs", "pairs/slip_work", "pairs/fn_out", "pairs/fs_out"})
-    c.size(k, c.reals(k), npairs, "one per pair");
-  c.indices("pairs/i", pi, np, "particles");
-  c.indices("pairs/j", c.ints("pairs/j"), np, "particles");
+  // Contact sets (dem/contact_set.hpp): every <set>/i with its <set>/j holds ball indices; the
+  // state fields' sizes are checked when they are read, their enumerations here.
+  for (const auto& [key, first] : a.ints) {
+    if (key.size() < 3 || key.compare(key.size() - 2, 2, "/i") != 0) continue;
+    const std::string set = key.substr(0, key.size() - 2);
+    if (set == "wall_contacts" || a.ints.count(set + "/j") == 0) continue;
+    const std::size_t n_set = first.size();
+    const auto* second = c.ints(set + "/j");
+    c.size(set + "/j", second, n_set, "one per contact of " + set);
+    c.indices(key, &first, np, "particles");
+    c.indices(set + "/j", second, np, "particles");
+    for (const char* out : {"/fn_out", "/fs_out"}) c.size(set + out, c.reals(set + out), n_set, "one per contact of " + set);
+    if (const auto it = a.ints.find(set + "/num_elements"); it != a.ints.end())
+      c.range(it->first, &it->second, 1, kMaxFlatJointElements,
+              "an element count in [1, " + std::to_string(kMaxFlatJointElements) + "]");
+    if (const auto it = a.ints.find(set + "/type"); it != a.ints.end())
+      c.range(it->first, &it->second, 0, 2, "a flat-joint type (0 bonded, 1 gapped, 2 slit)");
+    if (const auto it = a.ints.find(set + "/bonded"); it != a.ints.end())
+      c.range(it->first, &it->second, 0, 1, "a bond flag (0 or 1)");
+  }
 
   // Ball-wall contacts.
   const auto* ww = c.ints("wall_contacts/wall");
@@ -129,39 +149,23 @@ void check_archive_indices(const Archive& a) {
   for (const char* k : {"wall_contacts/kn", "wall_contacts/ks", "wall_contacts/fs", "wall_contacts/slip_work",
                         "wall_contacts/fn_out", "wall_contacts/fs_out"})
     c.size(k, c.reals(k), nwc, "one per wall contact");
-  c.indices("wall_contacts/wall", ww, static_cast<std::int64_t>(nw), "walls");
+  c.indices("wall_contacts/wall", ww, nw, "walls");
   c.indices("wall_contacts/ball", c.ints("wall_contacts/ball"), np, "particles");
 
-  // Flat joints: 8 + 2 Nmax reals and 2 + Nmax integers each.
-  const auto* fi = c.ints("flat_joints/i");
-  const std::size_t nfj = fi ? fi->size() : 0;
-  constexpr std::size_t nr = 8 + 2 * kMaxFlatJointElements, ni = 2 + kMaxFlatJointElements;
-  c.size("flat_joints/j", c.ints("flat_joints/j"), nfj, "one per flat joint");
-  c.size("flat_joints/state", c.reals("flat_joints/state"), nr * nfj, std::to_string(nr) + " per flat joint");
-  for (const char* k : {"flat_joints/fn_out", "flat_joints/fs_out", "flat_joints/m_out"})
-    c.size(k, c.reals(k), nfj, "one per flat joint");
-  c.indices("flat_joints/i", fi, np, "particles");
-  c.indices("flat_joints/j", c.ints("flat_joints/j"), np, "particles");
-  if (const auto* fl = c.ints("flat_joints/flags"); c.size("flat_joints/flags", fl, ni * nfj, std::to_string(ni) + " per flat joint")) {
-    c.range("flat_joints/flags", fl, 1, kMaxFlatJointElements, "an element count in [1, " + std::to_string(kMaxFlatJointElements) + "]", ni, 0);
-    c.range("flat_joints/flags", fl, 0, 2, "a flat-joint type (0 bonded, 1 gapped, 2 slit)", ni, 1);
-    for (std::size_t e = 0; e < static_cast<std::size_t>(kMaxFlatJointElements); ++e)
-      c.range("flat_joints/flags", fl, 0, 1, "a bond flag (0 or 1)", ni, 2 + e);
-  }
-
-  // Crack log: 5 reals and 5 integers each.
-  if (const auto* ci = c.ints("cracks/ints")) {
-    if (ci->size() % 5 != 0) c.error("cracks/ints has " + std::to_string(ci->size()) + " values, not a multiple of 5");
-    c.size("cracks/reals", c.reals("cracks/reals"), ci->size(), "5 per crack");
-    c.indices("cracks/ints", ci, np, "particles", 5, 0);
-    c.indices("cracks/ints", ci, np, "particles", 5, 1);
-    c.range("cracks/ints", ci, 0, kMaxFlatJointElements - 1, "a flat-joint element index", 5, 2);
-    c.range("cracks/ints", ci, 0, 1, "a crack mode (0 tension, 1 shear)", 5, 3);
+  // Crack log: one array per field of kCrackFields.
+  if (const auto* t = c.reals("cracks/time")) {
+    const std::size_t ncr = t->size();
+    for (const char* k : {"cracks/ball1", "cracks/ball2", "cracks/element", "cracks/mode", "cracks/stage"})
+      c.size(k, c.ints(k), ncr, "one per crack");
+    c.indices("cracks/ball1", c.ints("cracks/ball1"), np, "particles");
+    c.indices("cracks/ball2", c.ints("cracks/ball2"), np, "particles");
+    c.range("cracks/element", c.ints("cracks/element"), 0, kMaxFlatJointElements - 1, "a bond part index");
+    c.range("cracks/mode", c.ints("cracks/mode"), 0, 1, "a crack mode (0 tension, 1 shear)");
   }
   if (const auto* cc = c.ints("cracks/counts"); c.size("cracks/counts", cc, 2, "tension and shear"))
     c.range("cracks/counts", cc, 0, INT64_MAX, ">= 0");
 
-  // Measurement circles: 9 reals each, members by offsets.
+  // Measurement circles: one array per field of kCircleFields, members by offsets.
   const auto* off = c.ints("circles/member_offsets");
   const auto* mem = c.ints("circles/members");
   if (off && mem) {
@@ -170,7 +174,7 @@ void check_archive_indices(const Archive& a) {
     } else {
       for (std::size_t k = 1; k < off->size(); ++k)
         if ((*off)[k] < (*off)[k - 1]) { c.error("circles/member_offsets decrease at [" + std::to_string(k) + "]"); break; }
-      c.size("circles/state", c.reals("circles/state"), 9 * (off->size() - 1), "9 per circle");
+      for (const char* k : {"circles/cx", "circles/cy", "circles/radius"}) c.size(k, c.reals(k), off->size() - 1, "one per circle");
     }
     c.indices("circles/members", mem, np, "particles");
   }

@@ -1,7 +1,7 @@
 #pragma once
 // Consistency of an engine checkpoint before Simulation::restore trusts it: every array has
-// the size the layout of dem/checkpoint.cpp implies, every index (pair, wall-contact,
-// flat-joint, crack and measurement-circle ball indices, wall indices) lies inside the
+// the size the layout of dem/checkpoint.cpp implies, every index (contact-set,
+// wall-contact, crack and measurement-circle ball indices, wall indices) lies inside the
 // particles or walls it refers to, enumerations hold known values, and the state that sizes
 // the neighbour search (positions, radii, time step) is finite and positive where it must be.
 // A checkpoint that passes cannot make restore or the next step read out of bounds or loop

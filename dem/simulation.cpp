@@ -508,6 +508,17 @@ void Simulation::restart_clock_and_work() {
   for (auto& wl : walls_) wl.work = 0.0;
 }
 
+std::size_t Simulation::cut_bonds(const std::function<bool(std::int32_t, std::int32_t)>& cut) {
+  std::size_t removed = 0;
+  each_bond_set([&](auto& set) {
+    const std::size_t before = set.size();
+    set.compact([&](std::size_t k) { return !cut(set.first[k], set.second[k]); });
+    removed += before - set.size();
+  });
+  if (removed > 0) invalidate_neighbors();  // slots and adjacency are rebuilt with the list
+  return removed;
+}
+
 std::size_t Simulation::make_linear_contacts_stress_free() {
   const auto gaps = pair_gaps();
   auto& set = std::get<ContactSet<LinearContact>>(sets_);

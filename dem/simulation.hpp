@@ -150,6 +150,10 @@ class Simulation {
                                    double installation_gap, Rng& rng) {
     return install_bonds(BondParams{p}, control_gap, installation_gap, rng);
   }
+  // Removes every bond, of any bond model, between balls i and j with cut(i, j): a saw cut, not
+  // a fracture, so no crack is logged. A pair that still touches is an ordinary contact of the
+  // forming model from the next cycle on. Returns the number of bonds removed.
+  std::size_t cut_bonds(const std::function<bool(std::int32_t, std::int32_t)>& cut);
   // Gaps of all present ball-ball pairs (for solving the control gap from a target ratio).
   [[nodiscard]] std::vector<double> pair_gaps();
   // Takes the present geometry as the zero-force state of every touching ball-ball linear

@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <bit>
+#include <algorithm>
+#include <iterator>
+#include <fstream>
 #include <cstdio>
 #include <cerrno>
 #include <cstdint>
@@ -81,6 +84,28 @@ std::uint64_t archive_checksum(const dem::Archive& a) {
 }
 
 std::int64_t as_attribute(std::uint64_t c) { return std::bit_cast<std::int64_t>(c); }
+
+// Whole-file integrity, checked before HDF5 parses anything: HDF5 1.10 can crash or spin on
+// corrupted metadata (a flipped byte in a datatype message, for instance), so a dataset
+// checksum alone, read through the library, cannot protect the reader. The HDF5 image is
+// written after a 512-byte user block (HDF5 finds its superblock at 0, 512, 1024, ... and
+// takes that as the file's base address, so every HDF5 reader opens such a file) holding a
+// text header with the FNV-1a 64 of every byte after the block and their count.
+constexpr std::size_t kUserBlock = 512;
+constexpr const char* kImageMagic = "creepdem-image-fnv1a64 ";
+
+std::vector<unsigned char> sealed_image(const std::vector<unsigned char>& image) {
+  Fnv64 h;
+  h.bytes(image.data(), image.size());
+  std::vector<unsigned char> out(kUserBlock + image.size(), 0);
+  char header[96];
+  const int n = std::snprintf(header, sizeof header, "%s%016llx %llu\n", kImageMagic,
+                              static_cast<unsigned long long>(h.value()),
+                              static_cast<unsigned long long>(image.size()));
+  std::copy(header, header + n, out.begin());
+  std::copy(image.begin(), image.end(), out.begin() + kUserBlock);
+  return out;
+}
 
 void write_into(h5::File& f, const std::string& group, const dem::Archive& a) {
   h5::Group root = f.root();
@@ -223,7 +248,7 @@ void write_archives(const std::string& file,
     {
       h5::File f = h5::File::create_in_memory(tmp);
       for (std::size_t i = 0; i < groups.size(); ++i) write_into(f, names[i], *groups[i].second);
-      bytes = f.image();
+      bytes = sealed_image(f.image());
       f.close();
     }
     write_synced(file, tmp, bytes);  // removes its temporary itself on failure
@@ -290,12 +315,38 @@ void read_tree(const h5::Group& g, const std::string& prefix, dem::Archive& a, C
 
 }  // namespace
 
+// Verifies the sealed image (seal_image) of `file` before HDF5 opens it. A file without the
+// header (an older version or another writer) passes unless the checksum is required.
+void verify_image(const std::string& file, Checksum mode) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return;  // HDF5's open reports the missing or unreadable file
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string magic = kImageMagic;
+  const bool sealed = bytes.size() >= kUserBlock && std::equal(magic.begin(), magic.end(), bytes.begin());
+  if (!sealed) {
+    if (mode == Checksum::required) corrupted(file, "/", "the file has no whole-file checksum header");
+    return;
+  }
+  unsigned long long stored = 0, length = 0;
+  const std::string header(bytes.begin() + static_cast<std::ptrdiff_t>(magic.size()), bytes.begin() + 96);
+  if (std::sscanf(header.c_str(), "%16llx %llu", &stored, &length) != 2)
+    corrupted(file, "/", "the whole-file checksum header is unreadable");
+  if (length != bytes.size() - kUserBlock)
+    corrupted(file, "/", "the file holds " + std::to_string(bytes.size() - kUserBlock) + " bytes after its header, the header says " +
+                             std::to_string(length) + " (truncated or extended)");
+  Fnv64 h;
+  h.bytes(bytes.data() + kUserBlock, bytes.size() - kUserBlock);
+  if (h.value() != stored)
+    corrupted(file, "/", "whole-file checksum " + hex(h.value()) + " differs from the stored " + hex(stored));
+}
+
 dem::Archive read_archive(const std::string& file, const std::string& root_group, Checksum mode) {
   if (auto why = detail::group_problem(root_group)) {
     throw std::invalid_argument("read_archive('" + file + "'): group '" + root_group + "': " +
                                 *why);
   }
   const std::string name = detail::normalize_group(root_group);
+  verify_image(file, mode);
   try {
     const h5::File f = h5::File::open_read(file);
     const h5::Group root = f.root();

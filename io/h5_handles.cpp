@@ -446,9 +446,27 @@ std::size_t vector_length(const Dataspace& s, const Where& w, const char* operat
   return static_cast<std::size_t>(d[0]);
 }
 
+// A stored element type that converts to double / int64 without loss of the format's meaning:
+// IEEE floats of at most 64 bits, integers of at most 8 bytes. A corrupted type message can
+// claim a 2e10-bit float, whose conversion HDF5 would grind through for minutes.
+void check_stored_type(hid_t dataset, H5T_class_t expected, const Where& w, const char* operation) {
+  Handle t(checked(w, "query dataset type", [&] { return H5Dget_type(dataset); }), Handle::Kind::datatype, w);
+  QuietErrors quiet;
+  const H5T_class_t cls = H5Tget_class(t.id());
+  const std::size_t size = H5Tget_size(t.id());
+  const std::size_t precision = H5Tget_precision(t.id());
+  const bool ok = cls == expected && size >= 1 && size <= 8 && precision >= 1 && precision <= 64;
+  if (!ok)
+    fail(w, operation,
+         "stored element type is not a " + std::string(expected == H5T_FLOAT ? "float" : "integer") +
+             " of at most 64 bits (class " + std::to_string(static_cast<int>(cls)) + ", " +
+             std::to_string(size) + " bytes, " + std::to_string(precision) + " bits): the file is corrupt");
+}
+
 }  // namespace
 
 std::vector<double> Dataset::read_reals() const {
+  check_stored_type(id(), H5T_FLOAT, where(), "read real array");
   std::vector<double> v(vector_length(space(), where(), "read real array"));
   if (!v.empty()) {
     checked(where(), "read real array", [&] {
@@ -459,6 +477,7 @@ std::vector<double> Dataset::read_reals() const {
 }
 
 std::vector<std::int64_t> Dataset::read_ints() const {
+  check_stored_type(id(), H5T_INTEGER, where(), "read integer array");
   std::vector<std::int64_t> v(vector_length(space(), where(), "read integer array"));
   if (!v.empty()) {
     checked(where(), "read integer array", [&] {

@@ -244,14 +244,9 @@ StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrid
   }
   // Cut: the bonds across the disc boundary go (as a saw cut would; not logged as cracks),
   // the outside balls are parked, fixed and apart, beyond the right end of the platens.
-  auto& fj = sim.mutable_flat_joints();
-  const auto& fi = sim.fj_first();
-  const auto& fjj = sim.fj_second();
-  for (std::size_t k = 0; k < fj.size(); ++k) {
-    if (keep[static_cast<std::size_t>(fi[k])] && keep[static_cast<std::size_t>(fjj[k])]) continue;
-    fj[k].bonded.fill(0);
-    fj[k].shear_force.fill(0.0);
-  }
+  sim.cut_bonds([&](std::int32_t i, std::int32_t j) {
+    return !(keep[static_cast<std::size_t>(i)] && keep[static_cast<std::size_t>(j)]);
+  });
   const double x_park = std::max(walls[kBottomPlaten].x1, walls[kBottomPlaten].x0) + 4.0 * rmax;
   const double pitch = 3.0 * rmax;
   const auto per_column = std::max<std::int64_t>(1, static_cast<std::int64_t>((yt - yb) / pitch));

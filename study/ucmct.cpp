@@ -54,7 +54,7 @@ void check_runner_state(const Study& study, const dem::Archive& sim, const std::
   if (i.size() != 6) e.push_back("runner ints has " + std::to_string(i.size()) + " entries, expected 6");
   if (!e.empty()) dem::throw_if_invalid("resume: runner state", e);
   const auto balls = static_cast<std::int64_t>(sim.real("particles/x").size());
-  const std::int64_t walls = static_cast<std::int64_t>(sim.integer("walls/motion_contacts").size() / 2);
+  const std::int64_t walls = sim.integer("walls/count").at(0);
   const auto bad = [&](const std::string& what, std::int64_t q, const std::string& range) {
     e.push_back(what + " = " + std::to_string(q) + " is outside " + range);
   };

@@ -237,6 +237,39 @@ TEST(IoArchive, OverwriteReplacesContentAndLeavesNoTemporary) {
   EXPECT_EQ(names, std::vector<std::string>{"ckpt.h5"});
 }
 
+// The whole-file checksum header: every changed, cut or added byte after it is refused before
+// HDF5 reads the file; a file without the header (another writer) is read unless required.
+TEST(IoArchive, WholeFileChecksumRefusesChangedTruncatedAndExtendedFiles) {
+  ScratchDir dir;
+  const std::string f = dir.file("sealed.h5");
+  write_archive(f, special_values_archive());
+  const std::string good = file_bytes(f);
+  ASSERT_GT(good.size(), 512u);
+  EXPECT_EQ(good.compare(0, 23, "creepdem-image-fnv1a64 "), 0);
+  const auto refused = [&](std::string bytes, const std::string& why) {
+    const std::string bad = dir.file("bad.h5");
+    std::ofstream(bad, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      (void)read_archive(bad);
+      ADD_FAILURE() << why << " was accepted";
+    } catch (const H5Error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  };
+  for (std::size_t at : {std::size_t{512}, good.size() / 2, good.size() - 1}) {
+    std::string b = good;
+    b[at] = static_cast<char>(b[at] ^ 0x01);
+    refused(b, "a flipped byte at " + std::to_string(at));
+  }
+  refused(good.substr(0, good.size() - 1), "a truncated file");
+  refused(good + std::string(1, '\0'), "an extended file");
+  // The HDF5 image alone (no header) is an ordinary HDF5 file.
+  const std::string plain = dir.file("plain.h5");
+  std::ofstream(plain, std::ios::binary) << good.substr(512);
+  expect_identical(special_values_archive(), read_archive(plain));
+  EXPECT_THROW((void)read_archive(plain, "/", creepdem::io::Checksum::required), H5Error);
+}
+
 TEST(IoArchive, MissingFileErrorNamesFileAndGroup) {
   ScratchDir dir;
   const std::string f = dir.file("absent.h5");

@@ -172,7 +172,9 @@ TEST(CheckpointIntegrity, OutOfRangeIndicesAreRefusedByName) {
   }
 }
 
-TEST(CheckpointIntegrity, AChecksumMismatchIsRefusedNamingTheFileAndDataset) {
+// The whole-file checksum (io/h5_archive.cpp) refuses the file before HDF5 parses it; the
+// per-dataset checksums are the second layer, for files written without the header.
+TEST(CheckpointIntegrity, AChecksumMismatchIsRefusedNamingTheFile) {
   const Fixture& f = fixture();
   // Flip one bit inside the stored coordinates: find x's first value in the file.
   std::string b = bytes_of(f.file);
@@ -189,8 +191,7 @@ TEST(CheckpointIntegrity, AChecksumMismatchIsRefusedNamingTheFileAndDataset) {
   } catch (const io::H5Error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(bad), std::string::npos) << m;
-    EXPECT_NE(m.find("/sim/particles/x"), std::string::npos) << m;
-    EXPECT_NE(m.find("checksum"), std::string::npos) << m;
+    EXPECT_NE(m.find("whole-file checksum"), std::string::npos) << m;
   }
 }
 
