@@ -58,6 +58,17 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       m = std::max(m, std::abs(e.residuals[i]) / (tol[i] > 0.0 ? tol[i] : 1e-12));
     return m;
   };
+  // For the ETA: the RMS of the residuals in units of their tolerances, smoother than the worst
+  // one (a step that improves one target and not the worst still shows its progress).
+  auto rms_merit = [&](const TraceEntry& e) {
+    if (!e.usable || tol.empty()) return std::numeric_limits<double>::infinity();
+    double ss = 0.0;
+    for (std::size_t i = 0; i < tol.size(); ++i) {
+      const double q = e.residuals[i] / (tol[i] > 0.0 ? tol[i] : 1e-12);
+      ss += q * q;
+    }
+    return std::sqrt(ss / static_cast<double>(tol.size()));
+  };
   auto paired = [&](const TraceEntry& e) {
     std::vector<double> g(n);
     for (std::size_t k = 0; k < n; ++k) g[k] = e.residuals[tj[k]];
@@ -92,7 +103,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     p[pj[k]] += h[k];
     pts.push_back(std::move(p));
   }
-  ev.expect(steps_work(inf, merit(cur)));
+  ev.expect(steps_work(inf, rms_merit(cur)));
   auto probes = ev.evaluate(pts, seed, "newton:jacobian");
   // An unusable probe (e.g. a collapsed specimen) is retried on the other side.
   {
@@ -130,7 +141,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     if (merit(p) < merit(cur)) { cur = p; u = p.unit; }
 
   double shrink = 1.0;
-  double merit_before = inf;  // merit before the last accepted step
+  double merit_before = inf;  // rms_merit before the last accepted step
   while (ev.remaining() > 0 && !all_within(cur)) {
     const std::vector<double> g = paired(cur);
     std::vector<double> d;
@@ -160,7 +171,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     ++out.iterations;
     {
       // After this step: the steps the merit history predicts, less this one.
-      const StepRange k = steps_left(merit_before, merit(cur), prior_high, static_cast<double>(ev.remaining()));
+      const StepRange k = steps_left(merit_before, rms_merit(cur), prior_high, static_cast<double>(ev.remaining()));
       ev.expect(lone_work(std::max(0.0, k.low - 1.0), std::max(0.0, k.expected - 1.0), std::max(0.0, k.high - 1.0)));
     }
     const TraceEntry e = ev.evaluate_one(p, seed, "newton:step");
@@ -183,7 +194,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       for (std::size_t k = 0; k < n; ++k) J[i][k] += c * step[k];
     }
     if (merit(e) < merit(cur)) {
-      merit_before = merit(cur);
+      merit_before = rms_merit(cur);
       cur = e;
       u = p;
       shrink = 1.0;
