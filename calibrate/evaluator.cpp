@@ -174,8 +174,13 @@ void Evaluator::report_progress(const std::string& stage, std::size_t evaluation
     left_low = r * times.min - running->seconds;
     left_expected = r * times.mean - running->seconds;
     left_high = r * times.max - running->seconds;
-    // Past its estimate: at least what its unfinished rounds still need at the shortest time.
-    const double floor_s = std::max(0.0, r - done_rounds - 1.0) * times.min;
+    // Past its estimate (a batch slower than the rounds before it): at least its own pace so
+    // far, elapsed x unfinished / max(finished, workers) (the first `workers` ran together).
+    const double floor_s =
+        running->finished > 0
+            ? running->seconds * static_cast<double>(running->total - running->finished) /
+                  static_cast<double>(std::max(running->finished, w))
+            : 0.0;
     left_low = std::max(left_low, floor_s);
     left_expected = std::max(left_expected, floor_s);
     left_high = std::max(left_high, floor_s);
