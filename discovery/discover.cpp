@@ -339,6 +339,7 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
     throw m::InputError(msg);
   }
   if (rec.size() < 20) throw m::InputError("discovery: the record has fewer than 20 samples");
+  m::require_plausible(rec);
   DiscoveryResult res;
   res.base = base.name();
   res.segmentation = seg;
@@ -517,6 +518,7 @@ DiscoveryResult run_discovery(const BaseModel& base, const m::LabRecord& rec,
 DiscoveryResult discover_with(const BaseModel& base, const m::LabRecord& rec,
                               const m::SegmentationSettings& settings, const DiscoveryOptions& o) {
   if (rec.size() < 20) throw m::InputError("discovery: the record has fewer than 20 samples");
+  m::require_plausible(rec);
   const m::SegmentationResult seg = m::segment_stress(rec.time, rec.deviator(), settings);
   const auto summary = m::analyse_stages(rec, seg, settings);
   return run_discovery(base, rec, seg, summary, o);
@@ -532,6 +534,7 @@ DiscoveryResult discover(const m::LabRecord& rec, const m::SegmentationSettings&
     throw m::InputError(msg);
   }
   if (rec.size() < 20) throw m::InputError("discovery: the record has fewer than 20 samples");
+  m::require_plausible(rec);
   const std::vector<double> q = rec.deviator();
   const m::SegmentationResult seg = m::segment_stress(rec.time, q, settings);
   const auto summary = m::analyse_stages(rec, seg, settings);

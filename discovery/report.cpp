@@ -175,6 +175,10 @@ std::string summary_json(const DiscoveryResult& r, const ReportInfo& ri) {
   j.key("creepdem").value(std::string(kGitDescribe));
   j.key("data").value(ri.data).key("mapping").value(ri.mapping).key("description")
       .value(ri.description);
+  j.key("metadata").begin_array();  // an array: a file may repeat a key
+  for (const auto& [k, v] : ri.metadata)
+    j.begin_object().key("key").value(k).key("value").value(v).end_object();
+  j.end_array();
   j.key("base").value(r.base).key("fit_points").value(r.fit_points).key("record_points")
       .value(r.times.size());
   j.key("base_fit");
@@ -243,6 +247,10 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
      << "- data: `" << ri.data << "`\n- mapping: "
      << (ri.mapping.empty() ? std::string("header conventions") : "`" + ri.mapping + "`")
      << "\n- description: " << ri.description << "\n- command: `" << ri.command << "`\n"
+     << (ri.dialect.empty() ? std::string() : "- read as: " + ri.dialect + "\n");
+  if (!ri.metadata.empty()) md << "- specimen and test (from the file):\n";
+  for (const auto& [k, v] : ri.metadata) md << "  - " << k << ": " << v << "\n";
+  md
      << "- base model: " << r.base << "; fits on " << r.fit_points << " of " << r.times.size()
      << " samples\n\n## Result\n\n";
   if (r.named) {

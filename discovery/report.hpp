@@ -4,6 +4,7 @@
 // into a temporary sibling directory and renamed into place, so a failed run leaves an existing
 // output directory untouched.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "discovery/discover.hpp"
@@ -15,6 +16,8 @@ struct ReportInfo {
   std::string mapping;      // mapping file, "" = header conventions
   std::string description;  // of the record
   std::string command;      // how the run was started
+  std::string dialect;      // how the data file was read (models::LabRecord::dialect)
+  std::vector<std::pair<std::string, std::string>> metadata;  // specimen block of the file
 };
 
 // Machine-readable summary (schema in docs/discovery.md).

@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
     } else {
       r = d::discover(ref.record, ref.segmentation, o);
     }
-    d::ReportInfo info{ref.source, ref.mapping, ref.description, ""};
+    d::ReportInfo info{ref.source, ref.mapping, ref.description, "", ref.record.dialect,
+                       ref.record.metadata};
     for (int i = 0; i < argc; ++i) info.command += (i ? " " : "") + std::string(argv[i]);
     const auto files = d::write_report(r, info, out, !no_plots);
     std::cout << "discover: " << ref.source << " (" << ref.record.size() << " rows), base "

@@ -4,8 +4,10 @@
 // Exit codes: 0 ok, 1 bad input, 2 solver/tool failure, 3 unexpected error.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <exception>
 #include <iostream>
+#include <sstream>
 
 #include "models/errors.hpp"
 #include "models/fit/fit.hpp"
@@ -52,12 +54,19 @@ int main(int argc, char** argv) {
     std::cout << "compare: reference " << s.reference.source << " (" << s.reference.record.size()
               << " rows), " << s.models.size() << " models fitted, report " << o.out_dir
               << "/report.md (" << s.seconds << " s)\n";
+    // Non-finite numbers (a model failing before the first sample, constant data) as "n/a".
+    const auto num = [](double v) {
+      if (!std::isfinite(v)) return std::string("n/a");
+      std::ostringstream o;
+      o << v;
+      return o.str();
+    };
     for (const auto& mc : s.models)
-      std::cout << "  " << mc.fit.model << ": RMSE " << mc.overall.rmse * 100 << " %, R^2 "
-                << mc.overall.r2 << (mc.failed ? ", fails" : "") << "\n";
+      std::cout << "  " << mc.fit.model << ": RMSE " << num(mc.overall.rmse * 100) << " %, R^2 "
+                << num(mc.overall.r2) << (mc.failed ? ", fails" : "") << "\n";
     for (const auto& mc : s.lateral_models)
-      std::cout << "  " << mc.fit.model << ": RMSE " << mc.overall.rmse * 100 << " %, R^2 "
-                << mc.overall.r2 << "\n";
+      std::cout << "  " << mc.fit.model << ": RMSE " << num(mc.overall.rmse * 100) << " %, R^2 "
+                << num(mc.overall.r2) << "\n";
     if (!s.holds.empty())
       std::cout << "  per-hold fits: " << s.holds.size() << " (hold_fits.csv), Norton exponent "
                 << s.hold_norton_exponent << "\n";

@@ -99,8 +99,11 @@ double hold_level(const std::vector<double>& s, const Run& r) {
 
 }  // namespace
 
-SegmentationResult segment_stress(const std::vector<double>& t, const std::vector<double>& s,
-                                  const SegmentationSettings& settings) {
+namespace {
+
+// window_samples: the automatic regression window in median sampling intervals.
+SegmentationResult segment_with(const std::vector<double>& t, const std::vector<double>& s,
+                                const SegmentationSettings& settings, double window_samples) {
   if (const auto e = settings.validate(); !e.empty()) {
     std::string m = "invalid segmentation settings:";
     for (const auto& x : e) m += "\n  " + x;
@@ -114,7 +117,7 @@ SegmentationResult segment_stress(const std::vector<double>& t, const std::vecto
   std::vector<double> dt(n - 1);
   for (std::size_t i = 0; i + 1 < n; ++i) dt[i] = t[i + 1] - t[i];
   const double dt_med = median(dt);
-  res.window = settings.window > 0.0 ? settings.window : 20.0 * dt_med;
+  res.window = settings.window > 0.0 ? settings.window : window_samples * dt_med;
   res.min_hold = settings.min_hold_duration > 0.0 ? settings.min_hold_duration : 2.0 * res.window;
   {
     // Robust noise: MAD of first differences (the signal is smooth on the sampling scale).
@@ -233,6 +236,20 @@ SegmentationResult segment_stress(const std::vector<double>& t, const std::vecto
     res.stages.push_back(st);
   }
   return res;
+}
+
+}  // namespace
+
+SegmentationResult segment_stress(const std::vector<double>& t, const std::vector<double>& s,
+                                  const SegmentationSettings& settings) {
+  SegmentationResult r = segment_with(t, s, settings, 20.0);
+  // A logger slower than a twentieth of the holds (e.g. every 10 min for 3-h holds) leaves no
+  // creep hold longer than the automatic minimum (2 windows of 20 samples): retry with 5 samples.
+  const bool creep = std::any_of(r.stages.begin(), r.stages.end(),
+                                 [](const Stage& st) { return st.kind == StageKind::creep_hold; });
+  if (!creep && settings.window == 0.0 && settings.min_hold_duration == 0.0)
+    r = segment_with(t, s, settings, 5.0);
+  return r;
 }
 
 std::vector<StageSummary> analyse_stages(const LabRecord& rec, const SegmentationResult& seg,

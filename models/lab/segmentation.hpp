@@ -4,6 +4,8 @@
 // Algorithm (docs/models.md "Segmentation"):
 //  1. dsigma/dt at every sample by local linear regression over a centred time window w
 //     (a first-order Savitzky-Golay filter on irregular sampling): robust to logger noise.
+//     Automatic w = 20 median sampling intervals, or 5 when 20 leave no creep hold (coarse
+//     logging, e.g. every 10 min for 3-h holds).
 //  2. hold where |dsigma/dt| < threshold (auto: 10 % of the largest |dsigma/dt|), else
 //     loading/unloading by sign; runs of equal label.
 //  3. holds shorter than min_hold become part of the neighbouring ramp (pauses), ramps whose

@@ -2,6 +2,9 @@
 // units (window_h, ramp_rate_MPa_per_s) and are converted to SI here; unknown keys are errors.
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -26,6 +29,14 @@ toml::table parse(const std::string& path) {
   }
 }
 
+// ":<line>: " of a node (line 1 for the document root, whose source has no line).
+std::string at(const toml::node& n) {
+  std::string s(":");
+  s += std::to_string(std::max<std::uint32_t>(1, n.source().begin.line));
+  s += ": ";
+  return s;
+}
+
 void check_keys(const toml::table& t, const std::set<std::string>& allowed,
                 const std::string& path, const std::string& where) {
   for (const auto& [k, v] : t) {
@@ -44,8 +55,11 @@ std::optional<double> number(const toml::table& t, const std::string& key,
                              const std::string& path) {
   const auto* n = t.get(key);
   if (n == nullptr) return std::nullopt;
-  if (const auto v = n->value<double>(); v && (n->is_integer() || n->is_floating_point()))
+  if (const auto v = n->value<double>(); v && (n->is_integer() || n->is_floating_point())) {
+    if (!std::isfinite(*v))
+      throw InputError(path + at(*n) + "key '" + key + "' must be finite");
     return *v;
+  }
   throw InputError(path + ":" + std::to_string(n->source().begin.line) + ": key '" + key +
                    "' must be a number");
 }
@@ -54,7 +68,7 @@ std::string text(const toml::table& t, const std::string& key, const std::string
                  bool required) {
   const auto* n = t.get(key);
   if (n == nullptr) {
-    if (required) throw InputError(path + ": missing key '" + key + "'");
+    if (required) throw InputError(path + at(t) + "missing key '" + key + "'");
     return {};
   }
   if (const auto v = n->value<std::string>()) return *v;
@@ -81,7 +95,7 @@ const toml::table* subtable(const toml::table& t, const std::string& key,
 
 void check_schema(const toml::table& t, const std::string& path) {
   const auto v = number(t, "schema_version", path);
-  if (!v || *v != 1.0) throw InputError(path + ": schema_version = 1 is required");
+  if (!v || *v != 1.0) throw InputError(path + at(t) + "schema_version = 1 is required");
 }
 
 // Reads one of two alternative keys in different units, e.g. window_s / window_h.
@@ -89,30 +103,79 @@ double either(const toml::table& t, const std::string& key_a, double f_a, const 
               double f_b, const std::string& path) {
   const auto a = number(t, key_a, path);
   const auto b = number(t, key_b, path);
-  if (a && b) throw InputError(path + ": give only one of '" + key_a + "' and '" + key_b + "'");
+  if (a && b)
+    throw InputError(path + at(t) + "give only one of '" + key_a + "' and '" + key_b + "'");
   if (a) return *a * f_a;
   if (b) return *b * f_b;
   return 0.0;
 }
 
+std::string line_of(const toml::node& n) {
+  return std::to_string(std::max<std::uint32_t>(1, n.source().begin.line));
+}
+
+// A 1-based position key (occurrence, index, header_row, ...): a positive integer.
+int position(const toml::table& t, const std::string& key, const std::string& path) {
+  const auto* n = t.get(key);
+  if (n == nullptr) return 0;
+  const auto v = n->value<std::int64_t>();
+  if (!n->is_integer() || !v || *v < 1 || *v > 100000000)
+    throw InputError(path + ":" + line_of(*n) + ": key '" + key +
+                     "' must be a positive integer (1-based)");
+  return static_cast<int>(*v);
+}
+
+// A column by name (and occurrence) or by index. The unit may come from the table's unit row
+// ([table] unit_row) instead of the mapping; date columns carry a format and no unit.
 ColumnMapping column(const toml::table& cols, const std::string& role, const std::string& path,
                      bool required, bool& present) {
   const toml::table* c = subtable(cols, role, path);
   present = c != nullptr;
   if (!c) {
-    if (required) throw InputError(path + ": missing table [columns." + role + "]");
+    if (required)
+      throw InputError(path + ":" + line_of(cols) + ": missing table [columns." + role + "]");
     return {};
   }
-  check_keys(*c, {"name", "unit", "negate"}, path, "[columns." + role + "]");
-  return {text(*c, "name", path, true), text(*c, "unit", path, true),
-          boolean(*c, "negate", path, false)};
+  const bool is_date = role == "date", is_clock = role == "clock";
+  const std::string where = "[columns." + role + "]";
+  if (is_date) check_keys(*c, {"name", "occurrence", "index", "format"}, path, where);
+  else if (is_clock) check_keys(*c, {"name", "occurrence", "index"}, path, where);
+  else check_keys(*c, {"name", "unit", "negate", "occurrence", "index"}, path, where);
+  ColumnMapping m;
+  m.column = text(*c, "name", path, false);
+  m.occurrence = position(*c, "occurrence", path);
+  m.index = position(*c, "index", path);
+  if (!is_date && !is_clock) {
+    m.unit = text(*c, "unit", path, false);
+    m.negate = boolean(*c, "negate", path, false);
+  }
+  if (is_date) m.format = text(*c, "format", path, true);
+  if (m.column.empty() && m.index == 0)
+    throw InputError(path + ":" + line_of(*c) + ": " + where + " needs name or index");
+  if (m.index > 0 && m.occurrence > 0)
+    throw InputError(path + ":" + line_of(*c) + ": " + where +
+                     " gives index and occurrence; give one");
+  return m;
+}
+
+char separator(const toml::table& t, const std::string& key, const std::string& path,
+               const std::vector<std::pair<std::string, char>>& allowed) {
+  const std::string v = text(t, key, path, false);
+  if (v.empty()) return 0;
+  std::string list;
+  for (const auto& [name, c] : allowed) {
+    if (v == name) return c;
+    list += (list.empty() ? "\"" : ", \"") + name + "\"";
+  }
+  throw InputError(path + ":" + line_of(*t.get(key)) + ": [table] " + key + " = \"" + v +
+                   "\" must be one of " + list);
 }
 
 }  // namespace
 
 LabMapping read_lab_mapping(const std::string& toml_path) {
   const toml::table t = parse(toml_path);
-  check_keys(t, {"schema_version", "source", "columns", "conventions", "duplicates",
+  check_keys(t, {"schema_version", "source", "table", "columns", "conventions", "duplicates",
                  "segmentation"},
              toml_path, "the top level");
   check_schema(t, toml_path);
@@ -129,13 +192,39 @@ LabMapping read_lab_mapping(const std::string& toml_path) {
     }
     m.description = text(*s, "description", toml_path, false);
   }
+  if (const auto* tb = subtable(t, "table", toml_path)) {
+    check_keys(*tb, {"delimiter", "decimal", "header_row", "unit_row", "data_row"}, toml_path,
+               "[table]");
+    auto& f = m.format;
+    f.delimiter = separator(*tb, "delimiter", toml_path,
+                            {{"auto", 0}, {",", ','}, {";", ';'}, {"tab", '\t'}, {"\t", '\t'}});
+    f.decimal = separator(*tb, "decimal", toml_path, {{"auto", 0}, {".", '.'}, {",", ','}});
+    if (f.delimiter != 0 && f.delimiter == f.decimal)
+      throw InputError(toml_path + ":" + line_of(*tb) +
+                       ": [table] delimiter and decimal are the same character");
+    f.header_row = static_cast<std::size_t>(position(*tb, "header_row", toml_path));
+    f.unit_row = static_cast<std::size_t>(position(*tb, "unit_row", toml_path));
+    f.data_row = static_cast<std::size_t>(position(*tb, "data_row", toml_path));
+    if (f.unit_row > 0 && f.unit_row == f.header_row)
+      throw InputError(toml_path + ":" + line_of(*tb) +
+                       ": [table] unit_row and header_row are the same line");
+  }
   const toml::table* cols = subtable(t, "columns", toml_path);
-  if (!cols) throw InputError(toml_path + ": missing table [columns]");
-  check_keys(*cols, {"time", "axial_stress", "axial_strain", "lateral_strain", "confining_stress",
-                     "temperature"},
+  if (!cols) throw InputError(toml_path + ":1: missing table [columns]");
+  check_keys(*cols, {"time", "date", "clock", "axial_stress", "axial_strain", "lateral_strain",
+                     "confining_stress", "temperature"},
              toml_path, "[columns]");
   bool present = false;
-  m.time = column(*cols, "time", toml_path, true, present);
+  if (auto c = column(*cols, "date", toml_path, false, present); present) m.date = c;
+  if (auto c = column(*cols, "clock", toml_path, false, present); present) m.clock = c;
+  const bool by_date = m.date || m.clock;
+  if (by_date && (!m.date || !m.clock))
+    throw InputError(toml_path + ":" + line_of(*cols) +
+                     ": [columns.date] and [columns.clock] go together");
+  m.time = column(*cols, "time", toml_path, !by_date, present);
+  if (by_date && present)
+    throw InputError(toml_path + ":" + line_of(*cols) +
+                     ": give [columns.time] or [columns.date] + [columns.clock], not both");
   m.axial_stress = column(*cols, "axial_stress", toml_path, true, present);
   m.axial_strain = column(*cols, "axial_strain", toml_path, true, present);
   if (auto c = column(*cols, "lateral_strain", toml_path, false, present); present)
@@ -153,7 +242,7 @@ LabMapping read_lab_mapping(const std::string& toml_path) {
     const std::string p = text(*d, "conflicting", toml_path, false);
     if (p == "error" || p.empty()) m.duplicates = DuplicatePolicy::error;
     else if (p == "mean") m.duplicates = DuplicatePolicy::mean;
-    else throw InputError(toml_path + ": [duplicates] conflicting = '" + p +
+    else throw InputError(toml_path + at(*d) + "[duplicates] conflicting = '" + p +
                           "' must be \"error\" or \"mean\"");
   }
   if (const auto* s = subtable(t, "segmentation", toml_path)) {
@@ -170,7 +259,7 @@ LabMapping read_lab_mapping(const std::string& toml_path) {
     if (auto v = number(*s, "creep_level_fraction", toml_path)) g.creep_level_fraction = *v;
     const auto e = g.validate();
     if (!e.empty()) {
-      std::string msg = toml_path + ": invalid [segmentation]:";
+      std::string msg = toml_path + at(*s) + "invalid [segmentation]:";
       for (const auto& x : e) msg += "\n  " + x;
       throw InputError(msg);
     }

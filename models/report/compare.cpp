@@ -191,6 +191,14 @@ std::string plot_script(const std::string& terminal, const std::vector<ModelComp
 }
 
 
+// The specimen block of a lab export (LabRecord::metadata) as a Markdown list.
+std::string specimen_markdown(const LabRecord& rec) {
+  if (rec.metadata.empty()) return {};
+  std::string md = "- specimen and test (from the file):\n";
+  for (const auto& [k, v] : rec.metadata) md += "  - " + k + ": " + v + "\n";
+  return md;
+}
+
 // Uniform subsample of the sample indices [begin, end) to about max_points, always keeping the
 // last one (the fits' data).
 std::vector<std::size_t> subsample(std::size_t begin, std::size_t end, std::size_t max_points) {
@@ -305,6 +313,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
 
   CompareSummary sum;
   sum.reference = reader.read();
+  require_plausible(sum.reference.record);
   const LabRecord& rec = sum.reference.record;
   const std::vector<double> q = rec.deviator();
   sum.segmentation = sum.reference.known_stages
@@ -361,6 +370,9 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     std::copy(pred.strain.begin(), pred.strain.end(), p.begin());
     mc.stages = stage_errors(stages, rec.axial_strain, p);
     mc.overall = overall_error(rec.axial_strain, p);
+    if (!std::isfinite(mc.overall.rmse) && !pred.failed)
+      throw SolverError(name + ": the fitted model gives a non-finite RMSE over the record "
+                        "(predictions or data overflow)");
     mc.failed = pred.failed;
     mc.failure_time = pred.failure_time;
     mc.accelerates = pred.failed || accelerates(pred, stages);
@@ -586,8 +598,10 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
                                          : "`" + sum.reference.mapping + "`")
        << "\n- rows used: " << rec.size() << " (exact duplicates dropped: "
        << rec.dropped_duplicates << ", conflicting timestamps averaged: " << rec.merged_conflicts
-       << ")\n- fitted signal: axial strain vs "
-       << (rec.has_confining() ? "deviator stress sigma1 - sigma3" : "axial stress") << "\n\n"
+       << ")\n" << (rec.dialect.empty() ? std::string() : "- read as: " + rec.dialect + "\n")
+       << "- fitted signal: axial strain vs "
+       << (rec.has_confining() ? "deviator stress sigma1 - sigma3" : "axial stress") << "\n"
+       << specimen_markdown(rec) << "\n"
        << "## Segmentation\n\n"
        << (sum.reference.known_stages
                ? "Stages from the reference's own stage records (a DEM run's loading ramps and creep "

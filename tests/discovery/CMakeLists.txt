@@ -58,3 +58,4 @@ creepdem_add_test(NAME discovery_robust_test
   SOURCES robust_test.cpp
   LIBS creepdem::discovery
   LABELS regression)
+target_compile_definitions(discovery_robust_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,7 +1,9 @@
-// Discovery on records as real loggers write them: a fixed logging interval (1 to 10 min) so
+// Discovery on records as real loggers write them: a fixed logging interval (1 to 5 min) so
 // that the 10-s loading ramps fall between two samples, with and without extra ramp samples.
 // Every run must finish (it once crashed in the covariance after a failed solve), name nothing
-// on plain Burgers records and name the hidden effect otherwise.
+// on plain Burgers records and name the hidden damage of a damage-Burgers record. Extreme
+// inputs given to the library directly (a time offset of 1e250 h, strains of 1e308, NaN) are
+// refused with an error, not a crash or a non-finite report.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +14,7 @@
 #include "models/burgers.hpp"
 #include "models/damage_burgers.hpp"
 #include "models/errors.hpp"
+#include "models/lab/schedule.hpp"
 
 namespace {
 
@@ -29,6 +32,14 @@ struct Case {
   double interval, ramp_interval;
   std::string effect;  // "" = plain Burgers, "drift", "damage"
 };
+
+// The reconstructed UCMCT sample 1 schedule (11 stages to 36.3 MPa, 94 h): the hidden damage
+// case of hidden_effect_test, here logged at a fixed interval without ramp samples.
+m::LoadHistory sample1() {
+  return {m::read_schedule(std::string(CREEPDEM_SOURCE_DIR) + "/studies/lab/sample1_schedule.toml")
+              .to_history(),
+          {}};
+}
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 d::DiscoveryResult run(const Case& c) {
@@ -40,8 +51,11 @@ d::DiscoveryResult run(const Case& c) {
   s.seed = 31;
   ct::Generated g;
   if (c.effect == "damage") {
+    // A_D = 1e-12 /s, r = 4 on sample 1 (hidden_effect_test's damage_1e12_sample1). On the
+    // four 5-h stages to 16 MPa the damage shows in the last hold only, and the two-fold
+    // held-out check (odd/even holds) cannot confirm it.
     const m::DamageBurgersModel model;
-    g = ct::generate(model, {8e9, 2e15, 2e10, 1e14, 2e-11, 4.0}, history(), s);
+    g = ct::generate(model, {8e9, 2e15, 2e10, 1e14, 1e-12, 4.0}, sample1(), s);
   } else {
     const m::BurgersModel model;
     g = ct::generate(model, {8e9, 2e15, 2e10, 1e14}, history(), s);
@@ -74,8 +88,35 @@ TEST_P(DiscoveryFixedInterval, FinishesAndNamesTheHiddenEffect) {
 INSTANTIATE_TEST_SUITE_P(
     Logging, DiscoveryFixedInterval,
     ::testing::Values(Case{"burgers_60s", 60, 0, ""}, Case{"burgers_60s_ramp_samples", 60, 1, ""},
-                      Case{"burgers_300s", 300, 0, ""}, Case{"damage_120s", 120, 0, "damage"}),
+                      Case{"burgers_300s", 300, 0, ""}, Case{"damage_sample1_120s", 120, 0, "damage"}),
     [](const ::testing::TestParamInfo<Case>& i) { return i.param.name; });
+
+// The library refuses what the CSV reader would refuse when a caller builds the record itself.
+TEST(DiscoveryExtremeInputs, HugeTimeOffsetAndOverflowingStrainsAreErrors) {
+  ct::Sampling s;
+  s.interval = 60;
+  const m::BurgersModel model;
+  const auto g = ct::generate(model, {8e9, 2e15, 2e10, 1e14}, history(), s);
+  const auto expect_error = [](const m::LabRecord& rec, const char* what) {
+    try {
+      (void)d::discover(rec, m::SegmentationSettings{}, d::DiscoveryOptions{});
+      ADD_FAILURE() << what << ": accepted";
+    } catch (const m::InputError& e) {
+      std::printf("  %s: %s\n", what, e.what());
+    } catch (const m::SolverError& e) {
+      std::printf("  %s: %s\n", what, e.what());
+    }
+  };
+  m::LabRecord off = g.record;
+  for (auto& t : off.time) t = 3.6e253 * (1.0 + 1e-12 * t);  // finite and increasing
+  expect_error(off, "1e250 h offset");
+  m::LabRecord big = g.record;
+  for (std::size_t i = 0; i < big.size(); i += 7) big.axial_strain[i] = 1e308;
+  expect_error(big, "strain 1e308");
+  m::LabRecord nan = g.record;
+  nan.axial_strain[100] = std::nan("");
+  expect_error(nan, "NaN strain");
+}
 
 }  // namespace
 

@@ -34,3 +34,14 @@ creepdem_add_test(NAME models_hold_fit_test
   SOURCES hold_fit_test.cpp
   LIBS creepdem::models
   LABELS verification)
+# Robustness corpus (tests/models/record_corpus.hpp): 304 generated exports read back, and
+# compare's Burgers fit on 8 logging patterns.
+creepdem_add_test(NAME models_corpus_test
+  SOURCES corpus_test.cpp
+  LIBS creepdem::models
+  LABELS verification)
+# Reader fuzzing: 450 mutated CSV files and 400 mutated mapping files (seconds).
+creepdem_add_test(NAME models_fuzz_test
+  SOURCES fuzz_test.cpp
+  LIBS creepdem::models
+  LABELS unit)
