@@ -58,6 +58,7 @@ creepdem_add_test(NAME discovery_robust_test
   SOURCES robust_test.cpp
   LIBS creepdem::discovery
   LABELS regression)
+target_compile_definitions(discovery_robust_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The transient-effect and two-effect cases of discovery_hidden_effect_test take minutes each
 # (8 candidates, two or three rounds): label them slow, after the helper's labels.
 set(_transient_labels ${CMAKE_CURRENT_BINARY_DIR}/discovery_hidden_transient_labels.cmake)
