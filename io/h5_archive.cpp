@@ -253,6 +253,11 @@ namespace {
   throw H5Error(file, object, "verify checksum", why + ": the file is corrupted or was changed after it was written; refusing it");
 }
 
+[[noreturn]] void unverifiable(const std::string& file, const std::string& object, const std::string& why) {
+  throw H5Error(file, object, "verify checksum",
+                why + ": written by an older creepdem or another program, or damaged; it cannot be verified, refusing it");
+}
+
 std::string hex(std::uint64_t v) {
   char buf[19];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
@@ -283,7 +288,7 @@ void read_tree(const h5::Group& g, const std::string& prefix, dem::Archive& a, C
       if (stored != computed)
         corrupted(d.file_path(), d.path(), "dataset checksum " + hex(computed) + " differs from the stored " + hex(stored));
     } else if (mode == Checksum::required) {
-      corrupted(d.file_path(), d.path(), std::string("dataset has no ") + kChecksumAttribute + " attribute");
+      unverifiable(d.file_path(), d.path(), std::string("dataset has no ") + kChecksumAttribute + " attribute");
     }
   }
 }
@@ -309,7 +314,7 @@ dem::Archive read_archive(const std::string& file, const std::string& root_group
         corrupted(file, name, "archive checksum over the keys " + hex(computed) + " differs from the stored " + hex(stored) +
                                   " (a dataset was renamed, added or removed)");
     } else if (mode == Checksum::required) {
-      corrupted(file, name, std::string("group has no ") + kArchiveChecksumAttribute + " attribute");
+      unverifiable(file, name, std::string("group has no ") + kArchiveChecksumAttribute + " attribute");
     }
     return a;
   } catch (const H5Error& e) {

@@ -285,3 +285,45 @@ TEST(IoArchive, FailuresPrintNothingToStderr) {
 }
 
 }  // namespace
+
+// Checksums: a changed value is refused naming the file and dataset; a file without checksums
+// (another writer, an older version) reads unless they are required.
+TEST(IoArchive, ChecksumsCatchChangedBytesAndCanBeRequired) {
+  ScratchDir dir;
+  const std::string f = dir.file("sum.h5");
+  Archive a;
+  a.reals["state/x"] = {0.125, 0.25, 0.5, 1.0};
+  a.ints["state/i"] = {7, 8, 9};
+  a.texts["format"] = "t";
+  write_archive(f, a);
+  expect_identical(a, read_archive(f, "/", creepdem::io::Checksum::required));
+  std::string b = file_bytes(f);
+  const std::string needle(reinterpret_cast<const char*>(a.reals["state/x"].data()), 4 * sizeof(double));
+  const auto at = b.find(needle);
+  ASSERT_NE(at, std::string::npos);
+  b[at + 9] = static_cast<char>(b[at + 9] ^ 0x01);  // 0.25 -> 0.25 + 1 ulp
+  const std::string bad = dir.file("bad.h5");
+  std::ofstream(bad, std::ios::binary) << b;
+  try {
+    (void)read_archive(bad);
+    ADD_FAILURE() << "a changed value was accepted";
+  } catch (const H5Error& e) {
+    EXPECT_EQ(e.file(), bad);
+    EXPECT_EQ(e.object(), "/state/x");
+    EXPECT_EQ(e.operation(), "verify checksum");
+  }
+  const std::string plain = dir.file("plain.h5");
+  {
+    auto file = creepdem::io::h5::File::create(plain, true);
+    const std::vector<double> v{1.0, 2.0};
+    (void)file.root().write_reals("x", v);
+    file.close();
+  }
+  EXPECT_EQ(read_archive(plain).real("x").size(), 2u);
+  try {
+    (void)read_archive(plain, "/", creepdem::io::Checksum::required);
+    ADD_FAILURE() << "a file without checksums was accepted as verified";
+  } catch (const H5Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be verified"), std::string::npos) << e.what();
+  }
+}
