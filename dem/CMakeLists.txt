@@ -2,6 +2,11 @@
 add_library(creepdem_dem STATIC
   contact_models/linear.cpp
   simulation.cpp
+  neighbour_list.cpp
+  walls.cpp
+  measurement.cpp
+  energy.cpp
+  integrator.cpp
   checkpoint.cpp
   packing_io.cpp
   contact_models/flat_joint.cpp
