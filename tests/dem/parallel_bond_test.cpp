@@ -5,6 +5,8 @@
 // strength), since a bond breaks in the first update past its strength.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 #include "test_util.hpp"
@@ -240,6 +242,47 @@ TEST(ParallelBond, CheckpointRestartContinuesBitIdentically) {
   EXPECT_TRUE(bitwise_equal(a.particles().x, b.particles().x));
   EXPECT_TRUE(bitwise_equal(a.particles().w, b.particles().w));
   EXPECT_TRUE(bitwise_equal(a.particles().torque, b.particles().torque));
+  const auto ca = a.checkpoint(), cb = b.checkpoint();
+  EXPECT_EQ(ca.reals, cb.reals);
+  EXPECT_EQ(ca.ints, cb.ints);
+}
+
+namespace {
+// 30 x 20 parallel-bonded balls beside linear contacts (the wider gaps), stretched: more
+// contacts than kParallelMin, so the loops run threaded, and bonds break.
+Simulation stretched_pb_block() {
+  EngineSettings s;
+  s.local_damping = 0.7;
+  auto sim = make_sim(explicit_lm(1e8, 5e7), 0.5, s);
+  Rng rng(5, "block");
+  for (int k = 0; k < 600; ++k)
+    sim.add_particle((k % 30) * 2 * kR * 0.99, (k / 30) * 2 * kR * 0.99, kR * rng.uniform(0.995, 1.0), 2700);
+  auto p = pb_params();
+  p.tensile_strength = 1e6;
+  (void)sim.install_bonds(BondParams{p}, -1.2e-5, 1e-5, rng);
+  for (int k = 0; k < 30; ++k) {
+    sim.set_fixity(k, true, true);
+    sim.set_fixity(570 + k, true, true);
+    sim.set_velocity(570 + k, 0.0, 0.05, 0.0);
+  }
+  return sim;
+}
+}  // namespace
+
+TEST(ParallelBond, BondedBlockIsThreadIndependent) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto a = stretched_pb_block();
+  a.step(1500);
+  omp_set_num_threads(2);
+  auto b = stretched_pb_block();
+  b.step(1500);
+  omp_set_num_threads(saved);
+  ASSERT_GT(a.contact_set<ParallelBondContact>().size(), 512u);
+  ASSERT_GT(a.pair_count(), 0u);  // linear contacts beside the bonds
+  ASSERT_GT(a.cracks().size(), 0u);
+  ASSERT_EQ(a.cracks().size(), b.cracks().size());
+  for (std::size_t k = 0; k < a.cracks().size(); ++k) EXPECT_EQ(a.cracks()[k].time, b.cracks()[k].time);
   const auto ca = a.checkpoint(), cb = b.checkpoint();
   EXPECT_EQ(ca.reals, cb.reals);
   EXPECT_EQ(ca.ints, cb.ints);
