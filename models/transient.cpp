@@ -39,6 +39,21 @@ double stress_power_integral(const PiecewiseLinear& stress, double k, double a, 
   return sum;
 }
 
+double SeriesStrainModel::strain(const ModelInput& in, std::span<const double> p,
+                                 std::span<const double> y) const {
+  double e = in.stress / p[0];
+  for (double v : y) e += v;
+  return e;
+}
+
+double SeriesStrainModel::strain_rate(const ModelInput& in, std::span<const double> p,
+                                      std::span<const double> /*y*/,
+                                      std::span<const double> ydot) const {
+  double r = in.stress_rate / p[0];
+  for (double v : ydot) r += v;
+  return r;
+}
+
 // ---------------------------------------------------------------- power_transient
 std::vector<ParameterSpec> PowerTransientModel::parameters() const {
   return {{"maxwell_modulus", "Pa", 1e7, 1e12, true, 1e10},
@@ -103,17 +118,6 @@ void LogTransientModel::rhs(const ModelInput& in, std::span<const double> p,
   }
 }
 
-double LogTransientModel::strain(const ModelInput& in, std::span<const double> p,
-                                 std::span<const double> y) const {
-  return in.stress / p[0] + y[0] + y[1];
-}
-
-double LogTransientModel::strain_rate(const ModelInput& in, std::span<const double> p,
-                                      std::span<const double> /*y*/,
-                                      std::span<const double> ydot) const {
-  return in.stress_rate / p[0] + ydot[0] + ydot[1];
-}
-
 PiecewiseLinear SteppedStress::to_piecewise(double end_time) const {
   if (step_times.empty() || step_times.size() != levels.size())
     throw InputError("SteppedStress: step_times and levels must be non-empty and of equal size");
@@ -169,17 +173,6 @@ void Lubby2Model::rhs(const ModelInput& in, std::span<const double> p,
   const double f = in.viscosity_factor;
   ydot[0] = in.stress / (c.eta_m * f);
   ydot[1] = (in.stress - c.e_k * y[1]) / (c.eta_k * f);
-}
-
-double Lubby2Model::strain(const ModelInput& in, std::span<const double> p,
-                           std::span<const double> y) const {
-  return in.stress / p[0] + y[0] + y[1];
-}
-
-double Lubby2Model::strain_rate(const ModelInput& in, std::span<const double> p,
-                                std::span<const double> /*y*/,
-                                std::span<const double> ydot) const {
-  return in.stress_rate / p[0] + ydot[0] + ydot[1];
 }
 
 double lubby2_strain(std::span<const double> p, const SteppedStress& s, double t) {
@@ -239,21 +232,6 @@ void PronyModel::rhs(const ModelInput& in, std::span<const double> p, std::span<
     const double e = p[2 + i], tau = retardation_time(p, i);
     ydot[1 + i] = (in.stress - e * y[1 + i]) / (e * tau * f);
   }
-}
-
-double PronyModel::strain(const ModelInput& in, std::span<const double> p,
-                          std::span<const double> y) const {
-  double e = in.stress / p[0] + y[0];
-  for (std::size_t i = 0; i < n_; ++i) e += y[1 + i];
-  return e;
-}
-
-double PronyModel::strain_rate(const ModelInput& in, std::span<const double> p,
-                               std::span<const double> /*y*/,
-                               std::span<const double> ydot) const {
-  double r = in.stress_rate / p[0];
-  for (std::size_t i = 0; i <= n_; ++i) r += ydot[i];
-  return r;
 }
 
 double prony_strain(const PronyModel& model, std::span<const double> p,

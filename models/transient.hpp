@@ -84,8 +84,18 @@ class PowerTransientModel final : public CreepModel {
 [[nodiscard]] double power_transient_strain(std::span<const double> p,
                                             const PiecewiseLinear& stress, double t);
 
+// Models whose strain is sigma/E_M (E_M = p[0]) plus the sum of all their states.
+class SeriesStrainModel : public CreepModel {
+ public:
+  [[nodiscard]] double strain(const ModelInput& in, std::span<const double> p,
+                              std::span<const double> y) const final;
+  [[nodiscard]] double strain_rate(const ModelInput& in, std::span<const double> p,
+                                   std::span<const double> y,
+                                   std::span<const double> ydot) const final;
+};
+
 // ---- log_transient: E_M, A_N, n_N, q, a ----
-class LogTransientModel final : public CreepModel {
+class LogTransientModel final : public SeriesStrainModel {
  public:
   [[nodiscard]] std::string name() const override { return "log_transient"; }
   [[nodiscard]] std::vector<ParameterSpec> parameters() const override;
@@ -95,11 +105,6 @@ class LogTransientModel final : public CreepModel {
   }
   void rhs(const ModelInput& in, std::span<const double> p, std::span<const double> y,
            std::span<double> ydot) const override;
-  [[nodiscard]] double strain(const ModelInput& in, std::span<const double> p,
-                              std::span<const double> y) const override;
-  [[nodiscard]] double strain_rate(const ModelInput& in, std::span<const double> p,
-                                   std::span<const double> y,
-                                   std::span<const double> ydot) const override;
 };
 
 // A stepped history: stress levels[i] > 0 from step_times[i] to step_times[i+1] (the last to
@@ -113,7 +118,7 @@ struct SteppedStress {
                                           double t);
 
 // ---- lubby2: E_M, eta_M0, m, E_K0, k_E, eta_K0, k_eta ----
-class Lubby2Model final : public CreepModel {
+class Lubby2Model final : public SeriesStrainModel {
  public:
   [[nodiscard]] std::string name() const override { return "lubby2"; }
   [[nodiscard]] std::vector<ParameterSpec> parameters() const override;
@@ -123,17 +128,12 @@ class Lubby2Model final : public CreepModel {
   }
   void rhs(const ModelInput& in, std::span<const double> p, std::span<const double> y,
            std::span<double> ydot) const override;
-  [[nodiscard]] double strain(const ModelInput& in, std::span<const double> p,
-                              std::span<const double> y) const override;
-  [[nodiscard]] double strain_rate(const ModelInput& in, std::span<const double> p,
-                                   std::span<const double> y,
-                                   std::span<const double> ydot) const override;
 };
 // Closed form of lubby2 under a stepped history (the linear ODEs of each hold solved exactly).
 [[nodiscard]] double lubby2_strain(std::span<const double> p, const SteppedStress& s, double t);
 
 // ---- prony: E_M, eta_M, E_1..E_N [, tau_1..tau_N when the times are fitted] ----
-class PronyModel final : public CreepModel {
+class PronyModel final : public SeriesStrainModel {
  public:
   // Throws InputError unless n >= 1 and 0 < tau_min <= tau_max (tau_min < tau_max for n > 1).
   explicit PronyModel(std::size_t n = 5, double tau_min = 1e2, double tau_max = 1e6,
@@ -144,11 +144,6 @@ class PronyModel final : public CreepModel {
   [[nodiscard]] std::vector<std::string> state_names() const override;
   void rhs(const ModelInput& in, std::span<const double> p, std::span<const double> y,
            std::span<double> ydot) const override;
-  [[nodiscard]] double strain(const ModelInput& in, std::span<const double> p,
-                              std::span<const double> y) const override;
-  [[nodiscard]] double strain_rate(const ModelInput& in, std::span<const double> p,
-                                   std::span<const double> y,
-                                   std::span<const double> ydot) const override;
   [[nodiscard]] std::size_t elements() const noexcept { return n_; }
   // Retardation time of element i for the parameter vector p.
   [[nodiscard]] double retardation_time(std::span<const double> p, std::size_t i) const;

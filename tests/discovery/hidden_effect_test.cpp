@@ -52,8 +52,9 @@ struct Record {
   std::vector<double> truth;  // noise-free model strain at the record times
 };
 
-Record make_record(const Hidden& h, std::uint64_t seed) {
-  m::LoadHistory hist = schedule_history(h.sample);
+// The logger of every hidden-effect record: 60 s in holds, 1 s on ramps, white + AR(1) strain
+// noise, 5 kPa stress noise.
+m::VirtualLabSettings hidden_lab(std::uint64_t seed) {
   m::VirtualLabSettings lab;
   lab.sampling_interval = 60.0;
   lab.ramp_sampling_interval = 1.0;
@@ -62,6 +63,12 @@ Record make_record(const Hidden& h, std::uint64_t seed) {
   lab.ar1_correlation_time = kAr1Time;
   lab.stress_noise = 0.005e6;
   lab.seed = seed;
+  return lab;
+}
+
+Record make_record(const Hidden& h, std::uint64_t seed) {
+  m::LoadHistory hist = schedule_history(h.sample);
+  m::VirtualLabSettings lab = hidden_lab(seed);
   m::SimulationSettings sim;
   std::unique_ptr<m::CreepModel> model;
   std::vector<double> p{kEm, kEtaM, kEk, kEtaK};
@@ -255,14 +262,7 @@ class DiscoveryTwoEffects : public ::testing::TestWithParam<TwoHidden> {};
 TEST_P(DiscoveryTwoEffects, NamesBothAndStops) {
   const TwoHidden& h = GetParam();
   m::LoadHistory hist = schedule_history(h.sample);
-  m::VirtualLabSettings lab;
-  lab.sampling_interval = 60.0;
-  lab.ramp_sampling_interval = 1.0;
-  lab.white_noise = kWhite;
-  lab.ar1_noise = kAr1;
-  lab.ar1_correlation_time = kAr1Time;
-  lab.stress_noise = 0.005e6;
-  lab.seed = 20251218;
+  m::VirtualLabSettings lab = hidden_lab(20251218);
   std::unique_ptr<m::CreepModel> model;
   std::vector<double> p;
   const double sref = 15e6;  // the Norton laws have the linear specimen's rate at 15 MPa
