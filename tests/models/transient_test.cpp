@@ -28,7 +28,7 @@ constexpr double kH = 3600.0;
 const std::vector<double> kPower{2e10, 1e-9 / std::pow(15.0, 4.0), 4.0,
                                  5e-4 / std::pow(15.0, 1.5), 1.5, 0.3};
 const std::vector<double> kLog{2e10, 1e-9 / std::pow(15.0, 4.0), 4.0, 0.23, 1e-3};
-const std::vector<double> kLubby2{2e10, 5e17, -0.15, 3e10, -0.1, 3e14, -0.08};
+const std::vector<double> kLubby2{2e10, 1e17, -0.15, 3e10, -0.1, 3e14, -0.08};
 const std::vector<double> kProny{2e10, 1e17, 1e11, 5e10, 3e10, 2e10, 4e10};
 
 std::vector<double> log_times(double a, double b, int n) {
@@ -227,8 +227,13 @@ void check_fit(const CreepModel& model, const std::vector<double>& truth, double
   const FitResult r = fit_model(model, h, t, y, truth, fo, sim);
   ASSERT_TRUE(r.covariance_ok) << model.name() << ": " << r.message;
   int inside = 0;
+  const auto specs = model.parameters();
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const double z = (r.values[i] - truth[i]) / r.std_errors[i];
+    // In the fitted coordinate: u = log p for log-scale parameters (sigma_u = sigma_p / p),
+    // where the covariance is computed and the likelihood is close to Gaussian.
+    const double z = specs[i].log_scale
+                         ? std::log(r.values[i] / truth[i]) / (r.std_errors[i] / r.values[i])
+                         : (r.values[i] - truth[i]) / r.std_errors[i];
     std::printf("  %-28s true %-12.5g fit %-12.5g se %-10.3g z %.2f\n", r.names[i].c_str(),
                 truth[i], r.values[i], r.std_errors[i], z);
     inside += std::abs(z) < 3.0;
