@@ -132,17 +132,29 @@ PiecewiseLinear SteppedStress::to_piecewise(double end_time) const {
   return {t, v};
 }
 
-double log_transient_strain(std::span<const double> p, const SteppedStress& s, double t) {
-  double steady = 0.0, tr = 0.0, sigma = 0.0;
+namespace {
+// Calls f(level, duration) for every step of s reached by time t (the last one cut at t) and
+// returns the level at t (0 before the first step).
+template <class F>
+double for_each_step(const SteppedStress& s, double t, F&& f) {
+  double sigma = 0.0;
   for (std::size_t i = 0; i < s.levels.size() && s.step_times[i] <= t; ++i) {
     sigma = s.levels[i];
     const double end = i + 1 < s.levels.size() ? std::min(t, s.step_times[i + 1]) : t;
-    const double dt = end - s.step_times[i];
-    steady += p[1] * std::pow(sigma / kReferenceStress, p[2]) * dt;
-    const double c = sigma * p[3] / p[0];
+    f(sigma, end - s.step_times[i]);
+  }
+  return sigma;
+}
+}  // namespace
+
+double log_transient_strain(std::span<const double> p, const SteppedStress& s, double t) {
+  double steady = 0.0, tr = 0.0;
+  const double sigma = for_each_step(s, t, [&](double level, double dt) {
+    steady += p[1] * std::pow(level / kReferenceStress, p[2]) * dt;
+    const double c = level * p[3] / p[0];
     const double t_eq = std::expm1(tr / c) / p[4];  // equivalent time of the strain reached
     tr = c * std::log1p(p[4] * (t_eq + dt));
-  }
+  });
   return sigma / p[0] + steady + tr;
 }
 
@@ -176,16 +188,13 @@ void Lubby2Model::rhs(const ModelInput& in, std::span<const double> p,
 }
 
 double lubby2_strain(std::span<const double> p, const SteppedStress& s, double t) {
-  double eps_m = 0.0, eps_k = 0.0, sigma = 0.0;
-  for (std::size_t i = 0; i < s.levels.size() && s.step_times[i] <= t; ++i) {
-    sigma = s.levels[i];
-    const double end = i + 1 < s.levels.size() ? std::min(t, s.step_times[i + 1]) : t;
-    const double dt = end - s.step_times[i];
-    const Lubby2At c = lubby2_at(p, sigma);
-    eps_m += sigma * dt / c.eta_m;
-    const double target = sigma / c.e_k;
+  double eps_m = 0.0, eps_k = 0.0;
+  const double sigma = for_each_step(s, t, [&](double level, double dt) {
+    const Lubby2At c = lubby2_at(p, level);
+    eps_m += level * dt / c.eta_m;
+    const double target = level / c.e_k;
     eps_k = target + (eps_k - target) * std::exp(-dt * c.e_k / c.eta_k);
-  }
+  });
   return sigma / p[0] + eps_m + eps_k;
 }
 
