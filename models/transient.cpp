@@ -39,6 +39,21 @@ double stress_power_integral(const PiecewiseLinear& stress, double k, double a, 
   return sum;
 }
 
+double SeriesStrainModel::strain(const ModelInput& in, std::span<const double> p,
+                                 std::span<const double> y) const {
+  double e = in.stress / p[0];
+  for (double v : y) e += v;
+  return e;
+}
+
+double SeriesStrainModel::strain_rate(const ModelInput& in, std::span<const double> p,
+                                      std::span<const double> /*y*/,
+                                      std::span<const double> ydot) const {
+  double r = in.stress_rate / p[0];
+  for (double v : ydot) r += v;
+  return r;
+}
+
 // ---------------------------------------------------------------- power_transient
 std::vector<ParameterSpec> PowerTransientModel::parameters() const {
   return {{"maxwell_modulus", "Pa", 1e7, 1e12, true, 1e10},
@@ -103,17 +118,6 @@ void LogTransientModel::rhs(const ModelInput& in, std::span<const double> p,
   }
 }
 
-double LogTransientModel::strain(const ModelInput& in, std::span<const double> p,
-                                 std::span<const double> y) const {
-  return in.stress / p[0] + y[0] + y[1];
-}
-
-double LogTransientModel::strain_rate(const ModelInput& in, std::span<const double> p,
-                                      std::span<const double> /*y*/,
-                                      std::span<const double> ydot) const {
-  return in.stress_rate / p[0] + ydot[0] + ydot[1];
-}
-
 PiecewiseLinear SteppedStress::to_piecewise(double end_time) const {
   if (step_times.empty() || step_times.size() != levels.size())
     throw InputError("SteppedStress: step_times and levels must be non-empty and of equal size");
@@ -128,17 +132,29 @@ PiecewiseLinear SteppedStress::to_piecewise(double end_time) const {
   return {t, v};
 }
 
-double log_transient_strain(std::span<const double> p, const SteppedStress& s, double t) {
-  double steady = 0.0, tr = 0.0, sigma = 0.0;
+namespace {
+// Calls f(level, duration) for every step of s reached by time t (the last one cut at t) and
+// returns the level at t (0 before the first step).
+template <class F>
+double for_each_step(const SteppedStress& s, double t, F&& f) {
+  double sigma = 0.0;
   for (std::size_t i = 0; i < s.levels.size() && s.step_times[i] <= t; ++i) {
     sigma = s.levels[i];
     const double end = i + 1 < s.levels.size() ? std::min(t, s.step_times[i + 1]) : t;
-    const double dt = end - s.step_times[i];
-    steady += p[1] * std::pow(sigma / kReferenceStress, p[2]) * dt;
-    const double c = sigma * p[3] / p[0];
+    f(sigma, end - s.step_times[i]);
+  }
+  return sigma;
+}
+}  // namespace
+
+double log_transient_strain(std::span<const double> p, const SteppedStress& s, double t) {
+  double steady = 0.0, tr = 0.0;
+  const double sigma = for_each_step(s, t, [&](double level, double dt) {
+    steady += p[1] * std::pow(level / kReferenceStress, p[2]) * dt;
+    const double c = level * p[3] / p[0];
     const double t_eq = std::expm1(tr / c) / p[4];  // equivalent time of the strain reached
     tr = c * std::log1p(p[4] * (t_eq + dt));
-  }
+  });
   return sigma / p[0] + steady + tr;
 }
 
@@ -171,28 +187,14 @@ void Lubby2Model::rhs(const ModelInput& in, std::span<const double> p,
   ydot[1] = (in.stress - c.e_k * y[1]) / (c.eta_k * f);
 }
 
-double Lubby2Model::strain(const ModelInput& in, std::span<const double> p,
-                           std::span<const double> y) const {
-  return in.stress / p[0] + y[0] + y[1];
-}
-
-double Lubby2Model::strain_rate(const ModelInput& in, std::span<const double> p,
-                                std::span<const double> /*y*/,
-                                std::span<const double> ydot) const {
-  return in.stress_rate / p[0] + ydot[0] + ydot[1];
-}
-
 double lubby2_strain(std::span<const double> p, const SteppedStress& s, double t) {
-  double eps_m = 0.0, eps_k = 0.0, sigma = 0.0;
-  for (std::size_t i = 0; i < s.levels.size() && s.step_times[i] <= t; ++i) {
-    sigma = s.levels[i];
-    const double end = i + 1 < s.levels.size() ? std::min(t, s.step_times[i + 1]) : t;
-    const double dt = end - s.step_times[i];
-    const Lubby2At c = lubby2_at(p, sigma);
-    eps_m += sigma * dt / c.eta_m;
-    const double target = sigma / c.e_k;
+  double eps_m = 0.0, eps_k = 0.0;
+  const double sigma = for_each_step(s, t, [&](double level, double dt) {
+    const Lubby2At c = lubby2_at(p, level);
+    eps_m += level * dt / c.eta_m;
+    const double target = level / c.e_k;
     eps_k = target + (eps_k - target) * std::exp(-dt * c.e_k / c.eta_k);
-  }
+  });
   return sigma / p[0] + eps_m + eps_k;
 }
 
@@ -239,21 +241,6 @@ void PronyModel::rhs(const ModelInput& in, std::span<const double> p, std::span<
     const double e = p[2 + i], tau = retardation_time(p, i);
     ydot[1 + i] = (in.stress - e * y[1 + i]) / (e * tau * f);
   }
-}
-
-double PronyModel::strain(const ModelInput& in, std::span<const double> p,
-                          std::span<const double> y) const {
-  double e = in.stress / p[0] + y[0];
-  for (std::size_t i = 0; i < n_; ++i) e += y[1 + i];
-  return e;
-}
-
-double PronyModel::strain_rate(const ModelInput& in, std::span<const double> p,
-                               std::span<const double> /*y*/,
-                               std::span<const double> ydot) const {
-  double r = in.stress_rate / p[0];
-  for (std::size_t i = 0; i <= n_; ++i) r += ydot[i];
-  return r;
 }
 
 double prony_strain(const PronyModel& model, std::span<const double> p,
