@@ -102,6 +102,9 @@ std::string sample_text(const Study& s) {
       .add("c", f.cohesion).add("phi", f.friction_angle).add("lambda", f.radius_multiplier)
       .add("nr", f.num_elements).add("pb", f.bonded_fraction).add("pg", f.gapped_fraction)
       .add("gi", f.initial_gap);
+  // Only when on, so the keys of homogeneous specimens are those they always had.
+  if (s.contacts.tensile_strength_sd > 0.0 || s.contacts.cohesion_sd > 0.0)
+    k.add("st_sd", s.contacts.tensile_strength_sd).add("c_sd", s.contacts.cohesion_sd);
   const auto& fr = s.contacts.friction;
   k.add("mu", fr.mu).add("T", fr.eyring.temperature).add("lam", fr.eyring.jump_distance)
       .add("dF", fr.eyring.activation_energy).add("n1", fr.eyring.bonds_per_newton)
@@ -201,6 +204,7 @@ class Genesis {
     dem::Rng rb(s_.seed, "genesis.bonds");
     sim_.set_friction(s_.contacts.friction.make_law());
     const dem::HybridCounts c = sim_.install_flat_joints(s_.contacts.flat_joint, gc, g.installation_gap, rb);
+    scatter_strengths();
     if (g.stress_free_linear_contacts) {
       const std::size_t n = sim_.make_linear_contacts_stress_free();
       log("genesis: " + std::to_string(n) + " touching linear pairs start from zero force");
@@ -244,6 +248,29 @@ class Genesis {
   GenesisReport& report() { return report_; }
 
  private:
+  // Strength heterogeneity (contacts.*_sd): sigma_t and c of each flat joint drawn
+  // independently from N(mean, sd), redrawn until positive, from their own random stream.
+  void scatter_strengths() {
+    const double sd_t = s_.contacts.tensile_strength_sd, sd_c = s_.contacts.cohesion_sd;
+    if (!(sd_t > 0.0) && !(sd_c > 0.0)) return;
+    dem::Rng rs(s_.seed, "genesis.strengths");
+    auto draw = [&rs](double mean, double sd) {
+      if (!(sd > 0.0)) return mean;
+      for (int k = 0; k < 1000; ++k) {
+        const double v = mean + sd * rs.normal();
+        if (v > 0.0) return v;
+      }
+      throw std::runtime_error("genesis: strength sd " + std::to_string(sd) + " Pa draws no positive value around " +
+                               std::to_string(mean) + " Pa");
+    };
+    for (auto& j : sim_.mutable_flat_joints()) {
+      j.tensile_strength = draw(s_.contacts.flat_joint.tensile_strength, sd_t);
+      j.cohesion = draw(s_.contacts.flat_joint.cohesion, sd_c);
+    }
+    log("genesis: flat-joint strengths drawn per contact (sd sigma_t " + std::to_string(sd_t / 1e6) +
+        " MPa, sd c " + std::to_string(sd_c / 1e6) + " MPa)");
+  }
+
   void add_walls(double W, double H) {
     // Platens (bottom, top) extend a quarter width beyond each side so that the specimen
     // cannot slide off them after release; the lateral walls span the box height.

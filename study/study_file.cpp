@@ -307,6 +307,8 @@ void read_contacts(Reader& top, ContactsSpec& c) {
     f.bonded_fraction = fr.required("bonded_fraction", 1.0, closed(0.0, 1.0));
     f.gapped_fraction = fr.required("gapped_fraction", 1.0, closed(0.0, 1.0));
     f.initial_gap = fr.required("initial_gap_mm", 1e-3, kNonNegative);
+    c.tensile_strength_sd = fr.number_or("tensile_strength_sd_MPa", 1e6, kNonNegative, 0.0);
+    c.cohesion_sd = fr.number_or("cohesion_sd_MPa", 1e6, kNonNegative, 0.0);
     if (f.bonded_fraction + f.gapped_fraction > 1.0 + 1e-12)
       fr.error_here("gapped_fraction", "bonded_fraction + gapped_fraction = " +
                                            fmt_num(f.bonded_fraction + f.gapped_fraction) +

@@ -57,6 +57,10 @@ struct ContactsSpec {
   dem::LinearParams wall;           // ball-wall LM
   double wall_friction = 0;         // walls are frictionless in the seed (vessel and platens)
   dem::FlatJointParams flat_joint;
+  // Strength heterogeneity: per-contact sigma_t and c drawn at bonding from normal
+  // distributions with the flat_joint means and these standard deviations [Pa], redrawn until
+  // positive; 0 = every contact at the mean (the default).
+  double tensile_strength_sd = 0, cohesion_sd = 0;
   FrictionSpec friction;
   // [contacts.stress_corrosion]: FJ bond corrosion (Potyondy 2007 PSC analogue), applied to
   // the test after genesis; enabled only when the table is present. rate is per DEM second.

@@ -9,4 +9,4 @@ creepdem_add_test(NAME study_cli_test SOURCES cli_test.cpp LIBS creepdem::study 
 target_compile_definitions(study_cli_test PRIVATE CREEP_EXE="$<TARGET_FILE:creep>")
 add_dependencies(study_cli_test creep)
 # Standard bonded-material tests: closed-form boundary checks and the quick specimen.
-creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp confined_creep_test.cpp LIBS creepdem::study creepdem::models LABELS verification studies TIMEOUT 900)
+creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp confined_creep_test.cpp strength_scatter_test.cpp LIBS creepdem::study creepdem::models LABELS verification studies TIMEOUT 900)
