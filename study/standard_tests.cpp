@@ -242,6 +242,32 @@ StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrid
     keep[i] = std::hypot(p0.x[i] - cx, p0.y[i] - cy) + p0.r[i] <= radius ? 1 : 0;
     kept += keep[i];
   }
+  // Only the largest cluster of balls bonded to each other inside is kept: balls held by
+  // linear contacts or by bonds to the outside, and small bonded islands, would be loose once
+  // cut (on the quick specimen this drops 5 of 121 balls).
+  {
+    std::vector<std::int32_t> root(p0.size());
+    for (std::size_t i = 0; i < root.size(); ++i) root[i] = static_cast<std::int32_t>(i);
+    auto find = [&root](std::int32_t i) {
+      while (root[static_cast<std::size_t>(i)] != i) i = root[static_cast<std::size_t>(i)] = root[static_cast<std::size_t>(root[static_cast<std::size_t>(i)])];
+      return i;
+    };
+    const auto& fj0 = sim.flat_joints();
+    for (std::size_t k = 0; k < fj0.size(); ++k) {
+      const std::int32_t i = sim.fj_first()[k], j = sim.fj_second()[k];
+      if (keep[static_cast<std::size_t>(i)] && keep[static_cast<std::size_t>(j)] && dem::count_bonded_elements(fj0[k]) > 0)
+        root[static_cast<std::size_t>(find(i))] = find(j);
+    }
+    std::vector<std::size_t> size(p0.size(), 0);
+    for (std::size_t i = 0; i < p0.size(); ++i)
+      if (keep[i]) ++size[static_cast<std::size_t>(find(static_cast<std::int32_t>(i)))];
+    const auto biggest = static_cast<std::int32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+    kept = 0;
+    for (std::size_t i = 0; i < p0.size(); ++i) {
+      keep[i] = keep[i] && find(static_cast<std::int32_t>(i)) == biggest;
+      kept += keep[i];
+    }
+  }
   // Cut: the bonds across the disc boundary go (as a saw cut would; not logged as cracks),
   // the outside balls are parked, fixed and apart, beyond the right end of the platens.
   auto& fj = sim.mutable_flat_joints();
@@ -279,6 +305,10 @@ StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrid
   }
   sim.invalidate_neighbors();
   settle(sim, pr.study.genesis.equilibrium_ratio, pr.study.genesis.max_equilibrium_cycles);
+  // The released disc may keep a rigid drift from the cut (local damping acts on unbalanced
+  // forces only): the test starts from rest.
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    if (keep[i]) sim.set_velocity(static_cast<std::int32_t>(i), 0.0, 0.0, 0.0);
   const auto& p = sim.particles();
   double top = -kInf, bot = kInf;
   for (std::size_t i = 0; i < p.size(); ++i) {

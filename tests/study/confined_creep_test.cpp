@@ -79,3 +79,20 @@ TEST(ConfinedCreep, StudyAndScheduleSigma3MustAgreeAndStayBelowTheFirstStage) {
   study::testing::replace(n, "initial_stress_MPa = 0.5 ", "initial_stress_MPa = 0.5\nconfining_stress_MPa = -1 ");
   EXPECT_THROW((void)parse_study(n, "neg.toml", "studies"), StudyError);
 }
+
+TEST(ConfinedCreep, ResumeFromACheckpointIsBitIdentical) {
+  // The confining walls and their servo state live in the engine checkpoint.
+  const Study s = confined(2.0);
+  const Sample sample = make_sample(s);
+  UcmctRun a(s, sample);
+  while (!a.done()) (void)a.advance(1e9);
+  UcmctRun b(s, sample);
+  while (b.advance(1e9) != AdvanceResult::stage_end) {}
+  UcmctRun c(s, b.sim_archive(), b.runner_archive(), b.record());
+  while (!c.done()) (void)c.advance(1e9);
+  const auto fa = a.sim_archive(), fc = c.sim_archive();
+  EXPECT_TRUE(fa.reals == fc.reals);
+  const RunRecord ra = a.finish(), rc = c.finish();
+  ASSERT_EQ(ra.series.size(), rc.series.size());
+  for (std::size_t k = 0; k < ra.series.size(); ++k) EXPECT_EQ(ra.series[k].sigma3, rc.series[k].sigma3);
+}
