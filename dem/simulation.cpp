@@ -182,6 +182,15 @@ void Simulation::record_cracks(const Set& set) {
   }
 }
 
+void Simulation::for_each_bond_strength(const std::function<void(double&, double&)>& f) {
+  each_bond_set([&](auto& set) {
+    for (auto& st : set.state) {
+      if constexpr (requires { st.tensile_strength; st.cohesion; }) f(st.tensile_strength, st.cohesion);
+    }
+  });
+  forces_valid_ = false;
+}
+
 std::size_t Simulation::cut_bonds(const std::function<bool(std::int32_t, std::int32_t)>& cut) {
   std::size_t removed = 0;
   each_bond_set([&](auto& set) {

@@ -154,6 +154,9 @@ class Simulation {
   // a fracture, so no crack is logged. A pair that still touches is an ordinary contact of the
   // forming model from the next cycle on. Returns the number of bonds removed.
   std::size_t cut_bonds(const std::function<bool(std::int32_t, std::int32_t)>& cut);
+  // Calls f(tensile strength [Pa], cohesion [Pa]) of every bond, set after set in registry
+  // order and contact order within a set (strength heterogeneity drawn after installation).
+  void for_each_bond_strength(const std::function<void(double&, double&)>& f);
   // Gaps of all present ball-ball pairs (for solving the control gap from a target ratio).
   [[nodiscard]] std::vector<double> pair_gaps();
   // Takes the present geometry as the zero-force state of every touching ball-ball linear

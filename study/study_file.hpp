@@ -65,6 +65,10 @@ struct ContactsSpec {
   [[nodiscard]] dem::BondParams bonds() const {
     return parallel_bond ? dem::BondParams{*parallel_bond} : dem::BondParams{flat_joint};
   }
+  // Strength heterogeneity: per-contact sigma_t and c drawn at bonding from normal
+  // distributions with the flat_joint means and these standard deviations [Pa], redrawn until
+  // positive; 0 = every contact at the mean (the default).
+  double tensile_strength_sd = 0, cohesion_sd = 0;
   FrictionSpec friction;
   // [contacts.stress_corrosion]: FJ bond corrosion (Potyondy 2007 PSC analogue), applied to
   // the test after genesis; enabled only when the table is present. rate is per DEM second.

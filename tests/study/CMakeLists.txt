@@ -18,6 +18,6 @@ add_dependencies(study_disk_full_test creep)
 creepdem_add_test(NAME study_checkpoint_integrity_test SOURCES checkpoint_integrity_test.cpp LIBS creepdem::study creepdem::io LABELS regression)
 creepdem_add_test(NAME study_scale_test SOURCES study_scale_test.cpp LIBS creepdem::study LABELS unit)
 # Standard bonded-material tests: closed-form boundary checks and the quick specimen.
-creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp confined_creep_test.cpp LIBS creepdem::study creepdem::models LABELS verification studies TIMEOUT 900)
+creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp confined_creep_test.cpp strength_scatter_test.cpp LIBS creepdem::study creepdem::models LABELS verification studies TIMEOUT 900)
 creepdem_add_test(NAME study_parallel_bond_test SOURCES parallel_bond_study_test.cpp LIBS creepdem::study LABELS studies)
 creepdem_add_test(NAME study_fuzz_test SOURCES study_fuzz_test.cpp LIBS creepdem::study LABELS property)
