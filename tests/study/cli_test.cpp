@@ -11,40 +11,20 @@
 #include <string>
 #include <vector>
 
-#include "helpers.hpp"
+#include "cli_helpers.hpp"
 
 using namespace creepdem::study::testing;
 namespace fs = std::filesystem;
-
-namespace {
-
-struct Result {
-  int rc = -1;
-  std::string out, err;
-};
-
-Result creep(const std::string& args, const std::string& dir) {
-  const std::string o = dir + "/stdout", e = dir + "/stderr";
-  const int rc = std::system((std::string(CREEP_EXE) + " " + args + " > " + o + " 2> " + e).c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_text(o), read_text(e)};
-}
-
-std::string write(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
-}
-
-}  // namespace
 
 TEST(CreepCli, ValidateNamesFileLineAndKeyOfAnUnknownKey) {
   const std::string dir = temp_dir("cli-validate");
   std::string t = read_text("studies/quick.toml");
   replace(t, "width_mm = 20.0", "width_mm = 20.0\nwidht_mm = 3");
   const std::string bad = write(dir + "/bad.toml", t);
-  const Result r = creep("validate " + bad, dir);
+  const CliResult r = creep("validate " + bad, dir);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find(bad + ":14:1: key 'sample.widht_mm' is not part of the schema"), std::string::npos) << r.err;
-  const Result ok = creep("validate studies/quick.toml", dir);
+  const CliResult ok = creep("validate studies/quick.toml", dir);
   EXPECT_EQ(ok.rc, 0) << ok.err;
   EXPECT_NE(ok.out.find("valid study 'quick'"), std::string::npos) << ok.out;
   fs::remove_all(dir);
@@ -58,7 +38,7 @@ TEST(CreepCli, RunWithABadStudyLeavesTheOutputDirectoryAlone) {
   std::string t = read_text("studies/quick.toml");
   replace(t, "width_mm = 20.0", "width_mm = -20.0");
   const std::string bad = write(dir + "/bad.toml", t);
-  const Result r = creep("run " + bad + " --out " + dir + "/out --cache " + dir + "/cache", dir);
+  const CliResult r = creep("run " + bad + " --out " + dir + "/out --cache " + dir + "/cache", dir);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("width_mm"), std::string::npos) << r.err;
   EXPECT_EQ(read_text(dir + "/out/report.md"), "earlier results\n");
@@ -70,11 +50,11 @@ TEST(CreepCli, RunWithABadStudyLeavesTheOutputDirectoryAlone) {
 TEST(CreepCli, UcsWritesTheSampledCurveAndRefusesAMissingDirectoryBeforeRunning) {
   const std::string dir = temp_dir("cli-ucs");
   const std::string study = write(dir + "/tiny.toml", tiny_text());
-  const Result bad = creep("ucs " + study + " --threads 1 --cache " + dir + "/cache --series " + dir + "/no/curve.csv", dir);
+  const CliResult bad = creep("ucs " + study + " --threads 1 --cache " + dir + "/cache --series " + dir + "/no/curve.csv", dir);
   EXPECT_EQ(bad.rc, 1);
   EXPECT_NE(bad.err.find("--series '" + dir + "/no/curve.csv': directory does not exist"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir + "/cache"));  // refused before genesis
-  const Result r = creep("ucs " + study + " --threads 1 --cache " + dir + "/cache --series " + dir + "/curve.csv", dir);
+  const CliResult r = creep("ucs " + study + " --threads 1 --cache " + dir + "/cache --series " + dir + "/curve.csv", dir);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.out.rfind("{\"E_GPa\": ", 0), 0u) << r.out;
   const std::string csv = read_text(dir + "/curve.csv");

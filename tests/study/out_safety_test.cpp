@@ -11,29 +11,12 @@
 #include <fstream>
 #include <string>
 
-#include "helpers.hpp"
+#include "cli_helpers.hpp"
 
 using namespace creepdem::study::testing;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Result {
-  int rc = -1;
-  std::string out, err;
-};
-
-Result creep(const std::string& args, const std::string& dir, const std::string& cwd = "") {
-  const std::string o = dir + "/stdout", e = dir + "/stderr";
-  const std::string cd = cwd.empty() ? "" : "cd " + cwd + " && ";
-  const int rc = std::system((cd + CREEP_EXE + " " + args + " > " + o + " 2> " + e).c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_text(o), read_text(e)};
-}
-
-std::string write(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
-}
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -45,7 +28,7 @@ TEST(CreepOut, AnExistingFileOrUnrelatedDirectoryIsNeverReplacedWithoutForce) {
   const std::string study = write(dir + "/tiny.toml", tiny_text());
   const std::string cache = " --cache " + dir + "/cache --threads 1";
   write(dir + "/notes.txt", "precious\n");
-  Result r = creep("run " + study + " --out " + dir + "/notes.txt" + cache, dir);
+  CliResult r = creep("run " + study + " --out " + dir + "/notes.txt" + cache, dir);
   EXPECT_EQ(r.rc, 2);
   EXPECT_TRUE(has(r.err, "--out " + dir + "/notes.txt is an existing file")) << r.err;
   EXPECT_TRUE(has(r.err, "--force")) << r.err;
@@ -77,7 +60,7 @@ TEST(CreepOut, ASecondRunOnALockedOutputIsRefused) {
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
   ASSERT_EQ(::write(fd, "4242\n", 5), 5);
-  const Result r = creep("run " + study + " --out " + dir + "/out/ --cache " + dir + "/cache --threads 1", dir);
+  const CliResult r = creep("run " + study + " --out " + dir + "/out/ --cache " + dir + "/cache --threads 1", dir);
   EXPECT_EQ(r.rc, 2);
   EXPECT_TRUE(has(r.err, "--out " + dir + "/out is in use by another run (pid 4242)")) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/cache"));
@@ -93,7 +76,7 @@ TEST(CreepOut, TrailingSlashRunsToTheEndAndAnUnfinishedCheckpointNeedsResumeOrFo
   const std::string dir = temp_dir("out-slash");
   const std::string study = write(dir + "/tiny.toml", tiny_text());
   const std::string cache = " --cache " + dir + "/cache --threads 1";
-  Result r = creep("run " + study + " --out " + dir + "/out/" + cache, dir);
+  CliResult r = creep("run " + study + " --out " + dir + "/out/" + cache, dir);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.out, dir + "/out\n");
   EXPECT_TRUE(fs::exists(dir + "/out/results.h5"));
