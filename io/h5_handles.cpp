@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <type_traits>
 
 namespace creepdem::io {
@@ -146,6 +147,11 @@ std::vector<std::string> read_strings(const Where& w, Id file_type, Id space, st
     if (p == H5T_STR_ERROR) fail(w, "query string padding");
     return p;
   }();
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(w.file, ec);
+  if (!ec && size > bytes / std::max<std::size_t>(n, 1))
+    fail(w, "read strings", "the strings claim " + std::to_string(size) + " bytes each, more than the file's " +
+                                std::to_string(bytes) + " (damaged file)");
   std::string buf(size * n, '\0');
   checked(w, "read strings", [&] { return read(file_type, static_cast<void*>(buf.data())); });
   for (std::size_t i = 0; i < n; ++i) {
@@ -437,19 +443,26 @@ Dataspace Dataset::space() const {
 
 namespace {
 
-// Element count of a dataset that must be one-dimensional.
-std::size_t vector_length(const Dataspace& s, const Where& w, const char* operation) {
+// Element count of a dataset that must be one-dimensional. A damaged header can claim any
+// size; io/ writes uncompressed data only, so more elements than the file has bytes for is
+// refused before allocating for them.
+std::size_t vector_length(const Dataspace& s, const Where& w, const char* operation, std::size_t element_size) {
   const auto d = s.dims();
   if (s.is_scalar() || d.size() != 1) {
     fail(w, operation, "expected a 1-D dataset, found rank " + std::to_string(d.size()));
   }
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(w.file, ec);
+  if (!ec && d[0] > bytes / element_size)
+    fail(w, operation, "the dataset claims " + std::to_string(d[0]) + " elements, more than the file's " +
+                           std::to_string(bytes) + " bytes can hold (damaged file)");
   return static_cast<std::size_t>(d[0]);
 }
 
 }  // namespace
 
 std::vector<double> Dataset::read_reals() const {
-  std::vector<double> v(vector_length(space(), where(), "read real array"));
+  std::vector<double> v(vector_length(space(), where(), "read real array", 4));  // float32 at least
   if (!v.empty()) {
     checked(where(), "read real array", [&] {
       return H5Dread(id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
@@ -459,7 +472,7 @@ std::vector<double> Dataset::read_reals() const {
 }
 
 std::vector<std::int64_t> Dataset::read_ints() const {
-  std::vector<std::int64_t> v(vector_length(space(), where(), "read integer array"));
+  std::vector<std::int64_t> v(vector_length(space(), where(), "read integer array", 1));
   if (!v.empty()) {
     checked(where(), "read integer array", [&] {
       return H5Dread(id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
