@@ -81,7 +81,7 @@ TEST(CreepCli, UcsWritesTheSampledCurveAndRefusesAMissingDirectoryBeforeRunning)
   const std::string header = csv.substr(0, csv.find('\n'));
   EXPECT_EQ(header,
             "t_dem_s,t_lab_s,stage,sigma1_Pa,eps1,eps3,eps1_platen,width_m,wall_top_y_m,wall_bottom_y_m,"
-            "tension_cracks,shear_cracks,kinetic_J,strain_energy_J,slip_J,damping_J,boundary_work_J");
+            "tension_cracks,shear_cracks,kinetic_J,strain_energy_J,slip_J,damping_J,boundary_work_J,sigma3_Pa");
   std::size_t rows = 0;
   double last_sigma = 0.0, max_sigma = 0.0;
   std::istringstream lines(csv.substr(header.size() + 1));
@@ -89,7 +89,7 @@ TEST(CreepCli, UcsWritesTheSampledCurveAndRefusesAMissingDirectoryBeforeRunning)
     std::vector<double> v;
     std::istringstream fields(line);
     for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
-    ASSERT_EQ(v.size(), 17u) << line;
+    ASSERT_EQ(v.size(), 18u) << line;
     last_sigma = v[3];  // sigma1_Pa
     max_sigma = std::max(max_sigma, last_sigma);
   }
