@@ -8,7 +8,7 @@ add_library(creepdem_discovery STATIC
   report.cpp
 )
 target_include_directories(creepdem_discovery PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(creepdem_discovery PUBLIC creepdem::models)
+target_link_libraries(creepdem_discovery PUBLIC creepdem::models creepdem::io)
 # The DEM base (dem_base.*) runs creep studies: built when study/ is part of the build.
 if("study" IN_LIST CREEPDEM_PARTS)
   target_sources(creepdem_discovery PRIVATE dem_base.cpp)

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/output_dir.hpp"
 #include "creepdem/version.hpp"
 #include "models/errors.hpp"
 #include "models/report/gnuplot.hpp"
@@ -419,14 +420,13 @@ void write_file(const fs::path& dir, const std::string& name, const std::string&
 }  // namespace
 
 std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo& ri,
-                                      const std::string& out_dir, bool plots) {
+                                      const std::string& out_dir, bool plots, bool force) {
   if (out_dir.empty()) throw m::InputError("discovery report: output directory must be given");
-  const fs::path out = fs::absolute(out_dir);
-  if (!out.has_parent_path() || !fs::is_directory(out.parent_path()))
+  const fs::path out = io::normalize_output_path(out_dir);
+  if (!fs::is_directory(out.parent_path()))
     throw m::InputError("output parent directory " + out.parent_path().string() +
                         " does not exist");
-  if (fs::exists(out) && !fs::is_directory(out))
-    throw m::InputError(out.string() + " exists and is not a directory");
+  io::check_replaceable(out, force);
   const fs::path tmp =
       out.parent_path() / (out.filename().string() + ".tmp-" + std::to_string(::getpid()));
   fs::remove_all(tmp);
@@ -475,8 +475,7 @@ std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo
     }
     write_file(tmp, "summary.json", summary_json(r, ri), files);
     write_file(tmp, "report.md", markdown(r, ri, plots), files);
-    fs::remove_all(out);
-    fs::rename(tmp, out);
+    io::publish_result_dir(tmp, out, "discover");  // the old result survives until then
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);

@@ -23,9 +23,11 @@ struct ReportInfo {
 // Machine-readable summary (schema in docs/discovery.md).
 [[nodiscard]] std::string summary_json(const DiscoveryResult& r, const ReportInfo& info);
 
-// Writes out_dir atomically; returns the files written (relative to out_dir). Throws
-// models::InputError for a bad output path, models::SolverError when gnuplot fails.
+// Writes out_dir atomically; returns the files written (relative to out_dir). out_dir follows
+// the output rules of io/output_dir.hpp (replaced only when it is absent, empty or a creepdem
+// result, unless `force`; io::OutputError otherwise). Throws models::InputError for a missing
+// parent directory, models::SolverError when gnuplot fails.
 std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo& info,
-                                      const std::string& out_dir, bool plots);
+                                      const std::string& out_dir, bool plots, bool force = false);
 
 }  // namespace creepdem::discovery

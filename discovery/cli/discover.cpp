@@ -15,6 +15,7 @@
 #include "study/study_file.hpp"
 #endif
 #include "discovery/report.hpp"
+#include "io/output_dir.hpp"
 #include "models/errors.hpp"
 #include "models/report/reference.hpp"
 
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   std::string study_file, cache_dir;
   double rate_lower = 0.0, rate_upper = 0.0;
-  bool quiet = false;
+  bool quiet = false, force = false;
   app.add_option("--reference-kind", kind, "record reader (models' make_reference_reader)")
       ->capture_default_str();
   app.add_option("--data", data, "record file (lab CSV); optional if the mapping names it");
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--temperature-bin-s", o.temperature_bin,
                  "bin of the temperature history's breakpoints [s]")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip the gnuplot figure");
+  app.add_flag("--force", force, "replace --out even if it is not a creepdem result");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -67,6 +69,10 @@ int main(int argc, char** argv) {
   }
   try {
     if (data.empty() && mapping.empty()) throw m::InputError("give --data and/or --mapping");
+    // The output is refused, and locked, before any fit or DEM run (io/output_dir.hpp).
+    const auto out_dir = creepdem::io::normalize_output_path(out);
+    creepdem::io::check_replaceable(out_dir, force);
+    const creepdem::io::OutputLock lock(out_dir);
     const auto reader = m::make_reference_reader(kind, data, mapping);
     const m::ReferenceRecord ref = reader->read();
     if (!study_file.empty() && o.base == "burgers") o.base = "dem";  // --study implies dem
@@ -94,7 +100,7 @@ int main(int argc, char** argv) {
     d::ReportInfo info{ref.source, ref.mapping, ref.description, "", ref.record.dialect,
                        ref.record.metadata};
     for (int i = 0; i < argc; ++i) info.command += (i ? " " : "") + std::string(argv[i]);
-    const auto files = d::write_report(r, info, out, !no_plots);
+    const auto files = d::write_report(r, info, out, !no_plots, force);
     std::cout << "discover: " << ref.source << " (" << ref.record.size() << " rows), base "
               << r.base << ": named effect "
               << (r.named ? d::info(*r.named).key : "none") << "; RMSE "
@@ -113,6 +119,9 @@ int main(int argc, char** argv) {
     std::cerr << "discover: error: " << e.what() << "\n";
     return 1;
 #endif
+  } catch (const creepdem::io::OutputError& e) {
+    std::cerr << "discover: error: " << e.what() << "\n";
+    return 1;
   } catch (const m::SolverError& e) {
     std::cerr << "discover: solver error: " << e.what() << "\n";
     return 2;

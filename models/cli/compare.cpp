@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "io/output_dir.hpp"
 #include "models/errors.hpp"
 #include "models/fit/fit.hpp"
 #include "models/model_registry.hpp"
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rtol", o.relative_tolerance, "CVODE relative tolerance")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip gnuplot figures");
+  app.add_flag("--force", o.force, "replace --out even if it is not a creepdem result");
   app.add_flag("--no-per-hold", no_per_hold, "skip the per-hold Burgers and damage fits");
   app.add_flag("--no-lateral", no_lateral, "do not fit the lateral strain");
   app.add_option("--max-hold-points", o.max_hold_points, "samples per hold for the per-hold fits")
@@ -78,6 +80,9 @@ int main(int argc, char** argv) {
   } catch (const m::SolverError& e) {
     std::cerr << "compare: solver error: " << e.what() << "\n";
     return 2;
+  } catch (const creepdem::io::OutputError& e) {
+    std::cerr << "compare: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "compare: unexpected error: " << e.what() << "\n";
     return 3;

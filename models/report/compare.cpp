@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "io/output_dir.hpp"
 #include "models/burgers.hpp"
 #include "models/burgers_closed_form.hpp"
 #include "models/errors.hpp"
@@ -345,11 +346,12 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     for (const auto& x : e) m += "\n  " + x;
     throw InputError(m);
   }
-  const fs::path out = fs::absolute(o.out_dir);
-  if (!out.has_parent_path() || !fs::is_directory(out.parent_path()))
+  // The output rules of every creepdem program (io/output_dir.hpp), before any work.
+  const fs::path out = io::normalize_output_path(o.out_dir);
+  if (!fs::is_directory(out.parent_path()))
     throw InputError("output parent directory " + out.parent_path().string() + " does not exist");
-  if (fs::exists(out) && !fs::is_directory(out))
-    throw InputError(out.string() + " exists and is not a directory");
+  io::check_replaceable(out, o.force);
+  const io::OutputLock lock(out);
 
   CompareSummary sum;
   sum.reference = reader.read();
@@ -872,16 +874,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     md << "\nRun time " << fmt(sum.seconds, 3) << " s.\n";
     write_file(tmp, "report.md", md.str(), sum.files);
 
-    // Swap into place: the old directory survives until the new one is complete.
-    if (fs::exists(out)) {
-      const fs::path old = out.parent_path() / (out.filename().string() + ".old-" +
-                                                std::to_string(::getpid()));
-      fs::rename(out, old);
-      fs::rename(tmp, out);
-      fs::remove_all(old);
-    } else {
-      fs::rename(tmp, out);
-    }
+    io::publish_result_dir(tmp, out, "compare");  // the old result survives until then
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);

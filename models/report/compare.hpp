@@ -16,6 +16,7 @@ namespace creepdem::models {
 
 struct CompareOptions {
   std::string out_dir;
+  bool force = false;  // replace out_dir even when it is not a creepdem result (io/output_dir.hpp)
   std::vector<std::string> models{"burgers",         "norton_burgers", "damage_burgers",
                                   "power_transient", "log_transient",  "lubby2",
                                   "prony"};

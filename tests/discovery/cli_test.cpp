@@ -146,6 +146,10 @@ TEST(DiscoveryCli, BadInputExitsOneAndKeepsOldOutput) {
   EXPECT_EQ(run(kExe + " --data " + (dir / "missing.csv").string() + " --out " + (dir / "out").string()), 1);
   EXPECT_EQ(run(kExe + " --mapping " + kSrc + "/studies/lab/z3leine.toml --base maxwell --out " +
                 (dir / "out").string()), 1);
+  // A valid run is refused too: "out" is not a creepdem result (io/output_dir.hpp), and the
+  // refusal comes before any fit.
+  EXPECT_EQ(run(kExe + " --mapping " + kSrc + "/studies/lab/z3leine.toml --no-plots --out " +
+                (dir / "out").string()), 1);
   EXPECT_EQ(slurp(dir / "out" / "keep.txt"), "old");
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();

@@ -125,7 +125,8 @@ TEST(ModelsCli, CompareOnSaltWritesFiniteReport) {
   ASSERT_EQ(run(cmd), 0);
   for (const char* f : {"report.md", "fit_parameters.csv", "stage_errors.csv", "stage_errors.md",
                         "stages.csv", "stages.md", "strain_vs_time.png",
-                        "log_rate_vs_log_time.png", "hold_rate_errors.csv", "hold_rates.png"})
+                        "log_rate_vs_log_time.png", "hold_rate_errors.csv", "hold_rates.png",
+                        ".creepdem-result"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream in(out / "fit_parameters.csv");
   std::string line;
@@ -204,6 +205,26 @@ TEST(ModelsCli, BadInputExitsNonZeroAndLeavesOutputUntouched) {
   std::size_t entries = 0;
   for (const auto& p : fs::directory_iterator(dir)) entries += p.is_directory();
   EXPECT_EQ(entries, 1u);  // no temporary directory left behind
+  fs::remove_all(dir);
+}
+
+// The output rules of io/output_dir.hpp: an unrelated directory or a file at --out is refused
+// before any work and left as it was; --force replaces it.
+TEST(ModelsCli, CompareRefusesToReplaceWhatIsNotACreepdemResult) {
+  const auto dir = scratch("refuse");
+  const auto out = dir / "notes";
+  fs::create_directories(out);
+  std::ofstream(out / "thesis.tex") << "mine";
+  std::ofstream(dir / "file.txt") << "mine too";
+  const std::string base = std::string(MODELS_COMPARE_EXE) + " --mapping " + kRoot +
+                           "/studies/lab/z3leine.toml --no-plots --out ";
+  EXPECT_EQ(run(base + out.string()), 1);
+  EXPECT_EQ(run(base + (dir / "file.txt").string()), 1);
+  std::ifstream in(out / "thesis.tex");
+  std::string kept;
+  std::getline(in, kept);
+  EXPECT_EQ(kept, "mine");
+  EXPECT_TRUE(fs::is_regular_file(dir / "file.txt"));
   fs::remove_all(dir);
 }
 
