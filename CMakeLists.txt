@@ -14,8 +14,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# The static libraries are also linked into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 option(CREEPDEM_WERROR "Treat warnings as errors" OFF)
 option(CREEPDEM_WITH_MPI "Build the MPI evaluation farm" ON)
+option(CREEPDEM_PYTHON "Build the Python module when Python 3 development files and pybind11 are found" ON)
 option(CREEPDEM_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
 
 include(cmake/creepdem_helpers.cmake)
@@ -48,7 +52,8 @@ add_custom_target(creepdem_version_header
                   BYPRODUCTS ${CREEPDEM_VERSION_HEADER}
                   COMMENT "version header")
 add_library(creepdem_version INTERFACE)
-target_include_directories(creepdem_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(creepdem_version INTERFACE $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+                                                     $<INSTALL_INTERFACE:include>)
 add_dependencies(creepdem_version creepdem_version_header)  # followed by every consumer (CMake >= 3.19)
 add_library(creepdem::version ALIAS creepdem_version)
 
@@ -61,6 +66,27 @@ set(CREEPDEM_TEST_AREAS "dem;fj;rpt;io;models;discovery;study;study_results;cali
 foreach(part ${CREEPDEM_PARTS})
   add_subdirectory(${part})
 endforeach()
+# Python module (python/, docs/python.md): optional, built only when its tools are present.
+if(CREEPDEM_PYTHON)
+  # Debian's python3-numpy, -pytest and -matplotlib belong to the system interpreter; a python3
+  # found first on PATH (pyenv, conda) would not see them. -DPython3_EXECUTABLE=... overrides.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_Development.Module_FOUND)
+    find_package(pybind11 2.10 CONFIG)
+  endif()
+  if(Python3_Development.Module_FOUND AND pybind11_FOUND AND TARGET creepdem::calibrate_dem
+     AND TARGET creepdem::discovery)
+    add_subdirectory(python)
+  else()
+    message(STATUS "creepdem: Python module not built (needs python3-dev, pybind11-dev and the study, "
+                   "calibrate and discovery parts)")
+  endif()
+endif()
+include(cmake/creepdem_install.cmake)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+  add_subdirectory(tests/install)  # needs every part, so not one of CREEPDEM_TEST_AREAS
 endif()

@@ -9,10 +9,8 @@
 // content survives bad input, a crash or a kill. --resume continues from DIR.partial/.
 #include <omp.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -22,7 +20,7 @@
 #include "study/genesis.hpp"
 #include "study/record_io.hpp"
 #include "study/results.hpp"
-#include "study/run_driver.hpp"
+#include "study/run_directory.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
 
@@ -30,8 +28,6 @@ namespace fs = std::filesystem;
 using namespace creepdem;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 std::string hms(double s) {
   if (!(s >= 0.0) || s > 1e7) return "?";
@@ -56,59 +52,21 @@ int cmd_validate(const std::string& path) {
   return 0;
 }
 
-int cmd_run(const std::string& path, const std::string& out, bool resume, std::string cache,
+int cmd_run(const std::string& path, const std::string& out, bool resume, const std::string& cache,
             double checkpoint_interval) {
   const study::Study s = study::load_study(path);  // before touching anything on disk
-  const fs::path out_dir = fs::absolute(out).lexically_normal();
-  const fs::path work = out_dir.string() + ".partial";
-  const fs::path ckpt = work / "checkpoint.h5";
-  if (cache.empty()) cache = (out_dir.parent_path() / ".creepdem-cache").string();
-  if (resume && !fs::exists(ckpt)) {
-    fmt::print(stderr, "creep: --resume: no checkpoint at {}\n", ckpt.string());
-    return 2;
-  }
-  const double interval = checkpoint_interval > 0.0 ? checkpoint_interval : s.output.checkpoint_interval;
-  auto log = [](const std::string& m) { fmt::print(stderr, "{}\n", m); };
-  const auto t0 = Clock::now();
-  std::unique_ptr<study::UcmctRun> run;
-  if (resume) {
-    run = study::read_run_checkpoint(s, ckpt.string());
-    fmt::print(stderr, "creep: resumed from {} at t_DEM = {:.6e} s\n", ckpt.string(), run->progress().t_dem);
-  } else {
-    const study::Sample sample = study::make_sample(s, {cache, log});
-    fs::remove_all(work);
-    fs::create_directories(work);
-    run = std::make_unique<study::UcmctRun>(s, sample);
-    fmt::print(stderr, "creep: genesis {:.1f} s ({} balls, {} FJ, {} LM, ratio {:.4f}, g_c {:.4e} mm)\n",
-               sample.report.seconds, sample.report.summary.particles, sample.report.summary.flat_joints,
-               sample.report.summary.linear_contacts, sample.report.summary.lm_to_fj_ratio,
-               sample.report.summary.control_gap * 1e3);
-  }
-  study::DriveOptions d;
-  d.checkpoint_file = ckpt.string();
-  d.checkpoint_interval = interval;
-  d.progress = [](const study::Progress& p, double elapsed, std::int64_t cycles, double eta) {
-    print_progress(p, elapsed, cycles, eta);
-  };
-  study::drive_run(*run, d);
-  const study::RunRecord rec = run->finish();
-  const fs::path results = work / "results";
-  fs::remove_all(results);
-  fs::create_directories(results);
-  study::write_outputs(results.string(), rec);
-  // Swap the finished results in; the previous DIR is removed only after the rename.
-  const fs::path old = out_dir.string() + ".old";
-  fs::remove_all(old);
-  if (fs::exists(out_dir)) fs::rename(out_dir, old);
-  fs::rename(results, out_dir);
-  fs::copy_file(ckpt, out_dir / "checkpoint.h5", fs::copy_options::overwrite_existing);
-  fs::remove_all(old);
-  fs::remove_all(work);
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  fmt::print(stderr, "creep: done in {} ({} steps); E = {:.2f} GPa, peak {:.2f} MPa, failure: {}\n", hms(wall),
-             rec.steps, rec.youngs_modulus / 1e9, rec.peak_stress / 1e6,
+  study::RunDirectoryOptions o;
+  o.resume = resume;
+  o.cache_dir = cache;
+  o.checkpoint_interval = checkpoint_interval;
+  o.log = [](const std::string& m) { fmt::print(stderr, "{}\n", m); };
+  o.progress = print_progress;
+  const auto r = study::run_to_directory(s, out, o);
+  const study::RunRecord& rec = r.record;
+  fmt::print(stderr, "creep: done in {} ({} steps); E = {:.2f} GPa, peak {:.2f} MPa, failure: {}\n",
+             hms(r.wall_seconds), rec.steps, rec.youngs_modulus / 1e9, rec.peak_stress / 1e6,
              rec.failure.failed ? rec.failure.description : "none");
-  fmt::print("{}\n", out_dir.string());
+  fmt::print("{}\n", r.out_dir);
   return 0;
 }
 

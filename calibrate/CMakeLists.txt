@@ -17,6 +17,7 @@ add_library(creepdem_calibrate STATIC
   calibration.cpp
   sweep.cpp
   synthetic_model.cpp
+  trace_io.cpp
 )
 target_include_directories(creepdem_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_calibrate

@@ -6,7 +6,7 @@ add_library(creepdem_dem STATIC
   packing_io.cpp
   flat_joint.cpp
   hybrid_assignment.cpp)
-target_include_directories(creepdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(creepdem_dem PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(creepdem_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX creepdem::rpt)
 creepdem_set_warnings(creepdem_dem)
 add_library(creepdem::dem ALIAS creepdem_dem)

@@ -2,7 +2,7 @@
 # includes hdf5.h, and only h5_handles.cpp calls it.
 add_library(creepdem_io h5_handles.cpp h5_archive.cpp h5_series.cpp)
 add_library(creepdem::io ALIAS creepdem_io)
-target_include_directories(creepdem_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(creepdem_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 if(TARGET hdf5::hdf5)
   target_link_libraries(creepdem_io PRIVATE hdf5::hdf5)
 else()

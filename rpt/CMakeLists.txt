@@ -6,7 +6,7 @@ add_library(creepdem_rpt STATIC
   velocity_friction.cpp
   creep_slip_friction.cpp
   friction_laws.cpp)
-target_include_directories(creepdem_rpt PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(creepdem_rpt PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_compile_features(creepdem_rpt PUBLIC cxx_std_20)
 # So shared libraries (e.g. a future Python module) can link it.
 set_target_properties(creepdem_rpt PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -279,6 +280,165 @@ std::vector<StageSummary> summarize_stages(const RunRecord& rec, const RateOptio
   return out;
 }
 
+namespace {
+
+// Seed Figs. 5, 14 and 15 as pictures of the specimen: the bonded network after genesis, the
+// force chains at the most loaded stage end and the crack map by stage. Needs consistent
+// snapshots (validate_record) with particles.
+void specimen_figures(const RunRecord& rec, const ReportOptions& opt, ScriptBuilder& gp,
+                      const std::function<std::string(const std::string&)>& fig_path,
+                      std::vector<Figure>& figures) {
+  std::vector<const Snapshot*> snaps;
+  for (const Snapshot& s : rec.snapshots)
+    if (!s.x.empty()) snaps.push_back(&s);
+  if (snaps.empty()) return;
+  const int h = opt.height_px * 3 / 2;
+  const auto particles_csv = [&](const Snapshot& s, const std::string& name) {
+    Csv cp({"x_m", "y_m", "r_m"});
+    for (std::size_t i = 0; i < s.x.size(); ++i) cp.row({s.x[i], s.y[i], s.r[i]});
+    cp.write(fig_path(name));
+  };
+  const auto frame = [&](const std::string& png, int w) {
+    gp.begin(png, w, h);
+    gp.line("set size ratio -1\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'");
+    gp.line("set key outside top center horizontal");
+    gp.line(gp.cairo() ? "set style fill transparent solid 0.25 noborder" : "set style fill solid 0.25 noborder");
+  };
+  const std::string grey_particles = " skip 1 using ($1*1e3):($2*1e3):($3*1e3) with circles lc rgb '#b0b0b0' notitle";
+
+  // Fig. 6: the bonded network of the first snapshot (the specimen at sigma_i, as after genesis).
+  {
+    const Snapshot& s = *snaps.front();
+    Csv cc({"x_m", "y_m", "dx_m", "dy_m", "is_fj", "bonded_elements"});
+    std::size_t fj = 0, lm = 0;
+    for (std::size_t c = 0; c < s.contact_i.size(); ++c) {
+      const auto i = static_cast<std::size_t>(s.contact_i[c]), j = static_cast<std::size_t>(s.contact_j[c]);
+      cc.row({s.x[i], s.y[i], s.x[j] - s.x[i], s.y[j] - s.y[i], static_cast<double>(s.contact_is_fj[c]),
+              static_cast<double>(s.contact_bonded_elements[c])});
+      (s.contact_is_fj[c] ? fj : lm) += 1;
+    }
+    particles_csv(s, "fig6_particles.csv");
+    cc.write(fig_path("fig6_network.csv"));
+    frame("fig6_bonded_network.png", h * 2 / 3);
+    gp.line(fmt::format(
+        "plot 'fig6_particles.csv'{}, \\\n"
+        "     'fig6_network.csv' skip 1 using ($1*1e3):($2*1e3):($5==1 ? $3*1e3 : NaN):($4*1e3) with vectors "
+        "nohead lw 1.2 lc rgb '#2ca02c' title 'flat joints ({})', \\\n"
+        "     'fig6_network.csv' skip 1 using ($1*1e3):($2*1e3):($5==0 ? $3*1e3 : NaN):($4*1e3) with vectors "
+        "nohead lw 2.0 lc rgb '#ff7f0e' title 'linear contacts ({})'",
+        grey_particles, fj, lm));
+    gp.end();
+    figures.push_back({"fig6_bonded_network.png",
+                       fmt::format("Bonded network at the end of stage {} (t = {} s; seed Fig. 5): {} flat "
+                                   "joints (green) and {} linear contacts (orange) between particle centres.",
+                                   s.stage, g4(s.t_dem), fj, lm),
+                       {"fig6_particles.csv", "fig6_network.csv"}});
+  }
+
+  // Fig. 7: force chains at the stage end with the largest total compressive contact force
+  // (the most loaded state; after failure the last snapshot is unloaded). Line width in four
+  // classes of F_n / max F_n, compression dark, tension red.
+  {
+    const Snapshot* best = snaps.front();
+    double best_sum = -1;
+    for (const Snapshot* s : snaps) {
+      double sum = 0;
+      for (double f : s->contact_fn) sum += std::max(f, 0.0);
+      if (sum > best_sum) { best_sum = sum; best = s; }
+    }
+    const Snapshot& s = *best;
+    double fmax = 0;
+    for (double f : s.contact_fn) fmax = std::max(fmax, std::fabs(f));
+    Csv cc({"x_m", "y_m", "dx_m", "dy_m", "fn_N", "class"});
+    for (std::size_t c = 0; c < s.contact_i.size(); ++c) {
+      const auto i = static_cast<std::size_t>(s.contact_i[c]), j = static_cast<std::size_t>(s.contact_j[c]);
+      const double f = s.contact_fn[c];
+      const double rel = fmax > 0 ? std::fabs(f) / fmax : 0.0;
+      const double cls = rel < 0.05 ? 0 : std::min(4.0, std::ceil(rel * 4.0));  // 0: below 5 %, not drawn
+      cc.row({s.x[i], s.y[i], s.x[j] - s.x[i], s.y[j] - s.y[i], f, cls});
+    }
+    particles_csv(s, "fig7_particles.csv");
+    cc.write(fig_path("fig7_forces.csv"));
+    frame("fig7_force_chains.png", h * 2 / 3);
+    std::vector<std::string> parts{"'fig7_particles.csv'" + grey_particles};
+    const double widths[] = {0.6, 1.5, 2.8, 4.5};
+    for (int k = 1; k <= 4; ++k) {
+      parts.push_back(fmt::format(
+          "'fig7_forces.csv' skip 1 using ($1*1e3):($2*1e3):($6=={0} && $5>0 ? $3*1e3 : NaN):($4*1e3) with vectors "
+          "nohead lw {1} lc rgb '#202060' {2}",
+          k, widths[k - 1], k == 4 ? "title 'compression'" : "notitle"));
+      parts.push_back(fmt::format(
+          "'fig7_forces.csv' skip 1 using ($1*1e3):($2*1e3):($6=={0} && $5<0 ? $3*1e3 : NaN):($4*1e3) with vectors "
+          "nohead lw {1} lc rgb '#d62728' {2}",
+          k, widths[k - 1], k == 4 ? "title 'tension'" : "notitle"));
+    }
+    gp.line("plot " + join(parts, ", \\\n     "));
+    gp.end();
+    figures.push_back({"fig7_force_chains.png",
+                       fmt::format("Force chains at the end of stage {} (t = {} s; seed Fig. 14): contact "
+                                   "normal force, line width in quarters of max |F_n| = {} N (below 5 % not "
+                                   "drawn); compression dark blue, tension red.",
+                                   s.stage, g4(s.t_dem), g4(fmax)),
+                       {"fig7_particles.csv", "fig7_forces.csv"}});
+  }
+
+  // Fig. 8: crack map (seed Fig. 15), one panel per stage that formed cracks (at most 8, the
+  // latest kept), each with every crack up to that stage's end; the cracks of the panel's
+  // stage are drawn bold, earlier ones thin.
+  if (!rec.cracks.empty()) {
+    std::vector<std::int32_t> stages;
+    for (const dem::Crack& k : rec.cracks)
+      if (std::find(stages.begin(), stages.end(), k.stage) == stages.end()) stages.push_back(k.stage);
+    std::sort(stages.begin(), stages.end());
+    if (stages.size() > 8) stages.erase(stages.begin(), stages.end() - 8);
+    Csv ck({"x_m", "y_m", "dx_m", "dy_m", "mode", "stage", "time_s"});
+    std::size_t tension = 0, shear = 0;
+    for (const dem::Crack& k : rec.cracks) {
+      // Along the element, perpendicular to the contact normal; drawn at least 1.5 element
+      // lengths long so that single cracks stay visible at the panel size.
+      const double len = 1.5 * k.length;
+      const double dx = -std::sin(k.normal_angle) * len, dy = std::cos(k.normal_angle) * len;
+      ck.row({k.x - dx / 2, k.y - dy / 2, dx, dy, static_cast<double>(k.mode), static_cast<double>(k.stage), k.time});
+      (k.mode == dem::CrackMode::tension ? tension : shear) += 1;
+    }
+    particles_csv(*snaps.back(), "fig8_particles.csv");
+    ck.write(fig_path("fig8_cracks.csv"));
+    const int panels = static_cast<int>(stages.size());
+    // Panels about as wide as the specimen (aspect ~1:2) at 3/4 of the report's figure height.
+    const int w = std::max(opt.width_px / 2, panels * h * 3 / 8);
+    gp.begin("fig8_crack_map.png", w, h * 3 / 4);
+    gp.line("unset grid");
+    gp.line(gp.cairo() ? "set style fill transparent solid 0.15 noborder" : "set style fill solid 0.15 noborder");
+    gp.line(fmt::format("set multiplot layout 1,{} title 'Cracks by stage: tension {} (red), shear {} (blue)'",
+                        panels, tension, shear));
+    gp.line("set size ratio -1\nunset key\nset format x ''\nset format y ''\nset tics scale 0");
+    for (const std::int32_t st : stages) {
+      gp.line(fmt::format("set title 'stage {}'", st));
+      gp.line(fmt::format(
+          "plot 'fig8_particles.csv'{0}, \\\n"
+          "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6<{1} && $5==0 ? $3*1e3 : NaN):($4*1e3) with "
+          "vectors nohead lw 1 lc rgb '#f4a0a0', \\\n"
+          "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6<{1} && $5==1 ? $3*1e3 : NaN):($4*1e3) with "
+          "vectors nohead lw 1 lc rgb '#a0c0f0', \\\n"
+          "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6=={1} && $5==0 ? $3*1e3 : NaN):($4*1e3) with "
+          "vectors nohead lw 2.5 lc rgb '#d62728', \\\n"
+          "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6=={1} && $5==1 ? $3*1e3 : NaN):($4*1e3) with "
+          "vectors nohead lw 2.5 lc rgb '#1f77b4'",
+          grey_particles, st));
+    }
+    gp.line("unset multiplot");
+    gp.end();
+    figures.push_back({"fig8_crack_map.png",
+                       fmt::format("Crack map by stage (seed Fig. 15): every crack up to the end of the stage "
+                                   "named above each panel, those formed in that stage bold; tension red, "
+                                   "shear blue; {} tension and {} shear cracks in all.",
+                                   tension, shear),
+                       {"fig8_particles.csv", "fig8_cracks.csv"}});
+  }
+}
+
+}  // namespace
+
 void write_report(const std::string& dir_name, const RunRecord& rec, const ReportOptions& opt) {
   namespace fs = std::filesystem;
   if (const auto e = opt.validate(); !e.empty()) {
@@ -497,6 +657,8 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
                                    s.stage, g4(s.t_dem)),
                        {"fig5_particles.csv", "fig5_contacts.csv", "fig5_cracks.csv"}});
   }
+
+  if (last && problems.empty()) specimen_figures(rec, opt, gp, fig_path, figures);
 
   if (!gp.outputs().empty()) {
     run_gnuplot({figdir.string(), "figures.gp", gp.text(), gp.outputs()}, opt.gnuplot);

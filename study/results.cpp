@@ -161,6 +161,15 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
+// Cracks formed up to a snapshot (time <= its t_dem), in record order: the crack dataset of
+// that snapshot in the results file and its XDMF grid.
+std::vector<std::size_t> cracks_until(const RunRecord& rec, double t_dem) {
+  std::vector<std::size_t> idx;
+  for (std::size_t c = 0; c < rec.cracks.size(); ++c)
+    if (rec.cracks[c].time <= t_dem) idx.push_back(c);
+  return idx;
+}
+
 }  // namespace
 
 std::string snapshot_group(const RunRecord& record, std::size_t position) {
@@ -488,6 +497,24 @@ void write_results(const std::string& h5_path, const RunRecord& rec) {
     w.reals(gname + "/particles/velocity", std::move(vel), "m/s");
     w.ints(gname + "/particles/vertices", std::move(vertices));
     w.ints(gname + "/contacts/connectivity", std::move(connectivity));
+    // Cracks so far as points of their own grid (position, mode, time, stage).
+    const auto idx = cracks_until(rec, s.t_dem);
+    std::vector<double> cxyz(3 * idx.size()), ctime(idx.size());
+    std::vector<std::int64_t> cvert(idx.size()), cmode(idx.size()), cstage(idx.size());
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const dem::Crack& c = rec.cracks[idx[k]];
+      cxyz[3 * k] = c.x;
+      cxyz[3 * k + 1] = c.y;
+      ctime[k] = c.time;
+      cvert[k] = static_cast<std::int64_t>(k);
+      cmode[k] = static_cast<std::int64_t>(c.mode);
+      cstage[k] = c.stage;
+    }
+    w.reals(gname + "/cracks/xyz", std::move(cxyz), "m");
+    w.reals(gname + "/cracks/time", std::move(ctime), "s");
+    w.ints(gname + "/cracks/vertices", std::move(cvert));
+    w.ints(gname + "/cracks/mode", std::move(cmode));
+    w.ints(gname + "/cracks/stage", std::move(cstage));
   }
   io::write_archive(h5_path, a);
 }
@@ -592,6 +619,21 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
       attribute("moment", "Scalar", "Cell", std::to_string(m), false, gname + "/contacts/moment");
       attribute("bonded_elements", "Scalar", "Cell", std::to_string(m), true,
                 gname + "/contacts/bonded_elements");
+      x += "      </Grid>\n";
+    }
+    if (const std::size_t nc = cracks_until(rec, s.t_dem).size(); nc > 0) {
+      x += fmt::format("      <Grid Name=\"{}_cracks\" GridType=\"Uniform\">\n", name);
+      x += fmt::format("        <Time Value=\"{}\"/>\n", time);
+      x += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                       "NodesPerElement=\"1\">\n", nc);
+      item("          ", std::to_string(nc), true, gname + "/cracks/vertices");
+      x += "        </Topology>\n";
+      x += "        <Geometry GeometryType=\"XYZ\">\n";
+      item("          ", fmt::format("{} 3", nc), false, gname + "/cracks/xyz");
+      x += "        </Geometry>\n";
+      attribute("mode", "Scalar", "Node", std::to_string(nc), true, gname + "/cracks/mode");
+      attribute("time", "Scalar", "Node", std::to_string(nc), false, gname + "/cracks/time");
+      attribute("stage", "Scalar", "Node", std::to_string(nc), true, gname + "/cracks/stage");
       x += "      </Grid>\n";
     }
     x += "    </Grid>\n";

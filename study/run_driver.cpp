@@ -48,6 +48,10 @@ void drive_run(UcmctRun& run, const DriveOptions& o) {
       write_run_checkpoint(o.checkpoint_file, run);
       last_ckpt = Clock::now();
     }
+    if (o.stop_requested && !run.done() && o.stop_requested()) {
+      if (!o.checkpoint_file.empty()) write_run_checkpoint(o.checkpoint_file, run);
+      throw RunInterrupted(o.checkpoint_file);
+    }
   }
   if (!o.checkpoint_file.empty()) write_run_checkpoint(o.checkpoint_file, run);
 }

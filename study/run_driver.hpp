@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "study/genesis.hpp"
@@ -25,6 +26,24 @@ struct DriveOptions {
   // Progress with the wall time since driving started, the cycles run since then and the
   // estimated wall time left (from the progress made since driving started; < 0 unknown).
   std::function<void(const Progress&, double elapsed_s, std::int64_t cycles, double eta_s)> progress;
+  // Asked after every advance (about every 0.1-print_every wall seconds); true stops the run
+  // between two chunks: drive_run writes the checkpoint (if any) and throws RunInterrupted.
+  // The Python module uses it for Ctrl-C.
+  std::function<bool()> stop_requested;
+};
+
+// Thrown by drive_run when stop_requested said so; the checkpoint file (if any) holds the run
+// at that point, so `--resume` continues it.
+class RunInterrupted : public std::runtime_error {
+ public:
+  explicit RunInterrupted(const std::string& checkpoint_file)
+      : std::runtime_error(checkpoint_file.empty() ? "run interrupted (no checkpoint file)"
+                                                   : "run interrupted; checkpoint kept in " + checkpoint_file),
+        checkpoint_file_(checkpoint_file) {}
+  [[nodiscard]] const std::string& checkpoint_file() const noexcept { return checkpoint_file_; }
+
+ private:
+  std::string checkpoint_file_;
 };
 
 // Wall seconds left, extrapolated from the progress made since driving started, so a resumed

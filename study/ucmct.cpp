@@ -517,7 +517,10 @@ double ucs_modulus(const RunRecord& r, double SeriesRow::*strain) {
 RunRecord run_study(const Study& study, const RunOptions& opt) {
   const Sample sample = make_sample(study, {opt.cache_dir, opt.log});
   UcmctRun run(study, sample);
-  while (!run.done()) (void)run.advance(kInf);
+  while (!run.done()) {
+    (void)run.advance(opt.progress ? opt.progress_interval : kInf);
+    if (opt.progress) opt.progress(run.progress());
+  }
   return run.finish();
 }
 

@@ -107,6 +107,10 @@ class UcmctRun {
 struct RunOptions {
   std::string cache_dir;
   std::function<void(const std::string&)> log;
+  // Called between chunks about every progress_interval wall seconds (results do not depend
+  // on it); an exception it throws ends the run (the Python module's Ctrl-C).
+  std::function<void(const Progress&)> progress;
+  double progress_interval = 1.0;  // [s] wall
 };
 [[nodiscard]] RunRecord run_study(const Study& study, const RunOptions& opt = {});
 

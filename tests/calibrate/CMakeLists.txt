@@ -73,3 +73,7 @@ if(TARGET calibrate_cli AND TARGET creepdem_calibrate_mpi AND MPIEXEC_EXECUTABLE
     CALIBRATE_EXE="$<TARGET_FILE:calibrate_cli>" CALIBRATE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(calibrate_dem_mpi_test calibrate_cli)
 endif()
+creepdem_add_test(NAME calibrate_trace_io_test
+  SOURCES trace_io_test.cpp
+  LIBS creepdem::calibrate
+  LABELS unit)

@@ -241,7 +241,8 @@ TEST(StudyResultsReport, WritesMarkdownFiguresAndCsvs) {
   const std::set<std::string> pngs{
       "figures/fig1_stress_strain_vs_time.png", "figures/fig2_stress_strain.png",
       "figures/fig3a_rate_vs_time.png", "figures/fig3b_rate_loglog.png",
-      "figures/fig4_cracks_vs_time.png", "figures/fig5_specimen.png"};
+      "figures/fig4_cracks_vs_time.png", "figures/fig5_specimen.png",
+      "figures/fig6_bonded_network.png", "figures/fig7_force_chains.png", "figures/fig8_crack_map.png"};
   for (const auto& p : pngs) {
     EXPECT_TRUE(linked.count(p)) << p << " not linked";
     EXPECT_TRUE(is_png(out + "/" + p)) << p;
@@ -257,7 +258,10 @@ TEST(StudyResultsReport, WritesMarkdownFiguresAndCsvs) {
       {"fig4_cracks_vs_time.csv", "t_dem_s,t_lab_s,tension_cracks,shear_cracks"},
       {"fig5_particles.csv", "x_m,y_m,r_m"},
       {"fig5_contacts.csv", "x_m,y_m,dx_m,dy_m,is_fj,fn_N"},
-      {"fig5_cracks.csv", "x_m,y_m,dx_m,dy_m,mode,time_s"}};
+      {"fig5_cracks.csv", "x_m,y_m,dx_m,dy_m,mode,time_s"},
+      {"fig6_network.csv", "x_m,y_m,dx_m,dy_m,is_fj,bonded_elements"},
+      {"fig7_forces.csv", "x_m,y_m,dx_m,dy_m,fn_N,class"},
+      {"fig8_cracks.csv", "x_m,y_m,dx_m,dy_m,mode,stage,time_s"}};
   for (const auto& [file, header] : headers) {
     EXPECT_EQ(first_line(out + "/figures/" + file), header) << file;
     EXPECT_TRUE(linked.count("figures/" + file)) << file << " not linked";

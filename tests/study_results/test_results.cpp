@@ -392,9 +392,13 @@ TEST(StudyResultsXdmf, WellFormedAndEveryReferenceResolves) {
     for (const auto& c : snap.children) {
       if (c.name == "Grid") grids.push_back(&c);
     }
-    ASSERT_EQ(grids.size(), 2u);
+    // particles, contacts and the cracks formed up to the snapshot (2 at t 1.1, all 6 at t 2)
+    ASSERT_EQ(grids.size(), 3u);
     collect(snap, "Topology", topologies);
-    ASSERT_EQ(topologies.size(), 2u);
+    ASSERT_EQ(topologies.size(), 3u);
+    EXPECT_EQ(grids[2]->attributes.at("Name"), snapshot_group(r, k).substr(10) + "_cracks");
+    EXPECT_EQ(topologies[2]->attributes.at("TopologyType"), "Polyvertex");
+    EXPECT_EQ(std::stoul(topologies[2]->attributes.at("NumberOfElements")), k == 0 ? 2u : 6u);
     EXPECT_EQ(topologies[0]->attributes.at("TopologyType"), "Polyvertex");
     EXPECT_EQ(std::stoul(topologies[0]->attributes.at("NumberOfElements")), s.x.size());
     EXPECT_EQ(topologies[1]->attributes.at("TopologyType"), "Polyline");
@@ -404,7 +408,7 @@ TEST(StudyResultsXdmf, WellFormedAndEveryReferenceResolves) {
 
   std::vector<const XmlElement*> items;
   collect(root, "DataItem", items);
-  EXPECT_EQ(items.size(), r.snapshots.size() * (5 + 7));
+  EXPECT_EQ(items.size(), r.snapshots.size() * (5 + 7 + 5));
   std::set<std::string> seen;
   for (const XmlElement* item : items) {
     EXPECT_EQ(item->attributes.at("Format"), "HDF");
@@ -422,6 +426,13 @@ TEST(StudyResultsXdmf, WellFormedAndEveryReferenceResolves) {
   }
   EXPECT_TRUE(seen.count("snapshots/stage_2/contacts/is_fj"));
   EXPECT_TRUE(seen.count("snapshots/stage_1/particles/velocity"));
+  EXPECT_TRUE(seen.count("snapshots/stage_2/cracks/mode"));
+  // The crack datasets of a snapshot are the record's cracks up to its time, in order.
+  EXPECT_EQ(a.integer("snapshots/stage_1/cracks/mode"), (std::vector<std::int64_t>{0, 0}));
+  EXPECT_EQ(a.integer("snapshots/stage_2/cracks/stage"), (std::vector<std::int64_t>{1, 1, 2, 2, 2, 2}));
+  EXPECT_EQ(a.real("snapshots/stage_2/cracks/time"), (std::vector<double>{0.3, 0.6, 1.15, 1.3, 1.7, 1.9}));
+  EXPECT_EQ(a.real("snapshots/stage_2/cracks/xyz")[3 * 5], r.cracks[5].x);
+  EXPECT_EQ(a.real("snapshots/stage_2/cracks/xyz")[3 * 5 + 1], r.cracks[5].y);
 }
 
 TEST(StudyResultsXdmf, EmptySnapshotsHaveNoGrid) {
@@ -443,7 +454,7 @@ TEST(StudyResultsXdmf, EmptySnapshotsHaveNoGrid) {
   EXPECT_EQ(temporal.children[0].attributes.at("Name"), "stage_2");
   std::vector<const XmlElement*> grids;
   collect(temporal.children[0], "Grid", grids);
-  EXPECT_EQ(grids.size(), 2u);  // the collection itself and the particles
+  EXPECT_EQ(grids.size(), 3u);  // the collection itself, the particles and the cracks
 }
 
 }  // namespace

@@ -1,0 +1,68 @@
+#include "study/run_directory.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "study/genesis.hpp"
+#include "study/record_io.hpp"
+#include "study/ucmct.hpp"
+
+namespace creepdem::study {
+
+namespace fs = std::filesystem;
+
+RunDirectoryResult run_to_directory(const Study& s, const std::string& out, const RunDirectoryOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const fs::path out_dir = fs::absolute(out).lexically_normal();
+  const fs::path work = out_dir.string() + ".partial";
+  const fs::path ckpt = work / "checkpoint.h5";
+  const std::string cache = o.cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : o.cache_dir;
+  if (o.resume && !fs::exists(ckpt)) throw std::runtime_error("resume: no checkpoint at " + ckpt.string());
+  const auto log = [&](const std::string& m) {
+    if (o.log) o.log(m);
+  };
+  const auto t0 = Clock::now();
+  std::unique_ptr<UcmctRun> run;
+  if (o.resume) {
+    run = read_run_checkpoint(s, ckpt.string());
+    log(fmt::format("creep: resumed from {} at t_DEM = {:.6e} s", ckpt.string(), run->progress().t_dem));
+  } else {
+    const Sample sample = make_sample(s, {cache, o.log});
+    fs::remove_all(work);
+    fs::create_directories(work);
+    run = std::make_unique<UcmctRun>(s, sample);
+    const auto& g = sample.report;
+    log(fmt::format("creep: genesis {:.1f} s ({} balls, {} FJ, {} LM, ratio {:.4f}, g_c {:.4e} mm)", g.seconds,
+                    g.summary.particles, g.summary.flat_joints, g.summary.linear_contacts,
+                    g.summary.lm_to_fj_ratio, g.summary.control_gap * 1e3));
+  }
+  DriveOptions d;
+  d.checkpoint_file = ckpt.string();
+  d.checkpoint_interval = o.checkpoint_interval > 0.0 ? o.checkpoint_interval : s.output.checkpoint_interval;
+  d.print_every = o.progress_interval;
+  d.progress = o.progress;
+  d.stop_requested = o.stop_requested;
+  drive_run(*run, d);
+  RunDirectoryResult res;
+  res.record = run->finish();
+  const fs::path results = work / "results";
+  fs::remove_all(results);
+  fs::create_directories(results);
+  write_outputs(results.string(), res.record);
+  // Swap the finished results in; the previous OUT is removed only after the rename.
+  const fs::path old = out_dir.string() + ".old";
+  fs::remove_all(old);
+  if (fs::exists(out_dir)) fs::rename(out_dir, old);
+  fs::rename(results, out_dir);
+  fs::copy_file(ckpt, out_dir / "checkpoint.h5", fs::copy_options::overwrite_existing);
+  fs::remove_all(old);
+  fs::remove_all(work);
+  res.out_dir = out_dir.string();
+  res.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace creepdem::study
