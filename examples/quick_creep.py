@@ -3,7 +3,7 @@
 
     PYTHONPATH=build/python python3 examples/quick_creep.py [--out out/quick-py] [--ucs]
 
-The creep test goes to OUT (results.h5, results.xdmf, report.md, figures/); Ctrl-C stops it
+The creep test goes to OUT (results.h5, results.xdmf, report/report.md with figures); Ctrl-C stops it
 with the checkpoint kept and `--resume` continues. E is from the first loading ramp of the
 creep test; --ucs also runs the UCS test of the same specimen for sigma_peak at failure (the
 quick study's stages stop at 9.9 MPa, well below it). Plotting needs python3-matplotlib and

@@ -62,7 +62,9 @@ if(BUILD_TESTING AND TARGET creep AND NOT no_pytest)
   else()
     set(pv_cmd ${Python3_EXECUTABLE})
   endif()
-  add_test(NAME xdmf_paraview COMMAND ${pv_cmd} ${CMAKE_CURRENT_SOURCE_DIR}/tests/xdmf_paraview.py ${py_work}/quick)
+  add_test(NAME xdmf_paraview
+           COMMAND ${pv_cmd} ${CMAKE_CURRENT_SOURCE_DIR}/tests/xdmf_paraview.py
+                   ${PROJECT_SOURCE_DIR}/studies/quick.toml ${py_work}/quick-to-failure ${py_work}/cache)
   set_tests_properties(xdmf_paraview PROPERTIES LABELS "paraview;python" ENVIRONMENT "${py_env}"
-                       FIXTURES_REQUIRED creepdem_quick_run SKIP_RETURN_CODE 77 TIMEOUT 300)
+                       SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()

@@ -54,8 +54,8 @@ def ucs(study, parameters=None, cache_dir=".creepdem-cache", threads=0, progress
 
 def run(study, out_dir, resume=False, cache_dir="", threads=0, checkpoint_interval=0.0, progress=None, log=None,
         progress_interval=1.0):
-    """The creep test into ``out_dir`` (``creep run``): results.h5, results.xdmf, report.md and
-    figures. Ctrl-C (or an exception in ``progress``) stops it between two chunks with the
+    """The creep test into ``out_dir`` (``creep run``): results.h5, results.xdmf, report/ (report.md and
+    figures/). Ctrl-C (or an exception in ``progress``) stops it between two chunks with the
     checkpoint kept in ``out_dir.partial/``; ``resume=True`` continues from it. Returns the
     record as Results (plus ``out_dir``)."""
     return Results(_core.run(_study(study), _os.fspath(out_dir), resume, _os.fspath(cache_dir), threads,

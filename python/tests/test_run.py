@@ -41,7 +41,7 @@ def test_sigint_then_resume_equals_the_cli_run(tmp_path, quick_toml, cache_dir, 
 
     r = creepdem.run(quick_toml, out, resume=True, cache_dir=cache_dir)
     assert pathlib.Path(r["out_dir"]) == out.resolve()
-    for f in ("results.h5", "results.xdmf", "report.md", "checkpoint.h5"):
+    for f in ("results.h5", "results.xdmf", "report/report.md", "checkpoint.h5"):
         assert (out / f).exists(), f
     assert not pathlib.Path(str(out) + ".partial").exists()
 

@@ -1,9 +1,11 @@
-"""Opens the XDMF of a creep run in ParaView's XDMF reader and checks it against the results
-file: one time step per snapshot at its time, particle / contact / crack counts, field names,
-crack modes. Fails if the file does not load. Exit code 77 (ctest: skipped) without ParaView.
+"""Runs the quick study to failure (so that cracks form), opens its XDMF in ParaView's XDMF
+reader and checks it against the results file: one time step per snapshot at its time,
+particle / contact / crack counts, field names, crack modes and stages. Fails if the file
+does not load. Exit code 77 (ctest: skipped) without ParaView.
 
-    pvpython --force-offscreen-rendering xdmf_paraview.py RESULT_DIR
-(with PYTHONPATH reaching the creepdem module, which reads results.h5 for the expected values)."""
+    pvpython --force-offscreen-rendering xdmf_paraview.py STUDY.toml OUT_DIR CACHE_DIR
+(with PYTHONPATH reaching the creepdem module, which runs the study and reads results.h5 for
+the expected values)."""
 import math
 import pathlib
 import sys
@@ -17,7 +19,9 @@ except ImportError as e:
 
 import creepdem
 
-out = pathlib.Path(sys.argv[1])
+study = creepdem.load_study(sys.argv[1]).with_settings({"test.continue_to_failure": True})
+out = pathlib.Path(sys.argv[2])
+creepdem.run(study, out, cache_dir=sys.argv[3])
 xdmf, h5 = out / "results.xdmf", out / "results.h5"
 rec = creepdem.read_results(h5)
 snaps = [s for s in rec.snapshots if len(s["particles"]["x"]) > 0]
@@ -67,7 +71,8 @@ for k, (t, snap) in enumerate(zip(times, snaps)):
             want = (float(rec.cracks["stage"][sel].min()), float(rec.cracks["stage"][sel].max()))
             got = arrays.GetArray("stage").GetRange()
             check(tuple(got) == want, f"step {k}: crack stages {got}, expected {want}")
-check("particles" in blocks_seen and "contacts" in blocks_seen, f"grids seen: {sorted(blocks_seen)}")
+check(blocks_seen == {"particles", "contacts", "cracks"}, f"grids seen: {sorted(blocks_seen)}")
+check(rec.failure["failed"] and len(rec.cracks["time"]) > 0, "the run to failure formed no crack")
 if failures:
     print("XDMF check failed:\n  " + "\n  ".join(failures))
     sys.exit(1)
