@@ -229,12 +229,7 @@ std::function<void(const std::string&)> make_log(const py::object& log, PendingE
 study::ParameterOverrides overrides_from(const std::map<std::string, double>& o) {
   study::ParameterOverrides p;
   for (const auto& [k, v] : o) {
-    if (k == "effective_modulus") p.effective_modulus = v;
-    else if (k == "cohesion") p.cohesion = v;
-    else if (k == "tensile_strength") p.tensile_strength = v;
-    else if (k == "control_gap") p.control_gap = v;
-    else if (k == "temperature") p.temperature = v;
-    else
+    if (!study::set_parameter_override(p, k, v))
       throw py::value_error("ucs: unknown parameter '" + k +
                             "' (effective_modulus, cohesion, tensile_strength, control_gap [m], temperature [K]; SI "
                             "units; other keys: Study.with_settings)");

@@ -588,15 +588,21 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
                      name);
     x += fmt::format("      <Time Value=\"{}\"/>\n", time);
 
-    x += fmt::format("      <Grid Name=\"{}_particles\" GridType=\"Uniform\">\n", name);
-    x += fmt::format("        <Time Value=\"{}\"/>\n", time);
-    x += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
-                     "NodesPerElement=\"1\">\n", n);
-    item("          ", std::to_string(n), true, gname + "/particles/vertices");
-    x += "        </Topology>\n";
-    x += "        <Geometry GeometryType=\"XYZ\">\n";
-    item("          ", fmt::format("{} 3", n), false, gname + "/particles/xyz");
-    x += "        </Geometry>\n";
+    // Opens a uniform grid: its time, the topology over `connectivity` and the XYZ geometry.
+    const auto grid = [&](const char* kind, const char* topology, std::size_t elements, int per_element,
+                          const std::string& connectivity, std::size_t points, const std::string& xyz) {
+      x += fmt::format("      <Grid Name=\"{}_{}\" GridType=\"Uniform\">\n", name, kind);
+      x += fmt::format("        <Time Value=\"{}\"/>\n", time);
+      x += fmt::format("        <Topology TopologyType=\"{}\" NumberOfElements=\"{}\" "
+                       "NodesPerElement=\"{}\">\n", topology, elements, per_element);
+      item("          ", per_element == 1 ? std::to_string(elements) : fmt::format("{} {}", elements, per_element),
+           true, connectivity);
+      x += "        </Topology>\n";
+      x += "        <Geometry GeometryType=\"XYZ\">\n";
+      item("          ", fmt::format("{} 3", points), false, xyz);
+      x += "        </Geometry>\n";
+    };
+    grid("particles", "Polyvertex", n, 1, gname + "/particles/vertices", n, gname + "/particles/xyz");
     attribute("radius", "Scalar", "Node", std::to_string(n), false, gname + "/particles/r");
     attribute("velocity", "Vector", "Node", fmt::format("{} 3", n), false,
               gname + "/particles/velocity");
@@ -604,15 +610,7 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
     x += "      </Grid>\n";
 
     if (m > 0) {
-      x += fmt::format("      <Grid Name=\"{}_contacts\" GridType=\"Uniform\">\n", name);
-      x += fmt::format("        <Time Value=\"{}\"/>\n", time);
-      x += fmt::format("        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" "
-                       "NodesPerElement=\"2\">\n", m);
-      item("          ", fmt::format("{} 2", m), true, gname + "/contacts/connectivity");
-      x += "        </Topology>\n";
-      x += "        <Geometry GeometryType=\"XYZ\">\n";
-      item("          ", fmt::format("{} 3", n), false, gname + "/particles/xyz");
-      x += "        </Geometry>\n";
+      grid("contacts", "Polyline", m, 2, gname + "/contacts/connectivity", n, gname + "/particles/xyz");
       attribute("is_fj", "Scalar", "Cell", std::to_string(m), true, gname + "/contacts/is_fj");
       attribute("fn", "Scalar", "Cell", std::to_string(m), false, gname + "/contacts/fn");
       attribute("fs", "Scalar", "Cell", std::to_string(m), false, gname + "/contacts/fs");
@@ -622,15 +620,7 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
       x += "      </Grid>\n";
     }
     if (const std::size_t nc = cracks_until(rec, s.t_dem).size(); nc > 0) {
-      x += fmt::format("      <Grid Name=\"{}_cracks\" GridType=\"Uniform\">\n", name);
-      x += fmt::format("        <Time Value=\"{}\"/>\n", time);
-      x += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
-                       "NodesPerElement=\"1\">\n", nc);
-      item("          ", std::to_string(nc), true, gname + "/cracks/vertices");
-      x += "        </Topology>\n";
-      x += "        <Geometry GeometryType=\"XYZ\">\n";
-      item("          ", fmt::format("{} 3", nc), false, gname + "/cracks/xyz");
-      x += "        </Geometry>\n";
+      grid("cracks", "Polyvertex", nc, 1, gname + "/cracks/vertices", nc, gname + "/cracks/xyz");
       attribute("mode", "Scalar", "Node", std::to_string(nc), true, gname + "/cracks/mode");
       attribute("time", "Scalar", "Node", std::to_string(nc), false, gname + "/cracks/time");
       attribute("stage", "Scalar", "Node", std::to_string(nc), true, gname + "/cracks/stage");

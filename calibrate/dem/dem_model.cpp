@@ -29,12 +29,7 @@ Evaluation DemUcsModel::evaluate(const std::map<std::string, double>& params, st
   study::Study s = study_;
   s.seed = seed;
   study::ParameterOverrides o;
-  for (const auto& [k, v] : params) {
-    if (k == "effective_modulus") o.effective_modulus = v;
-    else if (k == "cohesion") o.cohesion = v;
-    else if (k == "tensile_strength") o.tensile_strength = v;
-    else if (k == "control_gap") o.control_gap = v;
-  }
+  for (const auto& [k, v] : params) (void)study::set_parameter_override(o, k, v);  // the problem checked the names
   study::RunOptions ro;
   ro.cache_dir = cache_dir_;
   Evaluation e;
