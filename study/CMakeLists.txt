@@ -1,10 +1,11 @@
 # study: sample genesis, the UCMCT/UCS protocols and the standard bonded-material tests, study
 # files, the results (HDF5 + XDMF) and report writers, and the gnuplot adapter.
 set(CREEPDEM_STUDY_SOURCES study_file.cpp genesis.cpp ucmct.cpp record_io.cpp run_driver.cpp
-    drive_control.cpp standard_tests.cpp results.cpp report.cpp gnuplot.cpp)
+    drive_control.cpp standard_tests.cpp run_directory.cpp study_overrides.cpp results.cpp report.cpp
+    gnuplot.cpp)
 add_library(creepdem_study STATIC ${CREEPDEM_STUDY_SOURCES})
 add_library(creepdem::study ALIAS creepdem_study)
-target_include_directories(creepdem_study PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(creepdem_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(creepdem_study
   PUBLIC creepdem::dem creepdem::io
   PRIVATE creepdem::version tomlplusplus::tomlplusplus spdlog::spdlog fmt::fmt)

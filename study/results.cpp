@@ -162,6 +162,15 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
+// Cracks formed up to a snapshot (time <= its t_dem), in record order: the crack dataset of
+// that snapshot in the results file and its XDMF grid.
+std::vector<std::size_t> cracks_until(const RunRecord& rec, double t_dem) {
+  std::vector<std::size_t> idx;
+  for (std::size_t c = 0; c < rec.cracks.size(); ++c)
+    if (rec.cracks[c].time <= t_dem) idx.push_back(c);
+  return idx;
+}
+
 }  // namespace
 
 std::string snapshot_group(const RunRecord& record, std::size_t position) {
@@ -497,6 +506,24 @@ void write_results(const std::string& h5_path, const RunRecord& rec) {
     w.reals(gname + "/particles/velocity", std::move(vel), "m/s");
     w.ints(gname + "/particles/vertices", std::move(vertices));
     w.ints(gname + "/contacts/connectivity", std::move(connectivity));
+    // Cracks so far as points of their own grid (position, mode, time, stage).
+    const auto idx = cracks_until(rec, s.t_dem);
+    std::vector<double> cxyz(3 * idx.size()), ctime(idx.size());
+    std::vector<std::int64_t> cvert(idx.size()), cmode(idx.size()), cstage(idx.size());
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const dem::Crack& c = rec.cracks[idx[k]];
+      cxyz[3 * k] = c.x;
+      cxyz[3 * k + 1] = c.y;
+      ctime[k] = c.time;
+      cvert[k] = static_cast<std::int64_t>(k);
+      cmode[k] = static_cast<std::int64_t>(c.mode);
+      cstage[k] = c.stage;
+    }
+    w.reals(gname + "/cracks/xyz", std::move(cxyz), "m");
+    w.reals(gname + "/cracks/time", std::move(ctime), "s");
+    w.ints(gname + "/cracks/vertices", std::move(cvert));
+    w.ints(gname + "/cracks/mode", std::move(cmode));
+    w.ints(gname + "/cracks/stage", std::move(cstage));
   }
   io::write_archive(h5_path, a);
 }
@@ -570,15 +597,21 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
                      name);
     x += fmt::format("      <Time Value=\"{}\"/>\n", time);
 
-    x += fmt::format("      <Grid Name=\"{}_particles\" GridType=\"Uniform\">\n", name);
-    x += fmt::format("        <Time Value=\"{}\"/>\n", time);
-    x += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
-                     "NodesPerElement=\"1\">\n", n);
-    item("          ", std::to_string(n), true, gname + "/particles/vertices");
-    x += "        </Topology>\n";
-    x += "        <Geometry GeometryType=\"XYZ\">\n";
-    item("          ", fmt::format("{} 3", n), false, gname + "/particles/xyz");
-    x += "        </Geometry>\n";
+    // Opens a uniform grid: its time, the topology over `connectivity` and the XYZ geometry.
+    const auto grid = [&](const char* kind, const char* topology, std::size_t elements, int per_element,
+                          const std::string& connectivity, std::size_t points, const std::string& xyz) {
+      x += fmt::format("      <Grid Name=\"{}_{}\" GridType=\"Uniform\">\n", name, kind);
+      x += fmt::format("        <Time Value=\"{}\"/>\n", time);
+      x += fmt::format("        <Topology TopologyType=\"{}\" NumberOfElements=\"{}\" "
+                       "NodesPerElement=\"{}\">\n", topology, elements, per_element);
+      item("          ", per_element == 1 ? std::to_string(elements) : fmt::format("{} {}", elements, per_element),
+           true, connectivity);
+      x += "        </Topology>\n";
+      x += "        <Geometry GeometryType=\"XYZ\">\n";
+      item("          ", fmt::format("{} 3", points), false, xyz);
+      x += "        </Geometry>\n";
+    };
+    grid("particles", "Polyvertex", n, 1, gname + "/particles/vertices", n, gname + "/particles/xyz");
     attribute("radius", "Scalar", "Node", std::to_string(n), false, gname + "/particles/r");
     attribute("velocity", "Vector", "Node", fmt::format("{} 3", n), false,
               gname + "/particles/velocity");
@@ -586,21 +619,20 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
     x += "      </Grid>\n";
 
     if (m > 0) {
-      x += fmt::format("      <Grid Name=\"{}_contacts\" GridType=\"Uniform\">\n", name);
-      x += fmt::format("        <Time Value=\"{}\"/>\n", time);
-      x += fmt::format("        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" "
-                       "NodesPerElement=\"2\">\n", m);
-      item("          ", fmt::format("{} 2", m), true, gname + "/contacts/connectivity");
-      x += "        </Topology>\n";
-      x += "        <Geometry GeometryType=\"XYZ\">\n";
-      item("          ", fmt::format("{} 3", n), false, gname + "/particles/xyz");
-      x += "        </Geometry>\n";
+      grid("contacts", "Polyline", m, 2, gname + "/contacts/connectivity", n, gname + "/particles/xyz");
       attribute("is_fj", "Scalar", "Cell", std::to_string(m), true, gname + "/contacts/is_fj");
       attribute("fn", "Scalar", "Cell", std::to_string(m), false, gname + "/contacts/fn");
       attribute("fs", "Scalar", "Cell", std::to_string(m), false, gname + "/contacts/fs");
       attribute("moment", "Scalar", "Cell", std::to_string(m), false, gname + "/contacts/moment");
       attribute("bonded_elements", "Scalar", "Cell", std::to_string(m), true,
                 gname + "/contacts/bonded_elements");
+      x += "      </Grid>\n";
+    }
+    if (const std::size_t nc = cracks_until(rec, s.t_dem).size(); nc > 0) {
+      grid("cracks", "Polyvertex", nc, 1, gname + "/cracks/vertices", nc, gname + "/cracks/xyz");
+      attribute("mode", "Scalar", "Node", std::to_string(nc), true, gname + "/cracks/mode");
+      attribute("time", "Scalar", "Node", std::to_string(nc), false, gname + "/cracks/time");
+      attribute("stage", "Scalar", "Node", std::to_string(nc), true, gname + "/cracks/stage");
       x += "      </Grid>\n";
     }
     x += "    </Grid>\n";

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "study/drive_control.hpp"
@@ -40,6 +41,24 @@ struct DriveOptions {
   double thread_reprobe_interval = 60;  // wall seconds between re-measurements of the others
   double thread_probe_seconds = 2;      // wall length of one probe
   std::function<void(const Progress&, const DriveReport&)> progress;
+  // Asked after every advance (about every 0.1-print_every wall seconds); true stops the run
+  // between two chunks: drive_run writes the checkpoint (if any) and throws RunInterrupted.
+  // The Python module uses it for Ctrl-C.
+  std::function<bool()> stop_requested;
+};
+
+// Thrown by drive_run when stop_requested said so; the checkpoint file (if any) holds the run
+// at that point, so `--resume` continues it.
+class RunInterrupted : public std::runtime_error {
+ public:
+  explicit RunInterrupted(const std::string& checkpoint_file)
+      : std::runtime_error(checkpoint_file.empty() ? "run interrupted (no checkpoint file)"
+                                                   : "run interrupted; checkpoint kept in " + checkpoint_file),
+        checkpoint_file_(checkpoint_file) {}
+  [[nodiscard]] const std::string& checkpoint_file() const noexcept { return checkpoint_file_; }
+
+ private:
+  std::string checkpoint_file_;
 };
 
 // Advances `run` until done; writes a final checkpoint too. The ETA is the schedule's cycles

@@ -669,6 +669,10 @@ RunRecord run_study(const Study& study, const RunOptions& opt) {
   UcmctRun run(study, sample);
   DriveOptions d;
   d.adapt_threads = opt.adapt_threads;  // fewer threads while other processes hold the cores
+  if (opt.progress) {
+    d.print_every = opt.progress_interval;
+    d.progress = [&opt](const Progress& p, const DriveReport&) { opt.progress(p); };
+  }
   (void)drive_run(run, d);
   return run.finish();
 }
@@ -690,6 +694,16 @@ Study with_overrides(Study s, const ParameterOverrides& o) {
   if (o.stress_corrosion) s.contacts.stress_corrosion = *o.stress_corrosion;
   if (o.temperature) s.contacts.friction.eyring.temperature = *o.temperature;
   return s;
+}
+
+bool set_parameter_override(ParameterOverrides& o, const std::string& name, double v) {
+  if (name == "effective_modulus") o.effective_modulus = v;
+  else if (name == "cohesion") o.cohesion = v;
+  else if (name == "tensile_strength") o.tensile_strength = v;
+  else if (name == "control_gap") o.control_gap = v;
+  else if (name == "temperature") o.temperature = v;
+  else return false;
+  return true;
 }
 
 UcsResult run_ucs_test(const Study& study, const ParameterOverrides& o, const RunOptions& opt) {

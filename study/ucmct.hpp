@@ -127,6 +127,10 @@ struct RunOptions {
   std::string cache_dir;
   std::function<void(const std::string&)> log;
   bool adapt_threads = true;  // DriveOptions::adapt_threads (fewer threads under load)
+  // Called between chunks about every progress_interval wall seconds (results do not depend
+  // on it); an exception it throws ends the run (the Python module's Ctrl-C).
+  std::function<void(const Progress&)> progress;
+  double progress_interval = 1.0;  // [s] wall
 };
 [[nodiscard]] RunRecord run_study(const Study& study, const RunOptions& opt = {});
 
@@ -145,6 +149,9 @@ struct ParameterOverrides {
   std::optional<double> temperature;        // [K] of the RPT friction law
 };
 [[nodiscard]] Study with_overrides(Study s, const ParameterOverrides& o);
+// Sets the override named like its member (effective_modulus, cohesion, tensile_strength,
+// control_gap, temperature; SI); false for any other name (nothing set).
+[[nodiscard]] bool set_parameter_override(ParameterOverrides& o, const std::string& name, double value);
 
 // The current time as ISO 8601 UTC, for provenance.
 [[nodiscard]] std::string utc_now();
