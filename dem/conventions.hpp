@@ -5,7 +5,7 @@
 // the boundaries (TOML keys, CSV headers, CLI flags, report labels).
 // Geometry: 2D disks of unit thickness t = 1 m (as PFC2D): mass = rho*pi*R^2*1 m,
 // inertia = 0.5*m*R^2. Spin and moments are counter-clockwise positive.
-// Contacts (physics.md section 0): unit normal n points from ball 1 to ball 2, tangent
+// Contacts (docs/physics.md section 0): unit normal n points from ball 1 to ball 2, tangent
 // t = (-n_y, n_x); gap g = |x2-x1| - R1 - R2 (negative = overlap); normal force F_n is
 // COMPRESSION POSITIVE and acts on ball 2 along +n; shear force F_s is a scalar along t acting
 // on ball 2; ball 1 receives the opposite force and the opposite contact moment.

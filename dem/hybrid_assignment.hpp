@@ -1,5 +1,5 @@
 #pragma once
-// Hybrid FJ + LM contact assignment at installation (physics.md section 2.6; the seed's rule).
+// Hybrid FJ + LM contact assignment at installation (docs/physics.md section 2.6; the seed's rule).
 //
 // A grain pair with installation-time surface gap g gets
 //   a flat joint      if g <  g_c           (the control gap),

@@ -59,7 +59,7 @@ void Simulation::step(std::int64_t nsteps) {
       const double vx0 = vx[i], vy0 = vy[i], w0 = w[i];
       double Dx = 0.0, Dy = 0.0, Dt = 0.0;
       if (alpha > 0.0) {
-        // Local damping (physics.md 3.2): F - alpha |F| sign(v), per degree of freedom.
+        // Local damping (docs/physics.md 3.2): F - alpha |F| sign(v), per degree of freedom.
         Dx = -alpha * std::fabs(Fx) * ((vx0 > 0) - (vx0 < 0));
         Dy = -alpha * std::fabs(Fy) * ((vy0 > 0) - (vy0 < 0));
         Dt = -alpha * std::fabs(T) * ((w0 > 0) - (w0 < 0));
@@ -109,7 +109,7 @@ void Simulation::step(std::int64_t nsteps) {
 
 // Translational and rotational stiffness each body sees from its contacts (the forming model's
 // pairs in the Verlet list, walls, bonds with bending and the shear spring on the lever arm):
-// the single-body oscillator bound of physics.md 3.1, used by the timestep and density scaling.
+// the single-body oscillator bound of docs/physics.md 3.1, used by the timestep and density scaling.
 // Order: forming contacts, wall contacts, bonds (fixed, so the sums are reproducible).
 void Simulation::body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const {
   const std::size_t n = p_.size();
@@ -133,7 +133,7 @@ void Simulation::body_stiffness(std::vector<double>& kt, std::vector<double>& kr
   each_bond_set(add);
 }
 
-// Density scaling (PFC "scaled" mode, physics.md 3.3): inertia raised so that the requested dt
+// Density scaling (PFC "scaled" mode, docs/physics.md 3.3): inertia raised so that the requested dt
 // is stable for each body. Destroys physical time; for quasi-static stages only.
 void Simulation::recompute_inertias() {
   std::vector<double> kt, kr;

@@ -22,7 +22,7 @@ void Simulation::rebuild_neighbors() {
   }
   // A bond with nothing bonded left whose faces have separated by more than the skin is
   // deleted (the model's keep()); if the balls meet again they form a contact of the forming
-  // model (physics.md 2.6).
+  // model (docs/physics.md 2.6).
   each_bond_set([&](auto& set) {
     using M = typename std::decay_t<decltype(set)>::Model;
     set.compact([&](std::size_t k) {

@@ -2,7 +2,7 @@
 // The 2D DEM engine: disks, walls, contact sets, explicit integration in PFC's cycle order,
 // measurement, energy bookkeeping and exact checkpoint/restart.
 //
-// Cycle (PFC; physics.md section 0): (1) velocities from the forces of the previous cycle with
+// Cycle (PFC; docs/physics.md section 0): (1) velocities from the forces of the previous cycle with
 // local damping, (2) positions and rotations, walls move, (3) contact detection (Verlet list with
 // a skin, rebuilt only when something moved more than the skin allows), (4) force-displacement
 // law at every contact, (5) force sums per body, (6) servo walls pick their next velocity.
@@ -41,7 +41,7 @@ struct Wall {
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   double vx = 0, vy = 0;          // current velocity [m/s]
   WallMotion motion = WallMotion::fixed;
-  // Servo (physics.md 3.4): moves along `servo_dir` (unit, pointing into the specimen) so that
+  // Servo (docs/physics.md 3.4): moves along `servo_dir` (unit, pointing into the specimen) so that
   // the compressive stress on the wall approaches `servo_target`.
   double servo_dir_x = 0, servo_dir_y = 0;
   double servo_target = 0;        // [Pa]
@@ -80,7 +80,7 @@ struct EngineSettings {
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
-// Average stress and best-fit strain rate inside a circle (physics.md 3.5), compression positive.
+// Average stress and best-fit strain rate inside a circle (docs/physics.md 3.5), compression positive.
 struct MeasurementCircle {
   double cx = 0, cy = 0, radius = 0;
   std::array<double, 3> strain{0, 0, 0};       // integrated (xx, yy, xy)

@@ -1,6 +1,6 @@
 #pragma once
 // Stress corrosion of flat-joint bonds: the FJ analogue of Potyondy's (2007) parallel-bonded
-// stress-corrosion model (physics.md section 5). A bonded contact whose largest element
+// stress-corrosion model (docs/physics.md section 5). A bonded contact whose largest element
 // tensile stress sigma exceeds the activation stress sigma_a = activation_ratio * sigma_t
 // loses tensile strength at
 //     d sigma_t / dt = -rate * exp(exponent * sigma / sigma_t)        (Potyondy 2007, Eq. 3 form)

@@ -4,13 +4,13 @@
 // A flat joint is a straight interface of half-length R_fj centred on the contact point x_c
 // and lying along the tangent t. It is split into Nr equal elements, each bonded or not.
 // Both faces are rigidly attached to their balls, so the gap along the interface is linear:
-// g(x) = g_s - theta_b*x (physics.md section 2.1). Each element integrates the pressure
+// g(x) = g_s - theta_b*x (docs/physics.md section 2.1). Each element integrates the pressure
 // p(x) = -kn*g(x) over its extent (over its closed part only when unbonded), carries its own
 // incremental shear spring, and breaks permanently in tension or shear (section 2.5).
 // Unbonded elements slide through the friction law `Law` (rpt/friction.hpp), which is how the
 // rate-process friction reaches the flat joints.
 //
-// Sign conventions are those of physics.md section 0: n points from ball 1 to ball 2,
+// Sign conventions are those of docs/physics.md section 0: n points from ball 1 to ball 2,
 // t = n turned +90 deg; every force and moment returned here acts on ball 2 (ball 1 gets the
 // opposite); normal force is positive in compression; element stress sigma is positive in
 // tension. Derivations of every formula are in docs/flat_joint.md.
@@ -30,7 +30,7 @@ inline constexpr double kFlatJointThickness = 1.0;  // out-of-plane thickness t 
 
 enum class CrackMode : std::uint8_t { tension = 0, shear = 1 };
 
-// Initial microstructural type of a contact (PFC fj_mtype, physics.md section 2.6).
+// Initial microstructural type of a contact (PFC fj_mtype, docs/physics.md section 2.6).
 enum class FlatJointType : std::uint8_t { bonded = 0, gapped = 1, slit = 2 };
 
 struct FlatJointParams {            // one material, SI, validated separately from state
@@ -61,7 +61,7 @@ struct FlatJointState {             // per-contact history; small members last (
   std::array<std::uint8_t, kMaxFlatJointElements> bonded{};
 };
 
-struct FlatJointKinematics {        // from the engine, sign conventions of physics.md section 0
+struct FlatJointKinematics {        // from the engine, sign conventions of docs/physics.md section 0
   double gap;                       // g_c = |x2-x1| - R1 - R2 [m] (negative = overlap)
   double d_shear;                   // ds_dot*dt along t [m]
   double d_bend;                    // (w2 - w1)*dt [rad]
@@ -84,7 +84,7 @@ struct FlatJointElementLoad {
   double moment;        // [N m]
 };
 
-struct FlatJointStiffness {  // for the stable timestep (physics.md section 2.2)
+struct FlatJointStiffness {  // for the stable timestep (docs/physics.md section 2.2)
   double translational;      // kn*A + ks*A [N/m]: conservative sum of the two below
   double rotational;         // kn*I, I = t*(2 R_fj)^3/12 [N m/rad]
   double normal;             // kn*A [N/m]
@@ -156,7 +156,7 @@ namespace detail {
 [[nodiscard]] FlatJointElementLoad element_load(const FlatJointState& s, int e,
                                                 double gap) noexcept;
 
-// One step of the force-displacement law (physics.md section 2.7). Updates theta_b, the
+// One step of the force-displacement law (docs/physics.md section 2.7). Updates theta_b, the
 // element shear forces and bond flags; returns the resultant on ball 2. No allocation.
 template <class Law>
 [[nodiscard]] FlatJointResult update_flat_joint(FlatJointState& s, const Law& law,

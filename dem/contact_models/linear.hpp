@@ -1,5 +1,5 @@
 #pragma once
-// Linear contact model (PFC "linear"; physics.md section 1): a no-tension normal spring, an
+// Linear contact model (PFC "linear"; docs/physics.md section 1): a no-tension normal spring, an
 // incremental shear spring capped by the friction law, optional normal/shear dashpots, no
 // moment. Stiffness by the deformability method (Potyondy & Cundall 2004; PFC emod/kratio):
 // kn = E* A / L with A = 2 min(R1,R2) t, L = R1 + R2 (ball-wall: A = 2 R1 t, L = R1),
@@ -59,7 +59,7 @@ struct LinearResult {
   bool slipping;
 };
 
-// One LM update (physics.md 1.3, absolute normal mode). `fs_spring` is the stored shear
+// One LM update (docs/physics.md 1.3, absolute normal mode). `fs_spring` is the stored shear
 // history; `mass` is the contact's effective mass for the dashpots.
 // `mass` is only read when dashpots are on; slip work is only computed when `want_work`.
 template <class Law>
