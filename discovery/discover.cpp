@@ -311,8 +311,9 @@ m::PiecewiseLinear ramp_fitted_history(const std::vector<double>& t, const std::
       const double slope = (s0 * sty - s1 * sy) / det;
       const double icpt = (sy - slope * s1) / s0;
       if (slope * step > 0.0) {
-        t_up = std::clamp((a.level - icpt) / slope, lo, hi);
-        t_down = std::clamp((b.level - icpt) / slope, t_up, hi);
+        // Samples on the ramp: the fitted line places it (within the segmented gap).
+        t_up = std::clamp((a.level - icpt) / slope, a.t_last, b.t_first);
+        t_down = std::clamp((b.level - icpt) / slope, t_up, b.t_first);
       }
     }
     // A degenerate line (zero length) falls back to the bounds, so the breakpoints increase.

@@ -335,8 +335,10 @@ TEST(IoArchive, ChecksumsCatchChangedBytesAndCanBeRequired) {
   const auto at = b.find(needle);
   ASSERT_NE(at, std::string::npos);
   b[at + 9] = static_cast<char>(b[at + 9] ^ 0x01);  // 0.25 -> 0.25 + 1 ulp
+  // Without the whole-file header (the HDF5 image alone) the dataset checksums are what
+  // catches the change, naming the dataset.
   const std::string bad = dir.file("bad.h5");
-  std::ofstream(bad, std::ios::binary) << b;
+  std::ofstream(bad, std::ios::binary) << b.substr(512);
   try {
     (void)read_archive(bad);
     ADD_FAILURE() << "a changed value was accepted";
@@ -357,6 +359,6 @@ TEST(IoArchive, ChecksumsCatchChangedBytesAndCanBeRequired) {
     (void)read_archive(plain, "/", creepdem::io::Checksum::required);
     ADD_FAILURE() << "a file without checksums was accepted as verified";
   } catch (const H5Error& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot be verified"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no whole-file checksum"), std::string::npos) << e.what();
   }
 }
