@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "creepdem/version.hpp"
-#include "dem/linear_model.hpp"
+#include "dem/contact_models/linear.hpp"
 #include "study/genesis.hpp"
 #include "study/study_file.hpp"
 
