@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "calibrate/dem/dem_model.hpp"
+#include "calibrate/dem/parameters.hpp"
 #include "calibrate/trace_io.hpp"
 #include "creepdem/version.hpp"
 #include "discovery/discover.hpp"
@@ -226,21 +227,22 @@ std::function<void(const std::string&)> make_log(const py::object& log, PendingE
   };
 }
 
-study::ParameterOverrides overrides_from(const std::map<std::string, double>& o) {
-  study::ParameterOverrides p;
+// The study with SI parameters applied through calibrate's parameter table (the one list of
+// parameter names, calibrate/dem/parameters.hpp).
+study::Study with_parameters(const study::Study& s, const std::map<std::string, double>& o) {
   for (const auto& [k, v] : o) {
-    if (!study::set_parameter_override(p, k, v))
-      throw py::value_error("ucs: unknown parameter '" + k +
-                            "' (effective_modulus, cohesion, tensile_strength, control_gap [m], temperature [K]; SI "
-                            "units; other keys: Study.with_settings)");
+    (void)v;
+    if (calibrate::dem::find_parameter_by_name(k) == nullptr)
+      throw py::value_error("ucs: unknown parameter '" + k + "' (SI names of " + calibrate::dem::parameter_keys() +
+                            "; other keys: Study.with_settings)");
   }
-  return p;
+  return calibrate::dem::apply_parameters(s, o);
 }
 
 py::dict ucs(const study::Study& s, const std::map<std::string, double>& parameters, const std::string& cache_dir,
              int threads, const py::object& progress, const py::object& log, double progress_interval) {
   set_threads(threads, s);
-  const auto o = overrides_from(parameters);
+  const study::Study u = with_parameters(s, parameters);
   PendingError pending;
   study::RunOptions ro;
   ro.cache_dir = cache_dir;
@@ -260,7 +262,7 @@ py::dict ucs(const study::Study& s, const std::map<std::string, double>& paramet
   study::UcsResult r;
   try {
     py::gil_scoped_release nogil;
-    r = study::run_ucs_test(s, o, ro);
+    r = study::run_ucs_test(u, {}, ro);
   } catch (...) {
     pending.raise();  // the Python error behind the stop, if any
     throw;

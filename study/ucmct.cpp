@@ -696,16 +696,6 @@ Study with_overrides(Study s, const ParameterOverrides& o) {
   return s;
 }
 
-bool set_parameter_override(ParameterOverrides& o, const std::string& name, double v) {
-  if (name == "effective_modulus") o.effective_modulus = v;
-  else if (name == "cohesion") o.cohesion = v;
-  else if (name == "tensile_strength") o.tensile_strength = v;
-  else if (name == "control_gap") o.control_gap = v;
-  else if (name == "temperature") o.temperature = v;
-  else return false;
-  return true;
-}
-
 UcsResult run_ucs_test(const Study& study, const ParameterOverrides& o, const RunOptions& opt) {
   Study u = with_overrides(study, o);
   u.test.stages.clear();

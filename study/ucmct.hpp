@@ -149,9 +149,6 @@ struct ParameterOverrides {
   std::optional<double> temperature;        // [K] of the RPT friction law
 };
 [[nodiscard]] Study with_overrides(Study s, const ParameterOverrides& o);
-// Sets the override named like its member (effective_modulus, cohesion, tensile_strength,
-// control_gap, temperature; SI); false for any other name (nothing set).
-[[nodiscard]] bool set_parameter_override(ParameterOverrides& o, const std::string& name, double value);
 
 // The current time as ISO 8601 UTC, for provenance.
 [[nodiscard]] std::string utc_now();
