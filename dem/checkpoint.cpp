@@ -2,6 +2,7 @@
 // archive, so a restored simulation continues bit-identically. Contact sets, walls, circles
 // and cracks are written from their field lists (dem/archive_fields.hpp): one array per field.
 #include <algorithm>
+#include <cmath>
 
 #include "dem/archive_fields.hpp"
 #include "dem/checkpoint_check.hpp"
@@ -43,6 +44,8 @@ Archive Simulation::checkpoint() const {
   a.reals["clock/time"] = {time_};
   a.reals["clock/dt"] = {dt_};
   a.reals["clock/skin"] = {skin_};
+  a.reals["boundary/periodic_x"] = {periodic_.x0, periodic_.length};
+  a.units["boundary/periodic_x"] = "m";
   a.reals["energy/dropped_slip_work"] = {dropped_slip_work_};
   a.reals["energy/dashpot_work"] = {dashpot_work_};
   a.ints["clock/steps"] = {steps_};
@@ -100,6 +103,15 @@ void Simulation::restore(const Archive& a) {
   time_ = a.real("clock/time").at(0);
   dt_ = a.real("clock/dt").at(0);
   skin_ = a.real("clock/skin").at(0);
+  {
+    const auto& px = a.real("boundary/periodic_x");
+    if (px.size() != 2) throw InputError("restore: boundary/periodic_x has " + std::to_string(px.size()) + " values, expected 2 (x0, length)");
+    if (!std::isfinite(px[0]) || !(px[1] >= 0.0) || !std::isfinite(px[1]))
+      throw InputError("restore: boundary/periodic_x = (" + std::to_string(px[0]) + ", " + std::to_string(px[1]) +
+                       "): x0 must be finite and the length finite and >= 0");
+    periodic_.x0 = px[0];
+    periodic_.length = px[1];
+  }
   dropped_slip_work_ = a.real("energy/dropped_slip_work").at(0);
   dashpot_work_ = a.real("energy/dashpot_work").at(0);
   steps_ = a.integer("clock/steps").at(0);

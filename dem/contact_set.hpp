@@ -16,6 +16,7 @@
 #include "dem/contact_models/contact_model.hpp"
 #include "dem/load_split.hpp"
 #include "dem/particles.hpp"
+#include "dem/periodic.hpp"
 
 namespace creepdem::dem {
 
@@ -73,11 +74,21 @@ class ContactSet {
     reset_outputs();
   }
 
-  // One force update of every contact; `fused`: add to the balls directly (one thread).
-  // Returns whether any part broke (then `breaks` says which).
+  // One force update of every contact; `fused`: add to the balls directly (one thread);
+  // `px`: periodic x (branch vectors by minimum image). Returns whether any part broke (then
+  // `breaks` says which).
   template <class Law>
   bool update(const Law& law, Particles& p, SlotForces& slots, const ContactStepContext& ctx,
-              bool fused) {
+              bool fused, const PeriodicX& px) {
+    // Two instantiations, so the non-periodic loop carries no image test.
+    return px.on() ? update_impl<true>(law, p, slots, ctx, fused, px)
+                   : update_impl<false>(law, p, slots, ctx, fused, px);
+  }
+
+ private:
+  template <bool kPeriodic, class Law>
+  bool update_impl(const Law& law, Particles& p, SlotForces& slots, const ContactStepContext& ctx,
+                   bool fused, const PeriodicX& px) {
     const std::int64_t nc = static_cast<std::int64_t>(size());
     bool any_break = false;
     split.run(nc, fused || nc <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
@@ -103,10 +114,13 @@ class ContactSet {
       double* __restrict btq = p.torque.data();
       const Params prm = params;
       const ContactStepContext c = ctx;
+      const PeriodicX per = px;
       bool broke = false;
       for (std::int64_t k = lo; k < hi; ++k) {
         const std::int32_t i = pi[k], j = pj[k];
-        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        double dx = x[j] - x[i];
+        if constexpr (kPeriodic) dx = per.image(dx);
+        const double dy = y[j] - y[i];
         const double d2 = dx * dx + dy * dy;
         if constexpr (!M::kActiveAtAnyGap) {
           const double rs = r[i] + r[j];
@@ -165,6 +179,7 @@ class ContactSet {
     return any_break;
   }
 
+ public:
   // Checkpoint: <kArchiveKey>/i, /j, one array per state field, and the last outputs.
   void save(Archive& a) const {
     const std::string key(M::kArchiveKey);

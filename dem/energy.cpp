@@ -26,7 +26,7 @@ Energy Simulation::energy() const {
     using M = typename std::decay_t<decltype(set)>::Model;
     for (std::size_t k = 0; k < set.size(); ++k) {
       const std::int32_t i = set.first[k], j = set.second[k];
-      const double gap = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+      const double gap = std::hypot(branch_x(i, j), p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
       e.strain += M::strain_energy(set.state[k], gap, set.fn_out[k]);
     }
   };

@@ -13,6 +13,10 @@ using detail::num;
 
 std::size_t Simulation::add_measurement_circle(double cx, double cy, double radius) {
   if (!(radius > 0.0)) throw InputError("measurement circle radius = " + num(radius) + ": must be > 0");
+  if (periodic_.on() && (cx - radius < periodic_.x0 || cx + radius > periodic_.x0 + periodic_.length))
+    throw InputError("measurement circle at x = " + num(cx) + " m, radius " + num(radius) +
+                     " m, crosses the periodic cell [" + num(periodic_.x0) + ", " +
+                     num(periodic_.x0 + periodic_.length) + ") m");
   MeasurementCircle c;
   c.cx = cx; c.cy = cy; c.radius = radius;
   circles_.push_back(c);
@@ -79,12 +83,14 @@ std::array<double, 3> Simulation::circle_stress(std::size_t k) const {
   const auto& c = circles_.at(k);
   double sxx = 0, syy = 0, sxy = 0;
   for_each_contact([&](const ContactView& v) {
-    const double dx = p_.x[v.j] - p_.x[v.i], dy = p_.y[v.j] - p_.y[v.i];
+    const double dx = branch_x(v.i, v.j), dy = p_.y[v.j] - p_.y[v.i];  // minimum image if periodic
     const double d = std::hypot(dx, dy);
     if (d <= 0.0) return;
     const double nx = dx / d, ny = dy / d;
     const double gap = d - p_.r[v.i] - p_.r[v.j];
-    const double xc = p_.x[v.i] + (p_.r[v.i] + 0.5 * gap) * nx, yc = p_.y[v.i] + (p_.r[v.i] + 0.5 * gap) * ny;
+    double xc = p_.x[v.i] + (p_.r[v.i] + 0.5 * gap) * nx;
+    const double yc = p_.y[v.i] + (p_.r[v.i] + 0.5 * gap) * ny;
+    if (periodic_.on()) xc = periodic_.wrap(xc);  // circles lie inside the cell
     if ((xc - c.cx) * (xc - c.cx) + (yc - c.cy) * (yc - c.cy) >= c.radius * c.radius) return;
     const double Fx = v.fn * nx - v.fs * ny, Fy = v.fn * ny + v.fs * nx;  // on ball 2
     // sigma_ij = (1/V) sum F_i L_j, compression positive with F on ball 2 and L = x2 - x1.

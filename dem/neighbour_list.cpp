@@ -20,6 +20,14 @@ void Simulation::rebuild_neighbors() {
     for (double r : p_.r) rmin = std::min(rmin, r);
     skin_ = settings_.skin > 0.0 ? settings_.skin : (n ? 0.2 * rmin : 0.0);
   }
+  if (periodic_.on()) {
+    double rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      p_.x[i] = periodic_.wrap(p_.x[i]);
+      rmax = std::max(rmax, p_.r[i]);
+    }
+    check_periodic_cell(rmax);
+  }
   // A bond with nothing bonded left whose faces have separated by more than the skin is
   // deleted (the model's keep()); if the balls meet again they form a contact of the forming
   // model (docs/physics.md 2.6).
@@ -27,7 +35,7 @@ void Simulation::rebuild_neighbors() {
     using M = typename std::decay_t<decltype(set)>::Model;
     set.compact([&](std::size_t k) {
       const std::int32_t i = set.first[k], j = set.second[k];
-      const double gap = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+      const double gap = std::hypot(branch_x(i, j), p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
       return M::keep(set.state[k], gap, skin_);
     });
   });
@@ -39,14 +47,19 @@ void Simulation::rebuild_neighbors() {
       ymin = std::min(ymin, p_.y[i]); ymax = std::max(ymax, p_.y[i]);
       rmax = std::max(rmax, p_.r[i]);
     }
+    const bool per = periodic_.on();
+    if (per) { xmin = periodic_.x0; xmax = periodic_.x0 + periodic_.length; }
     double h = 2.0 * rmax + skin_;
     // A runaway ball must not blow up the grid: at most ~4 cells per ball.
     while (((xmax - xmin) / h + 1.0) * ((ymax - ymin) / h + 1.0) > 4.0 * static_cast<double>(n) + 16.0) h *= 2.0;
-    const auto ncx = static_cast<std::int64_t>((xmax - xmin) / h) + 1;
+    // Periodic: whole columns tile the cell (width hx >= h), so column ncx - 1 borders column 0.
+    const auto ncx = per ? std::max<std::int64_t>(1, static_cast<std::int64_t>(periodic_.length / h))
+                         : static_cast<std::int64_t>((xmax - xmin) / h) + 1;
+    const double hx = per ? periodic_.length / static_cast<double>(ncx) : h;
     const auto ncy = static_cast<std::int64_t>((ymax - ymin) / h) + 1;
     std::vector<std::int32_t> cell_of(n), start(static_cast<std::size_t>(ncx * ncy) + 1, 0), list(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const auto cx = std::min<std::int64_t>(static_cast<std::int64_t>((p_.x[i] - xmin) / h), ncx - 1);
+      const auto cx = std::min<std::int64_t>(static_cast<std::int64_t>((p_.x[i] - xmin) / hx), ncx - 1);
       const auto cy = std::min<std::int64_t>(static_cast<std::int64_t>((p_.y[i] - ymin) / h), ncy - 1);
       cell_of[i] = static_cast<std::int32_t>(cy * ncx + cx);
       ++start[cell_of[i] + 1];
@@ -57,20 +70,31 @@ void Simulation::rebuild_neighbors() {
       for (std::size_t i = 0; i < n; ++i) list[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
     }
     std::vector<std::int32_t> cand;
+    std::int64_t cols[3];
     for (std::size_t i = 0; i < n; ++i) {
       cand.clear();
       const std::int64_t cx = cell_of[i] % ncx, cy = cell_of[i] / ncx;
+      // The neighbouring columns, each once (a periodic grid of 1 or 2 columns has fewer).
+      int ncol = 0;
+      if (per && ncx < 3) {
+        for (std::int64_t xx = 0; xx < ncx; ++xx) cols[ncol++] = xx;
+      } else {
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          std::int64_t xx = cx + dx;
+          if (per) xx = (xx + ncx) % ncx;
+          else if (xx < 0 || xx >= ncx) continue;
+          cols[ncol++] = xx;
+        }
+      }
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const std::int64_t yy = cy + dy;
         if (yy < 0 || yy >= ncy) continue;
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          const std::int64_t xx = cx + dx;
-          if (xx < 0 || xx >= ncx) continue;
-          const auto c = static_cast<std::size_t>(yy * ncx + xx);
+        for (int q0 = 0; q0 < ncol; ++q0) {
+          const auto c = static_cast<std::size_t>(yy * ncx + cols[q0]);
           for (std::int32_t q = start[c]; q < start[c + 1]; ++q) {
             const std::int32_t j = list[q];
             if (j <= static_cast<std::int32_t>(i)) continue;
-            const double ddx = p_.x[j] - p_.x[i], ddy = p_.y[j] - p_.y[i];
+            const double ddx = branch_x(static_cast<std::int32_t>(i), j), ddy = p_.y[j] - p_.y[i];
             const double reach = p_.r[i] + p_.r[j] + skin_;
             if (ddx * ddx + ddy * ddy < reach * reach) cand.push_back(j);
           }
@@ -146,13 +170,35 @@ void Simulation::build_adjacency() {
   slots_.fx.assign(nslots, 0.0); slots_.fy.assign(nslots, 0.0); slots_.t.assign(2 * nslots, 0.0);
 }
 
+void Simulation::set_periodic_x(double x0, double length) {
+  if (!std::isfinite(x0) || !(length >= 0.0) || !std::isfinite(length))
+    throw InputError("periodic x: x0 = " + detail::num(x0) + " m, length = " + detail::num(length) +
+                     " m: x0 must be finite and length finite and >= 0");
+  periodic_.x0 = length > 0.0 ? x0 : 0.0;
+  periodic_.length = length;
+  neighbors_valid_ = false;
+  forces_valid_ = false;
+}
+
+void Simulation::check_periodic_cell(double rmax) const {
+  const double reach = 2.0 * rmax + skin_;
+  if (!(periodic_.length > 2.0 * reach))
+    throw InputError("periodic x: length = " + detail::num(periodic_.length) + " m must exceed twice the contact reach 2 (2 R_max + skin) = " +
+                     detail::num(2.0 * reach) + " m");
+  for (const auto& c : circles_)
+    if (c.cx - c.radius < periodic_.x0 || c.cx + c.radius > periodic_.x0 + periodic_.length)
+      throw InputError("periodic x: measurement circle at x = " + detail::num(c.cx) + " m, radius " + detail::num(c.radius) +
+                       " m, crosses the periodic cell [" + detail::num(periodic_.x0) + ", " +
+                       detail::num(periodic_.x0 + periodic_.length) + ") m");
+}
+
 std::vector<double> Simulation::pair_gaps() {
   if (!neighbors_valid_) rebuild_neighbors();
   const auto& set = neighbour_set();
   std::vector<double> g(set.size());
   for (std::size_t k = 0; k < set.size(); ++k) {
     const std::int32_t i = set.first[k], j = set.second[k];
-    g[k] = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+    g[k] = std::hypot(branch_x(i, j), p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
   }
   return g;
 }

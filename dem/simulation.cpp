@@ -157,11 +157,13 @@ void Simulation::record_cracks(const Set& set) {
     const std::uint8_t b = set.breaks[k];
     if (b == 0) continue;
     const std::int32_t i = set.first[k], j = set.second[k];
-    const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+    const double dx = branch_x(i, j), dy = p_.y[j] - p_.y[i];
     const double d = std::hypot(dx, dy);
     const double nx = dx / d, ny = dy / d;
     const double gap = d - p_.r[i] - p_.r[j];
-    const double xc = p_.x[i] + (p_.r[i] + 0.5 * gap) * nx, yc = p_.y[i] + (p_.r[i] + 0.5 * gap) * ny;
+    double xc = p_.x[i] + (p_.r[i] + 0.5 * gap) * nx;
+    const double yc = p_.y[i] + (p_.r[i] + 0.5 * gap) * ny;
+    if (periodic_.on()) xc = periodic_.wrap(xc);
     const auto& st = set.state[k];
     for (int e = 0; e < M::parts(st); ++e) {
       const bool ten = (b >> e) & 1, shr = (b >> (4 + e)) & 1;
@@ -280,7 +282,7 @@ void Simulation::compute_forces(double increment_dt) {
   std::visit(
       [&](const auto& law) {
         each_set([&](auto& set) {
-          if (set.update(law, p_, slots_, ctx, fused)) record_cracks(set);
+          if (set.update(law, p_, slots_, ctx, fused, periodic_)) record_cracks(set);
         });
       },
       friction_);

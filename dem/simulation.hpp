@@ -24,6 +24,7 @@
 #include "dem/hybrid_assignment.hpp"
 #include "dem/load_split.hpp"
 #include "dem/particles.hpp"
+#include "dem/periodic.hpp"
 #include "dem/rng.hpp"
 #include "dem/stress_corrosion.hpp"
 #include "rpt/friction_laws.hpp"
@@ -32,7 +33,7 @@ namespace creepdem::dem {
 
 // Name and version of the checkpoint layout (Simulation::checkpoint); part of the genesis cache
 // keys, so cached specimens of another layout are rebuilt rather than rejected.
-inline constexpr const char* kCheckpointFormat = "creepdem-dem-checkpoint-2";
+inline constexpr const char* kCheckpointFormat = "creepdem-dem-checkpoint-3";  // 3: periodic x
 
 enum class WallMotion : std::uint8_t { fixed = 0, velocity = 1, servo = 2 };
 
@@ -133,6 +134,14 @@ class Simulation {
   // A fixed degree of freedom keeps its current velocity (zero unless set) whatever the forces.
   void set_fixity(std::int32_t i, bool translation, bool rotation);
   void remove_wall(std::int32_t w);
+  // Makes x periodic with the cell [x0, x0 + length) (dem/periodic.hpp): ball-ball contacts
+  // across the boundary use the minimum image, balls are wrapped into the cell at every
+  // neighbour rebuild. length = 0 switches it off. The cell must be wider than twice the
+  // contact reach 2 (2 R_max + skin), so that a pair touches through one image only (checked at
+  // every rebuild), and measurement circles must lie inside it. Walls are not periodic: platens
+  // should span the cell plus the skin on each side.
+  void set_periodic_x(double x0, double length);
+  [[nodiscard]] const PeriodicX& periodic_x() const { return periodic_; }
   // Renumbers the balls: new ball q is old ball order[q]. Only for a packing whose contacts
   // carry no history (no flat joints, no cracks, zero shear springs: a frictionless genesis),
   // so the contact lists are simply rebuilt; throws InputError otherwise. Genesis uses it to
@@ -278,6 +287,10 @@ class Simulation {
   void recompute_inertias();
   void body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const;
   void build_adjacency();
+  void check_periodic_cell(double rmax) const;
+  // Branch vector x_j - x_i along x (the minimum image when x is periodic; the identity, bit
+  // for bit, when it is not).
+  [[nodiscard]] double branch_x(std::int32_t i, std::int32_t j) const { return periodic_.image(p_.x[j] - p_.x[i]); }
 
   EngineSettings settings_;
   rpt::FrictionLaw friction_;
@@ -285,6 +298,7 @@ class Simulation {
   rpt::ConstantFriction wall_friction_;
 
   Particles p_;
+  PeriodicX periodic_;
   std::vector<double> x_ref_, y_ref_, r_ref_;
   std::vector<Wall> walls_;
 

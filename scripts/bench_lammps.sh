@@ -3,7 +3,10 @@
 # protocol of ../shared/bench/README.md: 2D, x periodic, gran/hooke/history with kn = E*,
 # kt = kn/1.8 (LAMMPS' kt is 2/7 kn by default; set explicitly), mu = 0.577, no damping,
 # top and bottom 3 mm of disks as rigid platens moving toward each other at 0.003 m/s,
-# dt = 0.2 sqrt(m_min/kn). Prints one JSON line like dem-bench.
+# dt = 0.2 sqrt(m_min/kn). Prints one JSON line like dem-bench, with the number of touching
+# pairs at the end (compute contact/atom, summed and halved; platen-platen pairs included, as in
+# dem-bench --platens disks) and the timestep, so dem-bench can run the same conditions
+# (dem-bench --lateral periodic --period 0.0621 --platens disks --stiffness constant --timestep DT).
 # Usage: scripts/bench_lammps.sh PACKING.csv [STEPS] [RANKS]
 # LATERAL=free runs with x non-periodic (creepdem's protocol: lateral sides free).
 set -euo pipefail
@@ -47,8 +50,12 @@ fix 1 inner nve/sphere disc
 fix 2 bot move linear 0 0.003 0
 fix 3 top move linear 0 -0.003 0
 fix 4 all enforce2d
+compute cn all contact/atom
+compute ncs all reduce sum c_cn
+thermo_style custom step c_ncs
+thermo_modify norm no
 timestep $dt
-thermo 1000
+thermo 500
 run 500
 run $steps
 IN
@@ -58,5 +65,8 @@ else lmp -in "$work/in.bench" -log "$work/log" > "$work/out" 2>&1; fi
 loop=$(grep "^Loop time" "$work/log" | tail -1 | awk '{print $4}')
 contacts=$(awk '/Neighbor list builds/ {nb=$5} END {print nb}' "$work/log")
 natoms=$(grep -m1 -E "^ +[0-9]+ atoms" "$work/out" | awk '{print $1}')
-awk -v lat="$lateral" -v s="$loop" -v n="$steps" -v r="$ranks" -v nb="$contacts" -v p="$packing" -v a="$natoms" 'BEGIN {
-  printf "{\"peer\": \"lammps gran/hooke/history\", \"lateral\": \"%s\", \"packing\": \"%s\", \"ranks\": %d, \"particles\": %s, \"steps\": %d, \"seconds\": %.4f, \"us_per_step\": %.1f, \"neighbor_builds\": %s, \"ns_per_particle_step\": %.2f}\n", lat, p, r, a, n, s, 1e6*s/n, nb, 1e9*s/(a*n) }'
+# Touching pairs from the thermo lines of the timed run (every 500 steps): the last one and the mean.
+read -r touching touching_mean < <(awk '/^ *Step/ { n=0; s=0; next } /^Loop time/ { end=last; mean=s/n }
+  n >= 0 && $1 ~ /^[0-9]+$/ && NF == 2 { last=$2/2; s+=$2/2; n++ } END { printf "%d %.1f\n", end, mean }' "$work/log")
+awk -v lat="$lateral" -v s="$loop" -v n="$steps" -v r="$ranks" -v nb="$contacts" -v p="$packing" -v a="$natoms" -v c="$touching" -v cm="$touching_mean" -v dt="$dt" 'BEGIN {
+  printf "{\"peer\": \"lammps gran/hooke/history\", \"lateral\": \"%s\", \"packing\": \"%s\", \"ranks\": %d, \"particles\": %s, \"steps\": %d, \"timestep_s\": %s, \"seconds\": %.4f, \"us_per_step\": %.1f, \"neighbor_builds\": %s, \"contacts\": %.1f, \"contacts_end\": %d, \"ns_per_contact_step\": %.2f, \"ns_per_particle_step\": %.2f}\n", lat, p, r, a, n, dt, s, 1e6*s/n, nb, cm, c, 1e9*s/(cm*n), 1e9*s/(a*n) }'

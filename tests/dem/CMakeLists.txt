@@ -10,3 +10,5 @@ creepdem_add_test(NAME dem_checkpoint_h5_test SOURCES checkpoint_h5_test.cpp
                   LIBS creepdem::dem creepdem::io LABELS property)
 creepdem_add_test(NAME dem_parallel_bond_test SOURCES parallel_bond_test.cpp
                   LIBS creepdem::dem LABELS unit verification)
+creepdem_add_test(NAME dem_periodic_test SOURCES periodic_test.cpp
+                  LIBS creepdem::dem LABELS verification property)
