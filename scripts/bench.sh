@@ -60,12 +60,25 @@ for p in "${packings[@]}"; do
 done
 
 # --- LAMMPS peer ---------------------------------------------------------------------------
+# Same conditions in both codes: x periodic, the top and bottom 3 mm of disks as rigid platens,
+# kn = 34.15e9 N/m for every pair, LAMMPS' timestep; each LAMMPS run is followed by dem-bench LM
+# (one thread) on the same network, so each pair is measured at the same machine load.
 lammps=null
 if command -v lmp >/dev/null; then
   runs=()
+  lammps_steps=${LAMMPS_STEPS:-5000}
   for r in $(seq "$repeat"); do
-    log "lammps 4k ($r/$repeat)"
-    runs+=("$("$here/scripts/bench_lammps.sh" "$shared/packing_4k.csv" 5000)")
+    log "lammps 4k, x periodic, $lammps_steps steps ($r/$repeat)"
+    peer=$("$here/scripts/bench_lammps.sh" "$shared/packing_4k.csv" "$lammps_steps")
+    dt=$(echo "$peer" | sed -n 's/.*"timestep_s": \([^,]*\),.*/\1/p')
+    log "dem-bench lm 4k, x periodic, $lammps_steps steps, dt $dt ($r/$repeat)"
+    ours=$("$bin/bench/dem-bench" --packing "$shared/packing_4k.csv" --lateral periodic --period 0.0621 --platens disks \
+      --stiffness constant --timestep "$dt" --warmup 500 --steps "$lammps_steps" --threads 1)
+    ce() { echo "$1" | sed -n 's/.*"contacts_end": \([0-9]*\).*/\1/p'; }
+    ns() { echo "$1" | sed -n 's/.*"ns_per_contact_step": \([0-9.]*\).*/\1/p'; }
+    cmp=$(awk -v a="$(ce "$ours")" -v b="$(ce "$peer")" -v x="$(ns "$ours")" -v y="$(ns "$peer")" \
+      'BEGIN { printf "{\"contacts_end_creepdem\": %d, \"contacts_end_lammps\": %d, \"contacts_end_diff_pct\": %.2f, \"ns_per_contact_step_ratio\": %.3f}", a, b, 100 * (a - b) / b, x / y }')
+    runs+=("$(printf '{"lammps": %s, "creepdem": %s, "comparison": %s}' "$peer" "$ours" "$cmp")")
   done
   lammps=$(join "${runs[@]}")
 else
