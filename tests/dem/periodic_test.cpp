@@ -86,7 +86,7 @@ TEST(Periodic, PairAcrossTheBoundaryHasTheClosedFormNormalForce) {
     sim.step(3);
     ASSERT_EQ(sim.pair_count(), 1u) << across;
     const auto& lm = sim.contact_set<LinearContact>();
-    // Linear model (docs/physics.md 2.1): Fn = kn delta; exact here (dyadic delta, |dx| exact).
+    // Linear model (docs/physics.md 1.3): Fn = kn delta; exact here (dyadic delta, |dx| exact).
     EXPECT_EQ(lm.fn_out[0], kKn * kDelta) << across;
     // Ball 2 (B, on the left of A) is pushed to -x, ball 1 (A) to +x.
     // (n = dx / d carries the rounding of 1/d: 4 ulp.)
