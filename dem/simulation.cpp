@@ -161,9 +161,7 @@ void Simulation::record_cracks(const Set& set) {
     const double d = std::hypot(dx, dy);
     const double nx = dx / d, ny = dy / d;
     const double gap = d - p_.r[i] - p_.r[j];
-    double xc = p_.x[i] + (p_.r[i] + 0.5 * gap) * nx;
-    const double yc = p_.y[i] + (p_.r[i] + 0.5 * gap) * ny;
-    if (periodic_.on()) xc = periodic_.wrap(xc);
+    const double xc = p_.x[i] + (p_.r[i] + 0.5 * gap) * nx, yc = p_.y[i] + (p_.r[i] + 0.5 * gap) * ny;
     const auto& st = set.state[k];
     for (int e = 0; e < M::parts(st); ++e) {
       const bool ten = (b >> e) & 1, shr = (b >> (4 + e)) & 1;
@@ -172,6 +170,7 @@ void Simulation::record_cracks(const Set& set) {
       Crack c;
       c.time = time_;
       c.x = xc - ny * g.offset;  // along t = (-n_y, n_x)
+      if (periodic_.on()) c.x = periodic_.wrap(c.x);  // logged inside the cell
       c.y = yc + nx * g.offset;
       c.length = g.length;
       c.normal_angle = std::atan2(ny, nx);

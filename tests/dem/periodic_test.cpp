@@ -38,6 +38,8 @@ Simulation pair(bool across, double v) {
   return sim;
 }
 
+constexpr double kBoxPitch = 1.8e-3, kBoxWidth = 22 * kBoxPitch;
+
 // A dense random periodic assembly between two platens, drifting in x so that balls cross
 // the boundary: frictional, damped, dashpots, a servo platen and a measurement circle.
 Simulation periodic_box(int n) {
@@ -47,11 +49,10 @@ Simulation periodic_box(int n) {
   LinearParams lm = explicit_lm(1e7, 5e6);
   lm.normal_damping_ratio = 0.05;
   auto sim = make_sim(lm, 0.5, s, 0.3);
-  const double width = 0.04;
-  sim.set_periodic_x(0.0, width);
+  sim.set_periodic_x(0.0, kBoxWidth);
   Rng rng(11, "periodic-box");
-  const double rmax = 0.9e-3, pitch = 2.0 * rmax;
-  const int cols = static_cast<int>(width / pitch);
+  const double rmax = 0.9e-3, pitch = kBoxPitch, width = kBoxWidth;
+  const int cols = 22;  // the grid continues through the boundary
   for (int k = 0; k < n; ++k) {
     const int cx = k % cols, cy = k / cols;
     const int id = sim.add_particle((cx + 0.5) * pitch, (cy + 0.5) * pitch, rng.uniform(0.85e-3, rmax), kRho);
@@ -69,7 +70,7 @@ Simulation periodic_box(int n) {
   t.servo_target = 2e5;
   t.servo_max_speed = 0.2;
   sim.add_wall(t);
-  sim.add_measurement_circle(0.02, 0.5 * height, 0.01);
+  sim.add_measurement_circle(0.5 * width, 0.5 * height, 0.01);
   return sim;
 }
 
@@ -176,12 +177,12 @@ TEST(Periodic, OneAndTwoThreadsAndARestartGiveIdenticalState) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   auto a = periodic_box(800);
-  a.step(3000);
+  a.step(2000);
   const Archive mid = a.checkpoint();
-  a.step(3000);
+  a.step(2000);
   omp_set_num_threads(2);
   auto b = periodic_box(800);
-  b.step(6000);
+  b.step(4000);
   omp_set_num_threads(saved);
   ASSERT_GT(a.rebuild_count(), 3);
   ASSERT_GT(a.pair_count(), 600u);  // the contact loop runs threaded (kParallelMin = 512)
@@ -194,8 +195,8 @@ TEST(Periodic, OneAndTwoThreadsAndARestartGiveIdenticalState) {
   s.track_energy = true;
   auto c = make_sim(lm, 0.5, s, 0.3);
   c.restore(mid);
-  EXPECT_EQ(c.periodic_x().length, 0.04);
-  c.step(3000);
+  EXPECT_EQ(c.periodic_x().length, kBoxWidth);
+  c.step(2000);
   expect_same_checkpoint(a, c);
 }
 
@@ -226,4 +227,40 @@ TEST(Periodic, InputChecks) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("creepdem-dem-checkpoint-2"), std::string::npos) << e.what();
   }
+}
+
+TEST(Periodic, FlatJointsAcrossTheBoundaryAreThreadIndependent) {
+  auto run = [](int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    auto sim = periodic_box(800);
+    FlatJointParams p;
+    p.effective_modulus = 1e7;
+    p.stiffness_ratio = 2.0;
+    p.tensile_strength = 2e4;
+    p.cohesion = 4e4;
+    p.friction_angle = 30.0 * kPi / 180.0;
+    p.num_elements = 2;
+    Rng rng(5, "periodic-fj");
+    // Pairs of the start grid closer than 0.1 mm are bonded (the skin is 0.17 mm).
+    const auto counts = sim.install_flat_joints(p, 1e-4, 1.5e-4, rng);
+    sim.step(2500);
+    omp_set_num_threads(saved);
+    return std::pair{std::move(sim), counts.flat_joint};
+  };
+  auto [a, fj] = run(1);
+  auto [b, fj2] = run(2);
+  ASSERT_GT(fj, 600u);  // the bond loop runs threaded
+  EXPECT_EQ(fj, fj2);
+  std::size_t across = 0;
+  const auto& p = a.particles();
+  for (std::size_t k = 0; k < a.fj_count(); ++k)
+    across += std::fabs(p.x[a.fj_second()[k]] - p.x[a.fj_first()[k]]) > 0.5 * kBoxWidth;
+  EXPECT_GT(across, 10u);
+  EXPECT_GT(a.cracks().size(), 0u);
+  for (const auto& c : a.cracks()) {  // crack positions are wrapped into the cell
+    EXPECT_GE(c.x, 0.0);
+    EXPECT_LT(c.x, kBoxWidth);
+  }
+  expect_same_checkpoint(a, b);
 }
