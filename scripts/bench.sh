@@ -2,7 +2,8 @@
 # Every speed figure of the engine in one run, printed as one JSON object on stdout
 # (docs/performance.md, "One benchmark command"): the machine and its load at the start,
 # dem-bench LM and hybrid (FJ + LM, RPT creep slip) on the 4k packing (and 64k with --full) with
-# 1 and 2 threads, the LAMMPS peer (scripts/bench_lammps.sh) when `lmp` is installed, whole-run
+# 1 and 2 threads, the LAMMPS peer (scripts/bench_lammps.sh) when `lmp` is installed, each run
+# paired with dem-bench under the same x-periodic conditions (contact counts compared), whole-run
 # wall times of `creep ucs` and `creep run` on the quick study, and the load case: the hybrid
 # bench on 2 threads beside two busy `nice` single-threaded spinners, with the OpenMP default,
 # with OMP_WAIT_POLICY=passive, with the driver's thread fallback, and on 1 thread.
