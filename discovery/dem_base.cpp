@@ -8,6 +8,7 @@
 
 #include "models/creep_model.hpp"
 #include "models/errors.hpp"
+#include "study/run_cache.hpp"
 #include "study/ucmct.hpp"
 
 namespace creepdem::discovery {
@@ -227,7 +228,14 @@ const DemBase::Curve& DemBase::curve(Knob k, int index) const {
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto c = std::make_unique<Curve>();
-  {
+  bool from_disk = false;
+  if (!options_.cache_dir.empty()) {
+    // On disk beside the specimens (study/run_cache.hpp): a later discover on this study
+    // reuses every run it shares with this one.
+    auto r = study::cached_run(s, sample_, {options_.cache_dir, {}, true});
+    from_disk = r.from_cache;
+    c->record = std::move(r.record);
+  } else {
     study::UcmctRun run(s, sample_);
     while (!run.done()) (void)run.advance(std::numeric_limits<double>::infinity());
     c->record = run.finish();
@@ -235,11 +243,16 @@ const DemBase::Curve& DemBase::curve(Knob k, int index) const {
   lab_columns(c->record, c->t, c->eps, nullptr);
   if (c->t.size() < 2) throw m::SolverError("DEM base: the creep run produced fewer than 2 rows");
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ++runs_;
   seconds_ += dt;
-  if (options_.log)
-    options_.log("dem base: run " + std::to_string(runs_) + " (" + what + "): " + num(dt) + " s" +
-                 (c->record.failure.failed ? ", failed: " + c->record.failure.description : ""));
+  if (from_disk) {
+    ++disk_hits_;
+    if (options_.log) options_.log("dem base: " + what + " from the disk cache");
+  } else {
+    ++runs_;
+    if (options_.log)
+      options_.log("dem base: run " + std::to_string(runs_) + " (" + what + "): " + num(dt) + " s" +
+                   (c->record.failure.failed ? ", failed: " + c->record.failure.description : ""));
+  }
   return *cache_.emplace(key, std::move(c)).first->second;
 }
 
@@ -386,6 +399,11 @@ const study::RunRecord& DemBase::run_for(const EffectFit& f) const {
 std::size_t DemBase::dem_runs() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return runs_;
+}
+
+std::size_t DemBase::dem_runs_from_disk() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return disk_hits_;
 }
 
 double DemBase::dem_seconds() const {

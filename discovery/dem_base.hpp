@@ -13,7 +13,7 @@
 // Each DEM-free parameter is searched on a fixed lattice (log of the rate, T in kelvin): a
 // coarse grid, then halvings of the step around the best point. Every run is cached by its
 // lattice index, so the held-out and bootstrap fits, which revisit the same neighbourhood,
-// cost few new runs.
+// cost few new runs; with a cache directory also on disk, so a second discovery costs none.
 #include <functional>
 #include <map>
 #include <memory>
@@ -32,7 +32,9 @@
 namespace creepdem::discovery {
 
 struct DemBaseOptions {
-  std::string cache_dir;                 // genesis cache ("" = genesis in memory, once)
+  // Genesis specimens and finished DEM runs (study/run_cache.hpp) on disk, so a second
+  // discovery on the same study reuses its runs; "" = genesis and runs in memory only.
+  std::string cache_dir;
   // Stress-corrosion candidate (Potyondy 2007 Eq. 3 form). The exponent and activation ratio
   // are held fixed: one record of a few stages cannot separate them from the rate.
   double corrosion_exponent = 10.0;      // beta_2 [-]
@@ -69,6 +71,7 @@ class DemBase final : public BaseModel {
   // The DEM run behind a fit (cached): the whole record of the creep test.
   [[nodiscard]] const study::RunRecord& run_for(const EffectFit& fit) const;
   [[nodiscard]] std::size_t dem_runs() const;        // runs made so far (cache misses)
+  [[nodiscard]] std::size_t dem_runs_from_disk() const;  // runs read from cache_dir instead
   [[nodiscard]] double dem_seconds() const;          // their wall time
   [[nodiscard]] const study::Study& study() const { return study_; }
   [[nodiscard]] double corrosion_rate_at(int index) const;   // lattice -> beta_1 [Pa/s]
@@ -91,7 +94,7 @@ class DemBase final : public BaseModel {
   double temperature0_ = 0.0;
   mutable std::mutex mutex_;
   mutable std::map<std::pair<int, int>, std::unique_ptr<Curve>> cache_;
-  mutable std::size_t runs_ = 0;
+  mutable std::size_t runs_ = 0, disk_hits_ = 0;
   mutable double seconds_ = 0.0;
 };
 

@@ -38,6 +38,12 @@ add_library(creepdem::models ALIAS creepdem_models)
 add_executable(models_compare cli/compare.cpp)
 set_target_properties(models_compare PROPERTIES OUTPUT_NAME compare)
 target_link_libraries(models_compare PRIVATE creepdem::models CLI11::CLI11)
+# `compare --study` runs (or reuses) the study's DEM creep test through study/run_cache.hpp:
+# only the program links study/, the models library stays free of it (as discover's DEM base).
+if("study" IN_LIST CREEPDEM_PARTS)
+  target_link_libraries(models_compare PRIVATE creepdem::study)
+  target_compile_definitions(models_compare PRIVATE CREEPDEM_HAVE_STUDY)
+endif()
 creepdem_set_warnings(models_compare)
 
 add_executable(models_virtual_lab cli/virtual_lab.cpp)

@@ -13,6 +13,7 @@
 #include "dem/hybrid_assignment.hpp"
 #include "dem/rng.hpp"
 #include "io/h5_archive.hpp"
+#include "study/cache_key.hpp"
 
 namespace creepdem::study {
 
@@ -21,45 +22,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::int32_t kLeftWall = 2, kRightWall = 3;  // removed at release
 
-// Canonical text of inputs for hashing: every double as hexfloat, so the key changes with any
-// bit of any input and with nothing else.
-class KeyText {
- public:
-  KeyText& add(const char* name, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%a", v);
-    s_ += name;
-    s_ += '=';
-    s_ += buf;
-    s_ += ';';
-    return *this;
-  }
-  KeyText& add(const std::string& name, double v) { return add(name.c_str(), v); }
-  KeyText& add(const char* name, const std::string& v) {
-    s_ += name;
-    s_ += '=';
-    s_ += v;
-    s_ += ';';
-    return *this;
-  }
-  [[nodiscard]] const std::string& str() const { return s_; }
-
- private:
-  std::string s_;
-};
-
-std::string hex64(std::uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-// Every field of a parameter struct, from the model's field list (kParamFields): a field added
-// to the list changes the key, so no cached specimen is reused with a stale value.
-template <class P, class Fields>
-void add_fields(KeyText& k, const std::string& prefix, const P& p, const Fields& fields) {
-  dem::for_each_field(fields, [&](const auto& f) { k.add(prefix + "." + f.name, static_cast<double>(p.*f.member)); });
-}
+using detail::add_fields;
+using detail::hex64;
+using detail::KeyText;
 
 void add_linear(KeyText& k, const char* p, const dem::LinearParams& l) {
   add_fields(k, p, l, dem::LinearContact::kParamFields);

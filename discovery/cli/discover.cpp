@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--study", study_file,
                  "DEM base: the creep study (specimen, schedule) whose UCMCT run is the base");
-  app.add_option("--cache", cache_dir, "DEM base: genesis cache directory");
+  app.add_option("--cache", cache_dir,
+                 "DEM base: cache of specimens and DEM runs (default: --out's parent/.creepdem-cache, as creep run)");
   app.add_option("--rate-lower", rate_lower,
                  "DEM base: lower bound of the stress-corrosion rate [Pa per DEM second]");
   app.add_option("--rate-upper", rate_upper,
@@ -83,14 +84,14 @@ int main(int argc, char** argv) {
     if (o.base == "dem") {
 #ifdef CREEPDEM_HAVE_DEM_BASE
       d::DemBaseOptions bo = d::dem_base_options_for(creepdem::study::load_study(study_file));
-      bo.cache_dir = cache_dir;
+      bo.cache_dir = cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : cache_dir;
       if (rate_lower > 0.0) bo.rate_lower = rate_lower;
       if (rate_upper > 0.0) bo.rate_upper = rate_upper;
       if (!quiet) bo.log = [](const std::string& line) { std::cerr << line << "\n"; };
       const d::DemBase base(creepdem::study::load_study(study_file), bo);
       r = d::discover_with(base, ref.record, ref.segmentation, o);
-      std::cerr << "discover: " << base.dem_runs() << " DEM runs, " << base.dem_seconds()
-                << " s\n";
+      std::cerr << "discover: " << base.dem_runs() << " DEM runs, " << base.dem_runs_from_disk()
+                << " from the disk cache, " << base.dem_seconds() << " s\n";
 #else
       throw m::InputError("this build has no DEM base (study/ not built)");
 #endif

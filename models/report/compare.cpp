@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <sstream>
 
 #include "io/output_dir.hpp"
@@ -190,18 +191,16 @@ std::vector<double> start_for(const std::string& name, const FitResult* burgers,
   return p;
 }
 
-// Strain rate rising inside any creep hold by more than 1 %: the model produces tertiary creep.
-bool accelerates(const SimulationResult& sim, const std::vector<Stage>& stages) {
-  for (const auto& st : stages) {
-    if (st.kind != StageKind::creep_hold) continue;
-    double rmin = std::numeric_limits<double>::infinity();
-    // The hold's last sample is the idealised history's next breakpoint, where the model rate
-    // already includes the following ramp's elastic rate: it is left out.
-    for (std::size_t i = st.begin; i + 1 < st.end && i < sim.strain_rate.size(); ++i) {
-      const double r = sim.strain_rate[i];
-      rmin = std::min(rmin, r);
-      if (rmin > 0 && r > 1.01 * rmin) return true;
-    }
+// Strain rate rising inside a creep hold by more than 1 %: the model produces tertiary creep.
+bool accelerates_in(const SimulationResult& sim, const Stage& st) {
+  if (st.kind != StageKind::creep_hold) return false;
+  double rmin = std::numeric_limits<double>::infinity();
+  // The hold's last sample is the idealised history's next breakpoint, where the model rate
+  // already includes the following ramp's elastic rate: it is left out.
+  for (std::size_t i = st.begin; i + 1 < st.end && i < sim.strain_rate.size(); ++i) {
+    const double r = sim.strain_rate[i];
+    rmin = std::min(rmin, r);
+    if (rmin > 0 && r > 1.01 * rmin) return true;
   }
   return false;
 }
@@ -426,7 +425,17 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
                         "(predictions or data overflow)");
     mc.failed = pred.failed;
     mc.failure_time = pred.failure_time;
-    mc.accelerates = pred.failed || accelerates(pred, stages);
+    for (const auto& st : stages) mc.stage_accelerates.push_back(accelerates_in(pred, st));
+    mc.accelerates = pred.failed || std::find(mc.stage_accelerates.begin(), mc.stage_accelerates.end(),
+                                              true) != mc.stage_accelerates.end();
+    for (std::size_t i = 0; i < mc.fit.values.size(); ++i)
+      mc.free_parameters += i < mc.fit.fixed.size() && mc.fit.fixed[i] ? 0 : 1;
+    {
+      const double n = static_cast<double>(mc.overall.points);
+      const double sse = mc.overall.rmse * mc.overall.rmse * n;
+      mc.bic = n > 0 && sse > 0 ? n * std::log(sse / n) + static_cast<double>(mc.free_parameters) * std::log(n)
+                                : std::numeric_limits<double>::quiet_NaN();
+    }
     if (name == "burgers") {
       for (std::size_t i = 0; i < pred.strain.size(); ++i) {
         const auto& v = mc.fit.values;
@@ -515,12 +524,35 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
       }
       e.rms_log10 = e.points ? std::sqrt(ss / static_cast<double>(e.points))
                              : std::numeric_limits<double>::quiet_NaN();
+      const std::size_t k = c.stage - 1;
+      e.data_accelerates = k < sum.stages.size() && sum.stages[k].accelerating;
+      // A model that fails (stops) before or inside the hold has no rate there: counted as
+      // following a tertiary hold only if it failed inside it.
+      e.model_accelerates = (k < m.stage_accelerates.size() && m.stage_accelerates[k]) ||
+                            (m.failed && m.failure_time >= stages[k].t_begin && m.failure_time <= stages[k].t_end);
+      const bool rate_bad = !(e.rms_log10 <= kHoldRateFailure);
+      const bool tertiary_bad = e.data_accelerates && !e.model_accelerates;
+      e.fails = rate_bad || tertiary_bad;
+      e.why = !e.fails ? "" : !e.points ? "no data rate" : rate_bad && tertiary_bad ? "rate+tertiary"
+                                                       : rate_bad ? "rate" : "tertiary";
       all += ss;
       all_n += e.points;
       m.hold_rates.push_back(e);
     }
     m.rate_error = all_n ? std::sqrt(all / static_cast<double>(all_n))
                          : std::numeric_limits<double>::quiet_NaN();
+  }
+  sum.ranking.resize(sum.models.size());
+  std::iota(sum.ranking.begin(), sum.ranking.end(), std::size_t{0});
+  {
+    // NaN (no usable rate) sorts last; then BIC, NaN last.
+    const auto key = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::infinity(); };
+    std::stable_sort(sum.ranking.begin(), sum.ranking.end(), [&](std::size_t a, std::size_t b) {
+      const auto& x = sum.models[a];
+      const auto& y = sum.models[b];
+      if (key(x.rate_error) != key(y.rate_error)) return key(x.rate_error) < key(y.rate_error);
+      return key(x.bic) < key(y.bic);
+    });
   }
 
   // ---- write everything into a temporary sibling, then rename ----
@@ -577,6 +609,40 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
         c << m.fit.model << ",all,," << "," << fmt(m.rate_error) << "\n";
       }
       write_file(tmp, "hold_rate_errors.csv", c.str(), sum.files);
+      std::ostringstream h;
+      h << "model,stage,stress_MPa,points,rms_log10_rate_error,data_accelerates,model_accelerates,"
+           "fails,why\n";
+      for (const auto& m : sum.models)
+        for (const auto& e : m.hold_rates)
+          h << m.fit.model << "," << e.stage << "," << fmt(e.stress / 1e6) << "," << e.points << ","
+            << fmt(e.rms_log10) << "," << (e.data_accelerates ? "yes" : "no") << ","
+            << (e.model_accelerates ? "yes" : "no") << "," << (e.fails ? "yes" : "no") << ","
+            << e.why << "\n";
+      write_file(tmp, "model_holds.csv", h.str(), sum.files);
+    }
+    {
+      std::ostringstream c;
+      c << "rank,model,free_parameters,points,rmse_pct,bic,delta_bic,rms_log10_rate_error,holds,"
+           "failing_holds,tertiary_holds_missed\n";
+      const double best_bic = sum.ranking.empty() ? 0.0 : [&] {
+        double b = std::numeric_limits<double>::infinity();
+        for (const auto& m : sum.models)
+          if (std::isfinite(m.bic)) b = std::min(b, m.bic);
+        return b;
+      }();
+      for (std::size_t r = 0; r < sum.ranking.size(); ++r) {
+        const auto& m = sum.models[sum.ranking[r]];
+        std::string failing, missed;
+        for (const auto& e : m.hold_rates) {
+          if (e.fails) failing += (failing.empty() ? "" : ";") + std::to_string(e.stage);
+          if (e.data_accelerates && !e.model_accelerates)
+            missed += (missed.empty() ? "" : ";") + std::to_string(e.stage);
+        }
+        c << r + 1 << "," << m.fit.model << "," << m.free_parameters << "," << m.overall.points << ","
+          << fmt(m.overall.rmse * 100) << "," << fmt(m.bic, 8) << "," << fmt(m.bic - best_bic, 6) << ","
+          << fmt(m.rate_error) << "," << m.hold_rates.size() << "," << failing << "," << missed << "\n";
+      }
+      write_file(tmp, "model_ranking.csv", c.str(), sum.files);
     }
     // Plot data: strain of data and every model on the record times; rates per creep hold.
     {
@@ -789,6 +855,38 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
       md << "| all | |";
       for (const auto& m : sum.models) md << " **" << fmt(m.rate_error, 3) << "** |";
       md << "\n\n";
+    }
+    if (!sum.hold_rate_curves.empty() && !sum.models.empty()) {
+      md << "## Which model represents the reference best\n\n"
+            "Ranked by the per-hold rate error over all holds (how well the whole-record fit "
+            "follows each hold's transient), ties by BIC. A model fails in a hold when its RMS "
+            "log10 rate error there exceeds " << fmt(kHoldRateFailure, 2) << " (a factor 2) or "
+            "the hold is tertiary (the reference's rate rises) and the model's rate does not. "
+            "BIC = N ln(SSE/N) + k ln N on the whole record (Schwarz 1978); creep residuals are "
+            "serially correlated, so only the differences matter. `model_ranking.csv` and "
+            "`model_holds.csv` have the numbers.\n\n"
+            "| rank | model | k | RMSE [%] | Delta BIC | rate error | fails in holds |\n"
+            "|---|---|---|---|---|---|---|\n";
+      double best_bic = std::numeric_limits<double>::infinity();
+      for (const auto& m : sum.models)
+        if (std::isfinite(m.bic)) best_bic = std::min(best_bic, m.bic);
+      for (std::size_t r = 0; r < sum.ranking.size(); ++r) {
+        const auto& m = sum.models[sum.ranking[r]];
+        std::string failing;
+        for (const auto& e : m.hold_rates)
+          if (e.fails)
+            failing += (failing.empty() ? "" : ", ") + std::to_string(e.stage) + " (" + e.why +
+                       (e.points ? " " + fmt(e.rms_log10, 2) : "") + ")";
+        md << "| " << r + 1 << " | " << m.fit.model << " | " << m.free_parameters << " | "
+           << fmt(m.overall.rmse * 100, 4) << " | " << fmt(m.bic - best_bic, 4) << " | "
+           << fmt(m.rate_error, 3) << " | " << (failing.empty() ? std::string("none") : failing)
+           << " |\n";
+      }
+      std::string tertiary;
+      for (const auto& e : sum.models.front().hold_rates)
+        if (e.data_accelerates) tertiary += (tertiary.empty() ? "" : ", ") + std::to_string(e.stage);
+      md << "\nTertiary holds of the reference: " << (tertiary.empty() ? std::string("none") : tertiary)
+         << ".\n\n";
     }
     md << "## Tertiary creep\n\n";
     int data_tertiary = 0;

@@ -40,7 +40,17 @@ struct HoldRateError {
   double stress = 0.0;    // [Pa]
   std::size_t points = 0; // grid times used
   double rms_log10 = 0.0; // [-]; NaN when no grid time is usable
+  bool data_accelerates = false;   // the reference's strain rate rises in the hold (tertiary)
+  bool model_accelerates = false;  // the fitted model's rate rises in it (or the model fails)
+  // The model does not represent this hold: rate error above kHoldRateFailure (or no usable
+  // grid time), or a tertiary hold the model does not follow (data accelerate, model not).
+  bool fails = false;
+  std::string why;  // "rate", "tertiary", "rate+tertiary", "no data rate"; empty when !fails
 };
+
+// Per-hold RMS log10 rate error above which a model is said to fail in a hold: 0.3 is a factor
+// 2 between model and data rate on average over the hold's log-time grid.
+inline constexpr double kHoldRateFailure = 0.3;
 
 struct ModelComparison {
   FitResult fit;
@@ -51,6 +61,13 @@ struct ModelComparison {
   bool failed = false;
   double failure_time = 0.0;  // [s]
   bool accelerates = false;   // strain rate rises inside a creep hold (tertiary creep)
+  std::vector<bool> stage_accelerates;  // per segmentation stage (creep holds only true)
+  // Whole-record information criterion on the axial strain, Gaussian independent residuals:
+  // BIC = N ln(SSE/N) + k ln N (Schwarz 1978), N = overall.points, k = free parameters.
+  // Serially correlated residuals (any creep record) make N overstate the information, so
+  // only differences between models on one record are meaningful.
+  std::size_t free_parameters = 0;
+  double bic = 0.0;
 };
 
 // One creep hold fitted on its own (fit_hold), for one signal: axial strain, or the lateral
@@ -90,6 +107,9 @@ struct CompareSummary {
   double hold_norton_exponent = 0.0;
   double history_rms_error = 0.0;   // [Pa] idealised vs measured stress
   double closed_form_vs_cvode = 0.0;  // max |closed form - CVODE| for fitted Burgers [-]
+  // Indices into models, best first: by the per-hold rate error over all holds (how well the
+  // model follows the transients), ties and NaN errors by BIC (model_ranking.csv).
+  std::vector<std::size_t> ranking;
   std::vector<std::string> files;   // written, relative to out_dir
   double seconds = 0.0;
 };

@@ -21,3 +21,13 @@ creepdem_add_test(NAME study_scale_test SOURCES study_scale_test.cpp LIBS creepd
 creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp confined_creep_test.cpp strength_scatter_test.cpp LIBS creepdem::study creepdem::models LABELS verification studies TIMEOUT 900)
 creepdem_add_test(NAME study_parallel_bond_test SOURCES parallel_bond_study_test.cpp LIBS creepdem::study LABELS studies)
 creepdem_add_test(NAME study_fuzz_test SOURCES study_fuzz_test.cpp LIBS creepdem::study LABELS property)
+# study/run_cache.hpp: keys and the cache hit (no DEM run).
+creepdem_add_test(NAME study_run_cache_test SOURCES run_cache_test.cpp LIBS creepdem::study creepdem::io LABELS unit)
+# compare --study: DEM run once, then reused from the cache; ranking table; tertiary hold;
+# bad input. One DEM run of the tiny study (seconds) and four compare calls.
+if(TARGET models_compare)
+  creepdem_add_test(NAME study_compare_study_test SOURCES compare_study_test.cpp
+    LIBS creepdem::study creepdem::io LABELS regression TIMEOUT 300)
+  target_compile_definitions(study_compare_study_test PRIVATE COMPARE_EXE="$<TARGET_FILE:models_compare>")
+  add_dependencies(study_compare_study_test models_compare)
+endif()
