@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "discovery/dem_base.hpp"
 #include "tests/study/helpers.hpp"
@@ -98,6 +100,55 @@ TEST_F(DemBaseTiny, TheTestAppliesStressCorrosion) {
   const auto& rs = base_->run_for(strong);
   EXPECT_GT(rs.cracks.size(), rec.cracks.size());
   EXPECT_GE(base_->dem_runs(), 3u);
+}
+
+}  // namespace
+
+namespace {
+
+// The runs are on disk (study/run_cache.hpp): a second DemBase on the same cache directory,
+// as a second `discover --study` process would make, runs no DEM for the runs the first made
+// and gets the same curves bit for bit.
+TEST(DemBaseDiskCache, ASecondBaseReusesTheRunsOnDisk) {
+  d::DemBaseOptions o;
+  o.cache_dir = st::testing::temp_dir("dem-base-disk");
+  o.rate_coarse_points = 3;
+  o.rate_refine_levels = 0;
+  std::vector<std::string> log;
+  o.log = [&](const std::string& l) { log.push_back(l); };
+  const auto series = [](const st::RunRecord& r) {
+    std::vector<double> v;
+    for (const auto& row : r.series) v.push_back(row.eps1);
+    return v;
+  };
+  std::vector<double> base_eps, strong_eps;
+  d::EffectFit strong;
+  {
+    const d::DemBase a(st::testing::tiny_study(), o);
+    const d::EffectFit b = a.fit(std::nullopt, std::vector<double>{0.0}, std::vector<double>{0.0}, nullptr);
+    base_eps = series(a.run_for(b));
+    strong.effect = d::Effect::degradation;
+    strong.values = {a.corrosion_rate_at(2)};
+    strong_eps = series(a.run_for(strong));
+    EXPECT_EQ(a.dem_runs(), 2u);
+    EXPECT_EQ(a.dem_runs_from_disk(), 0u);
+  }
+  log.clear();
+  const d::DemBase b(st::testing::tiny_study(), o);
+  const d::EffectFit f = b.fit(std::nullopt, std::vector<double>{0.0}, std::vector<double>{0.0}, nullptr);
+  EXPECT_EQ(series(b.run_for(f)), base_eps);
+  EXPECT_EQ(series(b.run_for(strong)), strong_eps);
+  EXPECT_EQ(b.dem_runs(), 0u);
+  EXPECT_EQ(b.dem_runs_from_disk(), 2u);
+  std::size_t from_disk = 0;
+  for (const auto& l : log) from_disk += l.find("from the disk cache") != std::string::npos;
+  EXPECT_EQ(from_disk, 2u);
+  // The stored runs are ordinary results files, one per run.
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(o.cache_dir))
+    files += e.path().filename().string().rfind("run-", 0) == 0;
+  EXPECT_EQ(files, 2u);
+  std::filesystem::remove_all(o.cache_dir);
 }
 
 }  // namespace
