@@ -545,11 +545,16 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
   sum.ranking.resize(sum.models.size());
   std::iota(sum.ranking.begin(), sum.ranking.end(), std::size_t{0});
   {
-    // NaN (no usable rate) sorts last; then BIC, NaN last.
+    // Fewest holds failed (a tertiary hold missed counts like a rate miss), then the rate
+    // error, then BIC; NaN sorts last.
     const auto key = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::infinity(); };
+    const auto failed = [](const ModelComparison& m) {
+      return std::count_if(m.hold_rates.begin(), m.hold_rates.end(), [](const HoldRateError& e) { return e.fails; });
+    };
     std::stable_sort(sum.ranking.begin(), sum.ranking.end(), [&](std::size_t a, std::size_t b) {
       const auto& x = sum.models[a];
       const auto& y = sum.models[b];
+      if (failed(x) != failed(y)) return failed(x) < failed(y);
       if (key(x.rate_error) != key(y.rate_error)) return key(x.rate_error) < key(y.rate_error);
       return key(x.bic) < key(y.bic);
     });
@@ -858,8 +863,9 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     }
     if (!sum.hold_rate_curves.empty() && !sum.models.empty()) {
       md << "## Which model represents the reference best\n\n"
-            "Ranked by the per-hold rate error over all holds (how well the whole-record fit "
-            "follows each hold's transient), ties by BIC. A model fails in a hold when its RMS "
+            "Ranked by the number of holds a model fails in, then by the per-hold rate error "
+            "over all holds (how well the whole-record fit follows each hold's transient), then "
+            "by BIC. A model fails in a hold when its RMS "
             "log10 rate error there exceeds " << fmt(kHoldRateFailure, 2) << " (a factor 2) or "
             "the hold is tertiary (the reference's rate rises) and the model's rate does not. "
             "BIC = N ln(SSE/N) + k ln N on the whole record (Schwarz 1978); creep residuals are "

@@ -107,8 +107,9 @@ struct CompareSummary {
   double hold_norton_exponent = 0.0;
   double history_rms_error = 0.0;   // [Pa] idealised vs measured stress
   double closed_form_vs_cvode = 0.0;  // max |closed form - CVODE| for fitted Burgers [-]
-  // Indices into models, best first: by the per-hold rate error over all holds (how well the
-  // model follows the transients), ties and NaN errors by BIC (model_ranking.csv).
+  // Indices into models, best first: by the number of holds the model fails in, then the
+  // per-hold rate error over all holds (how well it follows the transients), then BIC
+  // (model_ranking.csv).
   std::vector<std::size_t> ranking;
   std::vector<std::string> files;   // written, relative to out_dir
   double seconds = 0.0;

@@ -9,6 +9,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -109,8 +110,15 @@ TEST(CompareStudy, RunsTheDemOnceThenReusesIt) {
     EXPECT_TRUE(std::isfinite(std::stod(ranking[i][5]))) << "BIC of " << ranking[i][1];
     EXPECT_TRUE(std::isfinite(std::stod(ranking[i][7]))) << "rate error of " << ranking[i][1];
     EXPECT_EQ(ranking[i][8], "3") << "the tiny study has three creep holds";
-    if (i) {
-      EXPECT_LE(std::stod(ranking[i - 1][7]), std::stod(ranking[i][7])) << "ranked by rate error";
+    if (i) {  // ranked by the number of failing holds, then the rate error
+      const auto fails = [](const std::string& list) {
+        return list.empty() ? 0 : 1 + std::count(list.begin(), list.end(), ';');
+      };
+      const long f0 = fails(ranking[i - 1][9]), f1 = fails(ranking[i][9]);
+      EXPECT_LE(f0, f1);
+      if (f0 == f1) {
+        EXPECT_LE(std::stod(ranking[i - 1][7]), std::stod(ranking[i][7]));
+      }
     }
   }
   EXPECT_EQ(ranked, std::set<std::string>(kModels.begin(), kModels.end()));
