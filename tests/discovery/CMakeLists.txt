@@ -37,10 +37,11 @@ if(TARGET creepdem::study)
     SOURCES dem_base_test.cpp
     LIBS creepdem::discovery
     LABELS studies)
+  # Input errors (no DEM run) and the disk cache (one DEM run of the tiny study, seconds).
   creepdem_add_test(NAME discovery_dem_cli_test
     SOURCES dem_cli_test.cpp
     LIBS creepdem::discovery
-    LABELS unit)
+    LABELS unit studies)
   target_compile_definitions(discovery_dem_cli_test PRIVATE
     CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DISCOVERY_DISCOVER_EXE="$<TARGET_FILE:discovery_discover>")
