@@ -377,6 +377,24 @@ py::dict model_dict(const models::ModelComparison& m) {
   d["failed"] = m.failed;
   d["failure_time"] = m.failure_time;
   d["accelerates"] = m.accelerates;
+  // The ranking's inputs (compare's model_ranking.csv / model_holds.csv).
+  d["rate_error"] = m.rate_error;
+  d["bic"] = m.bic;
+  d["free_parameters"] = m.free_parameters;
+  py::list hr;
+  for (const auto& e : m.hold_rates) {
+    py::dict h;
+    h["stage"] = e.stage;
+    h["stress"] = e.stress;
+    h["points"] = e.points;
+    h["rms_log10"] = e.rms_log10;
+    h["data_accelerates"] = e.data_accelerates;
+    h["model_accelerates"] = e.model_accelerates;
+    h["fails"] = e.fails;
+    h["why"] = e.why;
+    hr.append(h);
+  }
+  d["hold_rates"] = hr;
   return d;
 }
 
@@ -420,6 +438,9 @@ py::dict compare(const std::string& out_dir, const std::string& reference_kind, 
   d["models"] = ms;
   d["lateral_models"] = lat;
   d["holds"] = holds;
+  py::list ranking;
+  for (const std::size_t i : s.ranking) ranking.append(s.models[i].fit.model);
+  d["ranking"] = ranking;  // best first (docs/models.md "Which model represents the reference best")
   d["hold_norton_exponent"] = s.hold_norton_exponent;
   d["history_rms_error"] = s.history_rms_error;
   d["closed_form_vs_cvode"] = s.closed_form_vs_cvode;

@@ -15,6 +15,9 @@ def test_compare_a_dem_run(tmp_path, quick_run):
     m = s["models"][0]
     assert set(m["parameters"]) and all(math.isfinite(v) for v in m["parameters"].values())
     assert 0 <= m["rmse"] < 1 and m["stages"]
+    assert s["ranking"] == ["burgers"]
+    assert m["hold_rates"] and all(h["stage"] >= 1 and isinstance(h["fails"], bool) for h in m["hold_rates"])
+    assert math.isfinite(m["bic"]) and m["free_parameters"] == 4
     assert (tmp_path / "cmp" / "report.md").exists()
     assert "report.md" in s["files"]
 
