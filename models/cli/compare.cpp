@@ -8,10 +8,10 @@
 
 #include <cmath>
 #include <exception>
-#include <iostream>
-#include <sstream>
-
 #include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
 
 #include "io/output_dir.hpp"
 #include "models/errors.hpp"
