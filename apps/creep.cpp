@@ -5,6 +5,8 @@
 //   creep ucs STUDY.toml [--threads N] [--fixed-threads] [--cache DIR] [--series FILE.csv]
 //   creep tension|brazilian STUDY.toml [--threads N] [--cache DIR] [--series FILE.csv]
 //   creep biaxial STUDY.toml --confining-MPa 0,5,10 [--threads N] [--cache DIR] [--series FILE.csv]
+//   creep fatigue STUDY.toml --fractions 0.75,0.85,0.95 --max-hold-dem-s T [--rate-window-dem-s W]
+//                 [--ucs-MPa U] [--no-stress-corrosion] [--out DIR [--force] [--no-figure]] [--threads N] [--cache DIR]
 //
 // A run works in DIR.partial/ (checkpoint.h5 every --checkpoint-interval of wall time and at
 // every stage end) and moves the finished results to DIR only at the end, so DIR's previous
@@ -19,6 +21,7 @@
 #include <cstdio>
 #include <numbers>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -27,10 +30,12 @@
 #include "io/h5_archive.hpp"
 #include "io/output_dir.hpp"
 #include "study/genesis.hpp"
+#include "study/gnuplot.hpp"
 #include "study/record_io.hpp"
 #include "study/results.hpp"
 #include "study/run_driver.hpp"
 #include "study/standard_tests.hpp"
+#include "study/static_fatigue.hpp"
 #include "study/run_directory.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
@@ -152,6 +157,62 @@ int cmd_standard(const std::string& kind, const std::string& path, const std::st
   return 0;
 }
 
+struct FatigueArgs {
+  std::vector<double> fractions;
+  double max_hold = 0, rate_window = 0, ucs_mpa = 0;
+  bool no_stress_corrosion = false, force = false, no_figure = false;
+  std::string out;
+};
+
+// Static fatigue: JSON on stdout; with --out, DIR gets fatigue.json, fatigue.csv, study.toml and
+// fatigue.png (io/output_dir.hpp: staged in DIR.partial, swapped in at the end).
+int cmd_fatigue(const std::string& path, const std::string& cache, const FatigueArgs& a) {
+  const study::Study s = study::load_study(path);
+  study::FatigueOptions o;
+  o.fractions = a.fractions;
+  o.max_hold = a.max_hold;
+  o.rate_window = a.rate_window > 0.0 ? a.rate_window : a.max_hold / 200.0;
+  if (a.ucs_mpa != 0.0) o.ucs = a.ucs_mpa * 1e6;
+  study::validate_fatigue_options(o, "--fractions");  // before any simulation
+  fs::path final_dir, work;
+  std::optional<io::OutputLock> lock;
+  if (!a.out.empty()) {
+    final_dir = io::normalize_output_path(a.out);
+    work = final_dir.string() + ".partial";
+    if (!fs::is_directory(final_dir.parent_path()))
+      throw io::OutputError("--out " + a.out + ": parent directory " + final_dir.parent_path().string() + " does not exist");
+    io::check_replaceable(final_dir, a.force);
+    io::check_replaceable(work, a.force, "--out's work directory");
+    lock.emplace(final_dir);
+  }
+  study::ParameterOverrides ov;
+  if (a.no_stress_corrosion) ov.stress_corrosion = dem::StressCorrosionParams{};  // disabled
+  study::RunOptions opt;
+  opt.cache_dir = cache.empty() ? ".creepdem-cache" : cache;
+  opt.log = [](const std::string& m) { fmt::print(stderr, "{}\n", m); };
+  const study::FatigueResult r = study::run_static_fatigue(s, o, ov, opt);
+  const std::string json = study::fatigue_json(r);
+  if (!a.out.empty()) {
+    fs::remove_all(work);
+    fs::create_directories(work);
+    io::write_result_marker(work, "creep fatigue (work directory)");
+    study::write_text_file((work / "fatigue.json").string(), json + "\n");
+    study::write_text_file((work / "fatigue.csv").string(), study::fatigue_csv(r));
+    study::write_text_file((work / "study.toml").string(), s.text);
+    if (!a.no_figure) {
+      try {
+        study::write_fatigue_figure(work.string(), r);
+      } catch (const study::GnuplotError& e) {  // the table stands without the figure
+        fmt::print(stderr, "creep: warning: no figure: {}\n{}\n", e.what(), e.gnuplot_message());
+      }
+    }
+    io::publish_result_dir(work, final_dir, "creep fatigue");
+    fmt::print(stderr, "creep: wrote {}\n", final_dir.string());
+  }
+  fmt::print("{}\n", json);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -195,6 +256,20 @@ int main(int argc, char** argv) {
           ->required()->delimiter(',');
     standard.push_back(c);
   }
+  FatigueArgs fat;
+  auto* fatigue = app.add_subcommand("fatigue", "static fatigue: hold fractions of the UCS until failure, ln t_f against sigma/UCS (JSON on stdout)");
+  fatigue->add_option("study", study_path, "study TOML")->required();
+  fatigue->add_option("--fractions", fat.fractions, "stress fractions of the UCS, each in (0, 1), comma separated")
+      ->required()->delimiter(',');
+  fatigue->add_option("--max-hold-dem-s", fat.max_hold, "cap of each hold [DEM s]; a hold that reaches it is censored")->required();
+  fatigue->add_option("--rate-window-dem-s", fat.rate_window, "creep-rate window of the runaway test [DEM s] (default: cap / 200)");
+  fatigue->add_option("--ucs-MPa", fat.ucs_mpa, "take this UCS instead of measuring it on the specimen");
+  fatigue->add_flag("--no-stress-corrosion", fat.no_stress_corrosion, "run without the study's [contacts.stress_corrosion]");
+  fatigue->add_option("--out", fat.out, "result directory (fatigue.json, fatigue.csv, fatigue.png; replaced at the end)");
+  fatigue->add_flag("--force", fat.force, "replace --out even if it is not a creepdem result");
+  fatigue->add_flag("--no-figure", fat.no_figure, "do not run gnuplot");
+  fatigue->add_option("--threads", threads, "OpenMP threads (0 = the study's engine.threads, else OMP_NUM_THREADS or all cores)");
+  fatigue->add_option("--cache", cache, "genesis cache (default ./.creepdem-cache)");
   CLI11_PARSE(app, argc, argv);
   try {
     if (threads > 0) omp_set_num_threads(threads);
@@ -210,7 +285,11 @@ int main(int argc, char** argv) {
     if (*ucs) return cmd_ucs(study_path, cache, series, !fixed_threads);
     for (auto* c : standard)
       if (*c) return cmd_standard(c->get_name(), study_path, cache, series, confining);
+    if (*fatigue) return cmd_fatigue(study_path, cache, fat);
   } catch (const creepdem::study::StudyError& e) {
+    fmt::print(stderr, "creep: {}\n", e.what());
+    return 2;
+  } catch (const creepdem::dem::InputError& e) {
     fmt::print(stderr, "creep: {}\n", e.what());
     return 2;
   } catch (const creepdem::io::OutputError& e) {

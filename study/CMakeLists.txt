@@ -1,7 +1,7 @@
-# study: sample genesis, the UCMCT/UCS protocols and the standard bonded-material tests, study
-# files, the results (HDF5 + XDMF) and report writers, and the gnuplot adapter.
+# study: sample genesis, the UCMCT/UCS protocols, the standard bonded-material tests and static
+# fatigue, study files, the results (HDF5 + XDMF) and report writers, and the gnuplot adapter.
 set(CREEPDEM_STUDY_SOURCES study_file.cpp genesis.cpp ucmct.cpp record_io.cpp run_driver.cpp
-    drive_control.cpp standard_tests.cpp run_directory.cpp study_overrides.cpp results.cpp report.cpp
+    drive_control.cpp standard_tests.cpp static_fatigue.cpp run_directory.cpp study_overrides.cpp results.cpp report.cpp
     gnuplot.cpp)
 add_library(creepdem_study STATIC ${CREEPDEM_STUDY_SOURCES})
 add_library(creepdem::study ALIAS creepdem_study)

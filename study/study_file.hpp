@@ -119,6 +119,7 @@ struct FailureSpec {                // [test.failure], detection numerics
   double post_peak_drop = 0.3;      // stop when sigma1 < (1 - x) peak
   double creep_rate_factor = 10;    // creep: runaway when rate > k * stage minimum rate
   double creep_min_strain = 2e-4;   // ... and the strain since that minimum exceeds this
+  double creep_rate_window = 0;     // [s] DEM length of a rate window; 0: a 50th of the hold
   double stress_loss = 0.1;         // creep: servo lost the stress by this fraction
   double strain_limit = 0.03;       // any phase: eps1 beyond this is failure
   double post_failure_strain = 2e-3;  // creep failure: extra eps1 before stopping

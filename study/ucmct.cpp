@@ -403,7 +403,8 @@ void UcmctRun::control() {
   } else if (phase_ == Phase::creep) {
     set_servo(target_);
     const double tr = t - t_phase_;
-    const double window = std::max(hold_dem_ / 50.0, 5.0 * study_.test.chunk_steps * sim_.timestep());
+    const double window = std::max(fs.creep_rate_window > 0.0 ? fs.creep_rate_window : hold_dem_ / 50.0,
+                                   5.0 * study_.test.chunk_steps * sim_.timestep());
     if (t - win_t_ >= window) {
       const double rate = (eps1_ - win_eps_) / (t - win_t_);
       ++win_count_;
