@@ -27,6 +27,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include "dem/conventions.hpp"
 #include "io/h5_archive.hpp"
 #include "io/output_dir.hpp"
 #include "study/genesis.hpp"
@@ -158,7 +159,7 @@ int cmd_standard(const std::string& kind, const std::string& path, const std::st
 }
 
 struct FatigueArgs {
-  std::vector<double> fractions;
+  std::vector<std::string> fractions;  // parsed by study::parse_fractions (names the bad token)
   double max_hold = 0, rate_window = 0, ucs_mpa = 0;
   bool no_stress_corrosion = false, force = false, no_figure = false;
   std::string out;
@@ -168,8 +169,17 @@ struct FatigueArgs {
 // fatigue.png (io/output_dir.hpp: staged in DIR.partial, swapped in at the end).
 int cmd_fatigue(const std::string& path, const std::string& cache, const FatigueArgs& a) {
   const study::Study s = study::load_study(path);
+  // The option-named checks first; validate_fatigue_options then checks the fractions.
+  std::vector<std::string> e;
+  if (!(std::isfinite(a.max_hold) && a.max_hold > 0.0))
+    e.push_back(fmt::format("--max-hold-dem-s {}: the hold cap must be finite and > 0", a.max_hold));
+  if (!(std::isfinite(a.rate_window) && a.rate_window >= 0.0))
+    e.push_back(fmt::format("--rate-window-dem-s {}: must be finite and > 0 (0 or absent: cap / 200)", a.rate_window));
+  if (!(std::isfinite(a.ucs_mpa) && a.ucs_mpa >= 0.0))
+    e.push_back(fmt::format("--ucs-MPa {}: must be finite and > 0 (0 or absent: measured)", a.ucs_mpa));
+  dem::throw_if_invalid("creep fatigue", e);
   study::FatigueOptions o;
-  o.fractions = a.fractions;
+  o.fractions = study::parse_fractions(a.fractions, "--fractions");
   o.max_hold = a.max_hold;
   o.rate_window = a.rate_window > 0.0 ? a.rate_window : a.max_hold / 200.0;
   if (a.ucs_mpa != 0.0) o.ucs = a.ucs_mpa * 1e6;
@@ -260,7 +270,7 @@ int main(int argc, char** argv) {
   auto* fatigue = app.add_subcommand("fatigue", "static fatigue: hold fractions of the UCS until failure, ln t_f against sigma/UCS (JSON on stdout)");
   fatigue->add_option("study", study_path, "study TOML")->required();
   fatigue->add_option("--fractions", fat.fractions, "stress fractions of the UCS, each in (0, 1), comma separated")
-      ->required()->delimiter(',');
+      ->required()->delimiter(',')->allow_extra_args(false);
   fatigue->add_option("--max-hold-dem-s", fat.max_hold, "cap of each hold [DEM s]; a hold that reaches it is censored")->required();
   fatigue->add_option("--rate-window-dem-s", fat.rate_window, "creep-rate window of the runaway test [DEM s] (default: cap / 200)");
   fatigue->add_option("--ucs-MPa", fat.ucs_mpa, "take this UCS instead of measuring it on the specimen");

@@ -1,6 +1,7 @@
 #include "study/static_fatigue.hpp"
 
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -99,6 +100,25 @@ const char* to_string(FatigueOutcome o) {
     case FatigueOutcome::failed_on_loading: return "failed_on_loading";
   }
   return "?";
+}
+
+std::vector<double> parse_fractions(const std::vector<std::string>& tokens, const std::string& what) {
+  std::vector<std::string> e;
+  std::vector<double> v;
+  for (const auto& tok : tokens) {
+    const auto b = tok.find_first_not_of(" \t"), last = tok.find_last_not_of(" \t");
+    const std::string t = b == std::string::npos ? "" : tok.substr(b, last - b + 1);
+    char* end = nullptr;
+    const double x = t.empty() ? 0.0 : std::strtod(t.c_str(), &end);
+    if (t.empty() || end != t.c_str() + t.size()) {
+      e.push_back(what + ": '" + tok + "' is not a number");
+    } else {
+      v.push_back(x);
+    }
+  }
+  if (tokens.empty()) e.push_back(what + ": the list of stress fractions is empty");
+  dem::throw_if_invalid("static fatigue", e);
+  return v;
 }
 
 void validate_fatigue_options(const FatigueOptions& o, const std::string& what) {

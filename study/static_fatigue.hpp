@@ -38,6 +38,11 @@ struct FatigueOptions {
 // finite or outside (0, 1), the cap or window is not positive or the window exceeds the cap.
 void validate_fatigue_options(const FatigueOptions& o, const std::string& what);
 
+// The fractions from text tokens (a comma-separated option split by the CLI): each must be a
+// whole number literal; throws dem::InputError naming `what` and the token otherwise, or when
+// there is no token.
+[[nodiscard]] std::vector<double> parse_fractions(const std::vector<std::string>& tokens, const std::string& what);
+
 enum class FatigueOutcome { failed, censored, failed_on_loading };
 [[nodiscard]] const char* to_string(FatigueOutcome o);
 

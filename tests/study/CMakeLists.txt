@@ -21,3 +21,8 @@ creepdem_add_test(NAME study_scale_test SOURCES study_scale_test.cpp LIBS creepd
 creepdem_add_test(NAME study_standard_tests SOURCES standard_tests.cpp confined_creep_test.cpp strength_scatter_test.cpp LIBS creepdem::study creepdem::models LABELS verification studies TIMEOUT 900)
 creepdem_add_test(NAME study_parallel_bond_test SOURCES parallel_bond_study_test.cpp LIBS creepdem::study LABELS studies)
 creepdem_add_test(NAME study_fuzz_test SOURCES study_fuzz_test.cpp LIBS creepdem::study LABELS property)
+# Static fatigue: the ln t_f fit against closed forms, bad input, and failure-time ordering on
+# the tiny specimen with stress corrosion.
+creepdem_add_test(NAME study_static_fatigue_test SOURCES static_fatigue_test.cpp LIBS creepdem::study LABELS unit property studies)
+target_compile_definitions(study_static_fatigue_test PRIVATE CREEP_EXE="$<TARGET_FILE:creep>")
+add_dependencies(study_static_fatigue_test creep)
