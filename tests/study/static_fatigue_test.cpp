@@ -162,3 +162,17 @@ TEST(StaticFatigueProperty, HigherStressFailsNoLaterWithStressCorrosion) {
   EXPECT_NE(csv.find("0.8,"), std::string::npos) << csv;
   fs::remove_all(dir);
 }
+
+// The rate window key of the hold: read in DEM seconds, 0 (absent) keeps a 50th of the hold,
+// a negative value is refused with the key named.
+TEST(StaticFatigueOptions, RateWindowKeyIsReadAndChecked) {
+  EXPECT_EQ(tiny_study().test.failure.creep_rate_window, 0.0);
+  const Study s = parse_study(tiny_text() + "\n[test.failure]\ncreep_rate_window_dem_s = 2.5e-4\n", "w.toml", "studies");
+  EXPECT_DOUBLE_EQ(s.test.failure.creep_rate_window, 2.5e-4);
+  try {
+    (void)parse_study(tiny_text() + "\n[test.failure]\ncreep_rate_window_dem_s = -1\n", "w.toml", "studies");
+    ADD_FAILURE() << "accepted a negative window";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.failure.creep_rate_window_dem_s"), std::string::npos) << e.what();
+  }
+}
