@@ -51,6 +51,10 @@ Study hold_study(Study u, double stress, const FatigueOptions& o) {
   u.test.time_scale.mode = TimeScaleMode::given;
   u.test.time_scale.t_dem_per_t_lab = 1.0;
   u.test.failure.creep_rate_window = o.rate_window;
+  // The stress-loss test from the third rate window on, as the runaway test: a tenth of a long
+  // cap would hold back the detection of a collapse outside the measurement circle (which the
+  // circle's strain rate does not see).
+  u.test.failure.stress_loss_delay = 3.0 * o.rate_window;
   u.test.failure.post_failure_strain = 0.0;  // t_f is known at detection; the collapse is not needed
   u.output.snapshots = false;
   return u;

@@ -12,8 +12,8 @@
 //    test.failure.creep_rate_factor times the smallest window rate of the hold, and the strain
 //    since that minimum exceeds test.failure.creep_min_strain (tertiary creep);
 //  - eps1 > test.failure.strain_limit;
-//  - after 10 % of the cap, sigma1 below (1 - test.failure.stress_loss) of the target (the
-//    servo can no longer hold the stress).
+//  - after three rate windows, sigma1 below (1 - test.failure.stress_loss) of the target (the
+//    servo can no longer hold the stress: a collapse outside the measurement circle).
 // t_f is the DEM time from the start of the hold to that detection. A hold that reaches the
 // cap is censored (t_f > cap) and not fitted; a specimen that fails on the ramp (the peak
 // passed before f * UCS) has no hold and is not fitted either.

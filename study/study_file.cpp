@@ -562,6 +562,7 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
     f.creep_min_strain = fr.number_or("creep_min_strain", 1.0, kPositive, f.creep_min_strain);
     f.creep_rate_window = fr.number_or("creep_rate_window_dem_s", 1.0, kNonNegative, f.creep_rate_window);
     f.stress_loss = fr.number_or("stress_loss", 1.0, open(0.0, 1.0), f.stress_loss);
+    f.stress_loss_delay = fr.number_or("stress_loss_delay_dem_s", 1.0, kNonNegative, f.stress_loss_delay);
     f.strain_limit = fr.number_or("strain_limit", 1.0, open(0.0, 1.0), f.strain_limit);
     f.post_failure_strain = fr.number_or("post_failure_strain", 1.0, kNonNegative, f.post_failure_strain);
     if (f.post_peak_drop < f.peak_drop)

@@ -121,6 +121,7 @@ struct FailureSpec {                // [test.failure], detection numerics
   double creep_min_strain = 2e-4;   // ... and the strain since that minimum exceeds this
   double creep_rate_window = 0;     // [s] DEM length of a rate window; 0: a 50th of the hold
   double stress_loss = 0.1;         // creep: servo lost the stress by this fraction
+  double stress_loss_delay = 0;     // [s] DEM into the hold before that test; 0: a tenth of the hold
   double strain_limit = 0.03;       // any phase: eps1 beyond this is failure
   double post_failure_strain = 2e-3;  // creep failure: extra eps1 before stopping
 };

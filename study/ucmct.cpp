@@ -422,7 +422,8 @@ void UcmctRun::control() {
       fail(StageKind::creep, "axial strain beyond test.failure.strain_limit under constant stress");
       return;
     }
-    if (tr > 0.1 * hold_dem_ && sigma1_ < (1.0 - fs.stress_loss) * target_) {
+    const double loss_delay = fs.stress_loss_delay > 0.0 ? fs.stress_loss_delay : 0.1 * hold_dem_;
+    if (tr > loss_delay && sigma1_ < (1.0 - fs.stress_loss) * target_) {
       fail(StageKind::creep, "the servo lost the creep stress (specimen collapsing)");
       return;
     }

@@ -163,12 +163,15 @@ TEST(StaticFatigueProperty, HigherStressFailsNoLaterWithStressCorrosion) {
   fs::remove_all(dir);
 }
 
-// The rate window key of the hold: read in DEM seconds, 0 (absent) keeps a 50th of the hold,
-// a negative value is refused with the key named.
+// The rate window and stress-loss delay keys of the hold: read in DEM seconds, 0 (absent)
+// keeps a 50th (a tenth) of the hold, a negative window is refused with the key named.
 TEST(StaticFatigueOptions, RateWindowKeyIsReadAndChecked) {
   EXPECT_EQ(tiny_study().test.failure.creep_rate_window, 0.0);
-  const Study s = parse_study(tiny_text() + "\n[test.failure]\ncreep_rate_window_dem_s = 2.5e-4\n", "w.toml", "studies");
+  EXPECT_EQ(tiny_study().test.failure.stress_loss_delay, 0.0);
+  const Study s = parse_study(tiny_text() + "\n[test.failure]\ncreep_rate_window_dem_s = 2.5e-4\nstress_loss_delay_dem_s = 7.5e-4\n",
+                              "w.toml", "studies");
   EXPECT_DOUBLE_EQ(s.test.failure.creep_rate_window, 2.5e-4);
+  EXPECT_DOUBLE_EQ(s.test.failure.stress_loss_delay, 7.5e-4);
   try {
     (void)parse_study(tiny_text() + "\n[test.failure]\ncreep_rate_window_dem_s = -1\n", "w.toml", "studies");
     ADD_FAILURE() << "accepted a negative window";
