@@ -31,3 +31,8 @@ if(TARGET models_compare)
   target_compile_definitions(study_compare_study_test PRIVATE COMPARE_EXE="$<TARGET_FILE:models_compare>")
   add_dependencies(study_compare_study_test models_compare)
 endif()
+# Static fatigue: the ln t_f fit against closed forms, bad input, and failure-time ordering on
+# the tiny specimen with stress corrosion.
+creepdem_add_test(NAME study_static_fatigue_test SOURCES static_fatigue_test.cpp LIBS creepdem::study LABELS unit property studies)
+target_compile_definitions(study_static_fatigue_test PRIVATE CREEP_EXE="$<TARGET_FILE:creep>")
+add_dependencies(study_static_fatigue_test creep)
