@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include "io/atomic_file.hpp"
 #include "io/h5_archive.hpp"
 #include "io/output_dir.hpp"
 #include "study/genesis.hpp"
@@ -99,7 +100,7 @@ int cmd_ucs(const std::string& path, const std::string& cache, const std::string
              "\"shear_cracks\": {}, \"steps\": {}, \"seconds\": {:.2f}, \"flat_joints\": {}, \"linear\": {}}}\n",
              r.youngs_modulus / 1e9, r.youngs_modulus_platen / 1e9, r.peak_stress / 1e6, r.strain_at_peak, r.tension_cracks, r.shear_cracks,
              r.steps, r.wall_seconds, r.genesis.flat_joints, r.genesis.linear_contacts);
-  if (!series.empty()) study::write_text_file(series, study::series_csv(r.series));
+  if (!series.empty()) io::write_file_atomic(series, study::series_csv(r.series));
   return 0;
 }
 
@@ -148,7 +149,7 @@ int cmd_standard(const std::string& kind, const std::string& path, const std::st
                        hb.sigma_c / 1e6, hb.m_i, hb.r2);
   }
   fmt::print("{}}}\n", out);
-  if (!series.empty()) study::write_text_file(series, study::standard_series_csv(results));
+  if (!series.empty()) io::write_file_atomic(series, study::standard_series_csv(results));
   return 0;
 }
 

@@ -28,7 +28,7 @@
 #include "calibrate/dem/parameters.hpp"
 #include "calibrate/errors.hpp"
 #include "io/output_dir.hpp"
-#include "study/gnuplot.hpp"
+#include "io/gnuplot.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
 
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
     if (plan.test == cd::SweepTest::creep && !no_figure) {
       try {
         cd::write_curve_figure((work / "figures").string(), plan, r, gnuplot);
-      } catch (const study::GnuplotError& e) {
+      } catch (const io::GnuplotError& e) {
         figure_ok = false;  // the CSVs stand without the figure
         std::fprintf(stderr, "sweep: warning: no figure: %s\n%s\n", e.what(), e.gnuplot_message().c_str());
       }

@@ -1,5 +1,5 @@
 # discovery: the discrepancy workflow (docs/discovery.md) on top of models/. Third-party code is
-# reached only through models/ (Ceres, SUNDIALS, gnuplot) and the CLI (CLI11).
+# reached only through models/ (Ceres, SUNDIALS), io/ (gnuplot) and the CLI (CLI11).
 add_library(creepdem_discovery STATIC
   statistics.cpp
   effects.cpp

@@ -7,10 +7,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/gnuplot.hpp"
 #include "io/output_dir.hpp"
 #include "creepdem/version.hpp"
 #include "models/errors.hpp"
-#include "models/report/gnuplot.hpp"
 
 namespace creepdem::discovery {
 
@@ -155,8 +155,8 @@ void localisation_json(Json& j, const Localisation& l) {
 
 std::string plot_script(const std::string& term) {
   std::ostringstream g;
-  g << "set terminal " << term << " size 1200,1100 noenhanced\n"
-    << "set output 'discovery.png'\nset multiplot layout 2,1\nset grid\n"
+  g << io::kGnuplotTmpDefault << "\nset terminal " << term << " size 1200,1100 noenhanced\n"
+    << "set output 'discovery.png'.tmp\nset multiplot layout 2,1\nset grid\n"
     << "set xlabel 'time [h]'\nset ylabel 'axial strain [%]'\nset key left top\n"
     << "plot 'plots/discovery.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'data', "
        "'' using 1:3 with lines lw 1.5 lc rgb 'red' title 'base', "
@@ -408,15 +408,6 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
   return md.str();
 }
 
-void write_file(const fs::path& dir, const std::string& name, const std::string& text,
-                std::vector<std::string>& files) {
-  std::ofstream out(dir / name);
-  out << text;
-  out.close();
-  if (!out) throw m::InputError("cannot write " + (dir / name).string());
-  files.push_back(name);
-}
-
 }  // namespace
 
 std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo& ri,
@@ -439,7 +430,7 @@ std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo
     for (std::size_t i = 0; i < r.times.size(); ++i)
       d << r.times[i] / 3600 << " " << r.data[i] * 100 << " " << r.prediction_before[i] * 100
         << " " << r.prediction_after[i] * 100 << "\n";
-    write_file(tmp, "plots/discovery.dat", d.str(), files);
+    io::write_result_file(tmp, "plots/discovery.dat", d.str(), files);
     std::ostringstream g;
     g << "stage,kind,t_begin_h,t_end_h,points,rmse_before_pct,rmse_after_pct,bias_before_pct,"
          "bias_after_pct\n";
@@ -448,7 +439,7 @@ std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo
         << num(x.t_end / 3600, 8) << "," << x.points << "," << num(x.rmse_before * 100, 8)
         << "," << num(x.rmse_after * 100, 8) << "," << num(x.bias_before * 100, 8) << ","
         << num(x.bias_after * 100, 8) << "\n";
-    write_file(tmp, "gap.csv", g.str(), files);
+    io::write_result_file(tmp, "gap.csv", g.str(), files);
     std::ostringstream c;
     c << "effect,delta_bic,n_eff,heldout_sse_base,heldout_sse_candidate,bootstrap_stable,"
          "bootstrap_resamples,parameter,value,std_error,verdict\n";
@@ -465,16 +456,13 @@ std::vector<std::string> write_report(const DiscoveryResult& r, const ReportInfo
         << (fitted ? num(x.fit.std_error(inf.parameter), 6) : "") << ",\"" << x.verdict()
         << "\"\n";
     }
-    write_file(tmp, "candidates.csv", c.str(), files);
+    io::write_result_file(tmp, "candidates.csv", c.str(), files);
     if (plots) {
-      const std::string term = m::gnuplot_png_terminal();
-      if (term.empty()) throw m::SolverError("gnuplot with a png terminal is required (or --no-plots)");
-      write_file(tmp, "plots/discovery.gp", plot_script(term), files);
-      m::run_gnuplot("plots/discovery.gp", tmp.string());
-      files.push_back("discovery.png");
+      io::run_gnuplot_listed({tmp.string(), "plots/discovery.gp", plot_script(io::png_terminal()), {"discovery.png"}},
+                             files);
     }
-    write_file(tmp, "summary.json", summary_json(r, ri), files);
-    write_file(tmp, "report.md", markdown(r, ri, plots), files);
+    io::write_result_file(tmp, "summary.json", summary_json(r, ri), files);
+    io::write_result_file(tmp, "report.md", markdown(r, ri, plots), files);
     io::publish_result_dir(tmp, out, "discover");  // the old result survives until then
   } catch (...) {
     std::error_code ec;

@@ -17,6 +17,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "io/atomic_file.hpp"
 #include "io/h5_path.hpp"
 
 namespace creepdem::io {
@@ -129,52 +130,6 @@ void write_into(h5::File& f, const std::string& group, const dem::Archive& a) {
   g.write_int64_attribute(kArchiveChecksumAttribute, as_attribute(archive_checksum(a)));
 }
 
-[[noreturn]] void throw_os(const std::string& file, const std::string& operation, int err) {
-  throw H5Error(file, "", operation, std::strerror(err));
-}
-
-// Writes the bytes to a new temporary and pushes them to stable storage before it replaces the
-// target, so a crash right after the rename cannot expose a file whose blocks never reached the
-// disk. A full disk fails here, in plain POSIX calls, and the temporary is removed.
-void write_synced(const std::string& target, const std::string& path, const std::vector<unsigned char>& bytes) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    const int err = errno;  // nothing of ours to remove: the name may belong to someone else
-    throw H5Error(target, "", "create file", std::string(std::strerror(err)) + " (temporary '" + path + "')");
-  }
-  const auto fail = [&](const std::string& what, int err) {
-    ::close(fd);
-    ::unlink(path.c_str());
-    throw_os(target, what + " temporary '" + path + "'", err);
-  };
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("write", errno);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail("fsync", errno);
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(path.c_str());
-    throw_os(target, "close temporary '" + path + "'", err);
-  }
-}
-
-// Makes the rename itself durable. Best effort: some file systems refuse fsync on a directory
-// and the rename is already atomic for every process that can observe it.
-void sync_parent_dir(const std::string& file) {
-  std::filesystem::path dir = std::filesystem::path(file).parent_path();
-  if (dir.empty()) dir = ".";
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return;
-  (void)::fsync(fd);
-  ::close(fd);
-}
-
 }  // namespace
 
 std::vector<std::string> validate_archive(const dem::Archive& a) {
@@ -239,36 +194,24 @@ void write_archives(const std::string& file,
     throw std::invalid_argument(join_messages("write_archives('" + file + "'): ", errors));
   }
 
-  // Built in memory and written with POSIX calls: HDF5 never writes to the disk here, so a full
-  // disk is an ordinary write error and never a half-closed HDF5 file.
-  const std::string tmp = file + ".tmp-" + std::to_string(::getpid());
-  bool created = false;
+  // Built in memory and written with POSIX calls (io/atomic_file.hpp): HDF5 never writes to the
+  // disk here, so a full disk is an ordinary write error and never a half-closed HDF5 file.
+  // The in-memory file carries the temporary's name (HDF5 keeps a list of open file names).
+  const std::string label = file + ".tmp-" + std::to_string(::getpid());
+  std::vector<unsigned char> bytes;
   try {
-    std::vector<unsigned char> bytes;
-    {
-      h5::File f = h5::File::create_in_memory(tmp);
-      for (std::size_t i = 0; i < groups.size(); ++i) write_into(f, names[i], *groups[i].second);
-      bytes = sealed_image(f.image());
-      f.close();
-    }
-    write_synced(file, tmp, bytes);  // removes its temporary itself on failure
-    created = true;
-    std::error_code ec;
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) throw_os(file, "rename temporary '" + tmp + "' over target", ec.value());
-    created = false;
-    sync_parent_dir(file);
+    h5::File f = h5::File::create_in_memory(label);
+    for (std::size_t i = 0; i < groups.size(); ++i) write_into(f, names[i], *groups[i].second);
+    bytes = sealed_image(f.image());
+    f.close();
   } catch (const H5Error& e) {
-    std::error_code ignored;
-    if (created) std::filesystem::remove(tmp, ignored);
     // Report the target the caller named; the temporary appears in the detail.
-    if (e.file() == file) throw;
-    throw H5Error(file, e.object(), e.operation(),
-                  e.detail() + " (writing via temporary '" + tmp + "')");
-  } catch (...) {
-    std::error_code ignored;
-    if (created) std::filesystem::remove(tmp, ignored);
-    throw;
+    throw H5Error(file, e.object(), e.operation(), e.detail() + " (building the image as '" + label + "')");
+  }
+  try {
+    write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const FileWriteError& e) {
+    throw H5Error(file, "", e.operation(), e.reason());
   }
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <system_error>
 
+#include "io/atomic_file.hpp"
+
 namespace fs = std::filesystem;
 
 namespace creepdem::io {
@@ -65,29 +67,23 @@ void check_replaceable(const fs::path& dir, bool force, const std::string& flag)
 }
 
 void write_result_marker(const fs::path& dir, const std::string& program) {
-  const fs::path file = dir / kResultMarker;
-  const fs::path tmp = dir / (std::string(kResultMarker) + ".tmp-" + std::to_string(::getpid()));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw_errno(tmp, "create", errno);
   try {
-    write_all(fd, tmp, "creepdem result directory written by " + program +
-                           "; a later run may replace this directory\n");
-    if (::fsync(fd) != 0) throw_errno(tmp, "fsync", errno);
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
+    write_file_atomic((dir / kResultMarker).string(),
+                      "creepdem result directory written by " + program +
+                          "; a later run may replace this directory\n");
+  } catch (const FileWriteError& e) {
+    throw OutputError(e.what());
   }
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw_errno(tmp, "close", err);
+}
+
+void write_result_file(const fs::path& staged, const std::string& name, const std::string& text,
+                       std::vector<std::string>& files) {
+  try {
+    write_file_atomic((staged / name).string(), text);
+  } catch (const FileWriteError& e) {
+    throw OutputError(e.what());
   }
-  if (::rename(tmp.c_str(), file.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw_errno(file, "rename", err);
-  }
+  files.push_back(name);
 }
 
 void publish_result_dir(const fs::path& staged, const fs::path& dir, const std::string& program) {

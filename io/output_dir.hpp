@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace creepdem::io {
 
@@ -38,6 +39,11 @@ void check_replaceable(const std::filesystem::path& dir, bool force,
 
 // Writes kResultMarker (naming the program) into `dir`, atomically.
 void write_result_marker(const std::filesystem::path& dir, const std::string& program);
+
+// Writes `staged`/`name` (name relative, its folder existing) atomically and appends `name` to
+// `files`, the listing a report prints. Throws OutputError naming the file and the failure.
+void write_result_file(const std::filesystem::path& staged, const std::string& name,
+                       const std::string& text, std::vector<std::string>& files);
 
 // Moves the complete result directory `staged` (same file system) to `dir`: writes the marker
 // into `staged`, renames a previous `dir` to "<dir>.old-<pid>", renames `staged` to `dir` and

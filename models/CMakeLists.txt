@@ -2,7 +2,7 @@
 # SUNDIALS CVODE, lab-data ingestion and segmentation, Ceres fitting, and the compare /
 # virtual-lab CLIs. Third-party libraries are reached only through their adapter files:
 #   sundials/cvode_integrator.cpp (SUNDIALS), fit/ceres_fit.cpp (Ceres),
-#   lab/toml_input.cpp (toml++), report/gnuplot.cpp (gnuplot process), cli/*.cpp (CLI11).
+#   lab/toml_input.cpp (toml++), cli/*.cpp (CLI11); gnuplot through io/gnuplot.hpp.
 add_library(creepdem_models STATIC
   piecewise_linear.cpp
   creep_model.cpp
@@ -21,7 +21,6 @@ add_library(creepdem_models STATIC
   fit/ceres_fit.cpp
   effect_burgers.cpp
   virtual_lab.cpp
-  report/gnuplot.cpp
   report/reference.cpp
   report/dem_reference.cpp
   report/compare.cpp

@@ -1,8 +1,7 @@
 # study: sample genesis, the UCMCT/UCS protocols and the standard bonded-material tests, study
-# files, the results (HDF5 + XDMF) and report writers, and the gnuplot adapter.
+# files, the results (HDF5 + XDMF) and report writers.
 set(CREEPDEM_STUDY_SOURCES study_file.cpp genesis.cpp ucmct.cpp record_io.cpp run_driver.cpp
-    drive_control.cpp standard_tests.cpp run_directory.cpp study_overrides.cpp results.cpp report.cpp
-    gnuplot.cpp)
+    drive_control.cpp standard_tests.cpp run_directory.cpp study_overrides.cpp results.cpp report.cpp)
 add_library(creepdem_study STATIC ${CREEPDEM_STUDY_SOURCES})
 add_library(creepdem::study ALIAS creepdem_study)
 target_include_directories(creepdem_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)

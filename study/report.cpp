@@ -9,7 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "study/gnuplot.hpp"
+#include "io/atomic_file.hpp"
+#include "io/gnuplot.hpp"
 #include "study/results.hpp"
 
 namespace creepdem::study {
@@ -40,7 +41,7 @@ class Csv {
     ++rows_;
   }
   [[nodiscard]] std::size_t rows() const { return rows_; }
-  void write(const std::string& path) const { write_text_file(path, text_); }
+  void write(const std::string& path) const { io::write_file_atomic(path, text_); }
 
  private:
   std::size_t columns_;
@@ -129,7 +130,7 @@ class ScriptBuilder {
  public:
   ScriptBuilder(std::string terminal, int w, int h)
       : terminal_(std::move(terminal)), w_(w), h_(h) {
-    text_ += std::string(kGnuplotTmpDefault) + "\n";
+    text_ += std::string(io::kGnuplotTmpDefault) + "\n";
     text_ += "set encoding utf8\n";
   }
   // Starts a figure: terminal, output and the settings every figure shares.
@@ -137,7 +138,7 @@ class ScriptBuilder {
     text_ += fmt::format("\n# --- {}\nreset\n", png);
     text_ += fmt::format("set terminal {} size {},{}{}\n", terminal_, w ? w : w_, h ? h : h_,
                          terminal_ == "pngcairo" ? " enhanced font ',11'" : "");
-    text_ += fmt::format("set output {}.{}\n", gnuplot_quote(png), kGnuplotTmpVariable);
+    text_ += fmt::format("set output {}.{}\n", io::gnuplot_quote(png), io::kGnuplotTmpVariable);
     text_ += "set datafile separator comma\nset grid\n";
     outputs_.push_back(png);
   }
@@ -449,7 +450,7 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
   fs::create_directories(figdir);
   const auto fig_path = [&](const std::string& name) { return (figdir / name).string(); };
 
-  const std::string terminal = opt.terminal.empty() ? png_terminal(opt.gnuplot) : opt.terminal;
+  const std::string terminal = opt.terminal.empty() ? io::png_terminal(opt.gnuplot) : opt.terminal;
   ScriptBuilder gp(terminal, opt.width_px, opt.height_px);
   std::vector<Figure> figures;
   std::vector<std::string> limitations;
@@ -661,7 +662,7 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
   if (last && problems.empty()) specimen_figures(rec, opt, gp, fig_path, figures);
 
   if (!gp.outputs().empty()) {
-    run_gnuplot({figdir.string(), "figures.gp", gp.text(), gp.outputs()}, opt.gnuplot);
+    io::run_gnuplot({figdir.string(), "figures.gp", gp.text(), gp.outputs()}, opt.gnuplot);
   }
 
   // --- limitations derived from the data --------------------------------------------------
@@ -810,7 +811,7 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
   const std::string fence = fence_for(p.study_text);
   md += fmt::format("Study as run:\n\n{0}toml\n{1}{2}{0}\n", fence, p.study_text,
                     p.study_text.empty() || p.study_text.back() == '\n' ? "" : "\n");
-  write_text_file((dir / "report.md").string(), md);
+  io::write_file_atomic((dir / "report.md").string(), md);
 }
 
 }  // namespace creepdem::study

@@ -1,6 +1,6 @@
 #pragma once
 // The report of one run: report.md with the stage table, provenance, genesis, time scale,
-// failure and limitations, and figures/ with PNGs (gnuplot, study/gnuplot.hpp) analogous to
+// failure and limitations, and figures/ with PNGs (gnuplot, io/gnuplot.hpp) analogous to
 // the seed's Figs. 9-15 and a CSV of every plotted series. Layout: docs/results.md.
 #include <cstddef>
 #include <span>

@@ -16,6 +16,7 @@
 
 #include <fmt/format.h>
 
+#include "io/atomic_file.hpp"
 #include "io/h5_archive.hpp"
 
 namespace creepdem::study {
@@ -141,10 +142,6 @@ std::vector<std::string> prefixed(const std::string& group, const std::vector<st
   std::vector<std::string> out;
   for (const auto& n : names) out.push_back(group + "/" + n);
   return out;
-}
-
-[[noreturn]] void throw_errno(const std::string& path, const std::string& what, int err) {
-  throw std::runtime_error(fmt::format("{}: {}: {}", path, what, std::strerror(err)));
 }
 
 std::string xml_escape(const std::string& s) {
@@ -528,37 +525,6 @@ void write_results(const std::string& h5_path, const RunRecord& rec) {
   io::write_archive(h5_path, a);
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw_errno(path, "create temporary '" + tmp + "'", errno);
-  const auto fail = [&](const std::string& what, int err) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw_errno(path, what, err);
-  };
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("write temporary '" + tmp + "'", errno);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail("fsync temporary '" + tmp + "'", errno);
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw_errno(path, "close temporary '" + tmp + "'", err);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw_errno(path, "rename temporary '" + tmp + "' over target", err);
-  }
-}
-
 void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const RunRecord& rec) {
   namespace fs = std::filesystem;
   const fs::path xdmf_dir = fs::absolute(fs::path(xdmf_path)).parent_path();
@@ -640,7 +606,7 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
   x += "    </Grid>\n";
   x += "  </Domain>\n";
   x += "</Xdmf>\n";
-  write_text_file(xdmf_path, x);
+  io::write_file_atomic(xdmf_path, x);
 }
 
 }  // namespace creepdem::study

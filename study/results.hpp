@@ -41,10 +41,6 @@ void write_results(const std::string& h5_path, const RunRecord& record);
 void write_xdmf(const std::string& xdmf_path, const std::string& h5_path,
                 const RunRecord& record);
 
-// Writes `text` to "<path>.tmp-<pid>", fsyncs it and renames it over `path`, so readers see
-// the old file or the complete new one. Throws std::runtime_error naming `path`.
-void write_text_file(const std::string& path, const std::string& text);
-
 // Group of snapshot `position` in the archive and the results file ("snapshots/stage_<k>",
 // "snapshots/stage_<k>_<n>" for the n-th repeat of stage k, n >= 2).
 [[nodiscard]] std::string snapshot_group(const RunRecord& record, std::size_t position);

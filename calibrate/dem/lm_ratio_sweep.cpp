@@ -18,7 +18,7 @@
 #include "calibrate/problem.hpp"
 #include "creepdem/version.hpp"
 #include "study/genesis.hpp"
-#include "study/gnuplot.hpp"
+#include "io/gnuplot.hpp"
 #include "study/ucmct.hpp"
 
 namespace fs = std::filesystem;
@@ -380,15 +380,15 @@ void write_curve_figure(const std::string& dir, const SweepPlan& plan, const Swe
   const fs::path d(dir);
   fs::create_directories(d);
   const bool with_seed = r.spec.specimen_seeds.size() > 1;
-  const std::string term = study::png_terminal(gnuplot);
+  const std::string term = io::png_terminal(gnuplot);
   std::ostringstream gp;
-  gp << study::kGnuplotTmpDefault << "\n";
+  gp << io::kGnuplotTmpDefault << "\n";
   gp << "set terminal " << term << " size 900,600" << (term == "pngcairo" ? " noenhanced font ',11'" : "") << "\n";
-  gp << "set output 'creep_curves.png'." << study::kGnuplotTmpVariable << "\n";
+  gp << "set output 'creep_curves.png'." << io::kGnuplotTmpVariable << "\n";
   gp << "set datafile separator comma\nset grid\nset key left top noenhanced\n";
   gp << "set xrange [0:1]\n";  // t is normalised by the planned hold
   gp << "set xlabel 't / stage duration'\nset ylabel 'creep strain (eps1 - eps1 at hold start)'\n";
-  gp << "set title " << study::gnuplot_quote("creep strain in the stage " + std::to_string(plan.curve_stage) + " hold (seed Fig. 8 analogue)") << " noenhanced\n";
+  gp << "set title " << io::gnuplot_quote("creep strain in the stage " + std::to_string(plan.curve_stage) + " hold (seed Fig. 8 analogue)") << " noenhanced\n";
   std::string plot;
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const CreepCurve c = curve_of(r.rows[i].evaluation);
@@ -397,12 +397,12 @@ void write_curve_figure(const std::string& dir, const SweepPlan& plan, const Swe
     std::string text = "t_over_stage_duration,creep_strain\n";
     for (std::size_t k = 0; k < c.t_norm.size(); ++k) text += csv_number(c.t_norm[k]) + "," + csv_number(c.creep_strain[k]) + "\n";
     write_text_atomically((d / data).string(), text);
-    plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + study::gnuplot_quote(data) +
-            " using 1:2 skip 1 with lines lw 2 title " + study::gnuplot_quote(curve_label(plan, r.rows[i], with_seed));
+    plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + io::gnuplot_quote(data) +
+            " using 1:2 skip 1 with lines lw 2 title " + io::gnuplot_quote(curve_label(plan, r.rows[i], with_seed));
   }
-  if (plot.empty()) throw study::GnuplotError("", "", "sweep: no creep curve to plot (no hold was reached)");
+  if (plot.empty()) throw io::GnuplotError("", "", "sweep: no creep curve to plot (no hold was reached)");
   gp << plot << "\nunset output\n";
-  study::run_gnuplot({d.string(), "creep_curves.gp", gp.str(), {"creep_curves.png"}}, gnuplot);
+  io::run_gnuplot({d.string(), "creep_curves.gp", gp.str(), {"creep_curves.png"}}, gnuplot);
 }
 
 }  // namespace creepdem::calibrate::dem

@@ -117,7 +117,7 @@ struct SweepRunInfo {
 void write_curves_csv(const std::string& path, const SweepPlan& plan, const SweepResult& r);
 void write_provenance(const std::string& path, const study::Study& study, const SweepPlan& plan,
                       const SweepResult& r, const SweepRunInfo& info);
-// Throws study::GnuplotError if gnuplot fails; the CSVs do not depend on it.
+// Throws io::GnuplotError if gnuplot fails; the CSVs do not depend on it.
 void write_curve_figure(const std::string& dir, const SweepPlan& plan, const SweepResult& r,
                         const std::string& gnuplot = "gnuplot");
 

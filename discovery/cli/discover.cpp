@@ -15,6 +15,7 @@
 #include "study/study_file.hpp"
 #endif
 #include "discovery/report.hpp"
+#include "io/gnuplot.hpp"
 #include "io/output_dir.hpp"
 #include "models/errors.hpp"
 #include "models/report/reference.hpp"
@@ -124,6 +125,9 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const m::SolverError& e) {
     std::cerr << "discover: solver error: " << e.what() << "\n";
+    return 2;
+  } catch (const creepdem::io::GnuplotError& e) {
+    std::cerr << "discover: figures: " << e.what() << " (install gnuplot with a PNG terminal, or pass --no-plots)\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "discover: unexpected error: " << e.what() << "\n";

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "io/gnuplot.hpp"
 #include "io/output_dir.hpp"
 #include "models/errors.hpp"
 #include "models/fit/fit.hpp"
@@ -83,6 +84,9 @@ int main(int argc, char** argv) {
   } catch (const creepdem::io::OutputError& e) {
     std::cerr << "compare: " << e.what() << "\n";
     return 1;
+  } catch (const creepdem::io::GnuplotError& e) {
+    std::cerr << "compare: figures: " << e.what() << " (install gnuplot with a PNG terminal, or pass --no-plots)\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "compare: unexpected error: " << e.what() << "\n";
     return 3;

@@ -10,12 +10,12 @@
 #include <limits>
 #include <sstream>
 
+#include "io/gnuplot.hpp"
 #include "io/output_dir.hpp"
 #include "models/burgers.hpp"
 #include "models/burgers_closed_form.hpp"
 #include "models/errors.hpp"
 #include "models/model_registry.hpp"
-#include "models/report/gnuplot.hpp"
 #include "creepdem/version.hpp"
 
 namespace creepdem::models {
@@ -126,14 +126,6 @@ std::string fmt(double v, int prec = 6) {
   return o.str();
 }
 
-void write_file(const fs::path& dir, const std::string& name, const std::string& text,
-                std::vector<std::string>& files) {
-  std::ofstream out(dir / name);
-  out << text;
-  if (!out) throw InputError("cannot write " + (dir / name).string());
-  files.push_back(name);
-}
-
 // Start values tried for a model (the best fit is kept): the strain-hardening transients have
 // distinct minima for a weak stress dependence (each hold continues the previous transient)
 // and a strong one (each stress step restarts it).
@@ -209,16 +201,16 @@ bool accelerates(const SimulationResult& sim, const std::vector<Stage>& stages) 
 std::string plot_script(const std::string& terminal, const std::vector<ModelComparison>& models,
                         bool rates) {
   std::ostringstream g;
-  g << "set terminal " << terminal << " size 1200,800 noenhanced\n";
+  g << io::kGnuplotTmpDefault << "\nset terminal " << terminal << " size 1200,800 noenhanced\n";
   if (!rates) {
-    g << "set output 'strain_vs_time.png'\nset xlabel 'time [h]'\nset ylabel 'axial strain [%]'\n"
+    g << "set output 'strain_vs_time.png'.tmp\nset xlabel 'time [h]'\nset ylabel 'axial strain [%]'\n"
          "set key left top\nset grid\n"
          "plot 'plots/data.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'reference'";
     for (std::size_t m = 0; m < models.size(); ++m)
       g << ", 'plots/data.dat' using 1:" << m + 3 << " with lines lw 1.5 title '"
         << models[m].fit.model << "'";
   } else {
-    g << "set output 'log_rate_vs_log_time.png'\nset logscale xy\nset format y '%.0e'\n"
+    g << "set output 'log_rate_vs_log_time.png'.tmp\nset logscale xy\nset format y '%.0e'\n"
          "set xlabel 'time since hold start [h]'\nset ylabel 'axial strain rate [1/s]'\n"
          "set key outside right\nset grid\n"
          "plot 'plots/rates.dat' using 1:($2>0?$2:1/0) with points pt 7 ps 0.5 lc rgb 'black' "
@@ -529,8 +521,8 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
   fs::remove_all(tmp);
   fs::create_directories(tmp / "plots");
   try {
-    write_file(tmp, "stages.csv", stage_table_csv(sum.stages), sum.files);
-    write_file(tmp, "stages.md", stage_table_markdown(sum.stages), sum.files);
+    io::write_result_file(tmp, "stages.csv", stage_table_csv(sum.stages), sum.files);
+    io::write_result_file(tmp, "stages.md", stage_table_markdown(sum.stages), sum.files);
     {
       std::ostringstream c;
       c.precision(10);
@@ -540,7 +532,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
           c << m.fit.model << "," << m.fit.names[i] << "," << m.fit.values[i] << ","
             << fmt(m.fit.std_errors[i], 10) << "," << m.fit.units[i] << ","
             << (m.fit.fixed[i] ? "yes" : "no") << "," << m.fit.method << "\n";
-      write_file(tmp, "fit_parameters.csv", c.str(), sum.files);
+      io::write_result_file(tmp, "fit_parameters.csv", c.str(), sum.files);
     }
     std::ostringstream md_err;
     {
@@ -564,8 +556,8 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
           << m.overall.points << "," << fmt(m.overall.rmse * 100) << "," << fmt(m.overall.r2)
           << "," << fmt(m.overall.bias * 100) << "\n";
       }
-      write_file(tmp, "stage_errors.csv", c.str(), sum.files);
-      write_file(tmp, "stage_errors.md", md_err.str(), sum.files);
+      io::write_result_file(tmp, "stage_errors.csv", c.str(), sum.files);
+      io::write_result_file(tmp, "stage_errors.md", md_err.str(), sum.files);
     }
     if (!sum.hold_rate_curves.empty()) {
       std::ostringstream c;
@@ -576,7 +568,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
             << "," << fmt(e.rms_log10) << "\n";
         c << m.fit.model << ",all,," << "," << fmt(m.rate_error) << "\n";
       }
-      write_file(tmp, "hold_rate_errors.csv", c.str(), sum.files);
+      io::write_result_file(tmp, "hold_rate_errors.csv", c.str(), sum.files);
     }
     // Plot data: strain of data and every model on the record times; rates per creep hold.
     {
@@ -593,7 +585,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
         for (const auto& p : preds) d << " " << (i < p.strain.size() ? fmt(p.strain[i] * 100, 9) : "nan");
         d << "\n";
       }
-      write_file(tmp, "plots/data.dat", d.str(), sum.files);
+      io::write_result_file(tmp, "plots/data.dat", d.str(), sum.files);
       std::ostringstream r;
       r.precision(6);
       r << "# time_since_hold_start_h data_rate_per_s";
@@ -616,11 +608,11 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
         r << "\n";
         hr << "\n\n";
       }
-      write_file(tmp, "plots/hold_rates.dat", hr.str(), sum.files);
-      write_file(tmp, "plots/rates.dat", r.str(), sum.files);
+      io::write_result_file(tmp, "plots/hold_rates.dat", hr.str(), sum.files);
+      io::write_result_file(tmp, "plots/rates.dat", r.str(), sum.files);
     }
     if (!sum.holds.empty()) {
-      write_file(tmp, "hold_fits.csv", holds_table_csv(sum.holds), sum.files);
+      io::write_result_file(tmp, "hold_fits.csv", holds_table_csv(sum.holds), sum.files);
       // Per-hold curves on the hold's own samples; a blank line separates holds (gnuplot).
       for (const std::string signal : {"axial", "lateral"}) {
         std::ostringstream d;
@@ -640,7 +632,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
           }
           d << "\n";
         }
-        if (any) write_file(tmp, "plots/holds_" + signal + ".dat", d.str(), sum.files);
+        if (any) io::write_result_file(tmp, "plots/holds_" + signal + ".dat", d.str(), sum.files);
       }
     }
     if (!sum.lateral_models.empty()) {
@@ -651,19 +643,17 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
       for (std::size_t i = 0; i < rec.size(); ++i)
         d << rec.time[i] / 3600 << " " << lateral[i] * 100 << " "
           << burgers_strain(v[0], v[1], v[2], v[3], history.stress, rec.time[i]) * 100 << "\n";
-      write_file(tmp, "plots/lateral.dat", d.str(), sum.files);
+      io::write_result_file(tmp, "plots/lateral.dat", d.str(), sum.files);
     }
     std::string plot_note;
     if (o.plots) {
-      const std::string term = gnuplot_png_terminal();
-      if (term.empty()) throw SolverError("gnuplot with a png terminal is required (or --no-plots)");
-      write_file(tmp, "plots/strain_vs_time.gp", plot_script(term, sum.models, false), sum.files);
-      write_file(tmp, "plots/log_rate_vs_log_time.gp", plot_script(term, sum.models, true), sum.files);
+      const std::string term = io::png_terminal();
       // Scripts use paths relative to the output directory so they can be re-run from there.
-      run_gnuplot("plots/strain_vs_time.gp", tmp.string());
-      run_gnuplot("plots/log_rate_vs_log_time.gp", tmp.string());
-      sum.files.push_back("strain_vs_time.png");
-      sum.files.push_back("log_rate_vs_log_time.png");
+      const auto plot = [&](const std::string& script_name, const std::string& script, const std::string& png) {
+        io::run_gnuplot_listed({tmp.string(), script_name, script, {png}}, sum.files);
+      };
+      plot("plots/strain_vs_time.gp", plot_script(term, sum.models, false), "strain_vs_time.png");
+      plot("plots/log_rate_vs_log_time.gp", plot_script(term, sum.models, true), "log_rate_vs_log_time.png");
       const auto has = [&](const std::string& f) {
         return std::find(sum.files.begin(), sum.files.end(), f) != sum.files.end();
       };
@@ -673,8 +663,8 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
         const std::size_t cols = n <= 3 ? n : (n <= 8 ? (n + 1) / 2 : 3);
         const std::size_t rows = (n + cols - 1) / cols;
         std::ostringstream g;
-        g << "set terminal " << term << " size " << 420 * cols << "," << 340 * rows + 60
-          << " noenhanced\nset output 'hold_rates.png'\nset logscale xy\nset format y '%.0e'\n"
+        g << io::kGnuplotTmpDefault << "\nset terminal " << term << " size " << 420 * cols << "," << 340 * rows + 60
+          << " noenhanced\nset output 'hold_rates.png'.tmp\nset logscale xy\nset format y '%.0e'\n"
              "set grid\nset key bottom left font ',7'\nset multiplot layout " << rows << ","
           << cols << " title 'strain rate per creep hold: data (local regression) and "
              "whole-record fits'\n";
@@ -691,36 +681,29 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
           if (k == 0) g << "unset key\n";
         }
         g << "unset multiplot\n";
-        write_file(tmp, "plots/hold_rates.gp", g.str(), sum.files);
-        run_gnuplot("plots/hold_rates.gp", tmp.string());
-        sum.files.push_back("hold_rates.png");
+        plot("plots/hold_rates.gp", g.str(), "hold_rates.png");
       }
       for (const std::string signal : {"axial", "lateral"}) {
         if (!has("plots/holds_" + signal + ".dat")) continue;
         std::ostringstream g;
-        g << "set terminal " << term << " size 1200,800 noenhanced\nset output 'hold_fits_" << signal
-          << ".png'\nset xlabel 'time [h]'\nset ylabel '"
+        g << io::kGnuplotTmpDefault << "\nset terminal " << term
+          << " size 1200,800 noenhanced\nset output 'hold_fits_" << signal << ".png'.tmp\nset xlabel 'time [h]'\nset ylabel '"
           << (signal == "axial" ? "axial strain" : "lateral extension -eps3")
           << " [%]'\nset key left top\nset grid\n"
              "plot 'plots/holds_" << signal << ".dat' using 1:2 with lines lw 2 lc rgb 'black' "
              "title 'reference (creep holds)', '' using 1:3 with lines lw 1.5 lc rgb 'red' "
              "title 'Burgers, fitted per hold', '' using 1:4 with lines lw 1.5 dt 2 lc rgb 'blue' "
              "title 'damage-Burgers, fitted per hold'\n";
-        const std::string gp = "plots/hold_fits_" + signal + ".gp";
-        write_file(tmp, gp, g.str(), sum.files);
-        run_gnuplot(gp, tmp.string());
-        sum.files.push_back("hold_fits_" + signal + ".png");
+        plot("plots/hold_fits_" + signal + ".gp", g.str(), "hold_fits_" + signal + ".png");
       }
       if (has("plots/lateral.dat")) {
         std::ostringstream g;
-        g << "set terminal " << term << " size 1200,800 noenhanced\nset output "
-             "'lateral_vs_time.png'\nset xlabel 'time [h]'\nset ylabel 'lateral extension "
+        g << io::kGnuplotTmpDefault << "\nset terminal " << term
+          << " size 1200,800 noenhanced\nset output 'lateral_vs_time.png'.tmp\nset xlabel 'time [h]'\nset ylabel 'lateral extension "
              "-eps3 [%]'\nset key left top\nset grid\nplot 'plots/lateral.dat' using 1:2 with "
              "lines lw 2 lc rgb 'black' title 'reference', '' using 1:3 with lines lw 1.5 "
              "title 'burgers (lateral compliances)'\n";
-        write_file(tmp, "plots/lateral_vs_time.gp", g.str(), sum.files);
-        run_gnuplot("plots/lateral_vs_time.gp", tmp.string());
-        sum.files.push_back("lateral_vs_time.png");
+        plot("plots/lateral_vs_time.gp", g.str(), "lateral_vs_time.png");
       }
       plot_note = "gnuplot terminal `" + term + "`";
     }
@@ -872,7 +855,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
     else
       md << "Plots disabled (--no-plots); data in plots/*.dat.\n";
     md << "\nRun time " << fmt(sum.seconds, 3) << " s.\n";
-    write_file(tmp, "report.md", md.str(), sum.files);
+    io::write_result_file(tmp, "report.md", md.str(), sum.files);
 
     io::publish_result_dir(tmp, out, "compare");  // the old result survives until then
   } catch (...) {

@@ -153,7 +153,7 @@ TEST(IoArchive, MissingDirectoryThrowsNamingTargetAndLeavesNoFile) {
   } catch (const H5Error& e) {
     EXPECT_EQ(e.file(), f);
     EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
-    EXPECT_EQ(e.operation(), "create file");
+    EXPECT_NE(e.operation().find("create temporary"), std::string::npos) << e.operation();
   }
   EXPECT_FALSE(fs::exists(dir.path() / "no"));
 }

@@ -8,7 +8,6 @@
 #include <set>
 
 #include "dem/rng.hpp"
-#include "study/gnuplot.hpp"
 #include "study/report.hpp"
 #include "synthetic_record.hpp"
 
@@ -304,61 +303,6 @@ TEST(StudyResultsReport, InvalidOptionsAreListed) {
     EXPECT_NE(m.find("width_px = 5"), std::string::npos) << m;
     EXPECT_NE(m.find("rate.min_points = 1"), std::string::npos) << m;
   }
-}
-
-// --- gnuplot adapter -----------------------------------------------------------------------
-
-TEST(StudyResultsGnuplot, BadScriptNamesScriptAndGnuplotMessage) {
-  ScratchDir dir;
-  const std::string good = std::string(kGnuplotTmpDefault) +
-                           "\nset terminal png size 200,100\nset output 'a.png'.tmp\nplot x\n";
-  run_gnuplot({dir.path().string(), "good.gp", good, {"a.png"}});
-  ASSERT_TRUE(is_png(dir.file("a.png")));
-  const std::string before = testing::file_bytes(dir.file("a.png"));
-
-  const std::string bad = std::string(kGnuplotTmpDefault) +
-                          "\nset terminal png size 200,100\nset output 'a.png'.tmp\n"
-                          "plot sin(x) with lnes\n";
-  try {
-    run_gnuplot({dir.path().string(), "bad.gp", bad, {"a.png"}});
-    FAIL() << "no error";
-  } catch (const GnuplotError& e) {
-    const std::string m = e.what();
-    EXPECT_EQ(e.script(), dir.file("bad.gp"));
-    EXPECT_NE(m.find(dir.file("bad.gp")), std::string::npos) << m;
-    EXPECT_NE(m.find("exit status 1"), std::string::npos) << m;
-    EXPECT_NE(e.gnuplot_message().find("unrecognized plot type"), std::string::npos)
-        << e.gnuplot_message();
-    EXPECT_NE(m.find("unrecognized plot type"), std::string::npos) << m;
-  }
-  EXPECT_EQ(testing::file_bytes(dir.file("a.png")), before) << "old figure must survive";
-  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
-    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
-  }
-}
-
-TEST(StudyResultsGnuplot, MissingOutputAndMissingExecutable) {
-  ScratchDir dir;
-  try {
-    run_gnuplot({dir.path().string(), "quiet.gp", "print 1\n", {"never.png"}});
-    FAIL() << "no error";
-  } catch (const GnuplotError& e) {
-    EXPECT_NE(std::string(e.what()).find("did not produce 'never.png'"), std::string::npos) << e.what();
-  }
-  try {
-    run_gnuplot({dir.path().string(), "x.gp", "print 1\n", {}}, "/nonexistent/gnuplot");
-    FAIL() << "no error";
-  } catch (const GnuplotError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot start '/nonexistent/gnuplot'"), std::string::npos)
-        << e.what();
-  }
-  EXPECT_THROW((void)png_terminal("/nonexistent/gnuplot"), GnuplotError);
-  const std::string t = png_terminal();
-  EXPECT_TRUE(t == "pngcairo" || t == "png") << t;
-}
-
-TEST(StudyResultsGnuplot, QuoteDoublesSingleQuotes) {
-  EXPECT_EQ(gnuplot_quote("it's"), "'it''s'");
 }
 
 }  // namespace

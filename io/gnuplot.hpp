@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace creepdem::study {
+namespace creepdem::io {
 
 class GnuplotError : public std::runtime_error {
  public:
@@ -42,6 +42,11 @@ inline constexpr const char* kGnuplotTmpDefault = "if (!exists(\"tmp\")) tmp = '
 // the script did not write is an error too.
 void run_gnuplot(const GnuplotJob& job, const std::string& executable = "gnuplot");
 
+// run_gnuplot for a result being staged: appends the script and the outputs to `files` (the
+// listing a report prints) once they are in place.
+void run_gnuplot_listed(const GnuplotJob& job, std::vector<std::string>& files,
+                        const std::string& executable = "gnuplot");
+
 // "pngcairo" if `executable` has that terminal, else "png" (libgd); GnuplotError if neither
 // can be set.
 [[nodiscard]] std::string png_terminal(const std::string& executable = "gnuplot");
@@ -49,4 +54,4 @@ void run_gnuplot(const GnuplotJob& job, const std::string& executable = "gnuplot
 // `s` as a single-quoted gnuplot string (single quotes doubled).
 [[nodiscard]] std::string gnuplot_quote(const std::string& s);
 
-}  // namespace creepdem::study
+}  // namespace creepdem::io

@@ -1,4 +1,4 @@
-#include "study/gnuplot.hpp"
+#include "io/gnuplot.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -10,13 +10,11 @@
 #include <filesystem>
 #include <system_error>
 
-#include <fmt/format.h>
-
-#include "study/results.hpp"
+#include "io/atomic_file.hpp"
 
 extern char** environ;
 
-namespace creepdem::study {
+namespace creepdem::io {
 
 namespace {
 
@@ -85,7 +83,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   const int rc = ::posix_spawnp(&pid, args[0], actions.get(), nullptr, args.data(), environ);
   write_end.reset();  // so the read below sees EOF when the child exits
   if (rc != 0) {
-    res.start_error = fmt::format("cannot start '{}' in '{}': {}", argv[0], dir, std::strerror(rc));
+    res.start_error = "cannot start '" + argv[0] + "' in '" + dir + "': " + std::strerror(rc);
     return res;
   }
   res.started = true;
@@ -104,8 +102,8 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
 }
 
 std::string describe_status(int status) {
-  if (WIFEXITED(status)) return fmt::format("exit status {}", WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return fmt::format("killed by signal {}", WTERMSIG(status));
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
   return "abnormal termination";
 }
 
@@ -133,7 +131,7 @@ void run_gnuplot(const GnuplotJob& job, const std::string& executable) {
   namespace fs = std::filesystem;
   const fs::path dir(job.dir);
   const std::string script_path = (dir / job.script_name).string();
-  write_text_file(script_path, job.script);
+  write_file_atomic(script_path, job.script);
 
   const std::string suffix = ".tmp-" + std::to_string(::getpid());
   const auto remove_temporaries = [&] {
@@ -148,9 +146,9 @@ void run_gnuplot(const GnuplotJob& job, const std::string& executable) {
     remove_temporaries();
     const std::string message = r.started ? trimmed(r.stderr_text) : r.start_error;
     throw GnuplotError(script_path, message,
-                       fmt::format("gnuplot script '{}' failed ({}): {}", script_path,
-                                   r.started ? describe_status(r.status) : "not started",
-                                   message));
+                       "gnuplot script '" + script_path + "' failed (" +
+                           (r.started ? describe_status(r.status) : std::string("not started")) +
+                           "): " + message);
   }
   for (const std::string& o : job.outputs) {
     std::error_code ec;
@@ -159,11 +157,17 @@ void run_gnuplot(const GnuplotJob& job, const std::string& executable) {
       remove_temporaries();
       const std::string message = trimmed(r.stderr_text);
       throw GnuplotError(script_path, message,
-                         fmt::format("gnuplot script '{}' did not produce '{}' ({}){}{}",
-                                     script_path, o, ec.message(), message.empty() ? "" : ": ",
-                                     message));
+                         "gnuplot script '" + script_path + "' did not produce '" + o + "' (" +
+                             ec.message() + ")" + (message.empty() ? "" : ": " + message));
     }
   }
+}
+
+void run_gnuplot_listed(const GnuplotJob& job, std::vector<std::string>& files,
+                        const std::string& executable) {
+  run_gnuplot(job, executable);
+  files.push_back(job.script_name);
+  files.insert(files.end(), job.outputs.begin(), job.outputs.end());
 }
 
 std::string png_terminal(const std::string& executable) {
@@ -172,9 +176,9 @@ std::string png_terminal(const std::string& executable) {
     const ProcessResult r =
         run_process({executable, "-e", std::string("set terminal ") + terminal}, ".");
     if (succeeded(r)) return terminal;
-    messages += fmt::format("{}: {}; ", terminal, r.started ? trimmed(r.stderr_text) : r.start_error);
+    messages += std::string(terminal) + ": " + (r.started ? trimmed(r.stderr_text) : r.start_error) + "; ";
   }
   throw GnuplotError("", messages, "gnuplot '" + executable + "' has no PNG terminal: " + messages);
 }
 
-}  // namespace creepdem::study
+}  // namespace creepdem::io
