@@ -365,6 +365,26 @@ void UcmctRun::fail(StageKind during, const std::string& why) {
   sample_row(true);
 }
 
+void UcmctRun::check_ball_motion() const {
+  // An explicit step resolves a contact only while no ball moves more than its own radius per
+  // step (Cundall & Strack 1979: the time step is a fraction of the critical one). A ball past
+  // that, or with a non-finite position or velocity, means the integration has diverged even
+  // when the platens and the measurement circle still read finite values (a runaway ball
+  // leaves every contact and would fly on unnoticed).
+  const auto& p = sim_.particles();
+  const double dt = sim_.timestep();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double step2 = (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) * dt * dt;
+    if (std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && step2 <= p.r[i] * p.r[i]) continue;
+    const double speed = std::hypot(p.vx[i], p.vy[i]);
+    throw std::runtime_error("the simulation diverged at t_DEM = " + std::to_string(sim_.time()) +
+                             " s in stage " + std::to_string(stage_) + ": ball " + std::to_string(i) +
+                             " at (" + dem::format_value(p.x[i]) + ", " + dem::format_value(p.y[i]) +
+                             ") m moves " + dem::format_value(speed * dt) + " m per step, more than its radius " +
+                             dem::format_value(p.r[i]) + " m (check engine.timestep_safety and the contact stiffnesses)");
+  }
+}
+
 void UcmctRun::control() {
   measure();
   // A diverged engine (non-finite forces or positions) would otherwise run to the strain limit
@@ -373,6 +393,7 @@ void UcmctRun::control() {
     throw std::runtime_error("the simulation diverged at t_DEM = " + std::to_string(sim_.time()) + " s in stage " +
                              std::to_string(stage_) + ": sigma1 = " + std::to_string(sigma1_) + " Pa, eps1 = " +
                              std::to_string(eps1_) + " (check engine.timestep_safety and the contact stiffnesses)");
+  check_ball_motion();
   hold_confinement();
   const auto& fs = study_.test.failure;
   const double t = sim_.time();

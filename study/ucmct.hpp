@@ -82,6 +82,7 @@ class UcmctRun {
   void start_loading(std::int32_t stage);
   void start_creep();
   void next_stage();
+  void check_ball_motion() const;  // throws when the integration has diverged
   void control();
   void measure();
   void sample_row(bool force);

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -235,4 +236,32 @@ TEST(CheckpointIntegrity, MutatedCheckpointsAreRefusedOrReadBackIdentical) {
               kMutations, counts[refused], counts[identical], counts[changed], flips, flips_refused, flips_identical);
   EXPECT_EQ(counts[changed], 0);
   EXPECT_GT(counts[refused], kMutations / 2);
+}
+
+// A state the checks accept but the engine cannot integrate (one ball far too fast: finite, so
+// no check refuses it) must stop the run with the divergence error, not run on with NaN
+// comparisons to the strain limit or forever (study/ucmct.cpp, UcmctRun::control).
+TEST(CheckpointIntegrity, ADivergedEngineStopsTheRunNamingTimeAndStage) {
+  const Fixture& f = fixture();
+  dem::Archive s = f.sim;
+  auto& vx = s.reals["particles/vx"];
+  ASSERT_FALSE(vx.empty());
+  vx[vx.size() / 2] = 1e200;  // m/s: the next position update overflows to inf
+  const std::string file = f.dir + "/diverging.h5";
+  io::write_archives(file, {{"/sim", &s}, {"/runner", &f.runner}, {"/record", &f.record}});
+  std::unique_ptr<study::UcmctRun> run;
+  try {
+    run = study::read_run_checkpoint(f.study, file);
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "the checkpoint checks refuse the state already: " << e.what();
+  }
+  try {
+    for (int i = 0; i < 1000; ++i)
+      if (run->advance(1e9) == study::AdvanceResult::done) break;
+    FAIL() << "the run did not stop";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the simulation diverged at t_DEM = "), std::string::npos) << m;
+    EXPECT_NE(m.find("in stage 2"), std::string::npos) << m;
+  }
 }
