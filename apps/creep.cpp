@@ -28,10 +28,11 @@
 #include <fmt/core.h>
 
 #include "dem/conventions.hpp"
+#include "io/atomic_file.hpp"
+#include "io/gnuplot.hpp"
 #include "io/h5_archive.hpp"
 #include "io/output_dir.hpp"
 #include "study/genesis.hpp"
-#include "study/gnuplot.hpp"
 #include "study/record_io.hpp"
 #include "study/results.hpp"
 #include "study/run_driver.hpp"
@@ -105,7 +106,7 @@ int cmd_ucs(const std::string& path, const std::string& cache, const std::string
              "\"shear_cracks\": {}, \"steps\": {}, \"seconds\": {:.2f}, \"flat_joints\": {}, \"linear\": {}}}\n",
              r.youngs_modulus / 1e9, r.youngs_modulus_platen / 1e9, r.peak_stress / 1e6, r.strain_at_peak, r.tension_cracks, r.shear_cracks,
              r.steps, r.wall_seconds, r.genesis.flat_joints, r.genesis.linear_contacts);
-  if (!series.empty()) study::write_text_file(series, study::series_csv(r.series));
+  if (!series.empty()) io::write_file_atomic(series, study::series_csv(r.series));
   return 0;
 }
 
@@ -154,7 +155,7 @@ int cmd_standard(const std::string& kind, const std::string& path, const std::st
                        hb.sigma_c / 1e6, hb.m_i, hb.r2);
   }
   fmt::print("{}}}\n", out);
-  if (!series.empty()) study::write_text_file(series, study::standard_series_csv(results));
+  if (!series.empty()) io::write_file_atomic(series, study::standard_series_csv(results));
   return 0;
 }
 
@@ -206,13 +207,13 @@ int cmd_fatigue(const std::string& path, const std::string& cache, const Fatigue
     fs::remove_all(work);
     fs::create_directories(work);
     io::write_result_marker(work, "creep fatigue (work directory)");
-    study::write_text_file((work / "fatigue.json").string(), json + "\n");
-    study::write_text_file((work / "fatigue.csv").string(), study::fatigue_csv(r));
-    study::write_text_file((work / "study.toml").string(), s.text);
+    io::write_file_atomic((work / "fatigue.json").string(), json + "\n");
+    io::write_file_atomic((work / "fatigue.csv").string(), study::fatigue_csv(r));
+    io::write_file_atomic((work / "study.toml").string(), s.text);
     if (!a.no_figure) {
       try {
         study::write_fatigue_figure(work.string(), r);
-      } catch (const study::GnuplotError& e) {  // the table stands without the figure
+      } catch (const io::GnuplotError& e) {  // the table stands without the figure
         fmt::print(stderr, "creep: warning: no figure: {}\n{}\n", e.what(), e.gnuplot_message());
       }
     }

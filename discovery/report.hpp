@@ -1,6 +1,6 @@
 #pragma once
 // Report of a discovery run: report.md (localisation, candidates, named effect, gap), CSV
-// tables, summary.json, and gnuplot figures (models/report/gnuplot.hpp). Everything is written
+// tables, summary.json, and gnuplot figures (io/gnuplot.hpp). Everything is written
 // into a temporary sibling directory and renamed into place, so a failed run leaves an existing
 // output directory untouched.
 #include <string>

@@ -10,7 +10,8 @@
 #include <fmt/core.h>
 
 #include "dem/conventions.hpp"
-#include "study/gnuplot.hpp"
+#include "io/atomic_file.hpp"
+#include "io/gnuplot.hpp"
 #include "study/results.hpp"
 
 namespace creepdem::study {
@@ -277,18 +278,18 @@ void write_fatigue_figure(const std::string& dir, const FatigueResult& r, const 
     else if (h.outcome == FatigueOutcome::censored) censored += row;
   }
   if (failed.empty() && censored.empty())
-    throw GnuplotError("", "", "static fatigue: nothing to plot (every specimen failed on the ramp)");
-  write_text_file((fs::path(dir) / "fatigue_failed.csv").string(), "fraction,t_failure_dem_s\n" + failed);
-  write_text_file((fs::path(dir) / "fatigue_censored.csv").string(), "fraction,t_cap_dem_s\n" + censored);
-  const std::string term = png_terminal(gnuplot);
+    throw io::GnuplotError("", "", "static fatigue: nothing to plot (every specimen failed on the ramp)");
+  io::write_file_atomic((fs::path(dir) / "fatigue_failed.csv").string(), "fraction,t_failure_dem_s\n" + failed);
+  io::write_file_atomic((fs::path(dir) / "fatigue_censored.csv").string(), "fraction,t_cap_dem_s\n" + censored);
+  const std::string term = io::png_terminal(gnuplot);
   std::ostringstream gp;
-  gp << kGnuplotTmpDefault << "\n";
+  gp << io::kGnuplotTmpDefault << "\n";
   gp << "set terminal " << term << " size 800,560" << (term == "pngcairo" ? " noenhanced font ',11'" : "") << "\n";
-  gp << "set output 'fatigue.png'." << kGnuplotTmpVariable << "\n";
+  gp << "set output 'fatigue.png'." << io::kGnuplotTmpVariable << "\n";
   gp << "set datafile separator comma\nset grid\nset key left bottom noenhanced\nset logscale y\nset offsets 0.02, 0.02, 0, 0\n";
   gp << "set xlabel 'sigma / UCS'\nset ylabel 't_f [DEM s] (log scale)'\n";
   gp << "set title "
-     << gnuplot_quote(fmt::format("static fatigue, UCS {:.2f} MPa, stress corrosion {}", r.ucs / 1e6,
+     << io::gnuplot_quote(fmt::format("static fatigue, UCS {:.2f} MPa, stress corrosion {}", r.ucs / 1e6,
                                   r.stress_corrosion ? "on" : "off"))
      << " noenhanced\n";
   std::string plot = "plot ";
@@ -304,10 +305,10 @@ void write_fatigue_figure(const std::string& dir, const FatigueResult& r, const 
   }
   if (r.fit)
     plot += fmt::format(", \\\n     exp({:.10g} + {:.10g} * x) with lines lw 2 title {}", r.fit->intercept, r.fit->slope,
-                        gnuplot_quote(fmt::format("ln t_f = {:.3g} + ({:.3g} +- {:.2g}) sigma/UCS", r.fit->intercept,
+                        io::gnuplot_quote(fmt::format("ln t_f = {:.3g} + ({:.3g} +- {:.2g}) sigma/UCS", r.fit->intercept,
                                                   r.fit->slope, r.fit->slope_se)));
   gp << plot << "\nunset output\n";
-  run_gnuplot({dir, "fatigue.gp", gp.str(), {"fatigue.png"}}, gnuplot);
+  io::run_gnuplot({dir, "fatigue.gp", gp.str(), {"fatigue.png"}}, gnuplot);
 }
 
 }  // namespace creepdem::study

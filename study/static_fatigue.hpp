@@ -92,7 +92,7 @@ struct FatigueResult {
 // The table as JSON (one object) and as CSV (one row per hold).
 [[nodiscard]] std::string fatigue_json(const FatigueResult& r);
 [[nodiscard]] std::string fatigue_csv(const FatigueResult& r);
-// fatigue.gp, its data and fatigue.png in `dir` (study/gnuplot.hpp; GnuplotError on failure):
+// fatigue.gp, its data and fatigue.png in `dir` (io/gnuplot.hpp; io::GnuplotError on failure):
 // ln t_f against sigma / UCS, censored holds drawn at the cap, and the fitted line.
 void write_fatigue_figure(const std::string& dir, const FatigueResult& r, const std::string& gnuplot = "gnuplot");
 

@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 
+#include "io/gnuplot.hpp"
 #include "io/output_dir.hpp"
 #include "models/errors.hpp"
 #include "models/fit/fit.hpp"
@@ -140,6 +141,9 @@ int main(int argc, char** argv) {
     std::cerr << "compare: error: " << e.what() << "\n";
     return 1;
 #endif
+  } catch (const creepdem::io::GnuplotError& e) {
+    std::cerr << "compare: figures: " << e.what() << " (install gnuplot with a PNG terminal, or pass --no-plots)\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "compare: unexpected error: " << e.what() << "\n";
     return 3;
