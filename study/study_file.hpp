@@ -139,6 +139,10 @@ struct TestSpec {                   // [test]
   double servo_gain = 0.5;          // alpha_s (Potyondy & Cundall 2004 servo; docs/physics.md 3.4-1)
   double servo_max_speed_factor = 4;  // servo speed cap, multiple of the loading speed
   int chunk_steps = 50;             // control decisions every chunk (deterministic)
+  // > 0: the test runs at this fixed multiple of the automatic step at its start. It refines
+  // the test's step on the same specimen: engine.timestep_safety also enters genesis, so
+  // changing it gives another packing (docs/secondary_creep.md). 0: automatic step.
+  double timestep_factor = 0;
 };
 
 struct OutputSpec {                 // [output]

@@ -242,3 +242,25 @@ TEST(StudyRun, StepsLeftCountsDownTheSchedule) {
   while (!run.done()) (void)run.advance(1e9);
   EXPECT_EQ(run.progress().steps_left, 0.0);
 }
+
+// [test] timestep_factor fixes the test's step at that multiple of the automatic step at the
+// test start, on the same specimen (the sample cache key does not contain it), and the step
+// stays fixed through the schedule.
+TEST(StudyRun, TimestepFactorFixesTheTestStepOnTheSameSpecimen) {
+  const Study automatic = tiny_study();
+  std::string t = tiny_text();
+  replace(t, "continue_to_failure = false", "continue_to_failure = false\ntimestep_factor = 0.25");
+  const Study refined = parse_study(t, "tiny.toml", "studies");
+  ASSERT_DOUBLE_EQ(refined.test.timestep_factor, 0.25);
+  EXPECT_EQ(sample_cache_key(automatic), sample_cache_key(refined));
+  const Sample sample = make_sample(automatic);
+  UcmctRun a(automatic, sample), r(refined, sample);
+  (void)a.advance(0.0);
+  (void)r.advance(0.0);
+  const double dt_auto = a.simulation().timestep();
+  ASSERT_GT(dt_auto, 0.0);
+  // The automatic step may move at a neighbour rebuild; at the first chunk it is the start's.
+  EXPECT_NEAR(r.simulation().timestep(), 0.25 * dt_auto, 1e-12 * dt_auto);
+  while (r.progress().phase != "creep") (void)r.advance(0.0);
+  EXPECT_NEAR(r.simulation().timestep(), 0.25 * dt_auto, 1e-12 * dt_auto);
+}

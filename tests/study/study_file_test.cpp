@@ -141,3 +141,25 @@ TEST(StudyFile, StressFreeLinearContactsIsAnOptionalBoolean) {
   EXPECT_NE(errs[0].find("stress_free_linear_contacts"), std::string::npos) << errs[0];
   EXPECT_NE(errs[0].find("must be true or false"), std::string::npos) << errs[0];
 }
+
+TEST(StudyFile, TimestepFactorIsOptionalInZeroOne) {
+  std::string t = read_text("studies/quick.toml");
+  EXPECT_EQ(parse_study(t, "quick.toml", "studies").test.timestep_factor, 0.0);  // automatic
+  replace(t, "continue_to_failure = false", "continue_to_failure = false\ntimestep_factor = 1.5");
+  const auto errs = errors_of(t);
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_NE(errs[0].find("test.timestep_factor"), std::string::npos) << errs[0];
+  EXPECT_NE(errs[0].find("1.5"), std::string::npos) << errs[0];
+}
+
+// The generated studies of docs/secondary_creep.md (scripts/secondary_creep_studies.sh).
+TEST(StudyFile, SecondaryCreepStudiesValidate) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator("studies/secondary")) {
+    if (e.path().extension() != ".toml") continue;
+    SCOPED_TRACE(e.path().string());
+    (void)load_study(e.path().string());
+    ++n;
+  }
+  EXPECT_EQ(n, 12);
+}
