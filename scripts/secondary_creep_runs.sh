@@ -4,7 +4,7 @@
 set -euo pipefail
 runs=${1:?usage: $0 RUNS [name ...]}; shift
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(creep_auto creep_f1 creep_f0.5 creep_f0.25 velocity_auto velocity_f1 velocity_f0.5 velocity_f0.25 velocity_f0.125 velocity_f0.0625 creep_corrosion)
+[ ${#names[@]} -gt 0 ] || names=(creep_auto creep_f1 creep_f0.5 creep_f0.25 velocity_auto velocity_f1 velocity_f0.5 velocity_f0.25 velocity_f0.125 velocity_f0.0625 creep_corrosion velocity_mumin0.05_auto velocity_mumin0.05_f0.25)
 mkdir -p "$runs"
 for n in "${names[@]}"; do
   start=$(date +%s)

@@ -491,6 +491,7 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
       r.number_or("servo_max_speed_factor", 1.0, closed(1.0, 1000.0), test.servo_max_speed_factor);
   test.chunk_steps = static_cast<int>(r.integer("chunk_steps", 1, 100000, false).value_or(test.chunk_steps));
   test.timestep_factor = r.number_or("timestep_factor", 1.0, open_closed(0.0, 1.0), test.timestep_factor);
+  test.local_damping = r.number_or("local_damping", 1.0, closed(0.0, 0.99), test.local_damping);
   const bool hf = r.has("schedule_file"), hs = r.has("stage");
   if (hf == hs) r.error_here("stage", "give exactly one of schedule_file and [[test.stage]]");
   std::optional<double> schedule_initial, schedule_sigma3;

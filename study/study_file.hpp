@@ -143,6 +143,9 @@ struct TestSpec {                   // [test]
   // the test's step on the same specimen: engine.timestep_safety also enters genesis, so
   // changing it gives another packing (docs/secondary_creep.md). 0: automatic step.
   double timestep_factor = 0;
+  // >= 0: the test's local damping, replacing engine.local_damping (which also enters genesis)
+  // on the same specimen; < 0 (absent): the engine's.
+  double local_damping = -1;
 };
 
 struct OutputSpec {                 // [output]

@@ -118,6 +118,7 @@ UcmctRun::UcmctRun(const Study& study, const Sample& sample)
   sim_.set_stress_corrosion(study.contacts.stress_corrosion);
   // A fixed step travels in the checkpoint (clock/dt, flags), so a resumed run keeps it.
   if (study.test.timestep_factor > 0.0) sim_.set_timestep(study.test.timestep_factor * sim_.stable_timestep());
+  if (study.test.local_damping >= 0.0) sim_.set_local_damping(study.test.local_damping);
   record_.genesis = sample.report.summary;
   auto& p = record_.provenance;
   p.study_path = study.path;

@@ -26,6 +26,7 @@ do for [law in "creep velocity"] {
            "creep_f0.5_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 dt 2 t "0.5 x step", \
            "creep_f0.25_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 dt 3 t "0.25 x step", \
            "creep_corrosion_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 lc rgb "red" t "+ stress corrosion", \
+           "creep_damping0.9_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 1 lc rgb "orange" t "test damping 0.9", \
            [T/100:T] guide(x, -1, T, 1e-11) w l lc rgb "gray" dt 4 t "slope -1", \
            [T/100:T] guide(x, 0, T, 1e-11) w l lc rgb "black" dt 4 t "slope 0"
     } else {
@@ -35,6 +36,8 @@ do for [law in "creep velocity"] {
            "velocity_f0.125_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 t "0.125 x step", \
            "velocity_f0.0625_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 t "0.0625 x step", \
            "velocity_hold1_f0.01_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 3 lc rgb "black" t (k == 1 ? "0.01 x step" : ""), \
+           "velocity_damping0.9_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 1 lc rgb "red" t "test damping 0.9", \
+           "velocity_mumin0.05_auto_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 1 lc rgb "brown" t "mu\\_min 0.05", \
            [T/100:T] guide(x, -1, T, 1e-11) w l lc rgb "gray" dt 4 t "slope -1", \
            [T/100:T] guide(x, 0, T, 1e-11) w l lc rgb "black" dt 4 t "slope 0"
     }

@@ -264,3 +264,16 @@ TEST(StudyRun, TimestepFactorFixesTheTestStepOnTheSameSpecimen) {
   while (r.progress().phase != "creep") (void)r.advance(0.0);
   EXPECT_NEAR(r.simulation().timestep(), 0.25 * dt_auto, 1e-12 * dt_auto);
 }
+
+// [test] local_damping replaces the engine's for the test, on the same specimen.
+TEST(StudyRun, TestLocalDampingReplacesTheEnginesOnTheSameSpecimen) {
+  const Study automatic = tiny_study();
+  std::string t = tiny_text();
+  replace(t, "continue_to_failure = false", "continue_to_failure = false\nlocal_damping = 0.9");
+  const Study damped = parse_study(t, "tiny.toml", "studies");
+  EXPECT_EQ(sample_cache_key(automatic), sample_cache_key(damped));
+  const Sample sample = make_sample(automatic);
+  UcmctRun a(automatic, sample), d(damped, sample);
+  EXPECT_DOUBLE_EQ(a.simulation().settings().local_damping, 0.7);
+  EXPECT_DOUBLE_EQ(d.simulation().settings().local_damping, 0.9);
+}

@@ -152,6 +152,18 @@ TEST(StudyFile, TimestepFactorIsOptionalInZeroOne) {
   EXPECT_NE(errs[0].find("1.5"), std::string::npos) << errs[0];
 }
 
+TEST(StudyFile, TestLocalDampingIsOptionalInZeroPoint99) {
+  std::string t = read_text("studies/quick.toml");
+  EXPECT_LT(parse_study(t, "quick.toml", "studies").test.local_damping, 0.0);  // the engine's
+  std::string u = t;
+  replace(u, "continue_to_failure = false", "continue_to_failure = false\nlocal_damping = 0.9");
+  EXPECT_DOUBLE_EQ(parse_study(u, "quick.toml", "studies").test.local_damping, 0.9);
+  replace(t, "continue_to_failure = false", "continue_to_failure = false\nlocal_damping = 1.0");
+  const auto errs = errors_of(t);
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_NE(errs[0].find("test.local_damping"), std::string::npos) << errs[0];
+}
+
 // The generated studies of docs/secondary_creep.md (scripts/secondary_creep_studies.sh).
 TEST(StudyFile, SecondaryCreepStudiesValidate) {
   int n = 0;
@@ -161,5 +173,5 @@ TEST(StudyFile, SecondaryCreepStudiesValidate) {
     (void)load_study(e.path().string());
     ++n;
   }
-  EXPECT_EQ(n, 12);
+  EXPECT_EQ(n, 16);
 }
