@@ -109,10 +109,16 @@ TEST(IoAtomicFile, FailureLeavesTargetAndNoTemporary) {
   }
   ::chmod(dir.path().c_str(), 0700);
   EXPECT_EQ(file_bytes(f), "old");
-  // A directory in the way of the rename: the temporary is written, the rename fails.
+}
+
+// A directory in the way of the rename: the temporary is written, the rename fails and the
+// temporary is removed (runs as root too).
+TEST(IoAtomicFile, FailedRenameLeavesNoTemporary) {
+  ScratchDir dir;
   const std::string d = dir.file("sub");
   std::filesystem::create_directories(std::filesystem::path(d) / "x");
   EXPECT_THROW(write_file_atomic(d, "text"), FileWriteError);
+  EXPECT_TRUE(std::filesystem::is_directory(std::filesystem::path(d) / "x"));
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
   }
