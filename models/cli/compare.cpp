@@ -83,7 +83,19 @@ int main(int argc, char** argv) {
       creepdem::study::RunCacheOptions ro;
       ro.cache_dir = cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : cache_dir;
       if (!quiet) ro.log = [](const std::string& line) { std::cerr << "compare: " << line << "\n"; };
-      const auto run = creepdem::study::cached_run(study, ro);
+      // A failure of the DEM itself (genesis not in equilibrium, a diverged run) is a solver
+      // failure of this command (exit 2); bad study values were refused above (exit 1).
+      const auto run = [&] {
+        try {
+          return creepdem::study::cached_run(study, ro);
+        } catch (const creepdem::dem::InputError&) {
+          throw;
+        } catch (const creepdem::io::OutputError&) {
+          throw;
+        } catch (const std::runtime_error& e) {
+          throw m::SolverError("the DEM creep test of " + study_file + " failed: " + e.what());
+        }
+      }();
       std::cout << "compare: DEM creep test of " << study_file << ": "
                 << (run.from_cache ? "reused from the cache" : "run") << " (" << run.file << ", "
                 << run.seconds << " s)\n";

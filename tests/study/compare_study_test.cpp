@@ -225,6 +225,18 @@ TEST(CompareStudy, BadInputExits1NamingFileLineKeyAndKeepsTheOldResult) {
   EXPECT_EQ(mixed.rc, 1);
   EXPECT_NE(mixed.err.find("--study"), std::string::npos) << mixed.err;
   EXPECT_FALSE(fs::exists(dir / "x"));
+
+  // Valid values the DEM cannot meet (genesis cannot hold the isotropic stress within 1e-12):
+  // a solver failure, exit 2, naming the study and genesis' reason; the old result stays.
+  std::string strict = st::testing::tiny_text();
+  st::testing::replace(strict, "isotropic_stress_tolerance = 0.5", "isotropic_stress_tolerance = 1e-12");
+  const std::string unreachable = write((dir / "unreachable.toml").string(), strict);
+  const auto g = compare("--study " + unreachable + " --cache " + (dir / "cache-g").string() + " --force --out " +
+                             old.string(), dir.string());
+  EXPECT_EQ(g.rc, 2) << g.err;
+  EXPECT_NE(g.err.find("the DEM creep test of " + unreachable + " failed: genesis: isotropic stress"),
+            std::string::npos) << g.err;
+  EXPECT_EQ(read_text((old / "report.md").string()), old_report);
   fs::remove_all(dir);
 }
 
