@@ -141,16 +141,7 @@ TEST(Periodic, MomentumConservedWhileBallsCrossTheBoundary) {
     const int id = sim.add_particle((k % 10) * 2.1e-3, (k / 10) * 2.1e-3, rng.uniform(0.9e-3, 1.1e-3), kRho);
     sim.set_velocity(id, 1.0 + rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-100, 100));
   }
-  auto momentum = [&](double& px, double& py, double& scale) {
-    const auto& p = sim.particles();
-    px = py = scale = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      px += p.mass[i] * p.vx[i]; py += p.mass[i] * p.vy[i];
-      scale += p.mass[i] * std::hypot(p.vx[i], p.vy[i]);
-    }
-  };
-  double px0, py0, s0;
-  momentum(px0, py0, s0);
+  const auto [px0, py0, s0] = test::momentum(sim.particles());
   std::size_t across = 0;
   for (int chunk = 0; chunk < 100; ++chunk) {
     sim.step(200);
@@ -159,8 +150,7 @@ TEST(Periodic, MomentumConservedWhileBallsCrossTheBoundary) {
     for (std::size_t k = 0; k < lm.size(); ++k)
       across += lm.fn_out[k] != 0.0 && std::fabs(p.x[lm.second[k]] - p.x[lm.first[k]]) > 0.5 * 0.021;
   }
-  double px, py, s;
-  momentum(px, py, s);
+  const auto [px, py, s] = test::momentum(sim.particles());
   // The balls drift ~1 m/s for 20,000 x dt: many periods, wrapped at every rebuild.
   ASSERT_GT(sim.rebuild_count(), 10);
   ASSERT_GT(across, 10u);

@@ -1,5 +1,6 @@
 #pragma once
 // Small builders shared by the engine tests.
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -39,6 +40,20 @@ inline void add_random_box(Simulation& sim, int n, double width, double height, 
   w.x0 = width; w.y0 = 0; w.x1 = width; w.y1 = height; sim.add_wall(w);
   w.x0 = width; w.y0 = height; w.x1 = 0; w.y1 = height; sim.add_wall(w);
   w.x0 = 0; w.y0 = height; w.x1 = 0; w.y1 = 0; sim.add_wall(w);
+}
+
+// Linear momentum (x, y) and the sum of |m v|, the scale for the round-off tolerance.
+struct Momentum {
+  double px, py, scale;
+};
+inline Momentum momentum(const Particles& p) {
+  Momentum m{0, 0, 0};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    m.px += p.mass[i] * p.vx[i];
+    m.py += p.mass[i] * p.vy[i];
+    m.scale += p.mass[i] * std::hypot(p.vx[i], p.vy[i]);
+  }
+  return m;
 }
 
 }  // namespace creepdem::dem::test

@@ -158,19 +158,9 @@ TEST(Verification, LinearMomentumConservedToRoundOff) {
     const int id = sim.add_particle((k % 10) * 2.1e-3, (k / 10) * 2.1e-3, rng.uniform(0.9e-3, 1.1e-3), kRho);
     sim.set_velocity(id, rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-100, 100));
   }
-  auto momentum = [&](double& px, double& py, double& scale) {
-    const auto& p = sim.particles();
-    px = py = scale = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      px += p.mass[i] * p.vx[i]; py += p.mass[i] * p.vy[i];
-      scale += p.mass[i] * std::hypot(p.vx[i], p.vy[i]);
-    }
-  };
-  double px0, py0, s0;
-  momentum(px0, py0, s0);
+  const auto [px0, py0, s0] = test::momentum(sim.particles());
   sim.step(20000);
-  double px, py, s;
-  momentum(px, py, s);
+  const auto [px, py, s] = test::momentum(sim.particles());
   ASSERT_GT(sim.rebuild_count(), 1);
   // Forces are applied as exact +-F pairs; only summation round-off remains (~1e-16 per op).
   EXPECT_NEAR(px, px0, 1e-12 * s0);
