@@ -164,6 +164,7 @@ py::dict record_dict(const study::RunRecord& r) {
   d["genesis"] = genesis_dict(r.genesis);
   d["time_scale"] = r.time_scale;
   d["time_scale_source"] = r.time_scale_source;
+  d["hold_acceleration"] = r.hold_acceleration;
   d["youngs_modulus"] = r.youngs_modulus;
   d["peak_stress"] = r.peak_stress;
   d["wall_seconds"] = r.wall_seconds;

@@ -89,7 +89,7 @@ std::vector<std::size_t> stage_rows(const StageRecord& s, const RunRecord& rec) 
 
 struct StageRates {
   std::vector<std::size_t> rows;
-  std::vector<double> rate;  // per row, [1/s] of DEM time
+  std::vector<double> rate;  // per row, [1/s] of DEM time at the test's time scale
 };
 
 StageRates stage_rates(const StageRecord& s, const RunRecord& rec, const RateOptions& opt) {
@@ -101,6 +101,10 @@ StageRates stage_rates(const StageRecord& s, const RunRecord& rec, const RateOpt
     y.push_back(rec.series[i].eps1);
   }
   out.rate = local_rate(t, y, s.t_dem_start, opt);
+  // An accelerated hold (test.hold_acceleration K) ran K times faster in DEM time: its rates
+  // are given at the ramps' time scale, so that every stage's rate converts to lab time alike.
+  if (s.kind == StageKind::creep && rec.hold_acceleration != 1.0)
+    for (double& r : out.rate) r /= rec.hold_acceleration;
   return out;
 }
 
@@ -672,7 +676,7 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
           "Stage {} ({}, {} MPa) did not complete: it ran {} s of DEM time{}.", s.index,
           kind_name(s.kind), mpa(s.target_stress), g4(stage_end(s, rec) - s.t_dem_start),
           s.kind == StageKind::creep && rec.time_scale > 0
-              ? fmt::format(" of the {} s scheduled", g4(s.lab_duration * rec.time_scale))
+              ? fmt::format(" of the {} s scheduled", g4(s.lab_duration * rec.time_scale / rec.hold_acceleration))
               : ""));
     }
   }
@@ -728,6 +732,9 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
   md += fmt::format("| Young's modulus E (first loading ramp) | {} GPa |\n", g4(rec.youngs_modulus / 1e9));
   md += fmt::format("| peak stress | {} MPa |\n", mpa(rec.peak_stress));
   md += fmt::format("| time scale t_DEM/t_lab | {} |\n", g4(rec.time_scale));
+  if (rec.hold_acceleration != 1.0)
+    md += fmt::format("| hold acceleration K (holds at t_DEM/t_lab = {}; their rates given at the time scale above) | {} |\n",
+                      g4(rec.time_scale / rec.hold_acceleration), g4(rec.hold_acceleration));
   md += fmt::format("| time scale source | {} |\n", md_cell(rec.time_scale_source));
   md += fmt::format("| steps | {} |\n", rec.steps);
   md += fmt::format("| wall time | {} s |\n", g4(rec.wall_seconds));

@@ -77,6 +77,7 @@ class Reader {
   }
   [[nodiscard]] const std::string& text(const std::string& key) const { return a_.text(key); }
   [[nodiscard]] double real(const std::string& key) const { return one(key, reals(key)); }
+  [[nodiscard]] bool has_real(const std::string& key) const { return a_.reals.count(key) != 0; }
   [[nodiscard]] std::int64_t integer(const std::string& key) const {
     return one(key, ints(key));
   }
@@ -270,6 +271,7 @@ dem::Archive record_to_archive(const RunRecord& rec) {
   w.real("summary/peak_stress", rec.peak_stress, "Pa");
   w.real("summary/time_scale", rec.time_scale, "1");
   w.text("summary/time_scale_source", rec.time_scale_source);
+  w.real("summary/hold_acceleration", rec.hold_acceleration, "1");
   w.real("summary/wall_seconds", rec.wall_seconds, "s");
   w.integer("summary/steps", rec.steps, "1");
   return a;
@@ -423,6 +425,8 @@ RunRecord record_from_archive(const dem::Archive& a) {
   rec.peak_stress = r.real("summary/peak_stress");
   rec.time_scale = r.real("summary/time_scale");
   rec.time_scale_source = r.text("summary/time_scale_source");
+  // Absent in files written before test.hold_acceleration existed: those holds ran at 1.
+  rec.hold_acceleration = r.has_real("summary/hold_acceleration") ? r.real("summary/hold_acceleration") : 1.0;
   rec.wall_seconds = r.real("summary/wall_seconds");
   rec.steps = r.integer("summary/steps");
   return rec;

@@ -50,6 +50,9 @@ std::string run_text(const Study& s, const std::string& specimen_key) {
       .add("f.margin", f.post_failure_strain);
   k.add("servo", t.servo_gain).add("servo_max", t.servo_max_speed_factor)
       .add("chunk", static_cast<double>(t.chunk_steps));
+  k.add("f.window", f.creep_rate_window).add("f.loss_delay", f.stress_loss_delay)
+      .add("dt_factor", t.timestep_factor).add("damping", t.local_damping)
+      .add("hold_acc", t.hold_acceleration);
   k.add("dt_sample", s.output.sample_interval)
       .add("log_rows", static_cast<double>(s.output.log_samples_per_decade))
       .add("snapshots", s.output.snapshots ? 1.0 : 0.0);

@@ -93,8 +93,11 @@ struct GenesisSummary {
 struct RunRecord {
   Provenance provenance;
   GenesisSummary genesis;
-  double time_scale = 0;      // t_DEM / t_lab [-]
+  double time_scale = 0;      // t_DEM / t_lab [-] of the ramps
   std::string time_scale_source;  // how it was obtained
+  // test.hold_acceleration K: each hold ran at t_DEM / t_lab = time_scale / K (its DEM
+  // duration and rates are K times those at time_scale; t_lab and strains are not).
+  double hold_acceleration = 1;
   std::vector<SeriesRow> series;
   std::vector<StageRecord> stages;
   std::vector<dem::Crack> cracks;

@@ -492,6 +492,7 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
   test.chunk_steps = static_cast<int>(r.integer("chunk_steps", 1, 100000, false).value_or(test.chunk_steps));
   test.timestep_factor = r.number_or("timestep_factor", 1.0, open_closed(0.0, 1.0), test.timestep_factor);
   test.local_damping = r.number_or("local_damping", 1.0, closed(0.0, 0.99), test.local_damping);
+  test.hold_acceleration = r.number_or("hold_acceleration", 1.0, closed(1.0, 1e6), test.hold_acceleration);
   const bool hf = r.has("schedule_file"), hs = r.has("stage");
   if (hf == hs) r.error_here("stage", "give exactly one of schedule_file and [[test.stage]]");
   std::optional<double> schedule_initial, schedule_sigma3;
@@ -754,6 +755,12 @@ Study parse_study(const std::string& text, const std::string& source, const std:
       s.contacts.friction.law == "constant")
     errors.push_back(source + ": key 'test.time_scale.mode' = 'friction_rate_scale': needs an RPT "
                      "friction law (contacts.friction.law = rpt_creep or rpt_velocity)");
+  // The stage-1 search measures the time scale in the first hold: an accelerated hold would
+  // measure K times the ramps' scale.
+  if (s.test.hold_acceleration != 1.0 && s.test.time_scale.mode == TimeScaleMode::lab_stage1_creep_strain)
+    errors.push_back(source + ": key 'test.hold_acceleration' = " + fmt_num(s.test.hold_acceleration) +
+                     ": needs test.time_scale.mode = 'friction_rate_scale' or 'given' (the stage-1 "
+                     "search of 'lab_stage1_creep_strain' would measure the accelerated scale)");
   if (!errors.empty()) throw StudyError(source, std::move(errors));
   return s;
 }

@@ -148,6 +148,12 @@ struct TestSpec {                   // [test]
   // >= 0: the test's local damping, replacing engine.local_damping (which also enters genesis)
   // on the same specimen; < 0 (absent): the engine's.
   double local_damping = -1;
+  // Quasi-static holds: >= 1. Every creep hold runs K times faster in DEM time: the RPT rate
+  // scale S (and the stress-corrosion rate) is K S during holds and the hold lasts
+  // lab_duration * time_scale / K of DEM time, while the ramps keep the study's time scale.
+  // The lab clock follows (t_lab advances K / time_scale per DEM second in a hold). Valid while
+  // the hold stays quasi-static (docs/performance.md, "Quasi-static holds"). 1: off.
+  double hold_acceleration = 1;
 };
 
 struct OutputSpec {                 // [output]

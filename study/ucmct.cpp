@@ -20,7 +20,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr const char* kRunnerFormat = "creepdem-ucmct-runner-1";
+// Format 2 adds the accelerated-hold time offset (16 values); format 1 (15) resumes with 0.
+constexpr const char* kRunnerFormat = "creepdem-ucmct-runner-2";
+constexpr const char* kRunnerFormat1 = "creepdem-ucmct-runner-1";
 // Confining walls of a test with test.confining_stress > 0, added after the two platens.
 constexpr std::int32_t kLeftConfining = 2, kRightConfining = 3;
 constexpr double kConfiningWallExtent = 1.2;  // wall length / platen gap: covers the corners
@@ -50,7 +52,7 @@ void check_runner_state(const Study& study, const dem::Archive& sim, const std::
                         const std::vector<std::int64_t>& i, const RunRecord& record) {
   std::vector<std::string> e;
   const auto n = static_cast<std::int64_t>(num_stages(study));
-  if (v.size() != 15) e.push_back("runner values has " + std::to_string(v.size()) + " entries, expected 15");
+  if (v.size() != 16) e.push_back("runner values has " + std::to_string(v.size()) + " entries, expected 16");
   if (i.size() != 6) e.push_back("runner ints has " + std::to_string(i.size()) + " entries, expected 6");
   if (!e.empty()) dem::throw_if_invalid("resume: runner state", e);
   const auto balls = static_cast<std::int64_t>(sim.real("particles/x").size());
@@ -72,6 +74,7 @@ void check_runner_state(const Study& study, const dem::Archive& sim, const std::
   // until the first window).
   if (!(std::isfinite(v[0]) && v[0] > 0.0)) e.push_back("platen gap h0 = " + dem::format_value(v[0]) + " is not finite and > 0");
   if (!(std::isfinite(v[14]) && v[14] >= 0.0)) e.push_back("time scale = " + dem::format_value(v[14]) + " is not finite and >= 0");
+  if (!(std::isfinite(v[15]) && v[15] >= 0.0)) e.push_back("accelerated-hold time offset = " + dem::format_value(v[15]) + " is not finite and >= 0");
   for (std::size_t k = 1; k < 14; ++k)
     if (k != 1 && k != 10 && !std::isfinite(v[k])) e.push_back("runner value " + std::to_string(k) + " = " + dem::format_value(v[k]) + " is not finite");
   const std::int64_t stage = sim.integer("clock/stage").at(0);
@@ -153,6 +156,7 @@ UcmctRun::UcmctRun(const Study& study, const Sample& sample)
       break;
   }
   record_.time_scale = time_scale_;
+  record_.hold_acceleration = study.test.hold_acceleration;
   measure();
   start_loading(0);
 }
@@ -160,15 +164,18 @@ UcmctRun::UcmctRun(const Study& study, const Sample& sample)
 UcmctRun::UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archive& r, RunRecord record)
     : study_(study), sim_(make_simulation(study)), record_(std::move(record)) {
   sim_.restore(sim);
-  if (r.text("format") != kRunnerFormat) throw std::runtime_error("resume: unknown runner state format");
+  const bool format1 = r.text("format") == kRunnerFormat1;
+  if (!format1 && r.text("format") != kRunnerFormat) throw std::runtime_error("resume: unknown runner state format");
   if (r.text("study_hash") != std::to_string(fnv1a64(study.text)))
     throw std::runtime_error("resume: the checkpoint was written for a different study file");
-  const auto& v = r.real("values");
+  std::vector<double> v = r.real("values");
+  if (format1 && v.size() == 15) v.push_back(0.0);  // written before hold_acceleration: K = 1
   const auto& i = r.integer("ints");
   check_runner_state(study, sim, v, i, record_);
   std::size_t k = 0;
   for (double* d : {&h0_, &target_, &hold_dem_, &t_phase_, &eps_phase_, &next_sample_, &peak_, &peak_eps_,
-                    &win_t_, &win_eps_, &min_rate_, &min_rate_eps_, &fail_eps_, &fail_t_, &time_scale_})
+                    &win_t_, &win_eps_, &min_rate_, &min_rate_eps_, &fail_eps_, &fail_t_, &time_scale_,
+                    &extra_time_})
     *d = v.at(k++);
   phase_ = static_cast<Phase>(i.at(0));
   stage_ = static_cast<std::int32_t>(i.at(1));
@@ -176,6 +183,7 @@ UcmctRun::UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archi
   gage_right_ = static_cast<std::int32_t>(i.at(3));
   log_index_ = i.at(4);
   win_count_ = i.at(5);
+  apply_acceleration();  // the engine was made with the study's rate scale
   measure();
 }
 
@@ -184,7 +192,7 @@ dem::Archive UcmctRun::runner_archive() const {
   a.texts["format"] = kRunnerFormat;
   a.texts["study_hash"] = std::to_string(fnv1a64(study_.text));
   a.reals["values"] = {h0_, target_, hold_dem_, t_phase_, eps_phase_, next_sample_, peak_, peak_eps_,
-                       win_t_, win_eps_, min_rate_, min_rate_eps_, fail_eps_, fail_t_, time_scale_};
+                       win_t_, win_eps_, min_rate_, min_rate_eps_, fail_eps_, fail_t_, time_scale_, extra_time_};
   a.ints["ints"] = {static_cast<std::int64_t>(phase_), stage_, gage_left_, gage_right_, log_index_, win_count_};
   return a;
 }
@@ -195,6 +203,29 @@ double UcmctRun::platen_gap() const {
 }
 
 bool UcmctRun::confined() const { return study_.test.confining_stress > 0.0; }
+
+double UcmctRun::acceleration() const {
+  const bool accelerated = phase_ == Phase::creep ||
+                           (phase_ == Phase::post_failure && record_.failure.during == StageKind::creep);
+  return accelerated ? study_.test.hold_acceleration : 1.0;
+}
+
+double UcmctRun::equivalent_time() const {
+  const double k = acceleration();
+  if (k == 1.0) return sim_.time() + extra_time_;
+  return t_phase_ + extra_time_ + k * (sim_.time() - t_phase_);
+}
+
+void UcmctRun::apply_acceleration() {
+  if (study_.test.hold_acceleration == 1.0) return;  // the engine keeps the study's law as made
+  const double k = acceleration();
+  FrictionSpec f = study_.contacts.friction;
+  f.eyring.rate_scale *= k;
+  sim_.set_friction(f.make_law());
+  dem::StressCorrosionParams sc = study_.contacts.stress_corrosion;
+  sc.rate *= k;
+  sim_.set_stress_corrosion(sc);
+}
 
 // Two vertical servo walls touching the specimen's outer balls, longer than the platen gap so
 // that the corners stay closed; they hold sigma3 = wall force / platen gap (hold_confinement).
@@ -274,7 +305,9 @@ void UcmctRun::set_servo(double stress) {
 
 void UcmctRun::start_loading(std::int32_t stage) {
   const auto n = static_cast<std::int32_t>(num_stages(study_));
+  if (phase_ == Phase::creep) extra_time_ += (acceleration() - 1.0) * (sim_.time() - t_phase_);
   phase_ = Phase::loading;
+  apply_acceleration();
   stage_ = stage;
   if (stage == 0) {
     // Confined: sigma1 first reaches sigma3 (a stage-0 target below it would be extension).
@@ -308,8 +341,9 @@ void UcmctRun::start_creep() {
   log_index_ = 0;
   const auto& st = study_.test.stages[static_cast<std::size_t>(stage_ - 1)];
   const auto& ts = study_.test.time_scale;
-  if (time_scale_ > 0.0) hold_dem_ = st.lab_duration * time_scale_;
+  if (time_scale_ > 0.0) hold_dem_ = st.lab_duration * time_scale_ / study_.test.hold_acceleration;
   else hold_dem_ = ts.max_stage1_dem_time;  // stage 1 of lab_stage1_creep_strain: search limit
+  apply_acceleration();
   win_t_ = t_phase_;
   win_eps_ = eps1_;
   win_count_ = 0;
@@ -358,7 +392,7 @@ void UcmctRun::fail(StageKind during, const std::string& why) {
   f.stage = stage_;
   f.during = during;
   f.t_dem = sim_.time();
-  f.t_lab = time_scale_ > 0.0 ? sim_.time() / time_scale_ : 0.0;
+  f.t_lab = time_scale_ > 0.0 ? equivalent_time() / time_scale_ : 0.0;
   f.peak_stress = during == StageKind::loading ? peak_ : target_;
   f.description = why;
   fail_eps_ = eps1_;
@@ -427,7 +461,9 @@ void UcmctRun::control() {
   } else if (phase_ == Phase::creep) {
     set_servo(target_);
     const double tr = t - t_phase_;
-    const double window = std::max(fs.creep_rate_window > 0.0 ? fs.creep_rate_window : hold_dem_ / 50.0,
+    // The study's DEM windows and delays are at its time scale; a hold runs K times faster.
+    const double k = study_.test.hold_acceleration;
+    const double window = std::max(fs.creep_rate_window > 0.0 ? fs.creep_rate_window / k : hold_dem_ / 50.0,
                                    5.0 * study_.test.chunk_steps * sim_.timestep());
     if (t - win_t_ >= window) {
       const double rate = (eps1_ - win_eps_) / (t - win_t_);
@@ -446,7 +482,7 @@ void UcmctRun::control() {
       fail(StageKind::creep, "axial strain beyond test.failure.strain_limit under constant stress");
       return;
     }
-    const double loss_delay = fs.stress_loss_delay > 0.0 ? fs.stress_loss_delay : 0.1 * hold_dem_;
+    const double loss_delay = fs.stress_loss_delay > 0.0 ? fs.stress_loss_delay / k : 0.1 * hold_dem_;
     if (tr > loss_delay && sigma1_ < (1.0 - fs.stress_loss) * target_) {
       fail(StageKind::creep, "the servo lost the creep stress (specimen collapsing)");
       return;
@@ -496,7 +532,8 @@ void UcmctRun::control() {
 
 void UcmctRun::sample_row(bool force) {
   const double t = sim_.time();
-  const double dt_out = study_.output.sample_interval;
+  // As many rows per lab second in an accelerated hold as at the study's time scale.
+  const double dt_out = study_.output.sample_interval / acceleration();
   const double tr = t - t_phase_;
   const int per = study_.output.log_samples_per_decade;
   // Log-spaced points after each phase start: dt_out/1000 * 10^(i/per).
@@ -510,7 +547,7 @@ void UcmctRun::sample_row(bool force) {
   measure();
   SeriesRow r;
   r.t_dem = t;
-  r.t_lab = time_scale_ > 0.0 ? t / time_scale_ : 0.0;
+  r.t_lab = time_scale_ > 0.0 ? equivalent_time() / time_scale_ : 0.0;
   r.stage = stage_;
   r.sigma1 = sigma1_;
   r.eps1 = eps1_;
@@ -579,7 +616,7 @@ double UcmctRun::planning_time_scale() const {
 double UcmctRun::planned_total() const {
   const double rate = study_.test.loading_strain_rate;
   const double e = study_.contacts.linear.effective_modulus;
-  const double ts = planning_time_scale();
+  const double ts = planning_time_scale() / study_.test.hold_acceleration;  // of the holds
   double t = 0.0, prev = study_.test.initial_stress;
   for (const auto& st : study_.test.stages) {
     t += std::max(0.0, st.stress - prev) / (e * rate) + st.lab_duration * ts;
@@ -594,7 +631,7 @@ double UcmctRun::planned_remaining() const {
   const auto& test = study_.test;
   const double rate = test.loading_strain_rate;
   const double e = study_.contacts.linear.effective_modulus;
-  const double ts = planning_time_scale();
+  const double ts = planning_time_scale() / test.hold_acceleration;  // of the holds
   const auto n = static_cast<std::int32_t>(num_stages(study_));
   const double final_ramp = 0.3 * std::max(n > 0 ? test.stages.back().stress : test.initial_stress, 1e6) / (e * rate);
   const double t = sim_.time();

@@ -23,6 +23,12 @@
 // (wall force / platen gap) at sigma3 from the start; stage 0 loads to max(sigma_i, sigma3), the
 // stage stresses are sigma1, and sigma1 is the platen force over the wall distance.
 //
+// With test.hold_acceleration = K > 1, each hold runs at t_DEM / t_lab = time_scale / K: the
+// RPT rate scale (and the stress-corrosion rate) is K times the study's while it lasts, its
+// DEM duration is a K-th, and the lab clock advances K / time_scale per DEM second. The ramps
+// are unchanged. This is exact while the hold is quasi-static (inertia negligible), which the
+// convergence study of docs/performance.md checks.
+//
 // Control decisions are taken every `chunk_steps` cycles from the state at the chunk end, so
 // a run restored from a checkpoint (taken between chunks) continues bit-identically.
 #include <cstdint>
@@ -100,6 +106,14 @@ class UcmctRun {
   // t_DEM / t_lab for the planning of holds: the known scale, else the search limit's.
   [[nodiscard]] double planning_time_scale() const;
   [[nodiscard]] double platen_gap() const;
+  // test.hold_acceleration K in a hold (and in the post-failure phase of a creep failure),
+  // else 1.
+  [[nodiscard]] double acceleration() const;
+  // DEM time at the ramps' time scale: t_lab = equivalent_time() / time_scale. Equal to the
+  // DEM time when K = 1.
+  [[nodiscard]] double equivalent_time() const;
+  // The friction law's rate scale and the stress-corrosion rate for acceleration().
+  void apply_acceleration();
 
   const Study& study_;
   dem::Simulation sim_;
@@ -118,6 +132,7 @@ class UcmctRun {
   std::int64_t win_count_ = 0;      // creep-rate windows completed in this hold
   double fail_eps_ = 0, fail_t_ = 0;
   double time_scale_ = 0;           // 0 = not yet known
+  double extra_time_ = 0;           // (K - 1) x DEM time of the finished accelerated phases
   bool stage_end_flag_ = false;
   // Measured at the last chunk end (not state: recomputed from the engine).
   double sigma1_ = 0, eps1_ = 0, eps3_ = 0, width_ = 0, sigma3_ = 0;

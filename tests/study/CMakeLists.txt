@@ -4,6 +4,9 @@ creepdem_add_test(NAME study_file_test SOURCES study_file_test.cpp LIBS creepdem
 creepdem_add_test(NAME study_genesis_test SOURCES genesis_test.cpp LIBS creepdem::study creepdem::io LABELS unit)
 creepdem_add_test(NAME study_drive_control_test SOURCES drive_control_test.cpp LIBS creepdem::study LABELS unit)
 creepdem_add_test(NAME study_run_test SOURCES run_test.cpp LIBS creepdem::study creepdem::io LABELS studies)
+# test.hold_acceleration: closed-form hold and lab lengths, creep per hold against the
+# unaccelerated run, exact resume inside an accelerated hold, input checks (tiny specimen).
+creepdem_add_test(NAME study_hold_acceleration_test SOURCES hold_acceleration_test.cpp LIBS creepdem::study creepdem::io LABELS studies verification)
 creepdem_add_test(NAME study_lm_ratio_quick_test SOURCES lm_ratio_quick_test.cpp LIBS creepdem::study LABELS studies TIMEOUT 600)
 creepdem_add_test(NAME study_lm_ratio_test SOURCES lm_ratio_test.cpp LIBS creepdem::study LABELS studies slow TIMEOUT 1800)
 creepdem_add_test(NAME study_cli_test SOURCES cli_test.cpp LIBS creepdem::study LABELS studies)

@@ -45,6 +45,11 @@ TEST(RunCache, KeyFollowsTheTestAndNotTheNumerics) {
   with("time scale", [](st::Study& s) { s.test.time_scale.mode = st::TimeScaleMode::given; s.test.time_scale.t_dem_per_t_lab = 1e-8; });
   with("failure rule", [](st::Study& s) { s.test.failure.strain_limit = 0.02; });
   with("servo", [](st::Study& s) { s.test.servo_gain = 0.4; });
+  with("rate window", [](st::Study& s) { s.test.failure.creep_rate_window = 1e-3; });
+  with("stress-loss delay", [](st::Study& s) { s.test.failure.stress_loss_delay = 1e-3; });
+  with("test time step", [](st::Study& s) { s.test.timestep_factor = 0.5; });
+  with("test damping", [](st::Study& s) { s.test.local_damping = 0.3; });
+  with("hold acceleration", [](st::Study& s) { s.test.hold_acceleration = 4; });
   with("stress corrosion", [](st::Study& s) {
     s.contacts.stress_corrosion.enabled = true;
     s.contacts.stress_corrosion.rate = 1e6;

@@ -188,6 +188,7 @@ inline void expect_same_record(const RunRecord& a, const RunRecord& b) {
 
   eq(a.time_scale, b.time_scale, "time_scale");
   EXPECT_EQ(a.time_scale_source, b.time_scale_source);
+  eq(a.hold_acceleration, b.hold_acceleration, "hold_acceleration");
   ASSERT_EQ(a.series.size(), b.series.size());
   for (std::size_t i = 0; i < a.series.size(); ++i) {
     const SeriesRow &x = a.series[i], &y = b.series[i];

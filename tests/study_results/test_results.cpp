@@ -51,6 +51,16 @@ TEST(StudyResultsArchive, RoundTripIsBitwiseThroughHdf5) {
   testing::expect_same_record(r, record_from_archive(io::read_archive(dir.file("checkpoint.h5"), "/record")));
 }
 
+// test.hold_acceleration travels with the record; a file written before it existed reads 1.
+TEST(StudyResultsArchive, HoldAccelerationRoundTripsAndDefaultsToOneWhenAbsent) {
+  RunRecord r = awkward_record();
+  r.hold_acceleration = 16.0;
+  dem::Archive a = record_to_archive(r);
+  testing::expect_same_record(r, record_from_archive(a));
+  a.reals.erase("summary/hold_acceleration");
+  EXPECT_EQ(record_from_archive(a).hold_acceleration, 1.0);
+}
+
 TEST(StudyResultsArchive, EmptyRecordRoundTrips) {
   const RunRecord r;
   testing::expect_same_record(r, record_from_archive(record_to_archive(r)));
