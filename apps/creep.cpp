@@ -73,11 +73,7 @@ int cmd_validate(const std::string& path) {
 int cmd_run(const std::string& path, const std::string& out, bool resume, bool force, const std::string& cache,
             double checkpoint_interval, bool adapt_threads) {
   const study::Study s = study::load_study(path);  // before touching anything on disk
-  const fs::path ckpt = fs::path(io::normalize_output_path(out).string() + ".partial") / "checkpoint.h5";
-  if (resume && !fs::exists(ckpt)) {
-    fmt::print(stderr, "creep: --resume: no checkpoint at {}\n", ckpt.string());
-    return 2;
-  }
+  // run_to_directory refuses a bad --out or a --resume without checkpoint before any work.
   study::RunDirectoryOptions o;
   o.resume = resume;
   o.force = force;

@@ -22,10 +22,10 @@ RunDirectoryResult run_to_directory(const Study& s, const std::string& out, cons
   io::check_replaceable(out_dir, o.force);
   const fs::path work = out_dir.string() + ".partial";
   const fs::path ckpt = work / "checkpoint.h5";
+  if (o.resume && !fs::exists(ckpt)) throw io::OutputError("--resume: no checkpoint at " + ckpt.string());
   if (!o.resume) io::check_replaceable(work, o.force, "--out's work directory");
   const io::OutputLock lock(out_dir);
   const std::string cache = o.cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : o.cache_dir;
-  if (o.resume && !fs::exists(ckpt)) throw std::runtime_error("resume: no checkpoint at " + ckpt.string());
   if (!o.resume && !o.force && fs::exists(ckpt))
     throw io::OutputError(ckpt.string() + " holds the checkpoint of an unfinished run on this --out; use --resume to "
                           "continue it or --force to discard it and start again");

@@ -52,6 +52,18 @@ TEST(CreepOut, AnExistingFileOrUnrelatedDirectoryIsNeverReplacedWithoutForce) {
   fs::remove_all(dir);
 }
 
+// --resume without a checkpoint is refused by the library before anything is created (the
+// CLI has no check of its own).
+TEST(CreepOut, ResumeWithoutACheckpointIsRefusedBeforeAnyWork) {
+  const std::string dir = temp_dir("out-resume-none");
+  const std::string study = write(dir + "/tiny.toml", tiny_text());
+  const CliResult r = creep("run " + study + " --resume --out " + dir + "/out --cache " + dir + "/cache --threads 1", dir);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_TRUE(has(r.err, "--resume: no checkpoint at " + dir + "/out.partial/checkpoint.h5")) << r.err;
+  for (const char* p : {"/out", "/out.partial", "/out.lock", "/cache"}) EXPECT_FALSE(fs::exists(dir + p)) << p;
+  fs::remove_all(dir);
+}
+
 TEST(CreepOut, ASecondRunOnALockedOutputIsRefused) {
   const std::string dir = temp_dir("out-lock");
   const std::string study = write(dir + "/tiny.toml", tiny_text());
