@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Convergence study of test.hold_acceleration (quasi-static holds, docs/performance.md): the
-# calibrated sample1 creep test at hold accelerations K, each compared with the same study at
-# K = 1 (the reference settings) on the same specimen.
+# calibrated creep test of a study (sample1, sample2, ...) at hold accelerations K, each
+# compared with the same study at K = 1 (the reference settings) on the same specimen.
 #
 # Usage (from the repository root, after `scripts/calibrate.sh studies/sample1.toml`):
 #   scripts/hold_acceleration_study.sh CALIBRATION_DIR CACHE_DIR OUT_DIR K [K ...]
@@ -28,9 +28,9 @@ set -- 1 "$@"
 # study's own E* (study/ucmct.cpp with_overrides), c and sigma_t, on calibration.specimen_seed.
 # Each value is written so that the study reader's value * 1e6 or 1e9 is the calibrated double.
 for k in "$@"; do
-  python3 - "$cal/calibration.json" "$k" "$out/studies/sample1_k$k.toml" "$PWD/studies/lab/sample1_schedule.toml" <<'EOF'
-import json, math, re, sys
-cal, k, dest, schedule = sys.argv[1], float(sys.argv[2]), sys.argv[3], sys.argv[4]
+  python3 - "$cal/calibration.json" "$k" "$out/studies/k$k.toml" "$PWD" <<'EOF'
+import json, math, os, re, sys
+cal, k, dest, root = sys.argv[1], float(sys.argv[2]), sys.argv[3], sys.argv[4]
 d = json.load(open(cal))
 text, p = d["study_text"], d["parameters"]
 
@@ -56,7 +56,11 @@ text = section_set(text, "contacts.flat_joint", "effective_modulus_GPa", e)
 text = section_set(text, "contacts.flat_joint", "cohesion_MPa", exact(p["cohesion"], 1e6))
 text = section_set(text, "contacts.flat_joint", "tensile_strength_MPa", exact(p["tensile_strength"], 1e6))
 text = re.sub(r"^\[genesis\][^\n]*", f"[genesis]\npacking_modulus_GPa = {lm_e}  # the calibration's packing", text, count=1, flags=re.M)
-text = re.sub(r'^schedule_file = "[^"]*"', f'schedule_file = "{schedule}"', text, count=1, flags=re.M)
+# The schedule file, relative to the calibrated study, from this study's new place.
+m = re.search(r'^schedule_file = "([^"]*)"', text, re.M)
+if m:
+    schedule = os.path.normpath(os.path.join(root, os.path.dirname(d["study"]), m.group(1)))
+    text = text[:m.start()] + f'schedule_file = "{schedule}"' + text[m.end():]
 text = re.sub(r"^\[test\][^\n]*", f"[test]\nhold_acceleration = {k:g}", text, count=1, flags=re.M)
 text = text.split("\n[calibration]")[0]
 open(dest, "w").write(text)
@@ -65,7 +69,7 @@ done
 
 for k in "$@"; do
   [ -f "$out/k$k/results.h5" ] && continue
-  "$creep" run "$out/studies/sample1_k$k.toml" --out "$out/k$k" --cache "$cache/specimens" --threads 1 --force \
+  "$creep" run "$out/studies/k$k.toml" --out "$out/k$k" --cache "$cache/specimens" --threads 1 --force \
     2> "$out/k$k.log" || { echo "$0: K = $k failed, see $out/k$k.log" >&2; exit 1; }
 done
 

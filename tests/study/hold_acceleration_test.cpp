@@ -13,7 +13,7 @@
 #include <filesystem>
 
 #include "helpers.hpp"
-#include "io/h5_archive.hpp"
+#include "resume_helpers.hpp"
 #include "study/genesis.hpp"
 #include "study/ucmct.hpp"
 
@@ -124,23 +124,8 @@ TEST(HoldAcceleration, ResumeInsideAnAcceleratedHoldIsBitIdentical) {
     ASSERT_FALSE(b.done());
   }
   const std::string dir = temp_dir("hold-acceleration-resume");
-  const std::string file = dir + "/ckpt.h5";
-  {
-    const auto sim = b.sim_archive(), runner = b.runner_archive();
-    creepdem::io::write_archives(file, {{"/sim", &sim}, {"/runner", &runner}});
-  }
-  UcmctRun c(fast, creepdem::io::read_archive(file, "/sim"), creepdem::io::read_archive(file, "/runner"), b.record());
-  while (!c.done()) (void)c.advance(1e9);
-  const auto fa = a.sim_archive(), fc = c.sim_archive();
-  EXPECT_TRUE(fa.reals == fc.reals);
-  EXPECT_TRUE(fa.ints == fc.ints);
-  const RunRecord ra = a.finish(), rc = c.finish();
-  ASSERT_EQ(ra.series.size(), rc.series.size());
-  for (std::size_t k = 0; k < ra.series.size(); ++k) {
-    EXPECT_EQ(ra.series[k].t_dem, rc.series[k].t_dem);
-    EXPECT_EQ(ra.series[k].t_lab, rc.series[k].t_lab);
-    EXPECT_EQ(ra.series[k].eps1, rc.series[k].eps1);
-  }
+  const auto c = resume_through_file(fast, b, dir + "/ckpt.h5");
+  expect_same_finished_run(a, *c);
   std::filesystem::remove_all(dir);
 }
 

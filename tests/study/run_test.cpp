@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include "helpers.hpp"
+#include "resume_helpers.hpp"
 #include "io/h5_archive.hpp"
 #include "study/genesis.hpp"
 #include "study/run_driver.hpp"
@@ -65,23 +66,8 @@ TEST(StudyRun, ResumeAfterInterruptionIsBitIdentical) {
   UcmctRun b(s, sample);
   while (b.advance(1e9) != AdvanceResult::stage_end) {}
   const std::string dir = temp_dir("resume");
-  const std::string file = dir + "/ckpt.h5";
-  {
-    const auto sim = b.sim_archive(), runner = b.runner_archive();
-    creepdem::io::write_archives(file, {{"/sim", &sim}, {"/runner", &runner}});
-  }
-  UcmctRun c(s, creepdem::io::read_archive(file, "/sim"), creepdem::io::read_archive(file, "/runner"), b.record());
-  while (!c.done()) (void)c.advance(1e9);
-  const auto fa = a.sim_archive(), fc = c.sim_archive();
-  EXPECT_TRUE(fa.reals == fc.reals);
-  EXPECT_TRUE(fa.ints == fc.ints);
-  const RunRecord ra = a.finish(), rc = c.finish();
-  ASSERT_EQ(ra.series.size(), rc.series.size());
-  for (std::size_t k = 0; k < ra.series.size(); ++k) {
-    EXPECT_EQ(ra.series[k].t_dem, rc.series[k].t_dem);
-    EXPECT_EQ(ra.series[k].eps1, rc.series[k].eps1);
-    EXPECT_EQ(ra.series[k].sigma1, rc.series[k].sigma1);
-  }
+  const auto c = resume_through_file(s, b, dir + "/ckpt.h5");
+  expect_same_finished_run(a, *c);
   std::filesystem::remove_all(dir);
 }
 
