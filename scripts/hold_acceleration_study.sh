@@ -81,7 +81,7 @@ shift  # K = 1 is the reference
 holds "$ref" | awk -F, -v OFS=, '{ print 1, $1, $2, $3, 0, $4, $5, $6 }'
 for k in "$@"; do
   join -t, <(holds "$ref" | sort -t, -k1,1) <(holds "$out/k$k/report/report.md" | sort -t, -k1,1) | sort -t, -k1,1n |
-    awk -F, -v OFS=, -v k="$k" '{ printf "%s,%s,%s,%s,%.2f,%s,%s,%s\n", k, $1, $2, $7, 100 * ($7 - $3) / $3, $8, $9, $10 }'
+    awk -F, -v k="$k" '{ printf "%s,%s,%s,%s,%.2f,%s,%s,%s\n", k, $1, $2, $8, 100 * ($8 - $3) / $3, $9, $10, $11 }'
 done
 echo
 echo "K,failure,steps,wall_s"
