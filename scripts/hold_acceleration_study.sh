@@ -11,6 +11,8 @@
 # existing results are kept, so a rerun only adds what is missing) and prints one CSV row per
 # hold and run on stdout: K, stage, stress, creep strain and its change against K = 1, late
 # exponent, tension and shear cracks; then per run the failure, steps and wall time.
+# SEEDS="2 3" (with SEED_K, default the last K) also runs the study at SEED_K on those specimen
+# seeds (OUT_DIR/seed<s>_k<K>/) and prints their holds: the seed-to-seed scatter.
 set -euo pipefail
 cal=${1:?usage: $0 CALIBRATION_DIR CACHE_DIR OUT_DIR K [K ...]}
 cache=${2:?usage: $0 CALIBRATION_DIR CACHE_DIR OUT_DIR K [K ...]}
@@ -67,6 +69,14 @@ open(dest, "w").write(text)
 EOF
 done
 
+seeds=${SEEDS:-}
+seed_k=${SEED_K:-${!#}}
+for sd in $seeds; do
+  sed "s/^seed = [0-9]*/seed = $sd/" "$out/studies/k$seed_k.toml" > "$out/studies/seed${sd}_k$seed_k.toml"
+  [ -f "$out/seed${sd}_k$seed_k/results.h5" ] && continue
+  "$creep" run "$out/studies/seed${sd}_k$seed_k.toml" --out "$out/seed${sd}_k$seed_k" --cache "$cache/specimens" --threads 1 \
+    --force 2> "$out/seed${sd}_k$seed_k.log" || { echo "$0: seed $sd failed, see $out/seed${sd}_k$seed_k.log" >&2; exit 1; }
+done
 for k in "$@"; do
   [ -f "$out/k$k/results.h5" ] && continue
   "$creep" run "$out/studies/k$k.toml" --out "$out/k$k" --cache "$cache/specimens" --threads 1 --force \
@@ -83,6 +93,9 @@ for k in "$@"; do
   join -t, <(holds "$ref" | sort -t, -k1,1) <(holds "$out/k$k/report/report.md" | sort -t, -k1,1) | sort -t, -k1,1n |
     awk -F, -v k="$k" '{ printf "%s,%s,%s,%s,%.2f,%s,%s,%s\n", k, $1, $2, $8, 100 * ($8 - $3) / $3, $9, $10, $11 }'
 done
+for sd in $seeds; do
+  holds "$out/seed${sd}_k$seed_k/report/report.md" | awk -F, -v OFS=, -v k="$seed_k (seed $sd)" '{ print k, $1, $2, $3, "", $4, $5, $6 }'
+done
 echo
 echo "K,failure,steps,wall_s"
 summary() {
@@ -95,3 +108,4 @@ summary() {
 }
 summary "$ref" 1
 for k in "$@"; do summary "$out/k$k/report/report.md" "$k"; done
+for sd in $seeds; do summary "$out/seed${sd}_k$seed_k/report/report.md" "$seed_k (seed $sd)"; done
