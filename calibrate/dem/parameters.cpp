@@ -61,6 +61,17 @@ const StudyParameter kParameters[] = {
      "contacts.friction.eyring.temperature",
      override_field<&study::ParameterOverrides::temperature>,
      [](const study::Study& s) { return s.contacts.friction.eyring.temperature; }},
+    // The particle friction (Table 4's 30 deg: mu = tan 30 deg): the RPT laws' static cap, the
+    // constant law's coefficient. It also acts in genesis, so each value is a new specimen.
+    {"mu_max", "mu_max", "", "", 1.0, Range::positive, true,
+     "contacts.friction.mu_max (contacts.friction.mu for law = \"constant\")",
+     [](study::Study& s, double v) { (s.contacts.friction.law == "constant" ? s.contacts.friction.mu : s.contacts.friction.mu_max) = v; },
+     [](const study::Study& s) { return s.contacts.friction.law == "constant" ? s.contacts.friction.mu : s.contacts.friction.mu_max; }},
+    // dF of the Eyring law (rpt/eyring.hpp): the creep rate scales with exp(-dF / RT).
+    {"activation_energy_kJ_per_mol", "activation_energy", "J/mol", "kJ_per_mol", 1e3, Range::positive, false,
+     "contacts.friction.eyring.activation_energy",
+     [](study::Study& s, double v) { s.contacts.friction.eyring.activation_energy = v; },
+     [](const study::Study& s) { return s.contacts.friction.eyring.activation_energy; }},
 };
 
 const StudyResponse kResponses[] = {
