@@ -418,8 +418,11 @@ class Genesis {
       sigma = settle(cyc, sigma > 0.5 * s0 || have_hi);
       if (prev_sigma > 0.05 * s0 && sigma > 0.05 * s0 && std::fabs(d) > 0.0) {
         const double k = (sigma - prev_sigma) / d;
-        if (k > 0.0) stiffness_ = std::clamp(k, 0.005 * s_.contacts.linear.effective_modulus,
-                                             2.0 * s_.contacts.linear.effective_modulus);
+        // The packing's own modulus (packing_linear), as everywhere before bonding: with
+        // contacts.linear here the packing depended on a value its cache key does not hold,
+        // so a calibration's first evaluation decided the packing every later one reused.
+        const double e_pack = packing_linear(s_).effective_modulus;
+        if (k > 0.0) stiffness_ = std::clamp(k, 0.005 * e_pack, 2.0 * e_pack);
       }
     }
     sigma_ = sigma;

@@ -18,7 +18,9 @@
 namespace creepdem::study {
 
 // Bump when the genesis algorithm changes, so that stale cached samples are not reused.
-inline constexpr int kGenesisAlgorithmVersion = 2;  // 2: forces refreshed without advancing history
+// 2: forces refreshed without advancing history; 3: the radius search clamps with the packing
+// modulus (a packing made before could depend on contacts.linear, which its key does not hold).
+inline constexpr int kGenesisAlgorithmVersion = 3;
 
 // Wall indices in every genesis checkpoint after release: the two platens.
 inline constexpr std::int32_t kBottomPlaten = 0;

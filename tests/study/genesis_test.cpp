@@ -8,6 +8,7 @@
 
 #include "dem/hybrid_assignment.hpp"
 #include "helpers.hpp"
+#include "io/h5_archive.hpp"
 #include "study/genesis.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
@@ -101,6 +102,32 @@ TEST(StudyGenesis, EffectiveModulusOverrideKeepsThePacking) {
   creepdem::dem::Simulation old = make_simulation(s);
   EXPECT_THROW(old.restore(b.checkpoint), std::exception);
   std::filesystem::remove_all(dir);
+}
+
+// The packing depends only on what its key holds: made fresh (no shared cache) for a study whose
+// bonded E* differs, it is the packing of the study itself, bit for bit. The radius search once
+// clamped its stiffness estimate with contacts.linear instead of the packing modulus, so the
+// calibrated sample1 study made another packing under the same key than its calibration did.
+TEST(StudyGenesis, PackingIgnoresTheBondedModulusAsItsKeyDoes) {
+  const Study s = tiny_study();
+  const std::string d1 = temp_dir("genesis-pk1"), d2 = temp_dir("genesis-pk2");
+  const std::string file = "/packing-" + packing_cache_key(s) + ".h5";
+  (void)make_sample(s, {d1, {}});
+  for (const double f : {0.01, 100.0}) {
+    SCOPED_TRACE(f);
+    ParameterOverrides o;
+    o.effective_modulus = f * s.contacts.linear.effective_modulus;
+    const Study t = with_overrides(s, o);
+    ASSERT_EQ(packing_cache_key(t), packing_cache_key(s));
+    std::filesystem::remove_all(d2);
+    std::filesystem::create_directories(d2);
+    (void)make_sample(t, {d2, {}});
+    const auto a = creepdem::io::read_archive(d1 + file, "/sim"), b = creepdem::io::read_archive(d2 + file, "/sim");
+    EXPECT_EQ(a.real("particles/x"), b.real("particles/x"));
+    EXPECT_EQ(a.real("particles/r"), b.real("particles/r"));
+  }
+  std::filesystem::remove_all(d1);
+  std::filesystem::remove_all(d2);
 }
 
 // Regression: on the quick specimen with seed 1 the radius search once bracketed the target
