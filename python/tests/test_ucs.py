@@ -68,7 +68,7 @@ def test_ucs_rejects_unknown_parameters(quick, cache_dir):
 def test_objective_is_the_ucs(quick, cache_dir, ucs_result):
     obj = creepdem.Objective(quick, cache_dir=str(cache_dir))
     assert obj.specimen_seed == quick.seed
-    assert {p["name"] for p in obj.parameters} == {"effective_modulus", "cohesion", "tensile_strength", "control_gap"}
+    assert {p["name"] for p in obj.parameters} == {"effective_modulus", "cohesion", "tensile_strength", "control_gap", "mu_max"}
     assert "peak_stress" in {r["name"] for r in obj.responses}
     u, _ = ucs_result
     a = obj({})  # the study as it is
