@@ -676,7 +676,7 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
           "Stage {} ({}, {} MPa) did not complete: it ran {} s of DEM time{}.", s.index,
           kind_name(s.kind), mpa(s.target_stress), g4(stage_end(s, rec) - s.t_dem_start),
           s.kind == StageKind::creep && rec.time_scale > 0
-              ? fmt::format(" of the {} s scheduled", g4(s.lab_duration * rec.time_scale / rec.hold_acceleration))
+              ? fmt::format(" of the {} s scheduled", g4(rec.hold_dem_duration(s.lab_duration)))
               : ""));
     }
   }

@@ -98,6 +98,10 @@ struct RunRecord {
   // test.hold_acceleration K: each hold ran at t_DEM / t_lab = time_scale / K (its DEM
   // duration and rates are K times those at time_scale; t_lab and strains are not).
   double hold_acceleration = 1;
+  // DEM length of a hold of `lab_duration` lab seconds as this run scheduled it.
+  [[nodiscard]] double hold_dem_duration(double lab_duration) const {
+    return lab_duration * time_scale / hold_acceleration;
+  }
   std::vector<SeriesRow> series;
   std::vector<StageRecord> stages;
   std::vector<dem::Crack> cracks;

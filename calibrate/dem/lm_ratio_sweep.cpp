@@ -243,7 +243,7 @@ Evaluation DemCreepModel::evaluate(const std::map<std::string, double>& params, 
     }
     if (hold != nullptr) {
       // Normalised by the planned hold, so a hold cut short by creep failure ends before 1.
-      double planned = hold->lab_duration * r.time_scale / r.hold_acceleration;
+      double planned = r.hold_dem_duration(hold->lab_duration);
       if (!(planned > 0.0)) planned = hold->t_dem_end - hold->t_dem_start;
       std::size_t n = 0;
       double last = 0.0;
