@@ -12,6 +12,7 @@ add_library(creepdem_dem STATIC
   packing_io.cpp
   contact_models/flat_joint.cpp
   contact_models/parallel_bond.cpp
+  contact_models/viscous_bond.cpp
   hybrid_assignment.cpp)
 target_include_directories(creepdem_dem PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(creepdem_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX creepdem::rpt)

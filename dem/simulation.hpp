@@ -33,7 +33,7 @@ namespace creepdem::dem {
 
 // Name and version of the checkpoint layout (Simulation::checkpoint); part of the genesis cache
 // keys, so cached specimens of another layout are rebuilt rather than rejected.
-inline constexpr const char* kCheckpointFormat = "creepdem-dem-checkpoint-3";  // 3: periodic x
+inline constexpr const char* kCheckpointFormat = "creepdem-dem-checkpoint-4";  // 3: periodic x; 4: viscous_bonds group
 
 enum class WallMotion : std::uint8_t { fixed = 0, velocity = 1, servo = 2 };
 

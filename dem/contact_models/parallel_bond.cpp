@@ -10,10 +10,14 @@ bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 bool finite_non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
 }  // namespace
 
-std::vector<std::string> ParallelBondParams::validate() const {
+std::vector<std::string> ParallelBondParams::validate() const { return validate_parallel_bond(*this, "parallel_bond"); }
+
+std::vector<std::string> validate_parallel_bond(const ParallelBondParams& p, const char* model) {
+  const auto& [effective_modulus, stiffness_ratio, bond_effective_modulus, bond_stiffness_ratio, tensile_strength,
+               cohesion, friction_angle, radius_multiplier] = p;
   std::vector<std::string> v;
   auto bad = [&](const char* key, double value, const char* rule) {
-    v.push_back(std::string("parallel_bond.") + key + " = " + format_value(value) + ": must be " + rule);
+    v.push_back(std::string(model) + "." + key + " = " + format_value(value) + ": must be " + rule);
   };
   if (!finite_positive(effective_modulus)) bad("effective_modulus", effective_modulus, "finite and > 0");
   if (!finite_positive(stiffness_ratio)) bad("stiffness_ratio", stiffness_ratio, "finite and > 0");
@@ -47,18 +51,6 @@ ParallelBondState ParallelBondContact::install(const Params& p, double r1, doubl
   s.tan_friction_angle = std::tan(p.friction_angle);
   s.bonded = 1;
   return s;
-}
-
-double ParallelBondContact::strain_energy(const State& s, double gap, double) noexcept {
-  const double gs = gap - s.reference_gap;
-  double w = gs < 0.0 ? 0.5 * s.kn * gs * gs : 0.0;
-  if (s.ks > 0.0) w += 0.5 * s.shear_force * s.shear_force / s.ks;
-  if (s.bonded != 0) {
-    const double a = bond_area(s), i = bond_inertia(s);
-    w += 0.5 * s.bond_kn * a * gs * gs + 0.5 * s.bond_kn * i * s.bend_rotation * s.bend_rotation;
-    if (s.bond_ks > 0.0) w += 0.5 * s.bond_shear_force * s.bond_shear_force / (s.bond_ks * a);
-  }
-  return w;
 }
 
 }  // namespace creepdem::dem

@@ -54,12 +54,85 @@ struct ParallelBondState {          // per contact; small members last (contact_
   std::uint8_t bonded = 0;
 };
 
-// Section properties of the bond (2D, unit thickness).
-[[nodiscard]] inline double bond_area(const ParallelBondState& s) noexcept {
+// Section properties of the bond (2D, unit thickness), for every state with a bond radius
+// (the parallel bond's and the viscous bond's).
+template <class S>
+[[nodiscard]] inline double bond_area(const S& s) noexcept {
   return 2.0 * s.radius * kThickness;  // A = 2 R_bar t
 }
-[[nodiscard]] inline double bond_inertia(const ParallelBondState& s) noexcept {
+template <class S>
+[[nodiscard]] inline double bond_inertia(const S& s) noexcept {
   return 2.0 / 3.0 * s.radius * s.radius * s.radius * kThickness;  // I = (2/3) R_bar^3 t
+}
+
+// The parallel-bond parameter checks, with messages naming `<model>.<key>` (the viscous bond
+// shares these parameters).
+[[nodiscard]] std::vector<std::string> validate_parallel_bond(const ParallelBondParams& p, const char* model);
+
+// The linear part of a bonded contact (parallel and viscous bond): a no-tension normal spring
+// and a shear spring that slides through the friction law. Writes the normal and shear force.
+template <class S, class Law>
+inline void bond_linear_part(S& s, const Law& law, const PairFrame& f, double gs, double d_shear,
+                             const ContactStepContext& c, PairResult& r) noexcept {
+  const double dt = c.dt;
+  if (gs < 0.0) {
+    const double fn = -s.kn * gs;
+    const double trial = s.shear_force - s.ks * d_shear;
+    const auto u = law.update(trial, fn, std::fabs(f.ds_dot), s.ks, dt);
+    if (c.track_energy && s.ks > 0.0)
+      s.slip_work += std::fabs(0.5 * (u.shear_force + s.shear_force) * (trial - u.shear_force) / s.ks);
+    s.shear_force = u.shear_force;
+    r.normal_force = fn;
+    r.shear_force = u.shear_force;
+  } else {
+    s.shear_force = 0.0;  // open: no shear history survives separation
+  }
+}
+
+// Bond failure (P&C 2004 eq. 10 and 11; PFC 5 pb shear strength) of the bond forces fn_b
+// (compression positive), fs_b and m_b: the break bits of PairResult (0 = intact). sigma gets
+// sigma_max, the largest tensile stress on the section.
+template <class S>
+[[nodiscard]] inline std::uint8_t bond_failure(const S& s, double fn_b, double fs_b, double m_b, double a, double i,
+                                               double& sigma) noexcept {
+  sigma = -fn_b / a + std::fabs(m_b) * s.radius / i;  // tension positive
+  if (sigma > s.tensile_strength) return 1;
+  if (std::fabs(fs_b) / a > s.cohesion + fn_b / a * s.tan_friction_angle) return 1 << 4;
+  return 0;
+}
+
+// Stress corrosion of an intact bond (Potyondy 2007): sigma_c_bar falls under sigma_max, c_bar
+// in proportion.
+template <class S>
+inline void bond_corrosion(S& s, const ContactStepContext& c, double sigma) noexcept {
+  if (!c.corrosion.enabled) return;
+  const double s_new = corroded_strength(c.corrosion, s.tensile_strength, sigma, c.dt);
+  if (s_new != s.tensile_strength) {
+    s.cohesion *= s.tensile_strength > 0.0 ? s_new / s.tensile_strength : 0.0;
+    s.tensile_strength = s_new;
+  }
+}
+
+// Strain energy of a bonded contact: the linear part, and the bond springs at elastic opening
+// en, rotation th (the parallel bond: en = g_s, th = theta_b).
+template <class S>
+[[nodiscard]] inline double bond_strain_energy(const S& s, double gs, double en, double th) noexcept {
+  double w = gs < 0.0 ? 0.5 * s.kn * gs * gs : 0.0;
+  if (s.ks > 0.0) w += 0.5 * s.shear_force * s.shear_force / s.ks;
+  if (s.bonded != 0) {
+    const double a = bond_area(s), i = bond_inertia(s);
+    w += 0.5 * s.bond_kn * a * en * en + 0.5 * s.bond_kn * i * th * th;
+    if (s.bond_ks > 0.0) w += 0.5 * s.bond_shear_force * s.bond_shear_force / (s.bond_ks * a);
+  }
+  return w;
+}
+
+// Time-step stiffness of a bonded contact (linear part plus the bond's elastic stiffness).
+template <class S>
+[[nodiscard]] inline BodyStiffness bond_stiffness(const S& s) noexcept {
+  if (s.bonded == 0) return {s.kn + s.ks, 0.0, s.ks};
+  const double a = bond_area(s);
+  return {s.kn + s.ks + (s.bond_kn + s.bond_ks) * a, s.bond_kn * bond_inertia(s), s.ks + s.bond_ks * a};
 }
 
 struct ParallelBondContact {
@@ -105,57 +178,32 @@ struct ParallelBondContact {
     const double d_shear = f.ds_dot * dt;
     s.bend_rotation += (m.w2 - m.w1) * dt;
     PairResult r{0.0, 0.0, 0.0, 0.0, 0};
-    // Linear part: no tension; the shear spring slides through the friction law.
-    if (gs < 0.0) {
-      const double fn = -s.kn * gs;
-      const double trial = s.shear_force - s.ks * d_shear;
-      const auto u = law.update(trial, fn, std::fabs(f.ds_dot), s.ks, dt);
-      if (c.track_energy && s.ks > 0.0)
-        s.slip_work += std::fabs(0.5 * (u.shear_force + s.shear_force) * (trial - u.shear_force) / s.ks);
-      s.shear_force = u.shear_force;
-      r.normal_force = fn;
-      r.shear_force = u.shear_force;
-    } else {
-      s.shear_force = 0.0;  // open: no shear history survives separation
-    }
+    bond_linear_part(s, law, f, gs, d_shear, c, r);
     if (s.bonded == 0) return r;
     const double a = bond_area(s), i = bond_inertia(s);
     const double fn_b = -s.bond_kn * a * gs;
     const double fs_b = s.bond_shear_force - s.bond_ks * a * d_shear;
     const double m_b = -s.bond_kn * i * s.bend_rotation;
-    const double sigma = -fn_b / a + std::fabs(m_b) * s.radius / i;  // tension positive
-    if (sigma > s.tensile_strength) {
+    double sigma = 0.0;
+    if (const std::uint8_t b = bond_failure(s, fn_b, fs_b, m_b, a, i, sigma)) {
       s.bonded = 0;
       s.bond_shear_force = 0.0;
-      r.breaks = 1;
-      return r;
-    }
-    if (std::fabs(fs_b) / a > s.cohesion + fn_b / a * s.tan_friction_angle) {
-      s.bonded = 0;
-      s.bond_shear_force = 0.0;
-      r.breaks = 1 << 4;
+      r.breaks = b;
       return r;
     }
     s.bond_shear_force = fs_b;
     r.normal_force += fn_b;
     r.shear_force += fs_b;
     r.moment = m_b;
-    if (c.corrosion.enabled) {
-      const double s_new = corroded_strength(c.corrosion, s.tensile_strength, sigma, dt);
-      if (s_new != s.tensile_strength) {
-        s.cohesion *= s.tensile_strength > 0.0 ? s_new / s.tensile_strength : 0.0;
-        s.tensile_strength = s_new;
-      }
-    }
+    bond_corrosion(s, c, sigma);
     return r;
   }
 
-  [[nodiscard]] static BodyStiffness stiffness(const State& s) noexcept {
-    if (s.bonded == 0) return {s.kn + s.ks, 0.0, s.ks};
-    const double a = bond_area(s);
-    return {s.kn + s.ks + (s.bond_kn + s.bond_ks) * a, s.bond_kn * bond_inertia(s), s.ks + s.bond_ks * a};
+  [[nodiscard]] static BodyStiffness stiffness(const State& s) noexcept { return bond_stiffness(s); }
+  [[nodiscard]] static double strain_energy(const State& s, double gap, double) noexcept {
+    const double gs = gap - s.reference_gap;
+    return bond_strain_energy(s, gs, gs, s.bend_rotation);
   }
-  [[nodiscard]] static double strain_energy(const State& s, double gap, double) noexcept;
   [[nodiscard]] static bool carries_load(const State& s, double fn) noexcept {
     return fn != 0.0 || s.bonded != 0;
   }

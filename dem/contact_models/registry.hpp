@@ -10,6 +10,7 @@
 #include "dem/contact_models/flat_joint.hpp"
 #include "dem/contact_models/linear.hpp"
 #include "dem/contact_models/parallel_bond.hpp"
+#include "dem/contact_models/viscous_bond.hpp"
 #include "dem/contact_set.hpp"
 
 namespace creepdem::dem {
@@ -24,7 +25,8 @@ struct ModelList {
 
 using ContactModels = ModelList<LinearContact,
                                 FlatJointContact,
-                                ParallelBondContact>;
+                                ParallelBondContact,
+                                ViscousBondContact>;
 
 using ContactSets = ContactModels::Sets;
 
