@@ -297,6 +297,18 @@ void read_linear(Reader& r, dem::LinearParams& p) {
   p.shear_damping_ratio = r.number_or("shear_damping_ratio", 1.0, closed(0.0, 1.0), 0.0);
 }
 
+// The keys of [contacts.parallel_bond], shared by [contacts.viscous_bond].
+void read_parallel_bond(Reader& pr, dem::ParallelBondParams& p) {
+  p.effective_modulus = pr.required("effective_modulus_GPa", 1e9, kPositive);
+  p.stiffness_ratio = pr.required("stiffness_ratio", 1.0, kPositive);
+  p.bond_effective_modulus = pr.required("bond_effective_modulus_GPa", 1e9, kPositive);
+  p.bond_stiffness_ratio = pr.required("bond_stiffness_ratio", 1.0, kPositive);
+  p.tensile_strength = pr.required("tensile_strength_MPa", 1e6, kNonNegative);
+  p.cohesion = pr.required("cohesion_MPa", 1e6, kNonNegative);
+  p.friction_angle = pr.number_or("friction_angle_deg", kDeg, closed(0.0, 89.0), 0.0);
+  p.radius_multiplier = pr.required("radius_multiplier", 1.0, open_closed(0.0, 1.0));
+}
+
 void read_contacts(Reader& top, ContactsSpec& c) {
   const toml::table* t = top.table("contacts", true);
   if (!t) return;
@@ -312,25 +324,35 @@ void read_contacts(Reader& top, ContactsSpec& c) {
     c.wall_friction = wr.required("friction", 1.0, kNonNegative);
     wr.finish();
   }
-  // One bond model for the bonded pairs: [contacts.flat_joint] or [contacts.parallel_bond].
-  const bool parallel_bond = r.has("parallel_bond");
-  if (parallel_bond && r.has("flat_joint"))
-    r.error_here("parallel_bond", "give one of contacts.flat_joint and contacts.parallel_bond");
+  // One bond model for the bonded pairs: [contacts.flat_joint], [contacts.parallel_bond] or
+  // [contacts.viscous_bond].
+  const int bond_sections = int(r.has("flat_joint")) + int(r.has("parallel_bond")) + int(r.has("viscous_bond"));
+  if (bond_sections > 1)
+    r.error_here(r.has("viscous_bond") ? "viscous_bond" : "parallel_bond",
+                 "give one of contacts.flat_joint, contacts.parallel_bond and contacts.viscous_bond");
   if (const toml::table* pt = r.table("parallel_bond", false)) {
     Reader pr(*pt, "contacts.parallel_bond", top.file(), top.errors());
     dem::ParallelBondParams p;
-    p.effective_modulus = pr.required("effective_modulus_GPa", 1e9, kPositive);
-    p.stiffness_ratio = pr.required("stiffness_ratio", 1.0, kPositive);
-    p.bond_effective_modulus = pr.required("bond_effective_modulus_GPa", 1e9, kPositive);
-    p.bond_stiffness_ratio = pr.required("bond_stiffness_ratio", 1.0, kPositive);
-    p.tensile_strength = pr.required("tensile_strength_MPa", 1e6, kNonNegative);
-    p.cohesion = pr.required("cohesion_MPa", 1e6, kNonNegative);
-    p.friction_angle = pr.number_or("friction_angle_deg", kDeg, closed(0.0, 89.0), 0.0);
-    p.radius_multiplier = pr.required("radius_multiplier", 1.0, open_closed(0.0, 1.0));
+    read_parallel_bond(pr, p);
     pr.finish();
     c.parallel_bond = p;
   }
-  if (const toml::table* ft = r.table("flat_joint", !parallel_bond)) {
+  if (const toml::table* vt = r.table("viscous_bond", false)) {
+    Reader vr(*vt, "contacts.viscous_bond", top.file(), top.errors());
+    dem::ViscousBondParams p;
+    read_parallel_bond(vr, p);
+    // Norton creep of the bond (dem/contact_models/viscous_bond.hpp); rates per DEM second.
+    p.normal_creep_rate = vr.required("normal_creep_rate_m_per_s", 1.0, kNonNegative);
+    p.normal_reference_stress = vr.required("normal_reference_stress_MPa", 1e6, kPositive);
+    p.normal_creep_exponent = vr.required("normal_creep_exponent", 1.0, closed(1.0, 20.0));
+    p.shear_creep_rate = vr.required("shear_creep_rate_m_per_s", 1.0, kNonNegative);
+    p.shear_reference_stress = vr.required("shear_reference_stress_MPa", 1e6, kPositive);
+    p.shear_creep_exponent = vr.required("shear_creep_exponent", 1.0, closed(1.0, 20.0));
+    vr.finish();
+    c.viscous_bond = p;
+  }
+  const bool other_bond = c.parallel_bond.has_value() || c.viscous_bond.has_value();
+  if (const toml::table* ft = r.table("flat_joint", !other_bond)) {
     Reader fr(*ft, "contacts.flat_joint", top.file(), top.errors());
     auto& f = c.flat_joint;
     f.effective_modulus = fr.required("effective_modulus_GPa", 1e9, kPositive);
@@ -755,6 +777,11 @@ Study parse_study(const std::string& text, const std::string& source, const std:
       s.contacts.friction.law == "constant")
     errors.push_back(source + ": key 'test.time_scale.mode' = 'friction_rate_scale': needs an RPT "
                      "friction law (contacts.friction.law = rpt_creep or rpt_velocity)");
+  // An accelerated hold scales the RPT rate and the corrosion rate by K, not the bond creep
+  // rates of contacts.viscous_bond: the bond would creep K times too little.
+  if (s.test.hold_acceleration != 1.0 && s.contacts.viscous_bond)
+    errors.push_back(source + ": key 'test.hold_acceleration' = " + fmt_num(s.test.hold_acceleration) +
+                     ": must be 1 with contacts.viscous_bond (its creep rates are not accelerated)");
   // The stage-1 search measures the time scale in the first hold: an accelerated hold would
   // measure K times the ramps' scale.
   if (s.test.hold_acceleration != 1.0 && s.test.time_scale.mode == TimeScaleMode::lab_stage1_creep_strain)

@@ -61,8 +61,12 @@ struct ContactsSpec {
   // [contacts.parallel_bond]: given instead of [contacts.flat_joint], the bonded pairs of the
   // hybrid assignment get linear parallel bonds (dem/contact_models/parallel_bond.hpp).
   std::optional<dem::ParallelBondParams> parallel_bond;
+  // [contacts.viscous_bond]: the same with Norton creep of the bond
+  // (dem/contact_models/viscous_bond.hpp).
+  std::optional<dem::ViscousBondParams> viscous_bond;
   // The parameters of the bond model the hybrid assignment installs.
   [[nodiscard]] dem::BondParams bonds() const {
+    if (viscous_bond) return dem::BondParams{*viscous_bond};
     return parallel_bond ? dem::BondParams{*parallel_bond} : dem::BondParams{flat_joint};
   }
   // Strength heterogeneity: per-contact sigma_t and c drawn at bonding from normal
