@@ -2,12 +2,13 @@
 # Collects the runs of scripts/secondary_creep_runs.sh into docs/secondary_creep/: each run's
 # per-hold log-log rate (the report's fig3b CSV, seed Fig. 12b) and one row per hold of the
 # report's stage table (creep strain, mid and late exponents, cracks), then draws the figures.
-# Usage: scripts/secondary_creep_collect.sh RUNS   (from the repository root)
+# Usage: scripts/secondary_creep_collect.sh RUNS [TABLE]   (from the repository root; TABLE is
+# the file name of the hold table in docs/secondary_creep/, exponents.csv unless given)
 set -euo pipefail
-runs=${1:?usage: $0 RUNS}
+runs=${1:?usage: $0 RUNS [TABLE]}
 out=docs/secondary_creep
 mkdir -p "$out"
-table=$out/exponents.csv
+table=$out/${2:-exponents.csv}
 echo "run,law,mu_min,timestep_factor,test_local_damping,stress_corrosion,mean_dt_s,steps,stage,stress_MPa,creep_strain,mid_exponent,late_exponent,tension_cracks,shear_cracks" > "$table"
 for d in "$runs"/*/; do
   n=$(basename "$d")

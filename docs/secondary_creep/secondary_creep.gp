@@ -44,3 +44,21 @@ do for [law in "creep velocity"] {
   }
   unset multiplot
 }
+# The viscous bond (studies/secondary/vbond_*.toml): bond creep rate A = 0 (elastic parallel
+# bond), 4.4e-5 and 4.4e-4 m/s (DEM time), the latter also at half the test step; 4.4e-5 with
+# Norton exponents 3.
+set output "vbond.png"
+set key top right
+set multiplot layout 1,3 title "viscous bond (rpt\\_creep friction): strain rate in each hold (seed Fig. 12b)"
+do for [k = 1:3] {
+  set title "hold " . k . ": " . stress(k) . " MPa"
+  set ylabel (k == 1 ? "d{/Symbol e}_1/dt [1/s, lab]" : "")
+  plot "vbond_A0_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 lc rgb "black" t "A = 0 (parallel bond)", \
+       "vbond_A4.4e-5_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 lc rgb "blue" t "A = 4.4e-5 m/s", \
+       "vbond_A4.4e-4_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 lc rgb "red" t "A = 4.4e-4 m/s", \
+       "vbond_A4.4e-4_f0.5_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 1 dt 2 lc rgb "orange" t "A = 4.4e-4, 0.5 x step", \
+       "vbond_A4.4e-5_n3_rate_loglog.csv" u ($1 == k && $2 > 0 ? S * $2 : NaN):($3 / S) w l lw 2 lc rgb "dark-green" t "A = 4.4e-5, n = 3", \
+       [T/100:T] guide(x, -1, T, 1e-11) w l lc rgb "gray" dt 4 t "slope -1", \
+       [T/100:T] guide(x, 0, T, 1e-11) w l lc rgb "black" dt 4 t "slope 0"
+}
+unset multiplot

@@ -173,5 +173,5 @@ TEST(StudyFile, SecondaryCreepStudiesValidate) {
     (void)load_study(e.path().string());
     ++n;
   }
-  EXPECT_EQ(n, 16);
+  EXPECT_EQ(n, 21);  // 16 flat-joint and 5 viscous-bond studies
 }
