@@ -1,7 +1,7 @@
 # io: HDF5 side of checkpoints and results (docs/io.md), the atomic file writer and the gnuplot
 # adapter (a child process, no library). HDF5 stays private: no public header
 # includes hdf5.h, and only h5_handles.cpp calls it.
-add_library(creepdem_io h5_handles.cpp h5_archive.cpp h5_series.cpp output_dir.cpp atomic_file.cpp gnuplot.cpp)
+add_library(creepdem_io h5_handles.cpp h5_archive.cpp output_dir.cpp atomic_file.cpp gnuplot.cpp)
 add_library(creepdem::io ALIAS creepdem_io)
 target_include_directories(creepdem_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 if(TARGET hdf5::hdf5)

@@ -273,14 +273,6 @@ std::uint64_t Dataspace::element_count() const {
                                             [&] { return H5Sget_simple_extent_npoints(id()); }));
 }
 
-void Dataspace::select_range(std::uint64_t start, std::uint64_t count) {
-  const hsize_t s = start;
-  const hsize_t c = count;
-  checked(h_.where(), "select hyperslab", [&] {
-    return H5Sselect_hyperslab(id(), H5S_SELECT_SET, &s, nullptr, &c, nullptr);
-  });
-}
-
 // ---------------------------------------------------------------------------------- PropertyList
 
 PropertyList PropertyList::create(Class cls, const Where& where) {
@@ -302,19 +294,9 @@ void PropertyList::set_close_semi() {
           [&] { return H5Pset_fclose_degree(id(), H5F_CLOSE_SEMI); });
 }
 
-void PropertyList::disable_file_locking() {
-  checked(h_.where(), "disable file locking",
-          [&] { return H5Pset_file_locking(id(), false, true); });
-}
-
 void PropertyList::set_create_intermediate_groups() {
   checked(h_.where(), "set intermediate group creation",
           [&] { return H5Pset_create_intermediate_group(id(), 1); });
-}
-
-void PropertyList::set_chunk(std::uint64_t chunk_elements) {
-  const hsize_t c = chunk_elements;
-  checked(h_.where(), "set chunk size", [&] { return H5Pset_chunk(id(), 1, &c); });
 }
 
 // ---------------------------------------------------------------------------------------- Object
@@ -356,46 +338,9 @@ std::string Object::read_text_attribute(const std::string& name) const {
   return v.front();
 }
 
-void Object::write_texts_attribute(const std::string& name,
-                                   const std::vector<std::string>& values) {
-  const Where w = {where().file, where().object + "@" + name};
-  if (has_attribute(name)) {
-    checked(w, "delete attribute", [&] { return H5Adelete(id(), name.c_str()); });
-  }
-  Handle type = vlen_utf8_type(w);
-  Dataspace space = Dataspace::simple(w, values.size(), values.size());
-  Attribute a(Handle(checked(w, "create attribute",
-                             [&] {
-                               return H5Acreate2(id(), name.c_str(), type.id(), space.id(),
-                                                 H5P_DEFAULT, H5P_DEFAULT);
-                             }),
-                     Handle::Kind::attribute, w));
-  std::vector<const char*> ptrs;
-  ptrs.reserve(values.size());
-  for (const auto& v : values) ptrs.push_back(v.c_str());
-  if (!ptrs.empty()) {
-    checked(w, "write attribute", [&] { return H5Awrite(a.id(), type.id(), ptrs.data()); });
-  }
-}
-
-std::vector<std::string> Object::read_texts_attribute(const std::string& name) const {
-  const Where w = {where().file, where().object + "@" + name};
-  Attribute a(Handle(checked(w, "open attribute", [&] { return H5Aopen(id(), name.c_str(), H5P_DEFAULT); }),
-                     Handle::Kind::attribute, w));
-  Handle type(checked(w, "query attribute type", [&] { return H5Aget_type(a.id()); }),
-              Handle::Kind::datatype, w);
-  Dataspace space(Handle(checked(w, "query attribute space", [&] { return H5Aget_space(a.id()); }),
-                         Handle::Kind::dataspace, w));
-  const auto n = static_cast<std::size_t>(space.element_count());
-  if (n == 0) return {};
-  return read_strings(w, type.id(), space.id(), n,
-                      [&](Id mem, void* buf) { return H5Aread(a.id(), mem, buf); });
-}
-
 void Object::write_int64_attribute(const std::string& name, std::int64_t value) {
   const Where w = {where().file, where().object + "@" + name};
-  // Rewritten in place when present: series flushes update it every time, and delete+create
-  // would churn file space.
+  // Rewritten in place when present: delete + create would churn file space.
   Id aid = -1;
   if (has_attribute(name)) {
     aid = checked(w, "open attribute", [&] { return H5Aopen(id(), name.c_str(), H5P_DEFAULT); });
@@ -510,22 +455,6 @@ std::string Dataset::read_text() const {
          }).front();
 }
 
-void Dataset::set_size(std::uint64_t size) {
-  const hsize_t d = size;
-  checked(where(), "set dataset extent", [&] { return H5Dset_extent(id(), &d); });
-}
-
-void Dataset::write_reals_at(std::uint64_t start, std::span<const double> values) {
-  if (values.empty()) return;
-  Dataspace file_space = space();
-  file_space.select_range(start, values.size());
-  Dataspace mem_space = Dataspace::simple(where(), values.size(), values.size());
-  checked(where(), "write real array", [&] {
-    return H5Dwrite(id(), H5T_NATIVE_DOUBLE, mem_space.id(), file_space.id(), H5P_DEFAULT,
-                    values.data());
-  });
-}
-
 // ----------------------------------------------------------------------------------------- Group
 
 bool Group::exists(const std::string& rel) const {
@@ -630,14 +559,6 @@ Dataset Group::write_text(const std::string& rel, const std::string& value) {
   return d;
 }
 
-Dataset Group::create_extendible_reals(const std::string& rel, std::uint64_t chunk_elements) {
-  const Where w = at(where(), rel);
-  Dataspace space = Dataspace::simple(w, 0, std::nullopt);
-  PropertyList dcpl = PropertyList::create(PropertyList::Class::dataset_create, w);
-  dcpl.set_chunk(chunk_elements);
-  return create_dataset(id(), w, rel, H5T_IEEE_F64LE, space, dcpl.id());
-}
-
 namespace {
 
 herr_t collect_hard_link(hid_t /*group*/, const char* name, const H5L_info_t* info,
@@ -695,19 +616,11 @@ File File::create_in_memory(const std::string& name) {
                      Handle::Kind::file, w));
 }
 
-File File::open_read(const std::string& path, bool file_locking) {
+File File::open_read(const std::string& path) {
   const Where w = {path, ""};
   PropertyList fapl = PropertyList::create(PropertyList::Class::file_access, w);
-  if (!file_locking) fapl.disable_file_locking();
   return File(Handle(checked(w, "open file for reading",
                              [&] { return H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()); }),
-                     Handle::Kind::file, w));
-}
-
-File File::open_read_write(const std::string& path) {
-  const Where w = {path, ""};
-  return File(Handle(checked(w, "open file for writing",
-                             [&] { return H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT); }),
                      Handle::Kind::file, w));
 }
 
@@ -718,12 +631,8 @@ Group File::root() const {
                       Handle::Kind::group, w));
 }
 
-void File::flush() {
-  checked(h_.where(), "flush file", [&] { return H5Fflush(h_.id(), H5F_SCOPE_GLOBAL); });
-}
-
 std::vector<unsigned char> File::image() {
-  flush();
+  checked(h_.where(), "flush file", [&] { return H5Fflush(h_.id(), H5F_SCOPE_GLOBAL); });
   const ssize_t n = checked(h_.where(), "query file image size",
                             [&] { return H5Fget_file_image(h_.id(), nullptr, 0); });
   std::vector<unsigned char> bytes(static_cast<std::size_t>(n));

@@ -81,7 +81,6 @@ class Dataspace {
   [[nodiscard]] bool is_scalar() const;
   [[nodiscard]] std::vector<std::uint64_t> dims() const;
   [[nodiscard]] std::uint64_t element_count() const;
-  void select_range(std::uint64_t start, std::uint64_t count);
 
  private:
   Handle h_;
@@ -97,12 +96,8 @@ class PropertyList {
   // file_access: H5Fclose fails instead of silently deferring while objects are still open,
   // so a successful close really means the bytes were handed to the OS.
   void set_close_semi();
-  // file_access: do not take the OS file lock, so a monitor can read a file a writer holds.
-  void disable_file_locking();
   // link_create: create missing intermediate groups of a path.
   void set_create_intermediate_groups();
-  // dataset_create: chunked layout, needed for extendible datasets.
-  void set_chunk(std::uint64_t chunk_elements);
 
  private:
   Handle h_;
@@ -119,9 +114,6 @@ class Object {
   // Scalar variable-length UTF-8 string attribute.
   void write_text_attribute(const std::string& name, const std::string& value);
   [[nodiscard]] std::string read_text_attribute(const std::string& name) const;
-  // 1-D variable-length UTF-8 string array attribute.
-  void write_texts_attribute(const std::string& name, const std::vector<std::string>& values);
-  [[nodiscard]] std::vector<std::string> read_texts_attribute(const std::string& name) const;
   // Scalar int64 attribute; writing replaces an existing one.
   void write_int64_attribute(const std::string& name, std::int64_t value);
   [[nodiscard]] std::int64_t read_int64_attribute(const std::string& name) const;
@@ -160,10 +152,6 @@ class Dataset : public Object {
   [[nodiscard]] std::vector<std::int64_t> read_ints() const;
   // Reads a dataset holding exactly one string, variable- or fixed-length.
   [[nodiscard]] std::string read_text() const;
-  // Extendible 1-D double dataset: grows or shrinks to `size` elements.
-  void set_size(std::uint64_t size);
-  // Writes `values` at element offset `start` (the dataset must already be large enough).
-  void write_reals_at(std::uint64_t start, std::span<const double> values);
 };
 
 class Group : public Object {
@@ -184,8 +172,6 @@ class Group : public Object {
   Dataset write_ints(const std::string& rel, std::span<const std::int64_t> values);
   // Scalar variable-length UTF-8 string dataset.
   Dataset write_text(const std::string& rel, const std::string& value);
-  // Empty, unlimited, chunked 1-D float64 dataset for appending.
-  Dataset create_extendible_reals(const std::string& rel, std::uint64_t chunk_elements);
   // Hard links directly in this group, by name; soft and external links are not listed.
   [[nodiscard]] std::vector<std::pair<std::string, Member>> members() const;
 };
@@ -200,15 +186,12 @@ class File {
   // the disk, so a full disk cannot fail inside HDF5 (whose failed closes leave ids that crash
   // the library at exit). `name` only labels messages. Write image() out yourself.
   static File create_in_memory(const std::string& name);
-  static File open_read(const std::string& path, bool file_locking = true);
-  static File open_read_write(const std::string& path);
+  static File open_read(const std::string& path);
 
   File() noexcept = default;
   [[nodiscard]] bool is_open() const noexcept { return h_.valid(); }
   [[nodiscard]] const std::string& path() const noexcept { return h_.where().file; }
   [[nodiscard]] Group root() const;
-  // Writes all cached data and metadata so another process sees a complete file.
-  void flush();
   // The complete file as bytes, as it would be on disk (flushed first).
   [[nodiscard]] std::vector<unsigned char> image();
   void close() { h_.close(); }

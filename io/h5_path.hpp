@@ -1,5 +1,5 @@
 #pragma once
-// Key and group path rules shared by the archive and series writers (internal to io/).
+// Key and group path rules of the archive writer and reader (internal to io/).
 #include <algorithm>
 #include <optional>
 #include <string>
