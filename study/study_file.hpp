@@ -65,6 +65,12 @@ struct ContactsSpec {
   [[nodiscard]] dem::BondParams bonds() const {
     return parallel_bond ? dem::BondParams{*parallel_bond} : dem::BondParams{flat_joint};
   }
+  // The same parameters, writable: f(params) on the section bonds() reads (calibration and
+  // sweep overrides act on whichever bond model the study installs).
+  template <class F>
+  void edit_bonds(F&& f) {
+    if (parallel_bond) f(*parallel_bond); else f(flat_joint);
+  }
   // Strength heterogeneity: per-contact sigma_t and c drawn at bonding from normal
   // distributions with the flat_joint means and these standard deviations [Pa], redrawn until
   // positive; 0 = every contact at the mean (the default).

@@ -746,10 +746,17 @@ Study with_overrides(Study s, const ParameterOverrides& o) {
     // so every evaluation of a calibration shares one specimen geometry (no packing noise).
     if (!s.genesis.packing_modulus) s.genesis.packing_modulus = s.contacts.linear.effective_modulus;
     s.contacts.linear.effective_modulus = *o.effective_modulus;
-    s.contacts.flat_joint.effective_modulus = *o.effective_modulus;
   }
-  if (o.cohesion) s.contacts.flat_joint.cohesion = *o.cohesion;
-  if (o.tensile_strength) s.contacts.flat_joint.tensile_strength = *o.tensile_strength;
+  // Modulus and strengths of the installed bond model (a parallel bond's E* sets both its
+  // linear part and the bond, as the flat joint's one E* does).
+  s.contacts.edit_bonds([&](auto& b) {
+    if (o.effective_modulus) {
+      b.effective_modulus = *o.effective_modulus;
+      if constexpr (requires { b.bond_effective_modulus; }) b.bond_effective_modulus = *o.effective_modulus;
+    }
+    if (o.cohesion) b.cohesion = *o.cohesion;
+    if (o.tensile_strength) b.tensile_strength = *o.tensile_strength;
+  });
   if (o.control_gap) {
     s.genesis.control_gap = *o.control_gap;
     s.genesis.target_lm_to_fj.reset();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <variant>
 
 #include "calibrate/errors.hpp"
 #include "study/ucmct.hpp"
@@ -38,18 +39,26 @@ double ratio_of(const study::Study& s) {
   return kNaN;  // a given g_c: the ratio is known only after genesis
 }
 
+// A field of the bond model the study installs (flat joint or parallel bond).
+template <class Get>
+double bond_value(const study::Study& s, Get get) {
+  return std::visit(get, s.contacts.bonds());
+}
+
 const StudyParameter kParameters[] = {
     {"effective_modulus_GPa", "effective_modulus", "Pa", "GPa", 1e9, Range::positive, true,
-     "contacts.linear.effective_modulus and contacts.flat_joint.effective_modulus",
+     "contacts.linear.effective_modulus and the bond model's (contacts.flat_joint.effective_modulus, "
+     "or contacts.parallel_bond.effective_modulus and bond_effective_modulus)",
      override_field<&study::ParameterOverrides::effective_modulus>,
-     [](const study::Study& s) { return s.contacts.flat_joint.effective_modulus; }},
+     [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.effective_modulus; }); }},
     {"cohesion_MPa", "cohesion", "Pa", "MPa", 1e6, Range::non_negative, true,
-     "contacts.flat_joint.cohesion", override_field<&study::ParameterOverrides::cohesion>,
-     [](const study::Study& s) { return s.contacts.flat_joint.cohesion; }},
+     "contacts.flat_joint.cohesion (contacts.parallel_bond.cohesion)",
+     override_field<&study::ParameterOverrides::cohesion>,
+     [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.cohesion; }); }},
     {"tensile_strength_MPa", "tensile_strength", "Pa", "MPa", 1e6, Range::non_negative, true,
-     "contacts.flat_joint.tensile_strength",
+     "contacts.flat_joint.tensile_strength (contacts.parallel_bond.tensile_strength)",
      override_field<&study::ParameterOverrides::tensile_strength>,
-     [](const study::Study& s) { return s.contacts.flat_joint.tensile_strength; }},
+     [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.tensile_strength; }); }},
     {"control_gap_mm", "control_gap", "m", "mm", 1e-3, Range::any, true,
      "genesis.control_gap (replaces genesis.target_lm_to_fj_ratio)",
      override_field<&study::ParameterOverrides::control_gap>,

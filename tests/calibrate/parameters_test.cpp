@@ -100,6 +100,30 @@ TEST(StudyParameters, EveryEntryRoundTrips) {
   EXPECT_EQ(e.genesis.packing_modulus.value_or(-1.0), base.contacts.linear.effective_modulus);
 }
 
+// A parallel-bond study: the modulus and strength entries act on its [contacts.parallel_bond]
+// section (the installed bond model), not on the unused flat-joint defaults, and read back.
+TEST(StudyParameters, BondEntriesActOnTheInstalledBondModel) {
+  const study::Study base = study::load_study("studies/quick_parallel_bond.toml");
+  ASSERT_TRUE(base.contacts.parallel_bond.has_value());
+  const study::Study s = apply_parameters(
+      base, {{"effective_modulus", 41e9}, {"cohesion", 7e6}, {"tensile_strength", 5e6}}, /*ucs_only=*/true);
+  const auto& pb = *s.contacts.parallel_bond;
+  EXPECT_EQ(pb.effective_modulus, 41e9);
+  EXPECT_EQ(pb.bond_effective_modulus, 41e9);
+  EXPECT_EQ(pb.cohesion, 7e6);
+  EXPECT_EQ(pb.tensile_strength, 5e6);
+  EXPECT_EQ(s.contacts.linear.effective_modulus, 41e9);
+  // The flat-joint section (not installed) is left as it was.
+  EXPECT_EQ(s.contacts.flat_joint.cohesion, base.contacts.flat_joint.cohesion);
+  EXPECT_EQ(s.contacts.flat_joint.tensile_strength, base.contacts.flat_joint.tensile_strength);
+  EXPECT_EQ(s.contacts.flat_joint.effective_modulus, base.contacts.flat_joint.effective_modulus);
+  EXPECT_EQ(find_parameter_by_name("cohesion")->value(s), 7e6);
+  EXPECT_EQ(find_parameter_by_name("tensile_strength")->value(s), 5e6);
+  EXPECT_EQ(find_parameter_by_name("effective_modulus")->value(s), 41e9);
+  // Unchanged entries read the study's own parallel-bond values.
+  EXPECT_EQ(find_parameter_by_name("cohesion")->value(base), base.contacts.parallel_bond->cohesion);
+}
+
 TEST(StudyParameters, ResponsesRoundTrip) {
   for (const auto& r : study_responses()) {
     SCOPED_TRACE(r.key);
