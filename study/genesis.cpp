@@ -84,10 +84,9 @@ std::string sample_text(const Study& s) {
   if (s.contacts.tensile_strength_sd > 0.0 || s.contacts.cohesion_sd > 0.0)
     k.add("st_sd", s.contacts.tensile_strength_sd).add("c_sd", s.contacts.cohesion_sd);
   const auto& fr = s.contacts.friction;
-  k.add("mu", fr.mu).add("T", fr.eyring.temperature).add("lam", fr.eyring.jump_distance)
-      .add("dF", fr.eyring.activation_energy).add("n1", fr.eyring.bonds_per_newton)
-      .add("S", fr.eyring.rate_scale).add("form", rpt::to_string(fr.form))
+  k.add("mu", fr.mu).add("form", rpt::to_string(fr.form))
       .add("mumin", fr.mu_min).add("mumax", fr.mu_max);
+  add_fields(k, "eyring", fr.eyring, kEyringFields);
   const auto& g = s.genesis;
   k.add("gc", g.control_gap ? *g.control_gap : NAN).add("ratio", g.target_lm_to_fj ? *g.target_lm_to_fj : NAN)
       .add("go", g.installation_gap).add("lm_rgap", g.stress_free_linear_contacts ? "stress_free" : "absolute")

@@ -43,6 +43,18 @@ struct SampleSpec {                 // [sample]
   [[nodiscard]] double radius_max() const { return radius_min * radius_ratio; }
 };
 
+// The Eyring parameters as a field list (dem/contact_models/contact_model.hpp), for the
+// specimen's cache key: a member added to rpt::EyringParams but not listed here fails the size
+// check below, so no cached specimen is reused with a stale law.
+inline constexpr auto kEyringFields = std::tuple{
+    dem::field("temperature", &rpt::EyringParams::temperature, "K"),
+    dem::field("jump_distance", &rpt::EyringParams::jump_distance, "m"),
+    dem::field("activation_energy", &rpt::EyringParams::activation_energy, "J/mol"),
+    dem::field("bonds_per_newton", &rpt::EyringParams::bonds_per_newton, "1/N"),
+    dem::field("rate_scale", &rpt::EyringParams::rate_scale)};
+static_assert(dem::listed_bytes(kEyringFields) == sizeof(rpt::EyringParams),
+              "every rpt::EyringParams member must be in kEyringFields");
+
 struct FrictionSpec {               // [contacts.friction]
   std::string law;                  // constant | rpt_velocity | rpt_creep
   double mu = 0;                    // constant law only

@@ -72,6 +72,22 @@ TEST(StudyGenesis, CacheReturnsTheIdenticalSpecimen) {
   std::filesystem::remove_all(dir);
 }
 
+// The release runs with the friction law, so every Eyring parameter is part of the specimen:
+// each listed field (kEyringFields, whose size check catches an unlisted member) changes the
+// sample key and leaves the packing key alone.
+TEST(StudyGenesis, EveryEyringFieldIsInTheSampleKey) {
+  const Study s = tiny_study();
+  int n = 0;
+  creepdem::dem::for_each_field(kEyringFields, [&](const auto& f) {
+    Study t = s;
+    t.contacts.friction.eyring.*f.member *= 1.25;
+    EXPECT_NE(sample_cache_key(t), sample_cache_key(s)) << f.name;
+    EXPECT_EQ(packing_cache_key(t), packing_cache_key(s)) << f.name;
+    ++n;
+  });
+  EXPECT_EQ(n, 5);
+}
+
 TEST(StudyGenesis, Fnv1aKnownValues) {
   // FNV-1a 64 reference values (Fowler, Noll, Vo; offset basis 14695981039346656037).
   EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
