@@ -718,13 +718,18 @@ RunRecord UcmctRun::finish() {
 }
 
 double ucs_modulus(const RunRecord& r, double SeriesRow::*strain) {
+  // On the deviator sigma1 - sigma3 (the triaxial convention; sigma3 = 0 uniaxial), between 10
+  // and 50 % of its peak, sigma3 taken at the largest sampled sigma1.
   std::vector<double> x, y;
+  double s3_peak = 0.0, best = -kInf;
   for (const auto& row : r.series) {
     if (row.t_dem > (r.failure.failed ? r.failure.t_dem : kInf)) break;
     x.push_back(row.*strain);
-    y.push_back(row.sigma1);
+    y.push_back(row.sigma1 - row.sigma3);
+    if (row.sigma1 > best) { best = row.sigma1; s3_peak = row.sigma3; }
   }
-  return fit_slope(x, y, 0.1 * r.peak_stress, 0.5 * r.peak_stress);
+  const double q_peak = r.peak_stress - s3_peak;
+  return fit_slope(x, y, 0.1 * q_peak, 0.5 * q_peak);
 }
 
 RunRecord run_study(const Study& study, const RunOptions& opt) {

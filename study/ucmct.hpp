@@ -170,8 +170,9 @@ struct ParameterOverrides {
 [[nodiscard]] std::string utc_now();
 
 struct UcsResult {
-  double youngs_modulus = 0;   // [Pa] least-squares slope of sigma1 vs eps1 for sigma1 in
-                               // [0.1, 0.5] sigma_peak of the ramp (ISRM "average" modulus)
+  double youngs_modulus = 0;   // [Pa] least-squares slope of sigma1 - sigma3 vs eps1 over
+                               // [0.1, 0.5] of its peak (ISRM "average" modulus; sigma3 = 0
+                               // unless the study is confined)
   double youngs_modulus_platen = 0;  // [Pa] the same fit against the platen strain (whole
                                      // specimen, its ends and platen contacts included)
   double peak_stress = 0;      // [Pa]
@@ -186,8 +187,9 @@ struct UcsResult {
 [[nodiscard]] UcsResult run_ucs_test(const Study& study, const ParameterOverrides& o = {},
                                      const RunOptions& opt = {});
 
-// UCS modulus of a run without loading ramps: the least-squares slope of sigma1 against the
-// given strain column for sigma1 in [0.1, 0.5] of the peak, up to failure.
+// UCS modulus of a run without loading ramps: the least-squares slope of the deviator
+// sigma1 - sigma3 against the given strain column for the deviator in [0.1, 0.5] of its peak,
+// up to failure (sigma3 = 0 in a uniaxial run: sigma1 in [0.1, 0.5] of the peak).
 [[nodiscard]] double ucs_modulus(const RunRecord& r, double SeriesRow::*strain);
 
 // Slope of y(x) by least squares over the points with y in [lo, hi]; 0 if fewer than 3.

@@ -96,3 +96,60 @@ TEST(ConfinedCreep, ResumeFromACheckpointIsBitIdentical) {
   ASSERT_EQ(ra.series.size(), rc.series.size());
   for (std::size_t k = 0; k < ra.series.size(); ++k) EXPECT_EQ(ra.series[k].sigma3, rc.series[k].sigma3);
 }
+
+// The UCS modulus is fitted on the deviator (the triaxial convention): a record whose sigma1 =
+// sigma3 + E eps above a 3 MPa deviator, with a stiffer start below it (consolidation), gives E
+// exactly. Fitting sigma1 over [0.1, 0.5] of the sigma1 peak instead (the uniaxial rule) would
+// reach into the start (deviator 1.5 MPa at sigma3 = 5 MPa) and miss E.
+TEST(ConfinedCreep, UcsModulusIsTheDeviatorSlopeBetween10And50PercentOfItsPeak) {
+  const double E = 30e9, s3 = 5e6, q_peak = 60e6;
+  RunRecord r;
+  r.peak_stress = s3 + q_peak;
+  for (int i = 0; i <= 400; ++i) {
+    SeriesRow row;
+    row.t_dem = i;
+    const double q = q_peak * i / 400.0;
+    // Below 3 MPa the curve is three times stiffer; above it linear with slope E.
+    const double q0 = 3e6;
+    row.eps1 = q < q0 ? q / (3 * E) : q0 / (3 * E) + (q - q0) / E;
+    row.sigma1 = s3 + q;
+    row.sigma3 = s3;
+    r.series.push_back(row);
+  }
+  EXPECT_NEAR(ucs_modulus(r, &SeriesRow::eps1), E, 1e-9 * E);
+  // Uniaxial (sigma3 = 0), the same curve: the rule is the sigma1 window, unchanged.
+  for (auto& row : r.series) { row.sigma1 -= s3; row.sigma3 = 0; }
+  r.peak_stress = q_peak;
+  EXPECT_NEAR(ucs_modulus(r, &SeriesRow::eps1), E, 1e-9 * E);
+}
+
+// The calibration's UCS runs keep the study's sigma3: run_ucs_test on a confined study holds the
+// lateral stress, reaches a higher peak than unconfined, and its modulus is the deviator's.
+TEST(ConfinedCreep, UcsTestOfAConfinedStudyIsAConfinedCompressionTest) {
+  const Study u = parse_study(study::testing::tiny_text(), "tiny.toml", "studies");
+  const Study c = confined(2.0);
+  const UcsResult a = run_ucs_test(u), b = run_ucs_test(c);
+  ASSERT_GT(b.series.size(), 10u);
+  double mean = 0;
+  int n = 0;
+  for (const auto& row : b.series) {
+    if (row.sigma1 > b.peak_stress * 0.9) break;  // before the peak region
+    if (row.sigma1 < 2.5e6) continue;              // consolidated
+    mean += row.sigma3;
+    ++n;
+  }
+  ASSERT_GT(n, 3);
+  EXPECT_NEAR(mean / n, 2e6, 0.05 * 2e6);
+  EXPECT_GT(b.peak_stress, a.peak_stress);
+  EXPECT_GT(b.youngs_modulus, 0.0);
+  std::vector<double> x, y;
+  double s3p = 0, best = -1;
+  for (const auto& row : b.series) {
+    x.push_back(row.eps1);
+    y.push_back(row.sigma1 - row.sigma3);
+    if (row.sigma1 > best) { best = row.sigma1; s3p = row.sigma3; }
+  }
+  const double q = b.peak_stress - s3p;
+  EXPECT_EQ(b.youngs_modulus, fit_slope(x, y, 0.1 * q, 0.5 * q));
+}
+
