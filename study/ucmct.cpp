@@ -718,13 +718,18 @@ RunRecord UcmctRun::finish() {
 }
 
 double ucs_modulus(const RunRecord& r, double SeriesRow::*strain) {
+  // On the deviator sigma1 - sigma3 (the triaxial convention; sigma3 = 0 uniaxial), between 10
+  // and 50 % of its peak, sigma3 taken at the largest sampled sigma1.
   std::vector<double> x, y;
+  double s3_peak = 0.0, best = -kInf;
   for (const auto& row : r.series) {
     if (row.t_dem > (r.failure.failed ? r.failure.t_dem : kInf)) break;
     x.push_back(row.*strain);
-    y.push_back(row.sigma1);
+    y.push_back(row.sigma1 - row.sigma3);
+    if (row.sigma1 > best) { best = row.sigma1; s3_peak = row.sigma3; }
   }
-  return fit_slope(x, y, 0.1 * r.peak_stress, 0.5 * r.peak_stress);
+  const double q_peak = r.peak_stress - s3_peak;
+  return fit_slope(x, y, 0.1 * q_peak, 0.5 * q_peak);
 }
 
 RunRecord run_study(const Study& study, const RunOptions& opt) {
@@ -746,10 +751,17 @@ Study with_overrides(Study s, const ParameterOverrides& o) {
     // so every evaluation of a calibration shares one specimen geometry (no packing noise).
     if (!s.genesis.packing_modulus) s.genesis.packing_modulus = s.contacts.linear.effective_modulus;
     s.contacts.linear.effective_modulus = *o.effective_modulus;
-    s.contacts.flat_joint.effective_modulus = *o.effective_modulus;
   }
-  if (o.cohesion) s.contacts.flat_joint.cohesion = *o.cohesion;
-  if (o.tensile_strength) s.contacts.flat_joint.tensile_strength = *o.tensile_strength;
+  // Modulus and strengths of the installed bond model (a parallel bond's E* sets both its
+  // linear part and the bond, as the flat joint's one E* does).
+  s.contacts.edit_bonds([&](auto& b) {
+    if (o.effective_modulus) {
+      b.effective_modulus = *o.effective_modulus;
+      if constexpr (requires { b.bond_effective_modulus; }) b.bond_effective_modulus = *o.effective_modulus;
+    }
+    if (o.cohesion) b.cohesion = *o.cohesion;
+    if (o.tensile_strength) b.tensile_strength = *o.tensile_strength;
+  });
   if (o.control_gap) {
     s.genesis.control_gap = *o.control_gap;
     s.genesis.target_lm_to_fj.reset();
