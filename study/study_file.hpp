@@ -85,7 +85,7 @@ struct ContactsSpec {
   // sweep overrides act on whichever bond model the study installs).
   template <class F>
   void edit_bonds(F&& f) {
-    if (parallel_bond) f(*parallel_bond); else f(flat_joint);
+    if (viscous_bond) f(*viscous_bond); else if (parallel_bond) f(*parallel_bond); else f(flat_joint);
   }
   // Strength heterogeneity: per-contact sigma_t and c drawn at bonding from normal
   // distributions with the flat_joint means and these standard deviations [Pa], redrawn until

@@ -9,6 +9,7 @@
 
 #include "helpers.hpp"
 #include "study/genesis.hpp"
+#include "study/ucmct.hpp"
 
 using namespace creepdem;
 using namespace creepdem::study;
@@ -85,6 +86,22 @@ TEST(ViscousBondStudy, CreepParametersKeyTheSampleNotThePacking) {
   std::string u = vb_text();
   replace(u, "shear_creep_exponent = 1 ", "shear_creep_exponent = 2 ");
   EXPECT_NE(sample_cache_key(a), sample_cache_key(parse_study(u, "c.toml", "studies")));
+}
+
+TEST(ViscousBondStudy, CalibrationOverridesActOnTheViscousBondSection) {
+  const Study base = parse_study(vb_text(), "quick_viscous_bond.toml", "studies");
+  ParameterOverrides o;
+  o.effective_modulus = 20e9;
+  o.cohesion = 30e6;
+  o.tensile_strength = 15e6;
+  const Study s = with_overrides(base, o);
+  const auto& v = *s.contacts.viscous_bond;
+  EXPECT_EQ(v.effective_modulus, 20e9);
+  EXPECT_EQ(v.bond_effective_modulus, 20e9);
+  EXPECT_EQ(v.cohesion, 30e6);
+  EXPECT_EQ(v.tensile_strength, 15e6);
+  EXPECT_EQ(v.normal_creep_rate, base.contacts.viscous_bond->normal_creep_rate);  // creep kept
+  EXPECT_EQ(std::get<dem::ViscousBondParams>(s.contacts.bonds()).cohesion, 30e6);
 }
 
 TEST(ViscousBondStudy, GenesisInstallsViscousBonds) {
