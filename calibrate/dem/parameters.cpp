@@ -39,7 +39,7 @@ double ratio_of(const study::Study& s) {
   return kNaN;  // a given g_c: the ratio is known only after genesis
 }
 
-// A field of the bond model the study installs (flat joint or parallel bond).
+// A field of the bond model the study installs (flat joint, parallel or viscous bond).
 template <class Get>
 double bond_value(const study::Study& s, Get get) {
   return std::visit(get, s.contacts.bonds());
@@ -48,15 +48,15 @@ double bond_value(const study::Study& s, Get get) {
 const StudyParameter kParameters[] = {
     {"effective_modulus_GPa", "effective_modulus", "Pa", "GPa", 1e9, Range::positive, true,
      "contacts.linear.effective_modulus and the bond model's (contacts.flat_joint.effective_modulus, "
-     "or contacts.parallel_bond.effective_modulus and bond_effective_modulus)",
+     "or contacts.parallel_bond.effective_modulus and bond_effective_modulus, the same in contacts.viscous_bond)",
      override_field<&study::ParameterOverrides::effective_modulus>,
      [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.effective_modulus; }); }},
     {"cohesion_MPa", "cohesion", "Pa", "MPa", 1e6, Range::non_negative, true,
-     "contacts.flat_joint.cohesion (contacts.parallel_bond.cohesion)",
+     "contacts.flat_joint.cohesion (contacts.parallel_bond.cohesion, contacts.viscous_bond.cohesion)",
      override_field<&study::ParameterOverrides::cohesion>,
      [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.cohesion; }); }},
     {"tensile_strength_MPa", "tensile_strength", "Pa", "MPa", 1e6, Range::non_negative, true,
-     "contacts.flat_joint.tensile_strength (contacts.parallel_bond.tensile_strength)",
+     "contacts.flat_joint.tensile_strength (contacts.parallel_bond.tensile_strength, contacts.viscous_bond.tensile_strength)",
      override_field<&study::ParameterOverrides::tensile_strength>,
      [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.tensile_strength; }); }},
     {"control_gap_mm", "control_gap", "m", "mm", 1e-3, Range::any, true,
