@@ -24,6 +24,7 @@ add_library(creepdem_models STATIC
   report/reference.cpp
   report/dem_reference.cpp
   report/compare.cpp
+  report/compare_write.cpp
 )
 target_include_directories(creepdem_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_models
