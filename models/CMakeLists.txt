@@ -19,6 +19,7 @@ add_library(creepdem_models STATIC
   lab/toml_input.cpp
   fit/goodness.cpp
   fit/ceres_fit.cpp
+  fit/hold_from_rest.cpp
   effect_burgers.cpp
   virtual_lab.cpp
   report/reference.cpp

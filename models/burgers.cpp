@@ -38,7 +38,7 @@ std::vector<ParameterSpec> BurgersModel::parameters() const {
     s.push_back({"maxwell_viscosity", "Pa s", 1e9, 1e22, true, 1e16});
   } else {
     s.push_back({"norton_rate", "1/s", 1e-35, 1.0, true, 1e-12});
-    s.push_back({"norton_exponent", "-", 1.0, 10.0, false, 3.0});
+    s.push_back({"norton_exponent", "-", 1.0, 10.0, false, 3.0, true});
   }
   s.push_back({"kelvin_modulus", "Pa", 1e7, 1e12, true, 1e10});
   s.push_back({"kelvin_viscosity", "Pa s", 1e7, 1e20, true, 1e14});

@@ -20,6 +20,9 @@ struct ParameterSpec {
   double upper = 0.0;
   bool log_scale = true;  // fitted as log(value); requires lower > 0
   double typical = 1.0;   // a plausible value for rock salt, used as a default start
+  // Only sets how a rate changes with stress (a stress exponent or coefficient): one
+  // constant-stress hold cannot determine it, so per-hold fits hold it at its start value.
+  bool stress_dependence = false;
 };
 
 // What the model sees at one instant. viscosity_factor multiplies every viscosity (and divides

@@ -58,9 +58,9 @@ double SeriesStrainModel::strain_rate(const ModelInput& in, std::span<const doub
 std::vector<ParameterSpec> PowerTransientModel::parameters() const {
   return {{"maxwell_modulus", "Pa", 1e7, 1e12, true, 1e10},
           {"norton_rate", "1/s", 1e-35, 1.0, true, 1e-12},
-          {"norton_exponent", "-", 1.0, 10.0, false, 3.0},
+          {"norton_exponent", "-", 1.0, 10.0, false, 3.0, true},
           {"transient_amplitude", "-", 1e-20, 1.0, true, 1e-4},
-          {"transient_stress_exponent", "-", 0.2, 8.0, false, 1.0},
+          {"transient_stress_exponent", "-", 0.2, 8.0, false, 1.0, true},
           {"transient_time_exponent", "-", 0.05, 0.95, false, 0.35}};
 }
 
@@ -99,7 +99,7 @@ double power_transient_strain(std::span<const double> p, const PiecewiseLinear& 
 std::vector<ParameterSpec> LogTransientModel::parameters() const {
   return {{"maxwell_modulus", "Pa", 1e7, 1e12, true, 1e10},
           {"norton_rate", "1/s", 1e-35, 1.0, true, 1e-12},
-          {"norton_exponent", "-", 1.0, 10.0, false, 3.0},
+          {"norton_exponent", "-", 1.0, 10.0, false, 3.0, true},
           {"transient_fraction", "-", 1e-4, 1e2, true, 0.1},
           {"transient_rate", "1/s", 1e-9, 10.0, true, 1e-3}};
 }
@@ -162,11 +162,11 @@ double log_transient_strain(std::span<const double> p, const SteppedStress& s, d
 std::vector<ParameterSpec> Lubby2Model::parameters() const {
   return {{"maxwell_modulus", "Pa", 1e7, 1e12, true, 1e10},
           {"maxwell_viscosity", "Pa s", 1e9, 1e24, true, 1e17},
-          {"maxwell_viscosity_exponent", "-", -2.0, 2.0, false, 0.0},
+          {"maxwell_viscosity_exponent", "-", -2.0, 2.0, false, 0.0, true},
           {"kelvin_modulus", "Pa", 1e6, 1e13, true, 1e10},
-          {"kelvin_modulus_exponent", "-", -2.0, 2.0, false, 0.0},
+          {"kelvin_modulus_exponent", "-", -2.0, 2.0, false, 0.0, true},
           {"kelvin_viscosity", "Pa s", 1e7, 1e21, true, 1e14},
-          {"kelvin_viscosity_exponent", "-", -2.0, 2.0, false, 0.0}};
+          {"kelvin_viscosity_exponent", "-", -2.0, 2.0, false, 0.0, true}};
 }
 
 namespace {

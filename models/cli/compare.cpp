@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   app.add_option("--rtol", o.relative_tolerance, "CVODE relative tolerance")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip gnuplot figures");
   app.add_flag("--force", o.force, "replace --out even if it is not a creepdem result");
-  app.add_flag("--no-per-hold", no_per_hold, "skip the per-hold Burgers and damage fits");
+  app.add_flag("--no-per-hold", no_per_hold, "skip the per-hold fits (every model on each hold alone)");
   app.add_flag("--no-lateral", no_lateral, "do not fit the lateral strain");
   app.add_option("--max-hold-points", o.max_hold_points, "samples per hold for the per-hold fits")
       ->capture_default_str();

@@ -498,6 +498,8 @@ HoldFit fit_hold_from(HoldForm form, double sigma, std::span<const double> tau,
   else add.template operator()<HoldForm::damage_burgers>();
   const FitResult r = solve(problem, u, space, oo, scale, tau.size(), std::string("hold_") + to_string(form));
   HoldFit h;
+  h.model = to_string(form);
+  h.method = "closed_form";
   h.form = form;
   h.names = r.names;
   h.units = r.units;

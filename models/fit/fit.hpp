@@ -6,6 +6,7 @@
 // meaningful. Standard errors: Ceres covariance (J^T J)^-1 at the optimum times the residual
 // variance s^2 = sum r^2 / (N - p_free), mapped to physical units by the delta method
 // (sigma_p = p sigma_u for log parameters).
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -83,8 +84,12 @@ enum class HoldForm { burgers, damage_burgers };
 [[nodiscard]] const char* to_string(HoldForm f);
 
 struct HoldFit {
-  HoldForm form = HoldForm::burgers;
-  std::vector<std::string> names, units;  // eps_0, eta, A, tau_K [, t_r, r]
+  std::string model;   // the registry keyword (model_registry.hpp) whose hold this is
+  std::string method;  // "closed_form" (fit_hold) or "cvode_from_rest" (fit_hold_from_rest)
+  HoldForm form = HoldForm::burgers;  // closed_form only
+  // closed_form: eps_0, eta, A, tau_K [, t_r, r]; cvode_from_rest: eps_0 and the model's
+  // parameters after E_M (which the offset replaces).
+  std::vector<std::string> names, units;
   std::vector<double> values, std_errors;  // SI; std_errors NaN without a covariance
   std::size_t points = 0;
   double rmse = 0.0;      // [-]
@@ -93,6 +98,10 @@ struct HoldFit {
   double rate_min = 0.0;  // [1/s] smallest model rate over the hold's samples
   bool converged = false;
   bool covariance_ok = false;
+  // cvode_from_rest only: the fitted parameter vector of the model (E_M included) and the
+  // strain shift of the data (fit_hold_from_rest), for hold_from_rest_strain.
+  std::vector<double> model_values;
+  double shift = 0.0;
 };
 
 // Strain and strain rate of a hold form at tau for the parameter values of a HoldFit.
@@ -107,6 +116,43 @@ struct HoldFit {
 // better. t_r is bounded below by 1.001 x the hold duration.
 [[nodiscard]] HoldFit fit_hold(HoldForm form, double sigma, std::span<const double> tau,
                                std::span<const double> strain, const FitOptions& options);
+
+// The closed hold form of a registry model, if it has one ("burgers", "damage_burgers").
+[[nodiscard]] std::optional<HoldForm> closed_hold_form(const std::string& model);
+
+// Any model fitted to one creep hold as a step load from rest at the hold's first sample:
+// stress sigma from tau = 0, every state zero there. The model's first parameter must be the
+// Maxwell modulus E_M with strain sigma/E_M + (states): the instantaneous strain then stands
+// for the hold's starting strain, eps_0 = sigma/E_M - shift, where shift = 0 unless sigma/y_0
+// (y_0 the first sample) lies outside E_M's bounds, then shift = sigma/E_start - y_0.
+// Parameters marked stress_dependence stay at their start value (one stress cannot determine
+// them). Exact for a hold reached from rest; for a later hold exact when the earlier history
+// only changes amplitudes that the hold's own parameters absorb (the Kelvin units of burgers,
+// norton_burgers, lubby2 and prony, while every unit still extends), approximate for the
+// strain-hardening transients (power_transient, log_transient continue their transient) and
+// for damage_burgers (the initial damage). start: the model's parameters (a whole-record fit).
+[[nodiscard]] HoldFit fit_hold_from_rest(const CreepModel& model, double sigma,
+                                         std::span<const double> tau,
+                                         std::span<const double> strain,
+                                         const std::vector<double>& start,
+                                         const FitOptions& options,
+                                         const SimulationSettings& simulation);
+// The per-hold fit of a registry model (model_registry.hpp), as compare runs it: the closed
+// hold form (fit_hold) where the model has one, else fit_hold_from_rest from start.
+[[nodiscard]] HoldFit fit_hold_model(const std::string& model, double sigma,
+                                     std::span<const double> tau, std::span<const double> strain,
+                                     const std::vector<double>& start, const FitOptions& options,
+                                     const SimulationSettings& simulation);
+// Strain of any per-hold fit at the times tau (NaN after a model failure).
+[[nodiscard]] std::vector<double> hold_fit_strain(const HoldFit& fit, double sigma,
+                                                  std::span<const double> tau,
+                                                  const SimulationSettings& simulation);
+
+// Strain of a fit_hold_from_rest result at the times tau (NaN after a model failure).
+[[nodiscard]] std::vector<double> hold_from_rest_strain(const CreepModel& model,
+                                                        const HoldFit& fit, double sigma,
+                                                        std::span<const double> tau,
+                                                        const SimulationSettings& simulation);
 
 // Robust noise estimate of a sampled signal: 1.4826 MAD(first differences)/sqrt(2).
 [[nodiscard]] double robust_noise(std::span<const double> y);

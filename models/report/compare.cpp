@@ -34,6 +34,11 @@ std::vector<std::string> CompareOptions::validate() const {
   return e;
 }
 
+const HoldFit* HoldComparison::fit(const std::string& model) const {
+  const auto it = std::find_if(fits.begin(), fits.end(), [&](const HoldFit& f) { return f.model == model; });
+  return it == fits.end() ? nullptr : &*it;
+}
+
 std::vector<double> hold_log_grid(double duration) {
   // The last time stops 2 % short of the hold's end: the end is the next ramp's breakpoint,
   // where a model rate already includes the unloading or loading rate.
@@ -196,12 +201,15 @@ std::vector<std::size_t> subsample(std::size_t begin, std::size_t end, std::size
 }
 
 // Per-hold fits of one signal (axial strain, or the lateral extension -eps_3) on every creep
-// hold with enough samples; at most max_points per hold (uniform subsample, last kept).
-std::vector<HoldComparison> fit_holds(const std::string& signal, const LabRecord& rec,
+// hold with enough samples, with every whole-record model (its fit is the start of
+// fit_hold_from_rest); at most max_points per hold (uniform subsample, last kept).
+std::vector<HoldComparison> fit_holds(const std::string& signal, const PreparedRecord& p,
                                       const std::vector<double>& y,
-                                      const std::vector<Stage>& stages,
-                                      const std::vector<StageSummary>& summaries,
-                                      const FitOptions& fo, std::size_t max_points) {
+                                      const std::vector<ModelComparison>& models,
+                                      std::size_t max_points) {
+  const LabRecord& rec = p.record();
+  const auto& stages = p.segmentation.stages;
+  const auto& summaries = p.stages;
   std::vector<HoldComparison> out;
   double previous = stages.empty() ? 0.0 : rec.deviator().front();
   for (std::size_t k = 0; k < stages.size(); ++k) {
@@ -224,8 +232,8 @@ std::vector<HoldComparison> fit_holds(const std::string& signal, const LabRecord
     h.duration = tau.back();
     h.creep_strain = e.back() - e.front();
     h.data_accelerates = k < summaries.size() && summaries[k].accelerating;
-    h.burgers = fit_hold(HoldForm::burgers, st.level, tau, e, fo);
-    h.damage = fit_hold(HoldForm::damage_burgers, st.level, tau, e, fo);
+    for (const auto& m : models)
+      h.fits.push_back(fit_hold_model(m.fit.model, st.level, tau, e, m.fit.values, p.fit, p.simulation));
     out.push_back(std::move(h));
   }
   return out;
@@ -235,8 +243,9 @@ std::vector<HoldComparison> fit_holds(const std::string& signal, const LabRecord
 double norton_exponent(const std::vector<HoldComparison>& holds) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
   for (const auto& h : holds) {
-    if (h.signal != "axial") continue;
-    const double x = std::log(h.stress), yv = std::log(h.stress / h.burgers.values[1]);
+    const HoldFit* b = h.fit("burgers");
+    if (h.signal != "axial" || !b) continue;
+    const double x = std::log(h.stress), yv = std::log(h.stress / b->values[1]);
     sx += x; sy += yv; sxx += x * x; sxy += x * yv; n += 1;
   }
   const double den = n * sxx - sx * sx;
@@ -379,14 +388,13 @@ std::vector<ModelComparison> fit_lateral_model(const PreparedRecord& p) {
   return out;
 }
 
-HoldFits fit_hold_models(const PreparedRecord& p, const CompareOptions& o) {
+HoldFits fit_hold_models(const PreparedRecord& p, const std::vector<ModelComparison>& models,
+                         const CompareOptions& o) {
   HoldFits out;
   if (!o.per_hold) return out;
-  const LabRecord& rec = p.record();
-  const auto& stages = p.segmentation.stages;
-  out.holds = fit_holds("axial", rec, rec.axial_strain, stages, p.stages, p.fit, o.max_hold_points);
+  out.holds = fit_holds("axial", p, p.record().axial_strain, models, o.max_hold_points);
   if (!p.lateral.empty()) {
-    auto l = fit_holds("lateral", rec, p.lateral, stages, p.stages, p.fit, o.max_hold_points);
+    auto l = fit_holds("lateral", p, p.lateral, models, o.max_hold_points);
     out.holds.insert(out.holds.end(), l.begin(), l.end());
   }
   out.norton_exponent = norton_exponent(out.holds);
@@ -504,7 +512,7 @@ CompareSummary run_compare(const ReferenceReader& reader, const CompareOptions& 
   sum.models = std::move(fits.models);
   sum.closed_form_vs_cvode = fits.closed_form_vs_cvode;
   sum.lateral_models = fit_lateral_model(p);
-  HoldFits holds = fit_hold_models(p, o);
+  HoldFits holds = fit_hold_models(p, sum.models, o);
   sum.holds = std::move(holds.holds);
   sum.hold_norton_exponent = holds.norton_exponent;
   HoldJudgement judged = judge_holds(p, sum.models);

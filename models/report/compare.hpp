@@ -9,6 +9,7 @@
 #include "models/fit/fit.hpp"
 #include "models/fit/goodness.hpp"
 #include "models/lab/segmentation.hpp"
+#include "models/model_registry.hpp"
 #include "models/report/reference.hpp"
 #include "models/simulate.hpp"
 
@@ -17,15 +18,13 @@ namespace creepdem::models {
 struct CompareOptions {
   std::string out_dir;
   bool force = false;  // replace out_dir even when it is not a creepdem result (io/output_dir.hpp)
-  std::vector<std::string> models{"burgers",         "norton_burgers", "damage_burgers",
-                                  "power_transient", "log_transient",  "lubby2",
-                                  "prony"};
+  std::vector<std::string> models = model_names();  // every model of the registry
   RobustLoss loss = RobustLoss::none;
   std::size_t max_fit_points = 2000;  // uniform subsample of the record used by the fits
   bool plots = true;
   double relative_tolerance = 1e-8;   // CVODE, for fits and predictions
   int max_iterations = 100;           // per fit (Ceres)
-  bool per_hold = true;               // fit every creep hold on its own (Burgers, damage forms)
+  bool per_hold = true;               // fit every creep hold on its own, with every model
   bool lateral = true;                // also fit the lateral strain when the record has one
   std::size_t max_hold_points = 400;  // uniform subsample of each hold for the per-hold fits
 
@@ -80,7 +79,11 @@ struct HoldComparison {
   double t_begin = 0.0, duration = 0.0;  // [s]
   double creep_strain = 0.0;             // [-] data, last minus first sample of the hold
   bool data_accelerates = false;         // segmentation's tertiary flag (axial signal)
-  HoldFit burgers, damage;
+  // One per model, in the order of CompareSummary::models: the closed hold form where the
+  // model has one (burgers, damage_burgers: fit_hold), else fit_hold_from_rest (fit.hpp).
+  std::vector<HoldFit> fits;
+  // The fit of this model, nullptr when the model was not fitted.
+  [[nodiscard]] const HoldFit* fit(const std::string& model) const;
 };
 
 // Data and model strain rates of one creep hold on its log-time grid (the figure's data).
@@ -103,7 +106,8 @@ struct CompareSummary {
   std::vector<HoldRateCurve> hold_rate_curves;   // axial, one per creep hold
   std::vector<ModelComparison> lateral_models;   // whole-record Burgers on -eps_3
   // Norton exponent implied by the per-hold Burgers fits: slope of log(sigma/eta_M) against
-  // log(sigma) over the axial creep holds (1 for a linear material); NaN with < 2 holds.
+  // log(sigma) over the axial creep holds (1 for a linear material); NaN with < 2 holds or
+  // without burgers among the models.
   double hold_norton_exponent = 0.0;
   double history_rms_error = 0.0;   // [Pa] idealised vs measured stress
   double closed_form_vs_cvode = 0.0;  // max |closed form - CVODE| for fitted Burgers [-]

@@ -3,7 +3,7 @@
 //   prepare_record     reference -> PreparedRecord (read, segmented, idealised history, subsample)
 //   fit_record_models  PreparedRecord -> RecordFits (whole-record fits of the chosen models)
 //   fit_lateral_model  PreparedRecord -> whole-record Burgers on -eps_3 (if the record has it)
-//   fit_hold_models    PreparedRecord -> HoldFits (every creep hold fitted on its own)
+//   fit_hold_models    PreparedRecord + RecordFits -> HoldFits (each hold fitted on its own)
 //   judge_holds        PreparedRecord + RecordFits -> per-hold rate curves and errors, ranking
 //   tabulate_compare   everything -> CompareTables (CSV / Markdown tables, plot data)
 //   write_compare      CompareTables + summary -> figures, report.md, published directory
@@ -50,12 +50,15 @@ struct RecordFits {
 // Empty unless the lateral fit is asked for and the record has a lateral strain.
 [[nodiscard]] std::vector<ModelComparison> fit_lateral_model(const PreparedRecord& p);
 
-// Step 3: per-hold fits, axial holds then lateral ones.
+// Step 3: per-hold fits of every whole-record model (their fits are the start values),
+// axial holds then lateral ones.
 struct HoldFits {
   std::vector<HoldComparison> holds;
   double norton_exponent = 0.0;  // CompareSummary::hold_norton_exponent
 };
-[[nodiscard]] HoldFits fit_hold_models(const PreparedRecord& p, const CompareOptions& o);
+[[nodiscard]] HoldFits fit_hold_models(const PreparedRecord& p,
+                                       const std::vector<ModelComparison>& models,
+                                       const CompareOptions& o);
 
 // Step 4: the whole-record fits judged hold by hold: rate curves on each hold's log-time grid,
 // each model's HoldRateError per hold and rate_error (written into models), and the ranking.

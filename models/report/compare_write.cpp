@@ -68,36 +68,69 @@ std::string holds_table_csv(const std::vector<HoldComparison>& holds) {
   std::ostringstream c;
   c.precision(10);
   c << "signal,stage,stress_MPa,step_MPa,t_begin_h,duration_h,creep_strain,data_accelerates,"
-       "form,parameter,value,std_error,unit,rmse,r2,rate_end_per_s,rate_min_per_s,converged\n";
+       "model,parameter,value,std_error,unit,rmse,r2,rate_end_per_s,rate_min_per_s,converged\n";
   for (const auto& h : holds)
-    for (const HoldFit* f : {&h.burgers, &h.damage})
-      for (std::size_t i = 0; i < f->names.size(); ++i)
+    for (const HoldFit& f : h.fits)
+      for (std::size_t i = 0; i < f.names.size(); ++i)
         c << h.signal << "," << h.stage << "," << h.stress / 1e6 << "," << h.step / 1e6 << ","
           << h.t_begin / 3600 << "," << h.duration / 3600 << "," << h.creep_strain << ","
-          << (h.data_accelerates ? "yes" : "no") << "," << to_string(f->form) << ","
-          << f->names[i] << "," << f->values[i] << "," << fmt(f->std_errors[i], 10) << ","
-          << f->units[i] << "," << f->rmse << "," << fmt(f->r2, 10) << "," << f->rate_end << ","
-          << f->rate_min << "," << (f->converged ? "yes" : "no") << "\n";
+          << (h.data_accelerates ? "yes" : "no") << "," << f.model << ","
+          << f.names[i] << "," << f.values[i] << "," << fmt(f.std_errors[i], 10) << ","
+          << f.units[i] << "," << f.rmse << "," << fmt(f.r2, 10) << "," << f.rate_end << ","
+          << f.rate_min << "," << (f.converged ? "yes" : "no") << "\n";
   return c.str();
 }
 
+// RMSE of a per-hold fit relative to the hold's creep strain (the RMSE itself for no creep).
+double relative_rmse(const HoldComparison& h, const HoldFit& f) {
+  return f.rmse / (std::abs(h.creep_strain) > 0 ? std::abs(h.creep_strain) : 1.0);
+}
+
+// Largest relative RMSE of a model's per-hold fits over the axial holds (NaN without any).
+double worst_hold_fit(const std::vector<HoldComparison>& holds, const std::string& model) {
+  double worst = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& h : holds)
+    if (const HoldFit* f = h.fit(model); f && h.signal == "axial")
+      worst = std::isnan(worst) ? relative_rmse(h, *f) : std::max(worst, relative_rmse(h, *f));
+  return worst;
+}
+
 std::string holds_table_markdown(const std::vector<HoldComparison>& holds, const std::string& signal) {
+  const auto first = std::find_if(holds.begin(), holds.end(),
+                                  [&](const HoldComparison& h) { return h.signal == signal; });
+  if (first == holds.end()) return {};
+  // Every model's RMSE / creep strain, then the closed forms' telling parameters.
+  const bool burgers = first->fit("burgers") != nullptr;
+  const bool damage = first->fit("damage_burgers") != nullptr;
   std::ostringstream m;
-  m << "| stage | sigma [MPa] | hold [h] | creep strain | data accel. | Burgers eta_M [Pa s] | "
-       "Burgers tau_K [h] | Burgers RMSE / creep | Burgers R^2 | damage t_r [h] | damage r | "
-       "damage RMSE / creep | damage R^2 | damage rate end / min |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::size_t cols = 5;
+  m << "| stage | sigma [MPa] | hold [h] | creep strain | data accel. |";
+  for (const auto& f : first->fits) {
+    m << " " << f.model << " RMSE / creep |";
+    ++cols;
+  }
+  if (burgers) {
+    m << " Burgers eta_M [Pa s] | Burgers tau_K [h] |";
+    cols += 2;
+  }
+  if (damage) {
+    m << " damage t_r [h] | damage r | damage rate end / min |";
+    cols += 3;
+  }
+  m << "\n|";
+  for (std::size_t i = 0; i < cols; ++i) m << "---|";
+  m << "\n";
   for (const auto& h : holds) {
     if (h.signal != signal) continue;
-    const double c = std::abs(h.creep_strain) > 0 ? std::abs(h.creep_strain) : 1.0;
-    const auto& b = h.burgers;
-    const auto& d = h.damage;
     m << "| " << h.stage << " | " << fmt(h.stress / 1e6, 4) << " | " << fmt(h.duration / 3600, 4)
-      << " | " << fmt(h.creep_strain, 3) << " | " << (h.data_accelerates ? "yes" : "no") << " | "
-      << fmt(b.values[1], 3) << " | " << fmt(b.values[3] / 3600, 3) << " | "
-      << fmt(b.rmse / c, 3) << " | " << fmt(b.r2, 4) << " | " << fmt(d.values[4] / 3600, 4)
-      << " | " << fmt(d.values[5], 3) << " | " << fmt(d.rmse / c, 3) << " | " << fmt(d.r2, 4)
-      << " | " << fmt(d.rate_min > 0 ? d.rate_end / d.rate_min : std::nan(""), 3) << " |\n";
+      << " | " << fmt(h.creep_strain, 3) << " | " << (h.data_accelerates ? "yes" : "no") << " |";
+    for (const auto& f : h.fits) m << " " << fmt(relative_rmse(h, f), 3) << " |";
+    if (const HoldFit* b = h.fit("burgers"))
+      m << " " << fmt(b->values[1], 3) << " | " << fmt(b->values[3] / 3600, 3) << " |";
+    if (const HoldFit* d = h.fit("damage_burgers"))
+      m << " " << fmt(d->values[4] / 3600, 4) << " | " << fmt(d->values[5], 3) << " | "
+        << fmt(d->rate_min > 0 ? d->rate_end / d->rate_min : std::nan(""), 3) << " |";
+    m << "\n";
   }
   return m.str();
 }
@@ -173,7 +206,7 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
   {
     std::ostringstream c;
     c << "rank,model,free_parameters,points,rmse_pct,bic,delta_bic,rms_log10_rate_error,holds,"
-         "failing_holds,tertiary_holds_missed\n";
+         "failing_holds,tertiary_holds_missed,hold_fit_rmse_rel_max\n";
     const double best_bic = s.ranking.empty() ? 0.0 : [&] {
       double b = std::numeric_limits<double>::infinity();
       for (const auto& m : s.models)
@@ -190,7 +223,8 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
       }
       c << r + 1 << "," << m.fit.model << "," << m.free_parameters << "," << m.overall.points << ","
         << fmt(m.overall.rmse * 100) << "," << fmt(m.bic, 8) << "," << fmt(m.bic - best_bic, 6) << ","
-        << fmt(m.rate_error) << "," << m.hold_rates.size() << "," << failing << "," << missed << "\n";
+        << fmt(m.rate_error) << "," << m.hold_rates.size() << "," << failing << "," << missed << ","
+        << fmt(worst_hold_fit(s.holds, m.fit.model)) << "\n";
     }
     t.files.emplace_back("model_ranking.csv", c.str());
   }
@@ -241,18 +275,26 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
     for (const std::string signal : {"axial", "lateral"}) {
       std::ostringstream d;
       d.precision(9);
-      d << "# time_h data_pct burgers_hold_pct damage_hold_pct (" << signal << ")\n";
+      d << "# time_h data_pct";
+      for (const auto& f : s.holds.front().fits) d << " " << f.model << "_hold_pct";
+      d << " (" << signal << ")\n";
       bool any = false;
       for (const auto& h : s.holds) {
         if (h.signal != signal) continue;
         any = true;
         const Stage& st = stages[h.stage - 1];
         const auto& y = signal == "axial" ? rec.axial_strain : lateral;
+        std::vector<double> tau;
+        for (std::size_t i = st.begin; i < st.end; ++i) tau.push_back(rec.time[i] - rec.time[st.begin]);
+        std::vector<std::vector<double>> curves;
+        for (const auto& f : h.fits) curves.push_back(hold_fit_strain(f, h.stress, tau, sim));
         for (std::size_t i = st.begin; i < st.end; ++i) {
-          const double tau = rec.time[i] - rec.time[st.begin];
-          d << rec.time[i] / 3600 << " " << y[i] * 100 << " "
-            << hold_strain(HoldForm::burgers, h.stress, h.burgers.values, tau) * 100 << " "
-            << hold_strain(HoldForm::damage_burgers, h.stress, h.damage.values, tau) * 100 << "\n";
+          d << rec.time[i] / 3600 << " " << y[i] * 100;
+          for (const auto& c : curves) {
+            const double v = c[i - st.begin];
+            d << " " << (std::isfinite(v) ? fmt(v * 100, 9) : std::string("nan"));
+          }
+          d << "\n";
         }
         d << "\n";
       }
@@ -321,9 +363,12 @@ std::string write_figures(const fs::path& tmp, CompareSummary& s) {
       << (signal == "axial" ? "axial strain" : "lateral extension -eps3")
       << " [%]'\nset key left top\nset grid\n"
          "plot 'plots/holds_" << signal << ".dat' using 1:2 with lines lw 2 lc rgb 'black' "
-         "title 'reference (creep holds)', '' using 1:3 with lines lw 1.5 lc rgb 'red' "
-         "title 'Burgers, fitted per hold', '' using 1:4 with lines lw 1.5 dt 2 lc rgb 'blue' "
-         "title 'damage-Burgers, fitted per hold'\n";
+         "title 'reference (creep holds)'";
+    const auto& fits = s.holds.front().fits;
+    for (std::size_t m = 0; m < fits.size(); ++m)
+      g << ", '' using 1:" << m + 3 << " with lines lw 1.5" << (m % 2 ? " dt 2" : "") << " title '"
+        << fits[m].model << ", fitted per hold'";
+    g << "\n";
     plot("plots/hold_fits_" + signal + ".gp", g.str(), "hold_fits_" + signal + ".png");
   }
   if (has("plots/lateral.dat")) {
@@ -414,10 +459,14 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
           "log10 rate error there exceeds " << fmt(kHoldRateFailure, 2) << " (a factor 2) or "
           "the hold is tertiary (the reference's rate rises) and the model's rate does not. "
           "BIC = N ln(SSE/N) + k ln N on the whole record (Schwarz 1978); creep residuals are "
-          "serially correlated, so only the differences matter. `model_ranking.csv` and "
-          "`model_holds.csv` have the numbers.\n\n"
-          "| rank | model | k | RMSE [%] | Delta BIC | rate error | fails in holds |\n"
-          "|---|---|---|---|---|---|---|\n";
+          "serially correlated, so only the differences matter. All of these judge the "
+          "whole-record fit; the last column is the model's own per-hold fits (section Per-hold "
+          "fits): the largest RMSE over the axial holds relative to the hold's creep strain, "
+          "which says whether the model's form can follow each hold at all. `model_ranking.csv` "
+          "and `model_holds.csv` have the numbers.\n\n"
+          "| rank | model | k | RMSE [%] | Delta BIC | rate error | fails in holds | "
+          "per-hold fit: worst RMSE / creep |\n"
+          "|---|---|---|---|---|---|---|---|\n";
     double best_bic = std::numeric_limits<double>::infinity();
     for (const auto& m : s.models)
       if (std::isfinite(m.bic)) best_bic = std::min(best_bic, m.bic);
@@ -431,7 +480,7 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
       md << "| " << r + 1 << " | " << m.fit.model << " | " << m.free_parameters << " | "
          << fmt(m.overall.rmse * 100, 4) << " | " << fmt(m.bic - best_bic, 4) << " | "
          << fmt(m.rate_error, 3) << " | " << (failing.empty() ? std::string("none") : failing)
-         << " |\n";
+         << " | " << fmt(worst_hold_fit(s.holds, m.fit.model), 3) << " |\n";
     }
     std::string tertiary;
     for (const auto& e : s.models.front().hold_rates)
@@ -441,7 +490,7 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
   }
   md << "## Tertiary creep\n\n";
   int data_tertiary = 0;
-  for (const auto& s : s.stages) data_tertiary += s.accelerating;
+  for (const auto& st : s.stages) data_tertiary += st.accelerating;
   md << "- reference: " << (data_tertiary ? std::to_string(data_tertiary) +
                                                 " creep hold(s) with accelerating strain rate"
                                           : std::string("no accelerating creep hold"))
@@ -453,12 +502,17 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
                            : std::string("no tertiary creep over this record"))
        << "\n";
   if (!s.holds.empty()) {
-    md << "\n## Per-hold fits\n\nEvery creep hold fitted on its own (time since the hold "
-          "start, at most " << o.max_hold_points << " samples per hold; `hold_fits.csv` has every "
-          "parameter with its standard error). Within a hold both forms are exact for their model "
-          "whatever the earlier history: Burgers eps_0 + sigma tau/eta_M + A(1 - exp(-tau/tau_K)), "
-          "whose rate can only fall, and damage-Burgers, whose Maxwell dashpot carries Kachanov "
-          "damage with remaining life t_r and exponent r (rate diverges at t_r). RMSE is given "
+    md << "\n## Per-hold fits\n\nEvery creep hold fitted on its own by every model (time since "
+          "the hold start, at most " << o.max_hold_points << " samples per hold; `hold_fits.csv` "
+          "has every parameter with its standard error). Burgers and damage-Burgers use their "
+          "closed hold forms, exact whatever the earlier history: Burgers eps_0 + sigma tau/eta_M "
+          "+ A(1 - exp(-tau/tau_K)), whose rate can only fall, and damage-Burgers, whose Maxwell "
+          "dashpot carries Kachanov damage with remaining life t_r and exponent r (rate diverges "
+          "at t_r). Every other model is integrated (CVODE) as a step load from rest at the hold "
+          "start, its Maxwell modulus standing for the hold's starting strain and its stress "
+          "exponents held at the whole-record values (one stress level cannot determine them); "
+          "that is exact for a hold reached from rest and approximate where a model's hold "
+          "depends on its earlier state (the strain-hardening transients). RMSE is given "
           "relative to the hold's creep strain.\n\n### Axial strain\n\n"
        << holds_table_markdown(s.holds, "axial");
     md << "\nNorton exponent implied by the per-hold Burgers viscosities (slope of "
@@ -467,18 +521,20 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
     int acc = 0, damage_better = 0;
     double worst = 0.0;
     for (const auto& h : s.holds) {
-      if (h.signal != "axial" || !h.data_accelerates) continue;
+      const HoldFit* b = h.fit("burgers");
+      const HoldFit* d = h.fit("damage_burgers");
+      if (h.signal != "axial" || !h.data_accelerates || !b || !d) continue;
       ++acc;
-      if (h.damage.rmse < h.burgers.rmse) ++damage_better;
-      if (h.damage.rmse > 0) worst = std::max(worst, h.burgers.rmse / h.damage.rmse);
+      if (d->rmse < b->rmse) ++damage_better;
+      if (d->rmse > 0) worst = std::max(worst, b->rmse / d->rmse);
     }
     if (acc > 0)
       md << "\nIn the " << acc << " accelerating hold(s) the damage form fits better in "
          << damage_better << "; the Burgers hold RMSE is up to " << fmt(worst, 3)
          << " x the damage form's, as the Burgers rate cannot rise.\n";
     else
-      md << "\nNo hold of the reference accelerates, so the per-hold fits cannot separate "
-            "the two forms by tertiary creep.\n";
+      md << "\nNo hold of the reference accelerates (or Burgers and damage-Burgers are not both "
+            "fitted), so the per-hold fits cannot separate the two forms by tertiary creep.\n";
     if (std::any_of(s.holds.begin(), s.holds.end(),
                     [](const HoldComparison& h) { return h.signal == "lateral"; }))
       md << "\n### Lateral extension -eps_3\n\n" << holds_table_markdown(s.holds, "lateral");

@@ -104,7 +104,7 @@ TEST(CompareStudy, RunsTheDemOnceThenReusesIt) {
   ASSERT_EQ(ranking.size(), kModels.size());
   std::set<std::string> ranked;
   for (std::size_t i = 0; i < ranking.size(); ++i) {
-    ASSERT_EQ(ranking[i].size(), 11u);
+    ASSERT_EQ(ranking[i].size(), 12u);
     EXPECT_EQ(ranking[i][0], std::to_string(i + 1));
     ranked.insert(ranking[i][1]);
     EXPECT_TRUE(std::isfinite(std::stod(ranking[i][5]))) << "BIC of " << ranking[i][1];
