@@ -19,11 +19,13 @@ add_library(creepdem_models STATIC
   lab/toml_input.cpp
   fit/goodness.cpp
   fit/ceres_fit.cpp
+  fit/hold_from_rest.cpp
   effect_burgers.cpp
   virtual_lab.cpp
   report/reference.cpp
   report/dem_reference.cpp
   report/compare.cpp
+  report/compare_write.cpp
 )
 target_include_directories(creepdem_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_models
