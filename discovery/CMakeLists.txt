@@ -9,10 +9,11 @@ add_library(creepdem_discovery STATIC
 )
 target_include_directories(creepdem_discovery PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(creepdem_discovery PUBLIC creepdem::models creepdem::io)
-# The DEM base (dem_base.*) runs creep studies: built when study/ is part of the build.
-if("study" IN_LIST CREEPDEM_PARTS)
+# The DEM base (dem_base.*) runs creep studies: built when study/ and calibrate/ are built.
+if("study" IN_LIST CREEPDEM_PARTS AND "calibrate" IN_LIST CREEPDEM_PARTS)
   target_sources(creepdem_discovery PRIVATE dem_base.cpp)
-  target_link_libraries(creepdem_discovery PUBLIC creepdem::study)
+  # The base fit varies a strength through calibrate/dem/parameters.hpp (the one table).
+  target_link_libraries(creepdem_discovery PUBLIC creepdem::study creepdem::calibrate_dem)
   target_compile_definitions(creepdem_discovery PUBLIC CREEPDEM_HAVE_DEM_BASE)
 endif()
 creepdem_set_warnings(creepdem_discovery)

@@ -6,7 +6,9 @@
 #include <limits>
 #include <sstream>
 
+#include "calibrate/dem/parameters.hpp"
 #include "models/creep_model.hpp"
+#include "models/lab/segmentation.hpp"
 #include "models/errors.hpp"
 #include "study/run_cache.hpp"
 #include "study/ucmct.hpp"
@@ -83,6 +85,30 @@ class TabulatedStrain final : public m::CreepModel {
   std::vector<double> t_, eps_;
 };
 
+
+// The base's form of a study: no stress corrosion (the candidate adds it), no snapshots (only
+// the time series is read). DemBase and fit_dem_base share it, so their runs share cache keys.
+study::Study as_base(study::Study s) {
+  s.contacts.stress_corrosion = dem::StressCorrosionParams{};
+  s.output.snapshots = false;
+  return s;
+}
+
+// The UCMCT run of `s` on `specimen`: from / into the disk cache beside the specimens
+// (study/run_cache.hpp) when cache_dir is given, else in memory.
+study::RunRecord run_test(const study::Study& s, const study::Sample& specimen,
+                          const std::string& cache_dir, bool& from_disk) {
+  from_disk = false;
+  if (!cache_dir.empty()) {
+    auto r = study::cached_run(s, specimen, {cache_dir, {}, true});
+    from_disk = r.from_cache;
+    return std::move(r.record);
+  }
+  study::UcmctRun run(s, specimen);
+  while (!run.done()) (void)run.advance(std::numeric_limits<double>::infinity());
+  return run.finish();
+}
+
 }  // namespace
 
 std::vector<std::string> DemBaseOptions::validate() const {
@@ -120,8 +146,7 @@ DemBase::DemBase(study::Study study, DemBaseOptions options)
     for (const auto& x : e) msg += "\n  " + x;
     throw m::InputError(msg);
   }
-  study_.contacts.stress_corrosion = dem::StressCorrosionParams{};  // the base has none
-  study_.output.snapshots = false;  // only the time series is used
+  study_ = as_base(std::move(study_));  // no stress corrosion in the base
   temperature0_ = study_.contacts.friction.eyring.temperature;
   const auto t0 = std::chrono::steady_clock::now();
   // One specimen for every run: the candidates change the test, not the genesis.
@@ -229,17 +254,8 @@ const DemBase::Curve& DemBase::curve(Knob k, int index) const {
   const auto t0 = std::chrono::steady_clock::now();
   auto c = std::make_unique<Curve>();
   bool from_disk = false;
-  if (!options_.cache_dir.empty()) {
-    // On disk beside the specimens (study/run_cache.hpp): a later discover on this study
-    // reuses every run it shares with this one.
-    auto r = study::cached_run(s, sample_, {options_.cache_dir, {}, true});
-    from_disk = r.from_cache;
-    c->record = std::move(r.record);
-  } else {
-    study::UcmctRun run(s, sample_);
-    while (!run.done()) (void)run.advance(std::numeric_limits<double>::infinity());
-    c->record = run.finish();
-  }
+  // A later discover on this study reuses every run it shares with this one.
+  c->record = run_test(s, sample_, options_.cache_dir, from_disk);
   lab_columns(c->record, c->t, c->eps, nullptr);
   if (c->t.size() < 2) throw m::SolverError("DEM base: the creep run produced fewer than 2 rows");
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -409,6 +425,293 @@ std::size_t DemBase::dem_runs_from_disk() const {
 double DemBase::dem_seconds() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return seconds_;
+}
+
+// ---- The base fit (time scale, one strength parameter) --------------------------------------
+
+std::vector<std::string> DemBaseFitOptions::validate() const {
+  std::vector<std::string> e;
+  if (max_runs < 3 || max_runs > 1000)
+    e.push_back("max DEM runs of the base fit (--base-fit-runs) = " + std::to_string(max_runs) +
+                ": must be in [3, 1000] (3: the study's run and one coarse step each way)");
+  if (!(time_scale_span > 0.0 && time_scale_span <= 20.0))
+    e.push_back("time-scale span of the base fit = " + num(time_scale_span) + ": must be in (0, 20] (log2)");
+  if (time_scale_refine_levels < 0 || time_scale_refine_levels > 6)
+    e.push_back("time-scale refine levels of the base fit = " + std::to_string(time_scale_refine_levels) +
+                ": must be in [0, 6]");
+  if (!(strength_step > 0.0 && strength_step < 1.0))
+    e.push_back("strength step of the base fit = " + num(strength_step) + ": must be in (0, 1)");
+  if (!(strength_lower > 0.0 && strength_lower <= 1.0 && strength_upper >= 1.0 && std::isfinite(strength_upper)))
+    e.push_back("strength bracket of the base fit = [" + num(strength_lower) + ", " + num(strength_upper) +
+                "]: need 0 < lower <= 1 <= upper < inf (relative to the study's value)");
+  if (strength_refine_levels < 0 || strength_refine_levels > 6)
+    e.push_back("strength refine levels of the base fit = " + std::to_string(strength_refine_levels) +
+                ": must be in [0, 6]");
+  return e;
+}
+
+namespace {
+
+// Creep strain of one hold against time since its start.
+struct HoldCurve {
+  std::vector<double> tau, creep;
+};
+
+std::vector<HoldCurve> record_holds(const m::LabRecord& rec, const m::SegmentationResult& seg) {
+  std::vector<HoldCurve> out;
+  for (const auto& st : seg.stages) {
+    if (st.kind != m::StageKind::creep_hold || st.end <= st.begin + 1) continue;
+    HoldCurve h;
+    for (std::size_t i = st.begin; i < st.end; ++i) {
+      h.tau.push_back(rec.time[i] - rec.time[st.begin]);
+      h.creep.push_back(rec.axial_strain[i] - rec.axial_strain[st.begin]);
+    }
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+std::vector<HoldCurve> run_holds(const study::RunRecord& r) {
+  std::vector<HoldCurve> out;
+  for (const auto& st : r.stages) {
+    if (st.kind != study::StageKind::creep) continue;
+    HoldCurve h;
+    double t0 = 0, e0 = 0;
+    for (const auto& row : r.series) {
+      if (row.t_dem < st.t_dem_start || row.t_dem > st.t_dem_end) continue;
+      if (h.tau.empty()) {
+        t0 = row.t_lab;
+        e0 = row.eps1;
+      } else if (!(row.t_lab - t0 > h.tau.back())) {
+        h.creep.back() = row.eps1 - e0;
+        continue;
+      }
+      h.tau.push_back(row.t_lab - t0);
+      h.creep.push_back(row.eps1 - e0);
+    }
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+// SSE of the paired holds. A hold the run did not reach (it failed before) counts each of its
+// record samples at the study's failure strain limit: worse than any hold it did reach.
+double hold_sse(const std::vector<HoldCurve>& rec, const std::vector<HoldCurve>& dem, std::size_t pairs,
+                double limit) {
+  double sse = 0.0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const auto& h = rec[k];
+    for (std::size_t i = 0; i < h.tau.size(); ++i) {
+      const double p = k < dem.size() && !dem[k].tau.empty() ? interpolate(dem[k].tau, dem[k].creep, h.tau[i])
+                                                              : h.creep[i] + limit;
+      sse += (p - h.creep[i]) * (p - h.creep[i]);
+    }
+  }
+  return sse;
+}
+
+// Bracketing search on an integer lattice [kmin, kmax] from k0 (already evaluated): in each
+// direction, walk by the coarse step `coarse` while the misfit does not rise above the best
+// of that walk (plateaus are crossed: a bonded DEM's strength changes nothing until a bond
+// breaks), then halve the step around the best point. `f` returns nullopt once the budget is
+// spent. Ties keep the point nearer k0.
+struct LatticeOutcome {
+  int best = 0;
+  bool at_bound = false, seen = true, budget = false;
+};
+LatticeOutcome lattice_search(int k0, int kmin, int kmax, int coarse,
+                              const std::function<std::optional<double>(int)>& f) {
+  std::map<int, double> v;
+  LatticeOutcome o;
+  const auto get = [&](int k) {
+    if (v.count(k)) return true;
+    const auto r = f(k);
+    if (!r) {
+      o.budget = true;
+      return false;
+    }
+    v[k] = *r;
+    return true;
+  };
+  if (!get(k0)) return {k0, false, false, true};
+  o.best = k0;
+  const auto better = [&](int a, int b) {  // a strictly better than b, ties to the one nearer k0
+    return v[a] < v[b] || (v[a] == v[b] && std::abs(a - k0) < std::abs(b - k0));
+  };
+  for (int dir : {+1, -1}) {
+    int walk_best = k0;
+    for (int k = k0 + dir * coarse; k >= kmin && k <= kmax && !o.budget; k += dir * coarse) {
+      if (!get(k)) break;
+      if (v[k] > v[walk_best]) break;
+      if (v[k] < v[walk_best]) walk_best = k;
+    }
+    if (better(walk_best, o.best)) o.best = walk_best;
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& [k, x] : v) {
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  if (o.budget) return o;  // stopped in the walk: neither "seen" nor refined
+  o.seen = hi - lo > 1e-12 * std::max(hi, 1e-300);
+  if (!o.seen) return {k0, false, false, false};
+  for (int step = coarse / 2; step >= 1 && !o.budget; step /= 2) {
+    int nb = o.best;
+    for (int k : {o.best - step, o.best + step})
+      if (k >= kmin && k <= kmax && get(k) && better(k, nb)) nb = k;
+    o.best = nb;
+  }
+  o.at_bound = o.best == kmin || o.best == kmax;
+  return o;
+}
+
+}  // namespace
+
+DemBaseFitResult fit_dem_base(const study::Study& study_in, const m::LabRecord& record,
+                              const m::SegmentationSettings& segmentation, const DemBaseFitOptions& o,
+                              const DemBaseOptions& base) {
+  if (const auto e = o.validate(); !e.empty()) {
+    std::string msg = "invalid DEM base fit options:";
+    for (const auto& x : e) msg += "\n  " + x;
+    throw m::InputError(msg);
+  }
+  const auto* param = calibrate::dem::find_parameter_by_key(o.strength_key);
+  if (param == nullptr)
+    throw m::InputError("DEM base fit: unknown strength parameter '" + o.strength_key +
+                        "' (--base-fit-strength; valid: " + calibrate::dem::parameter_keys() + ")");
+  DemBaseFitResult r;
+  r.enabled = o.enabled;
+  r.strength_key = param->key;
+  r.strength_name = param->name;
+  r.strength_unit = param->user_unit;
+  r.strength_to_user = 1.0 / param->to_si;
+  r.study = study_in;
+  r.strength0 = r.strength = param->value(study_in);
+  if (!o.enabled) return r;
+  if (!(r.strength0 > 0.0) || !std::isfinite(r.strength0))
+    throw m::InputError("DEM base fit: " + std::string(param->key) + " of the study = " +
+                        num(r.strength0 * r.strength_to_user) + ": a relative search needs a finite value > 0");
+  const auto t_start = std::chrono::steady_clock::now();
+  const study::Study s0 = as_base(study_in);
+  const auto rec_holds = record_holds(record, m::segment_stress(record.time, record.deviator(), segmentation));
+  std::size_t study_holds = 0;
+  for (const auto& st : s0.test.stages) study_holds += st.lab_duration > 0.0;
+  const std::size_t pairs = std::min(rec_holds.size(), study_holds);
+  if (pairs == 0)
+    throw m::InputError("DEM base fit: the record has " + std::to_string(rec_holds.size()) +
+                        " creep holds (segmentation) and the study " + std::to_string(study_holds) +
+                        ": nothing to fit (pass --no-base-fit to use the study as written)");
+  r.holds = pairs;
+  for (std::size_t k = 0; k < pairs; ++k) r.points += rec_holds[k].tau.size();
+
+  // Lattices: time scale x 2^(ku / 2^L), strength x (1 + kv * step / 2^Ls).
+  const int cu = 1 << o.time_scale_refine_levels, cv = 1 << o.strength_refine_levels;
+  const int ku_max = static_cast<int>(std::floor(o.time_scale_span * cu + 1e-9));
+  const double dv = o.strength_step / cv;
+  const int kv_min = static_cast<int>(std::ceil((o.strength_lower - 1.0) / dv - 1e-9));
+  const int kv_max = static_cast<int>(std::floor((o.strength_upper - 1.0) / dv + 1e-9));
+  const auto ts_factor = [&](int ku) { return std::exp2(static_cast<double>(ku) / cu); };
+  const auto st_factor = [&](int kv) { return 1.0 + dv * kv; };
+  std::map<std::pair<int, int>, double> memo;
+  std::map<std::string, study::Sample> specimens;  // in-memory specimens (no cache_dir)
+  const auto study_at = [&](int ku, int kv) {
+    study::Study s = s0;
+    if (ku != 0) {  // the study as written at ku = 0, whatever its time-scale mode
+      s.test.time_scale.mode = study::TimeScaleMode::given;
+      s.test.time_scale.t_dem_per_t_lab = r.time_scale0 * ts_factor(ku);
+    }
+    if (kv != 0) param->apply(s, r.strength0 * st_factor(kv));
+    return s;
+  };
+  const auto eval = [&](int ku, int kv) -> std::optional<double> {
+    if (auto it = memo.find({ku, kv}); it != memo.end()) return it->second;
+    if (r.points_evaluated.size() >= static_cast<std::size_t>(o.max_runs)) return std::nullopt;
+    const study::Study s = study_at(ku, kv);
+    const auto t0 = std::chrono::steady_clock::now();
+    DemBaseFitPoint pt;
+    pt.time_scale_factor = ts_factor(ku);
+    pt.strength_factor = st_factor(kv);
+    study::RunRecord run;
+    if (!base.cache_dir.empty()) {
+      auto c = study::cached_run(s, {base.cache_dir, {}, true});
+      pt.from_disk = c.from_cache;
+      run = std::move(c.record);
+    } else {
+      const std::string key = study::sample_cache_key(s);
+      if (!specimens.count(key)) specimens.emplace(key, study::make_sample(s, {"", base.log}));
+      run = run_test(s, specimens.at(key), "", pt.from_disk);
+    }
+    if (ku == 0 && kv == 0) r.time_scale0 = run.time_scale;
+    pt.failed = run.failure.failed;
+    pt.sse = hold_sse(rec_holds, run_holds(run), pairs, s.test.failure.strain_limit);
+    pt.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    (pt.from_disk ? r.from_disk : r.dem_runs) += 1;
+    r.points_evaluated.push_back(pt);
+    memo[{ku, kv}] = pt.sse;
+    if (base.log)
+      base.log("dem base fit: point " + std::to_string(r.points_evaluated.size()) + " of at most " +
+               std::to_string(o.max_runs) + " (time scale x" + num(pt.time_scale_factor) + ", " +
+               param->key + " " + num(r.strength0 * pt.strength_factor * r.strength_to_user) +
+               "): hold RMSE " + num(std::sqrt(pt.sse / static_cast<double>(r.points))) +
+               (pt.from_disk ? ", from the disk cache" : ", DEM run " + num(pt.seconds) + " s") +
+               (pt.failed ? ", failed: " + run.failure.description : ""));
+    return pt.sse;
+  };
+  (void)eval(0, 0);
+  r.rmse_before = std::sqrt(memo.at({0, 0}) / static_cast<double>(r.points));
+  // 1. time scale, at the study's strength; 2. strength, at the fitted time scale.
+  const auto a = lattice_search(0, -ku_max, ku_max, cu, [&](int ku) { return eval(ku, 0); });
+  const auto b = lattice_search(0, kv_min, kv_max, cv, [&](int kv) { return eval(a.best, kv); });
+  r.time_scale_seen = a.seen;
+  r.strength_seen = b.seen;
+  r.time_scale_at_bound = a.at_bound;
+  r.strength_at_bound = b.at_bound;
+  r.budget_reached = a.budget || b.budget;
+  r.time_scale = r.time_scale0 * ts_factor(a.best);
+  r.strength = r.strength0 * st_factor(b.best);
+  r.rmse_after = std::sqrt(memo.at({a.best, b.best}) / static_cast<double>(r.points));
+  r.study = study_in;
+  if (a.best != 0) {
+    r.study.test.time_scale.mode = study::TimeScaleMode::given;
+    r.study.test.time_scale.t_dem_per_t_lab = r.time_scale;
+  }
+  if (b.best != 0) param->apply(r.study, r.strength);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return r;
+}
+
+std::string dem_base_fit_markdown(const DemBaseFitResult& r) {
+  std::ostringstream md;
+  md << "## DEM base fit\n\n";
+  if (!r.enabled) {
+    md << "Not fitted (`--no-base-fit`): the base is the study as written.\n\n";
+    return md.str();
+  }
+  const double u = r.strength_to_user;
+  md << "Before localising, the study's time scale t_DEM/t_lab and `" << r.strength_key
+     << "` were fitted to the creep strain of " << r.holds << " creep holds (" << r.points
+     << " samples; docs/discovery.md \"DEM base fit\").\n\n"
+     << "| quantity | study | fitted |\n|---|---|---|\n"
+     << "| t_DEM / t_lab | " << num(r.time_scale0) << " | " << num(r.time_scale) << " (x"
+     << num(r.time_scale / r.time_scale0) << ")" << (r.time_scale_at_bound ? ", at the bracket bound" : "")
+     << (r.time_scale_seen ? "" : ", not seen by the record") << " |\n"
+     << "| " << r.strength_key << " | " << num(r.strength0 * u) << " | " << num(r.strength * u) << " (x"
+     << num(r.strength / r.strength0) << ")" << (r.strength_at_bound ? ", at the bracket bound" : "")
+     << (r.strength_seen ? "" : ", not seen by the record: kept") << " |\n"
+     << "| hold creep-strain RMSE [-] | " << num(r.rmse_before) << " | " << num(r.rmse_after) << " |\n\n"
+     << r.points_evaluated.size() << " lattice points: " << r.dem_runs << " DEM runs, " << r.from_disk
+     << " from the disk cache; " << num(r.seconds) << " s wall time."
+     << (r.budget_reached ? " **The budget (--base-fit-runs) was reached: the search stopped early.**" : "")
+     << "\n\n| point | time scale factor | strength factor | hold RMSE [-] | source | s |\n|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < r.points_evaluated.size(); ++i) {
+    const auto& p = r.points_evaluated[i];
+    md << "| " << i + 1 << " | " << num(p.time_scale_factor) << " | " << num(p.strength_factor) << " | "
+       << num(std::sqrt(p.sse / static_cast<double>(r.points))) << " | "
+       << (p.from_disk ? "disk cache" : "DEM run") << (p.failed ? ", failed" : "") << " | " << num(p.seconds)
+       << " |\n";
+  }
+  md << "\n";
+  return md.str();
 }
 
 m::VirtualLabResult dem_virtual_lab(const study::RunRecord& run, const m::VirtualLabSettings& lab) {

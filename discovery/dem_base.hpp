@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "discovery/base_model.hpp"
+#include "models/lab/lab_record.hpp"
 #include "models/virtual_lab.hpp"
 #include "study/genesis.hpp"
 #include "study/run_record.hpp"
@@ -97,6 +98,60 @@ class DemBase final : public BaseModel {
   mutable std::size_t runs_ = 0, disk_hits_ = 0;
   mutable double seconds_ = 0.0;
 };
+
+// The base's own fit to the record, before localising (docs/discovery.md "DEM base fit"): the
+// time scale t_DEM / t_lab of the test (it scales the RPT rates, so in log time it shifts
+// every creep hold) and one strength parameter of calibrate/dem/parameters.hpp (by its key),
+// in that order, each by a bracketing search on a lattice (log2 of the time-scale factor;
+// the strength relative to the study's): walk by the coarse step from the study's value while
+// the misfit falls, then halve the step around the best point. The misfit is the SSE of the
+// creep strain of every creep hold, eps1 - eps1 at the hold start against time since the
+// hold start, the record's holds (segmentation) paired in order with the study's: the ramps'
+// lab duration (the DEM loads at a DEM strain rate) and the elastic strain do not enter it.
+struct DemBaseFitOptions {
+  bool enabled = true;                       // false: the study as written (no fit)
+  std::string strength_key = "cohesion_MPa"; // calibrate/dem/parameters.hpp key
+  int max_runs = 24;                         // budget: lattice points evaluated (cached included)
+  double time_scale_span = 4.0;              // bracket: study's time scale x 2^(+-span)
+  int time_scale_refine_levels = 2;          // lattice step 2^(-levels) in log2 (x1.19)
+  double strength_step = 0.1;                // coarse step, relative to the study's value
+  double strength_lower = 0.5, strength_upper = 1.5;  // bracket, relative
+  int strength_refine_levels = 1;            // lattice step = strength_step / 2^levels
+  [[nodiscard]] std::vector<std::string> validate() const;
+};
+
+struct DemBaseFitPoint {         // one lattice point evaluated
+  double time_scale_factor = 1, strength_factor = 1;
+  double sse = 0;                // hold creep-strain SSE [-^2]
+  bool from_disk = false, failed = false;
+  double seconds = 0;            // wall time of the run (or of reading it)
+};
+
+struct DemBaseFitResult {
+  bool enabled = false;
+  std::string strength_key, strength_name, strength_unit;  // key, SI name, user unit
+  double strength_to_user = 1;   // SI value * this = user value
+  double time_scale0 = 0, time_scale = 0;  // t_DEM / t_lab: the study's run, fitted
+  double strength0 = 0, strength = 0;      // [SI]: the study's, fitted
+  double rmse_before = 0, rmse_after = 0;  // hold creep strain [-]
+  std::size_t holds = 0, points = 0;       // paired creep holds and their record samples
+  std::size_t dem_runs = 0, from_disk = 0;
+  double seconds = 0;                      // wall time of the fit (genesis included)
+  bool budget_reached = false, time_scale_at_bound = false, strength_at_bound = false;
+  bool time_scale_seen = true, strength_seen = true;  // false: misfit flat over the walk
+  std::vector<DemBaseFitPoint> points_evaluated;      // in evaluation order
+  study::Study study;                      // the fitted study (the base to localise with)
+};
+
+// Fits the base study to the record (or, with options.enabled false, only reports the study
+// as written). `base` supplies cache_dir and log. Throws models::InputError for invalid
+// options (naming the option), an unknown strength key, or a record with no creep hold.
+[[nodiscard]] DemBaseFitResult fit_dem_base(const study::Study& study, const models::LabRecord& record,
+                                            const models::SegmentationSettings& segmentation,
+                                            const DemBaseFitOptions& options,
+                                            const DemBaseOptions& base);
+// The report section ("## DEM base fit") for discovery's report.
+[[nodiscard]] std::string dem_base_fit_markdown(const DemBaseFitResult& r);
 
 // A lab-like record from a DEM creep run: the run's (t_lab, sigma1, eps1), linearly
 // interpolated, sampled and perturbed by models' virtual lab (logger interval, white and

@@ -403,6 +403,7 @@ std::string markdown(const DiscoveryResult& r, const ReportInfo& ri, bool plots)
        << num(g.bias_before * pct, 3) << " | " << num(g.bias_after * pct, 3) << " |\n";
   md << "| all | | | | " << r.times.size() << " | " << num(r.rmse_before * pct, 3) << " | "
      << num(r.rmse_after * pct, 3) << " | | |\n\n";
+  md << ri.base_section;
   if (plots) md << "## Figure\n\n![data, models and residuals](discovery.png)\n\n";
   md << "Run time " << num(r.seconds, 3) << " s. Machine-readable summary: `summary.json`.\n";
   return md.str();

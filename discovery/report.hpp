@@ -18,6 +18,7 @@ struct ReportInfo {
   std::string command;      // how the run was started
   std::string dialect;      // how the data file was read (models::LabRecord::dialect)
   std::vector<std::pair<std::string, std::string>> metadata;  // specimen block of the file
+  std::string base_section;  // markdown section on the base before localising (DEM base fit)
 };
 
 // Machine-readable summary (schema in docs/discovery.md).

@@ -30,6 +30,13 @@ int main(int argc, char** argv) {
   std::string study_file, cache_dir;
   double rate_lower = 0.0, rate_upper = 0.0;
   bool quiet = false, force = false;
+#ifdef CREEPDEM_HAVE_DEM_BASE
+  d::DemBaseFitOptions fo;  // the DEM base's own fit (discovery/dem_base.hpp)
+  bool no_base_fit = false;
+  app.add_flag("--no-base-fit", no_base_fit, "DEM base: the study as written, no time-scale/strength fit");
+  app.add_option("--base-fit-runs", fo.max_runs, "DEM base fit: budget of lattice points (DEM runs, cached ones included)")->capture_default_str();
+  app.add_option("--base-fit-strength", fo.strength_key, "DEM base fit: strength parameter (calibrate's table key)")->capture_default_str();
+#endif
   app.add_option("--reference-kind", kind, "record reader (models' make_reference_reader)")
       ->capture_default_str();
   app.add_option("--data", data, "record file (lab CSV); optional if the mapping names it");
@@ -82,6 +89,7 @@ int main(int argc, char** argv) {
     if (o.base != "dem" && !study_file.empty())
       throw m::InputError("--study is the DEM base: use it with --base dem (or no --base)");
     d::DiscoveryResult r;
+    std::string base_section;  // the DEM base fit's report section
     if (o.base == "dem") {
 #ifdef CREEPDEM_HAVE_DEM_BASE
       d::DemBaseOptions bo = d::dem_base_options_for(creepdem::study::load_study(study_file));
@@ -89,10 +97,14 @@ int main(int argc, char** argv) {
       if (rate_lower > 0.0) bo.rate_lower = rate_lower;
       if (rate_upper > 0.0) bo.rate_upper = rate_upper;
       if (!quiet) bo.log = [](const std::string& line) { std::cerr << line << "\n"; };
-      const d::DemBase base(creepdem::study::load_study(study_file), bo);
+      fo.enabled = !no_base_fit;
+      const auto fit = d::fit_dem_base(creepdem::study::load_study(study_file), ref.record, ref.segmentation, fo, bo);
+      base_section = d::dem_base_fit_markdown(fit);
+      const d::DemBase base(fit.study, bo);
       r = d::discover_with(base, ref.record, ref.segmentation, o);
-      std::cerr << "discover: " << base.dem_runs() << " DEM runs, " << base.dem_runs_from_disk()
-                << " from the disk cache, " << base.dem_seconds() << " s\n";
+      std::cerr << "discover: " << base.dem_runs() + fit.dem_runs << " DEM runs, " << base.dem_runs_from_disk() + fit.from_disk
+                << " from the disk cache, " << base.dem_seconds() + fit.seconds << " s (base fit: "
+                << (fit.enabled ? std::to_string(fit.dem_runs) + " runs" : std::string("off")) << ")\n";
 #else
       throw m::InputError("this build has no DEM base (study/ not built)");
 #endif
@@ -100,7 +112,7 @@ int main(int argc, char** argv) {
       r = d::discover(ref.record, ref.segmentation, o);
     }
     d::ReportInfo info{ref.source, ref.mapping, ref.description, "", ref.record.dialect,
-                       ref.record.metadata};
+                       ref.record.metadata, base_section};
     for (int i = 0; i < argc; ++i) info.command += (i ? " " : "") + std::string(argv[i]);
     const auto files = d::write_report(r, info, out, !no_plots, force);
     std::cout << "discover: " << ref.source << " (" << ref.record.size() << " rows), base "

@@ -70,3 +70,12 @@ file(WRITE ${_transient_labels}
   "  endif()\n"
   "endforeach()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_transient_labels})
+# The DEM base fit recovering a DEM record's time scale and tensile strength (10-13 DEM runs of
+# the tiny specimen, ~1-2 min on a loaded machine): label slow.
+if(TARGET creepdem::study)
+  creepdem_add_test(NAME discovery_dem_base_fit_test
+    SOURCES dem_base_fit_test.cpp
+    LIBS creepdem::discovery
+    LABELS slow
+    TIMEOUT 1800)
+endif()

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "discovery/dem_base.hpp"
+#include "models/errors.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
 
@@ -104,6 +105,45 @@ TEST(DemSchema, BaseOptionsTakeTheStudysExponentAndRatio) {
   bad.rate_upper = bad.rate_lower;
   bad.corrosion_activation_ratio = 1.0;
   EXPECT_EQ(bad.validate().size(), 2u);
+}
+
+}  // namespace
+
+namespace {
+
+// The base fit's options are checked before any DEM run; messages name the option.
+TEST(DemBaseFitOptions, BadBudgetAndUnknownStrengthAreRefusedNamingTheOption) {
+  namespace d = creepdem::discovery;
+  const auto study = creepdem::study::load_study(std::string(CREEPDEM_SOURCE_DIR) + "/studies/quick.toml");
+  const creepdem::models::LabRecord empty;  // never read: the options fail first
+  for (int runs : {-1, 0, 2, 1001}) {
+    d::DemBaseFitOptions o;
+    o.max_runs = runs;
+    EXPECT_FALSE(o.validate().empty()) << runs;
+    try {
+      (void)d::fit_dem_base(study, empty, {}, o, {});
+      ADD_FAILURE() << "max_runs " << runs << " accepted";
+    } catch (const creepdem::models::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--base-fit-runs) = " + std::to_string(runs)), std::string::npos)
+          << e.what();
+    }
+  }
+  d::DemBaseFitOptions ok;
+  EXPECT_TRUE(ok.validate().empty());
+  ok.max_runs = 3;
+  EXPECT_TRUE(ok.validate().empty());
+  ok.strength_key = "cohesion";  // the SI name, not the key
+  try {
+    (void)d::fit_dem_base(study, empty, {}, ok, {});
+    ADD_FAILURE() << "unknown strength key accepted";
+  } catch (const creepdem::models::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("'cohesion'"), std::string::npos) << m;
+    EXPECT_NE(m.find("cohesion_MPa, tensile_strength_MPa"), std::string::npos) << m;  // the table's keys
+  }
+  d::DemBaseFitOptions bad_bracket;
+  bad_bracket.strength_lower = 1.2;
+  EXPECT_FALSE(bad_bracket.validate().empty());
 }
 
 }  // namespace
