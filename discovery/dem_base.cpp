@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "calibrate/dem/parameters.hpp"
 #include "models/creep_model.hpp"
@@ -444,6 +445,8 @@ std::vector<std::string> DemBaseFitOptions::validate() const {
   if (!(strength_lower > 0.0 && strength_lower <= 1.0 && strength_upper >= 1.0 && std::isfinite(strength_upper)))
     e.push_back("strength bracket of the base fit = [" + num(strength_lower) + ", " + num(strength_upper) +
                 "]: need 0 < lower <= 1 <= upper < inf (relative to the study's value)");
+  if (max_rounds < 1 || max_rounds > 10)
+    e.push_back("rounds of the base fit = " + std::to_string(max_rounds) + ": must be in [1, 10]");
   if (strength_refine_levels < 0 || strength_refine_levels > 6)
     e.push_back("strength refine levels of the base fit = " + std::to_string(strength_refine_levels) +
                 ": must be in [0, 6]");
@@ -452,59 +455,100 @@ std::vector<std::string> DemBaseFitOptions::validate() const {
 
 namespace {
 
-// Creep strain of one hold against time since its start.
+// Creep strain of one hold (eps1 - eps1 at the hold start) against time since its start.
 struct HoldCurve {
-  std::vector<double> tau, creep;
+  std::vector<double> tau, eps;
 };
 
-std::vector<HoldCurve> record_holds(const m::LabRecord& rec, const m::SegmentationResult& seg) {
+// The record's hold for each creep stage of the study, in order: the first creep hold of the
+// segmentation after the previous one whose level is within 5 % of the stage's deviator
+// stress, taken from where the stress reaches that level for the stage's lab duration,
+// whatever the segmentation makes of it (bonds breaking in a hold drop the stress, which it
+// splits into hold, unloading and loading). The start is the level crossing (time and strain)
+// interpolated on the last ramp sample below level - tol and the next one: the segmentation's
+// first hold sample can lag it by a sample or more. A stage with no such hold gets an empty
+// curve (not compared).
+std::vector<HoldCurve> record_holds(const m::LabRecord& rec, const m::SegmentationResult& seg,
+                                    const study::Study& s) {
+  const std::vector<double> q = rec.deviator();
   std::vector<HoldCurve> out;
-  for (const auto& st : seg.stages) {
-    if (st.kind != m::StageKind::creep_hold || st.end <= st.begin + 1) continue;
+  std::size_t next = 0;  // first segmentation stage still free
+  for (const auto& stage : s.test.stages) {
+    if (!(stage.lab_duration > 0.0)) continue;
+    const double target = stage.stress - s.test.confining_stress;
     HoldCurve h;
-    for (std::size_t i = st.begin; i < st.end; ++i) {
-      h.tau.push_back(rec.time[i] - rec.time[st.begin]);
-      h.creep.push_back(rec.axial_strain[i] - rec.axial_strain[st.begin]);
+    for (std::size_t g = next; g < seg.stages.size(); ++g) {
+      const auto& st = seg.stages[g];
+      if (st.kind != m::StageKind::creep_hold || st.end <= st.begin + 1 ||
+          !(std::abs(st.level - target) <= 0.05 * std::abs(target)))
+        continue;
+      const double tol = std::max(3.0 * seg.noise, 1e-3 * std::abs(st.level));
+      double t0 = rec.time[st.begin], e0 = rec.axial_strain[st.begin];
+      std::size_t i = st.begin;
+      while (i > 0 && q[i] >= st.level - tol) --i;
+      if (i < st.begin && q[i] < st.level - tol && q[i + 1] > q[i]) {
+        const double w = std::clamp((st.level - q[i]) / (q[i + 1] - q[i]), 0.0, 1.0);
+        t0 = rec.time[i] + w * (rec.time[i + 1] - rec.time[i]);
+        e0 = rec.axial_strain[i] + w * (rec.axial_strain[i + 1] - rec.axial_strain[i]);
+      }
+      std::size_t j = st.begin;
+      for (; j < rec.size() && rec.time[j] <= t0 + stage.lab_duration; ++j) {
+        h.tau.push_back(rec.time[j] - t0);
+        h.eps.push_back(rec.axial_strain[j] - e0);
+      }
+      while (next < seg.stages.size() && seg.stages[next].begin < j) ++next;
+      break;
     }
     out.push_back(std::move(h));
   }
   return out;
 }
 
+// The run's creep holds from its stage table: time since the hold's start (t_lab interpolated
+// on t_dem at the stage start, since rows are sampled on the DEM clock), creep strain.
 std::vector<HoldCurve> run_holds(const study::RunRecord& r) {
+  std::vector<double> td, tl, e;
+  for (const auto& row : r.series)
+    if (td.empty() || row.t_dem > td.back()) {
+      td.push_back(row.t_dem);
+      tl.push_back(row.t_lab);
+      e.push_back(row.eps1);
+    }
   std::vector<HoldCurve> out;
+  if (td.size() < 2) return out;
   for (const auto& st : r.stages) {
     if (st.kind != study::StageKind::creep) continue;
     HoldCurve h;
-    double t0 = 0, e0 = 0;
-    for (const auto& row : r.series) {
-      if (row.t_dem < st.t_dem_start || row.t_dem > st.t_dem_end) continue;
-      if (h.tau.empty()) {
-        t0 = row.t_lab;
-        e0 = row.eps1;
-      } else if (!(row.t_lab - t0 > h.tau.back())) {
-        h.creep.back() = row.eps1 - e0;
-        continue;
+    const double t0 = interpolate(td, tl, st.t_dem_start), e0 = interpolate(td, e, st.t_dem_start);
+    h.tau.push_back(0.0);
+    h.eps.push_back(0.0);
+    for (std::size_t i = 0; i < td.size(); ++i)
+      if (td[i] > st.t_dem_start && td[i] <= st.t_dem_end && tl[i] - t0 > h.tau.back()) {
+        h.tau.push_back(tl[i] - t0);
+        h.eps.push_back(e[i] - e0);
       }
-      h.tau.push_back(row.t_lab - t0);
-      h.creep.push_back(row.eps1 - e0);
-    }
     out.push_back(std::move(h));
   }
   return out;
 }
 
-// SSE of the paired holds. A hold the run did not reach (it failed before) counts each of its
-// record samples at the study's failure strain limit: worse than any hold it did reach.
+// SSE of the paired holds' creep strains. A hold the run did not reach (it failed before)
+// counts each of its record samples at the study's failure strain limit: worse than any hold
+// it did reach.
 double hold_sse(const std::vector<HoldCurve>& rec, const std::vector<HoldCurve>& dem, std::size_t pairs,
                 double limit) {
   double sse = 0.0;
   for (std::size_t k = 0; k < pairs; ++k) {
     const auto& h = rec[k];
+    const double n = static_cast<double>(h.tau.size());
+    if (h.tau.empty()) continue;
+    if (k >= dem.size() || dem[k].tau.size() < 2) {
+      sse += n * limit * limit;
+      continue;
+    }
     for (std::size_t i = 0; i < h.tau.size(); ++i) {
-      const double p = k < dem.size() && !dem[k].tau.empty() ? interpolate(dem[k].tau, dem[k].creep, h.tau[i])
-                                                              : h.creep[i] + limit;
-      sse += (p - h.creep[i]) * (p - h.creep[i]);
+      const double res = h.eps[i] - interpolate(dem[k].tau, dem[k].eps, h.tau[i]);
+      sse += res * res;
     }
   }
   return sse;
@@ -533,7 +577,11 @@ LatticeOutcome lattice_search(int k0, int kmin, int kmax, int coarse,
     v[k] = *r;
     return true;
   };
-  if (!get(k0)) return {k0, false, false, true};
+  if (!get(k0)) {
+    o.best = k0;
+    o.budget = true;
+    return o;
+  }
   o.best = k0;
   const auto better = [&](int a, int b) {  // a strictly better than b, ties to the one nearer k0
     return v[a] < v[b] || (v[a] == v[b] && std::abs(a - k0) < std::abs(b - k0));
@@ -554,7 +602,10 @@ LatticeOutcome lattice_search(int k0, int kmin, int kmax, int coarse,
   }
   if (o.budget) return o;  // stopped in the walk: neither "seen" nor refined
   o.seen = hi - lo > 1e-12 * std::max(hi, 1e-300);
-  if (!o.seen) return {k0, false, false, false};
+  if (!o.seen) {
+    o.best = k0;
+    return o;
+  }
   for (int step = coarse / 2; step >= 1 && !o.budget; step /= 2) {
     int nb = o.best;
     for (int k : {o.best - step, o.best + step})
@@ -593,16 +644,16 @@ DemBaseFitResult fit_dem_base(const study::Study& study_in, const m::LabRecord& 
                         num(r.strength0 * r.strength_to_user) + ": a relative search needs a finite value > 0");
   const auto t_start = std::chrono::steady_clock::now();
   const study::Study s0 = as_base(study_in);
-  const auto rec_holds = record_holds(record, m::segment_stress(record.time, record.deviator(), segmentation));
-  std::size_t study_holds = 0;
-  for (const auto& st : s0.test.stages) study_holds += st.lab_duration > 0.0;
-  const std::size_t pairs = std::min(rec_holds.size(), study_holds);
-  if (pairs == 0)
-    throw m::InputError("DEM base fit: the record has " + std::to_string(rec_holds.size()) +
-                        " creep holds (segmentation) and the study " + std::to_string(study_holds) +
-                        ": nothing to fit (pass --no-base-fit to use the study as written)");
-  r.holds = pairs;
-  for (std::size_t k = 0; k < pairs; ++k) r.points += rec_holds[k].tau.size();
+  const auto rec_holds = record_holds(record, m::segment_stress(record.time, record.deviator(), segmentation), s0);
+  const std::size_t pairs = rec_holds.size();
+  for (const auto& h : rec_holds) {
+    r.holds += !h.tau.empty();
+    r.points += h.tau.size();
+  }
+  if (r.points == 0)
+    throw m::InputError("DEM base fit: none of the study's " + std::to_string(pairs) +
+                        " creep stages has a creep hold in the record within 5 % of its stress "
+                        "(segmentation): nothing to fit (pass --no-base-fit to use the study as written)");
 
   // Lattices: time scale x 2^(ku / 2^L), strength x (1 + kv * step / 2^Ls).
   const int cu = 1 << o.time_scale_refine_levels, cv = 1 << o.strength_refine_levels;
@@ -659,23 +710,53 @@ DemBaseFitResult fit_dem_base(const study::Study& study_in, const m::LabRecord& 
   };
   (void)eval(0, 0);
   r.rmse_before = std::sqrt(memo.at({0, 0}) / static_cast<double>(r.points));
-  // 1. time scale, at the study's strength; 2. strength, at the fitted time scale.
-  const auto a = lattice_search(0, -ku_max, ku_max, cu, [&](int ku) { return eval(ku, 0); });
-  const auto b = lattice_search(0, kv_min, kv_max, cv, [&](int kv) { return eval(a.best, kv); });
+  // Coordinate rounds: the time scale at the current strength, then the strength at that time
+  // scale, again while the strength moves (a strength that breaks other bonds can move the best
+  // time scale; a round whose strength stays put leaves the time scale where it is).
+  // When a round ends, the four diagonal neighbours (one coarse step in both) are tried: the
+  // two parameters trade off (a weaker specimen creeps like a faster clock), and a valley
+  // along that trade-off stops a search along the axes short of its floor.
+  int ku = 0, kv = 0;
+  LatticeOutcome a, b;
+  for (r.rounds = 1; r.rounds <= o.max_rounds; ++r.rounds) {
+    a = lattice_search(ku, -ku_max, ku_max, cu, [&](int k) { return eval(k, kv); });
+    ku = a.best;
+    if (a.budget) break;
+    b = lattice_search(kv, kv_min, kv_max, cv, [&](int k) { return eval(ku, k); });
+    const bool moved = b.best != kv;
+    kv = b.best;
+    if (b.budget) break;
+    if (moved) continue;
+    std::pair<int, int> next{ku, kv};
+    for (int du : {-cu, cu})
+      for (int dv2 : {-cv, cv}) {
+        const int u2 = ku + du, v2 = kv + dv2;
+        if (u2 < -ku_max || u2 > ku_max || v2 < kv_min || v2 > kv_max) continue;
+        const auto x = eval(u2, v2);
+        if (!x) {
+          b.budget = true;
+          continue;
+        }
+        if (*x < memo.at(next)) next = {u2, v2};
+      }
+    if (next == std::make_pair(ku, kv) || b.budget) break;
+    std::tie(ku, kv) = next;
+  }
+  r.rounds = std::min(r.rounds, o.max_rounds);
   r.time_scale_seen = a.seen;
   r.strength_seen = b.seen;
   r.time_scale_at_bound = a.at_bound;
   r.strength_at_bound = b.at_bound;
   r.budget_reached = a.budget || b.budget;
-  r.time_scale = r.time_scale0 * ts_factor(a.best);
-  r.strength = r.strength0 * st_factor(b.best);
-  r.rmse_after = std::sqrt(memo.at({a.best, b.best}) / static_cast<double>(r.points));
+  r.time_scale = r.time_scale0 * ts_factor(ku);
+  r.strength = r.strength0 * st_factor(kv);
+  r.rmse_after = std::sqrt(memo.at({ku, kv}) / static_cast<double>(r.points));
   r.study = study_in;
-  if (a.best != 0) {
+  if (ku != 0) {
     r.study.test.time_scale.mode = study::TimeScaleMode::given;
     r.study.test.time_scale.t_dem_per_t_lab = r.time_scale;
   }
-  if (b.best != 0) param->apply(r.study, r.strength);
+  if (kv != 0) param->apply(r.study, r.strength);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;
 }
@@ -690,7 +771,7 @@ std::string dem_base_fit_markdown(const DemBaseFitResult& r) {
   const double u = r.strength_to_user;
   md << "Before localising, the study's time scale t_DEM/t_lab and `" << r.strength_key
      << "` were fitted to the creep strain of " << r.holds << " creep holds (" << r.points
-     << " samples; docs/discovery.md \"DEM base fit\").\n\n"
+     << " samples; docs/discovery.md \"DEM base fit\"), in " << r.rounds << " round(s).\n\n"
      << "| quantity | study | fitted |\n|---|---|---|\n"
      << "| t_DEM / t_lab | " << num(r.time_scale0) << " | " << num(r.time_scale) << " (x"
      << num(r.time_scale / r.time_scale0) << ")" << (r.time_scale_at_bound ? ", at the bracket bound" : "")

@@ -102,7 +102,9 @@ class DemBase final : public BaseModel {
 // The base's own fit to the record, before localising (docs/discovery.md "DEM base fit"): the
 // time scale t_DEM / t_lab of the test (it scales the RPT rates, so in log time it shifts
 // every creep hold) and one strength parameter of calibrate/dem/parameters.hpp (by its key),
-// in that order, each by a bracketing search on a lattice (log2 of the time-scale factor;
+// in coordinate rounds (time scale, then strength, again while the strength moves; then the
+// four diagonal neighbours, and another round from the best of them), each a bracketing
+// search on a lattice (log2 of the time-scale factor;
 // the strength relative to the study's): walk by the coarse step from the study's value while
 // the misfit falls, then halve the step around the best point. The misfit is the SSE of the
 // creep strain of every creep hold, eps1 - eps1 at the hold start against time since the
@@ -117,6 +119,7 @@ struct DemBaseFitOptions {
   double strength_step = 0.1;                // coarse step, relative to the study's value
   double strength_lower = 0.5, strength_upper = 1.5;  // bracket, relative
   int strength_refine_levels = 1;            // lattice step = strength_step / 2^levels
+  int max_rounds = 3;                        // rounds (time scale, strength, diagonals)
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
@@ -136,6 +139,7 @@ struct DemBaseFitResult {
   double rmse_before = 0, rmse_after = 0;  // hold creep strain [-]
   std::size_t holds = 0, points = 0;       // paired creep holds and their record samples
   std::size_t dem_runs = 0, from_disk = 0;
+  int rounds = 0;                          // coordinate rounds made
   double seconds = 0;                      // wall time of the fit (genesis included)
   bool budget_reached = false, time_scale_at_bound = false, strength_at_bound = false;
   bool time_scale_seen = true, strength_seen = true;  // false: misfit flat over the walk

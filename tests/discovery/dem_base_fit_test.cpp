@@ -24,7 +24,7 @@ std::string fit_text() {
   std::string t = st::testing::tiny_text();
   st::testing::replace(t, "loading_strain_rate_per_s = 0.05", "loading_strain_rate_per_s = 0.2");
   st::testing::replace(t, "stress_MPa = 3.3\nduration_h = 100.0", "stress_MPa = 20.0\nduration_h = 25.0");
-  st::testing::replace(t, "stress_MPa = 6.6\nduration_h = 100.0", "stress_MPa = 26.0\nduration_h = 25.0");
+  st::testing::replace(t, "stress_MPa = 6.6\nduration_h = 100.0", "stress_MPa = 23.0\nduration_h = 25.0");
   st::testing::replace(t, "[[test.stage]]\nstress_MPa = 9.9\nduration_h = 100.0\n", "");
   return t;
 }
@@ -39,7 +39,7 @@ TEST(DemBaseFit, RecoversTimeScaleAndTensileStrengthOfADemRecord) {
   st::Study truth = study;
   truth.test.time_scale.mode = st::TimeScaleMode::given;
   truth.test.time_scale.t_dem_per_t_lab = 4.0 * ts0;
-  truth.contacts.flat_joint.tensile_strength = 0.9 * t0;
+  truth.contacts.flat_joint.tensile_strength = 0.8 * t0;
   const auto run = st::cached_run(truth, {cache + "/truth", {}, true});
   ASSERT_FALSE(run.record.failure.failed) << run.record.failure.description;
   m::VirtualLabSettings lab;
@@ -50,9 +50,9 @@ TEST(DemBaseFit, RecoversTimeScaleAndTensileStrengthOfADemRecord) {
   o.strength_key = "tensile_strength_MPa";
   o.time_scale_refine_levels = 0;  // lattice factor 2: x4 is a lattice point
   o.strength_refine_levels = 0;    // lattice step 0.1: x0.9 is a lattice point
-  o.strength_lower = 0.7;
+  o.strength_lower = 0.6;
   o.strength_upper = 1.2;
-  o.max_runs = 16;
+  o.max_runs = 24;
   d::DemBaseOptions b;
   b.cache_dir = cache + "/fit";
   const d::DemBaseFitResult f = d::fit_dem_base(study, rec, {}, o, b);
@@ -60,14 +60,19 @@ TEST(DemBaseFit, RecoversTimeScaleAndTensileStrengthOfADemRecord) {
   EXPECT_EQ(f.holds, 2u);
   // Tolerance: the nearest lattice point (within a factor 2^0.25 and 0.05 relative).
   EXPECT_LT(std::abs(std::log2(f.time_scale / (4.0 * ts0))), 0.25) << f.time_scale;
-  EXPECT_LT(std::abs(f.strength / t0 - 0.9), 0.05) << f.strength;
+  EXPECT_LT(std::abs(f.strength / t0 - 0.8), 0.05) << f.strength;
   EXPECT_FALSE(f.budget_reached);
-  EXPECT_GT(f.rmse_before, 10.0 * f.rmse_after);
+  // Not 0 at the truth: the record's hold starts are estimated on its 600-s samples (2.2e-6 measured).
+  EXPECT_GT(f.rmse_before, 3.0 * f.rmse_after);
   EXPECT_EQ(f.dem_runs + f.from_disk, f.points_evaluated.size());
   EXPECT_EQ(f.from_disk, 0u);
   EXPECT_EQ(f.study.contacts.flat_joint.tensile_strength, f.strength);
-  std::printf("fit: %zu DEM runs, %.1f s; time scale x%.4g, tensile x%.4g, hold RMSE %.3g -> %.3g\n",
-              f.dem_runs, f.seconds, f.time_scale / ts0, f.strength / t0, f.rmse_before, f.rmse_after);
+  for (const auto& p : f.points_evaluated)
+    std::printf("  point: time scale x%.4g, tensile x%.3g: hold RMSE %.4g%s, %.1f s\n", p.time_scale_factor,
+                p.strength_factor, std::sqrt(p.sse / static_cast<double>(f.points)), p.failed ? " (failed)" : "",
+                p.seconds);
+  std::printf("fit: %d rounds, %zu DEM runs, %.1f s; time scale x%.4g, tensile x%.4g, hold RMSE %.3g -> %.3g\n",
+              f.rounds, f.dem_runs, f.seconds, f.time_scale / ts0, f.strength / t0, f.rmse_before, f.rmse_after);
 
   // A second fit on the cache: the same search, every point from disk.
   const d::DemBaseFitResult g = d::fit_dem_base(study, rec, {}, o, b);

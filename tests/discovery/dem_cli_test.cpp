@@ -1,6 +1,7 @@
 // discover --study (DEM base) input errors: each exits 1 before any DEM run and leaves no
 // output directory. A second discover on the same study reuses the first one's DEM run from
-// the disk cache (drift only: one DEM run of the tiny study, seconds). The end-to-end DEM
+// the disk cache (drift only, the base fit on a budget of 3 points: 4 DEM runs of the tiny
+// study, ~15 s). The end-to-end DEM
 // workflow is the slow hidden-effect test.
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "study/run_cache.hpp"
 #include "tests/study/helpers.hpp"
 
 namespace {
@@ -86,9 +88,14 @@ TEST(DiscoveryDemCli, ASecondRunReusesTheDemRunFromTheDiskCache) {
   const fs::path dir = creepdem::study::testing::temp_dir("dem-cli-cache");
   const fs::path study = dir / "tiny.toml";
   std::ofstream(study) << creepdem::study::testing::tiny_text();
+  // The record: the study's own run (the salt record's holds are not at the tiny study's
+  // stresses, so the base fit would find no hold to fit), in a cache of its own.
+  const std::string record =
+      creepdem::study::cached_run(creepdem::study::testing::tiny_study(), {(dir / "record").string(), {}, true}).file;
   const auto discover = [&](const std::string& out) {
     const std::string err = (dir / (out + ".err")).string(), so = (dir / (out + ".out")).string();
-    const int rc = std::system((kExe + salt() + " --study " + study.string() + " --effects drift --no-plots --base-fit-runs 3 --cache " +
+    const int rc = std::system((kExe + " --reference-kind dem --data " + record + " --study " + study.string() +
+                                " --effects drift --no-plots --base-fit-runs 3 --cache " +
                                 (dir / "cache").string() + " --out " + (dir / out).string() + " > " + so + " 2> " + err)
                                    .c_str());
     EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << creepdem::study::testing::read_text(err);
