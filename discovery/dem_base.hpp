@@ -101,15 +101,16 @@ class DemBase final : public BaseModel {
 
 // The base's own fit to the record, before localising (docs/discovery.md "DEM base fit"): the
 // time scale t_DEM / t_lab of the test (it scales the RPT rates, so in log time it shifts
-// every creep hold) and one strength parameter of calibrate/dem/parameters.hpp (by its key),
-// in coordinate rounds (time scale, then strength, again while the strength moves; then the
-// four diagonal neighbours, and another round from the best of them), each a bracketing
-// search on a lattice (log2 of the time-scale factor;
-// the strength relative to the study's): walk by the coarse step from the study's value while
-// the misfit falls, then halve the step around the best point. The misfit is the SSE of the
-// creep strain of every creep hold, eps1 - eps1 at the hold start against time since the
-// hold start, the record's holds (segmentation) paired in order with the study's: the ramps'
-// lab duration (the DEM loads at a DEM strain rate) and the elastic strain do not enter it.
+// every creep hold) and one strength parameter of calibrate/dem/parameters.hpp (by its key).
+// Search: coordinate rounds (time scale, then strength, again while the strength moves; else
+// the four diagonal neighbours, and another round from a better one), each a bracketing search
+// on a lattice (log2 of the time-scale factor; the strength relative to the study's): walk by
+// the coarse step from the current value while the misfit does not rise, then halve the step
+// around the best point. Misfit: the SSE of the creep strain of every creep stage, eps1 - eps1
+// at the hold start against time since the hold start, the record's hold for a stage being
+// the segmented creep hold within 5 % of its stress, from the level crossing for the stage's
+// lab duration. The ramps' lab duration (the DEM loads at a DEM strain rate) and the elastic
+// strain do not enter it.
 struct DemBaseFitOptions {
   bool enabled = true;                       // false: the study as written (no fit)
   std::string strength_key = "cohesion_MPa"; // calibrate/dem/parameters.hpp key
@@ -137,7 +138,7 @@ struct DemBaseFitResult {
   double time_scale0 = 0, time_scale = 0;  // t_DEM / t_lab: the study's run, fitted
   double strength0 = 0, strength = 0;      // [SI]: the study's, fitted
   double rmse_before = 0, rmse_after = 0;  // hold creep strain [-]
-  std::size_t holds = 0, points = 0;       // paired creep holds and their record samples
+  std::size_t holds = 0, points = 0;       // stages with a record hold, their record samples
   std::size_t dem_runs = 0, from_disk = 0;
   int rounds = 0;                          // coordinate rounds made
   double seconds = 0;                      // wall time of the fit (genesis included)
