@@ -70,8 +70,8 @@ file(WRITE ${_transient_labels}
   "  endif()\n"
   "endforeach()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_transient_labels})
-# The DEM base fit recovering a DEM record's time scale and tensile strength (10-13 DEM runs of
-# the tiny specimen, ~1-2 min on a loaded machine): label slow.
+# The DEM base fit recovering a DEM record's time scale and tensile strength (16 DEM runs of
+# the tiny specimen, about a minute): label slow.
 if(TARGET creepdem::study)
   creepdem_add_test(NAME discovery_dem_base_fit_test
     SOURCES dem_base_fit_test.cpp

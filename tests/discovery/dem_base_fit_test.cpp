@@ -1,9 +1,10 @@
 // The DEM base fit (fit_dem_base, docs/discovery.md "DEM base fit") on a record the DEM made
-// itself: the tiny specimen of tests/study/helpers.hpp, loaded to 20 and 26 MPa (25-h holds)
-// so that the tensile strength decides how many bonds break in the second hold. The record
-// is the run at time scale x4 and tensile strength x0.9 of the study's; the fit starts from the
-// study as written and must recover both. Then a second fit on the same cache makes no DEM
-// run. Label `slow` (10-13 DEM runs of 4-12 s).
+// itself: the tiny specimen of tests/study/helpers.hpp, loaded at 0.2 /s to 25-h holds at 20
+// and 23 MPa; at 23 MPa the tensile strength decides whether 2 bonds break. The record is the
+// run at time scale x4 and tensile strength x0.8 of the study's (cohesion changes no bond on
+// this specimen: docs/discovery.md); the fit starts from the study as written and must recover
+// both. Then a second fit on the same cache makes no DEM run. Label `slow` (16 DEM runs of
+// 1-6 s, about a minute).
 #include <gtest/gtest.h>
 
 #include <cmath>
