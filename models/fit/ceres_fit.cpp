@@ -1,6 +1,8 @@
 // The only file that talks to Ceres 2.1: parameter fits and their covariance.
 #include <ceres/ceres.h>
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -129,6 +131,25 @@ Space make_space(std::vector<ParameterSpec> specs, const std::vector<double>& st
   return s;
 }
 
+// Ceres' dense-SVD covariance refuses a Jacobian whose (sigma_min / sigma_max)^2 is below
+// Covariance::Options::min_reciprocal_condition_number, and says so through glog on the
+// user's terminal. The same test is made here first (on the Jacobian Covariance evaluates:
+// with the loss function, in the tangent space), so an unidentifiable fit simply has no
+// standard errors.
+bool covariance_conditioned(ceres::Problem& problem, double min_reciprocal_condition) {
+  double cost = 0.0;
+  ceres::CRSMatrix jac;
+  ceres::Problem::EvaluateOptions eo;  // apply_loss_function = true, as Covariance does
+  if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &jac) || jac.num_cols == 0) return false;
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+  for (int row = 0; row < jac.num_rows; ++row)
+    for (int k = jac.rows[row]; k < jac.rows[row + 1]; ++k) j(row, jac.cols[k]) = jac.values[k];
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(j).singularValues();
+  if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return false;
+  const double ratio = sv[sv.size() - 1] / sv[0];
+  return ratio * ratio >= min_reciprocal_condition;
+}
+
 // Bounds, fixed subset, solve, covariance; fills everything but the model-specific fields.
 FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& space,
                 const FitOptions& o, double scale, std::size_t n_points,
@@ -203,10 +224,10 @@ FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& sp
                       std::all_of(jac.values.begin(), jac.values.end(),
                                   [](double v) { return std::isfinite(v); });
   }
-  if (jacobian_finite) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.num_threads = 1;
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.num_threads = 1;
+  if (jacobian_finite && covariance_conditioned(problem, co.min_reciprocal_condition_number)) {
     ceres::Covariance cov(co);
     std::vector<std::pair<const double*, const double*>> blocks{{block, block}};
     if (cov.Compute(blocks, &problem)) {

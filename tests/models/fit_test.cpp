@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "models/burgers.hpp"
@@ -74,6 +75,24 @@ TEST(ModelsFitBurgers, OnePercentNoiseWithinThreeStandardErrors) {
   }
   // The residual RMSE estimates the noise level.
   EXPECT_NEAR(r.rmse / sd, 1.0, 0.1);
+}
+
+// A record without creep (strain = sigma / E_M): the Kelvin element and the Maxwell viscosity
+// are not identifiable. The fit still returns values, without standard errors, and says so
+// without Ceres' own diagnostics on the terminal (glog's "near rank deficient" lines).
+TEST(ModelsFitBurgers, UnidentifiableParametersGiveNoStandardErrorsAndNoCeresLog) {
+  const auto s = stepped_history();
+  const auto t = grid(600.0, 170 * 3600.0, 400);
+  std::vector<double> y;
+  for (double x : t) y.push_back(s.value(x) / kTrue.maxwell_modulus);
+  testing::internal::CaptureStderr();
+  const FitResult r = fit_burgers_closed_form(s, t, y, kStart, FitOptions{});
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err.find("rank deficient"), std::string::npos) << err;
+  EXPECT_EQ(err.find("InitGoogleLogging"), std::string::npos) << err;
+  EXPECT_FALSE(r.covariance_ok);
+  EXPECT_NEAR(r.values[0] / kTrue.maxwell_modulus, 1.0, 1e-3);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(std::isnan(r.std_errors[i])) << r.names[i];
 }
 
 TEST(ModelsFitBurgers, HuberLossResistsOutliers) {
