@@ -1,32 +1,63 @@
-# command-line programs
+# The command-line programs: every program's main() is here, and only main()s (what they drive
+# lives in the libraries, so dependencies point one way: apps -> libraries). Each program is
+# built when the parts it needs are (CREEPDEM_PARTS); the executables land in <build>/apps/.
+# Target names carry an area prefix where the program name alone could clash with a library
+# target (calibrate, compare, discover); OUTPUT_NAME is the program's name.
+
+function(creepdem_app target output)
+  add_executable(${target} ${ARGN})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${output})
+  creepdem_set_warnings(${target})
+endfunction()
+
+# The programs of calibrate/dem/: the evaluation farm when MPI is built (`mpirun -n K
+# calibrate|sweep ...`), and GCC 12's false -Wrestrict in libstdc++'s string operator+ at -O2
+# (GCC bug 105651) silenced as in their libraries.
+function(creepdem_calibrate_app target)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
+  if(TARGET creepdem::calibrate_mpi)
+    target_link_libraries(${target} PRIVATE creepdem::calibrate_mpi)
+    target_compile_definitions(${target} PRIVATE CREEPDEM_HAVE_MPI)
+  endif()
+endfunction()
+
+# creep: genesis, the creep test (UCMCT), UCS and the standard tests of a study.
 if(TARGET creepdem::study)
-  add_executable(creep creep.cpp)
+  creepdem_app(creep creep creep.cpp)
   target_link_libraries(creep PRIVATE creepdem::study CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
-  creepdem_set_warnings(creep)
 endif()
 
-# sweep: parameter sweeps of a study on the DEM (default: the LM-to-FJ ratio, seed Fig. 8). Its
-# library part lives in calibrate/dem/ beside the DEM calibration model and its parameter table.
+# calibrate (the main job) and sweep: the DEM side of calibration (calibrate/dem/).
 if(TARGET creepdem::calibrate_dem)
-  add_library(creepdem_sweep STATIC ${PROJECT_SOURCE_DIR}/calibrate/dem/lm_ratio_sweep.cpp)
-  target_include_directories(creepdem_sweep PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(creepdem_sweep
-    PUBLIC creepdem::calibrate creepdem::calibrate_dem creepdem::study
-    PRIVATE creepdem::version OpenMP::OpenMP_CXX)
-  creepdem_set_warnings(creepdem_sweep)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(creepdem_sweep PRIVATE -Wno-restrict)  # GCC bug 105651
-  endif()
-  add_library(creepdem::sweep ALIAS creepdem_sweep)
+  creepdem_app(calibrate_cli calibrate calibrate.cpp)
+  target_link_libraries(calibrate_cli PRIVATE creepdem::calibrate_dem CLI11::CLI11 OpenMP::OpenMP_CXX)
+  creepdem_calibrate_app(calibrate_cli)
 
-  add_executable(sweep sweep.cpp)
+  creepdem_app(sweep sweep sweep.cpp)
   target_link_libraries(sweep PRIVATE creepdem::sweep creepdem::calibrate_dem CLI11::CLI11 OpenMP::OpenMP_CXX)
-  if(TARGET creepdem::calibrate_mpi)
-    target_link_libraries(sweep PRIVATE creepdem::calibrate_mpi)
-    target_compile_definitions(sweep PRIVATE CREEPDEM_HAVE_MPI)
+  creepdem_calibrate_app(sweep)
+endif()
+
+# compare and virtual-lab: the continuum creep models (models/).
+if(TARGET creepdem::models)
+  creepdem_app(models_compare compare compare.cpp)
+  target_link_libraries(models_compare PRIVATE creepdem::models creepdem::io CLI11::CLI11)
+  # `compare --study` runs (or reuses) the study's DEM creep test through study/run_cache.hpp:
+  # only the program links study/, the models library stays free of it.
+  if(TARGET creepdem::study)
+    target_link_libraries(models_compare PRIVATE creepdem::study)
+    target_compile_definitions(models_compare PRIVATE CREEPDEM_HAVE_STUDY)
   endif()
-  creepdem_set_warnings(sweep)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(sweep PRIVATE -Wno-restrict)
-  endif()
+
+  creepdem_app(models_virtual_lab virtual-lab virtual_lab.cpp)
+  target_link_libraries(models_virtual_lab PRIVATE creepdem::models CLI11::CLI11)
+endif()
+
+# discover: discrepancy discovery (discovery/), with the DEM base when study/ is built
+# (CREEPDEM_HAVE_DEM_BASE comes with creepdem::discovery).
+if(TARGET creepdem::discovery)
+  creepdem_app(discovery_discover discover discover.cpp)
+  target_link_libraries(discovery_discover PRIVATE creepdem::discovery CLI11::CLI11)
 endif()

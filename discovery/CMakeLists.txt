@@ -1,5 +1,6 @@
 # discovery: the discrepancy workflow (docs/discovery.md) on top of models/. Third-party code is
-# reached only through models/ (Ceres, SUNDIALS), io/ (gnuplot) and the CLI (CLI11).
+# reached only through models/ (Ceres, SUNDIALS) and io/ (gnuplot); the `discover` program is
+# in apps/.
 add_library(creepdem_discovery STATIC
   statistics.cpp
   effects.cpp
@@ -17,8 +18,3 @@ if("study" IN_LIST CREEPDEM_PARTS)
 endif()
 creepdem_set_warnings(creepdem_discovery)
 add_library(creepdem::discovery ALIAS creepdem_discovery)
-
-add_executable(discovery_discover cli/discover.cpp)
-set_target_properties(discovery_discover PROPERTIES OUTPUT_NAME discover)
-target_link_libraries(discovery_discover PRIVATE creepdem::discovery CLI11::CLI11)
-creepdem_set_warnings(discovery_discover)

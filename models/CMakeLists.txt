@@ -1,8 +1,9 @@
 # models: continuum creep models (Burgers, Norton-Burgers, damage-Burgers) integrated with
-# SUNDIALS CVODE, lab-data ingestion and segmentation, Ceres fitting, and the compare /
-# virtual-lab CLIs. Third-party libraries are reached only through their adapter files:
+# SUNDIALS CVODE, lab-data ingestion and segmentation, Ceres fitting, the virtual lab and the
+# comparison report (the `compare` and `virtual-lab` programs are in apps/). Third-party
+# libraries are reached only through their adapter files:
 #   sundials/cvode_integrator.cpp (SUNDIALS), fit/ceres_fit.cpp (Ceres),
-#   lab/toml_input.cpp (toml++), cli/*.cpp (CLI11); gnuplot through io/gnuplot.hpp.
+#   lab/toml_input.cpp (toml++); gnuplot through io/gnuplot.hpp.
 add_library(creepdem_models STATIC
   piecewise_linear.cpp
   creep_model.cpp
@@ -31,21 +32,3 @@ target_link_libraries(creepdem_models
   PRIVATE creepdem::io Ceres::ceres tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 creepdem_set_warnings(creepdem_models)
 add_library(creepdem::models ALIAS creepdem_models)
-
-# Target names carry the area prefix (project-wide uniqueness); the programs are `compare` and
-# `virtual-lab`.
-add_executable(models_compare cli/compare.cpp)
-set_target_properties(models_compare PROPERTIES OUTPUT_NAME compare)
-target_link_libraries(models_compare PRIVATE creepdem::models CLI11::CLI11)
-# `compare --study` runs (or reuses) the study's DEM creep test through study/run_cache.hpp:
-# only the program links study/, the models library stays free of it (as discover's DEM base).
-if("study" IN_LIST CREEPDEM_PARTS)
-  target_link_libraries(models_compare PRIVATE creepdem::study)
-  target_compile_definitions(models_compare PRIVATE CREEPDEM_HAVE_STUDY)
-endif()
-creepdem_set_warnings(models_compare)
-
-add_executable(models_virtual_lab cli/virtual_lab.cpp)
-set_target_properties(models_virtual_lab PROPERTIES OUTPUT_NAME virtual-lab)
-target_link_libraries(models_virtual_lab PRIVATE creepdem::models CLI11::CLI11)
-creepdem_set_warnings(models_virtual_lab)

@@ -6,4 +6,4 @@ set -eu
 build=${1:?build directory}
 out=${2:?output directory}
 here=$(cd "$(dirname "$0")/../.." && pwd)
-"$build/discovery/discover" --mapping "$here/studies/lab/z3leine.toml" --base burgers --out "$out"
+"$build/apps/discover" --mapping "$here/studies/lab/z3leine.toml" --base burgers --out "$out"

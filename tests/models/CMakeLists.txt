@@ -13,15 +13,18 @@ creepdem_add_test(NAME models_fit_test
   SOURCES fit_test.cpp
   LIBS creepdem::models
   LABELS verification)
-creepdem_add_test(NAME models_cli_test
-  SOURCES cli_test.cpp
-  LIBS creepdem::models
-  LABELS verification)
-target_compile_definitions(models_cli_test PRIVATE
-  CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MODELS_COMPARE_EXE="$<TARGET_FILE:models_compare>"
-  MODELS_VIRTUAL_LAB_EXE="$<TARGET_FILE:models_virtual_lab>")
-add_dependencies(models_cli_test models_compare models_virtual_lab)
+# The `compare` and `virtual-lab` programs (apps/): built with apps/ in CREEPDEM_PARTS.
+if(TARGET models_compare AND TARGET models_virtual_lab)
+  creepdem_add_test(NAME models_cli_test
+    SOURCES cli_test.cpp
+    LIBS creepdem::models
+    LABELS verification)
+  target_compile_definitions(models_cli_test PRIVATE
+    CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MODELS_COMPARE_EXE="$<TARGET_FILE:models_compare>"
+    MODELS_VIRTUAL_LAB_EXE="$<TARGET_FILE:models_virtual_lab>")
+  add_dependencies(models_cli_test models_compare models_virtual_lab)
+endif()
 creepdem_add_test(NAME models_effect_test
   SOURCES effect_burgers_test.cpp
   LIBS creepdem::models

@@ -1,4 +1,4 @@
-// `compare --study` (models/cli/compare.cpp + study/run_cache.hpp) end to end on the tiny
+// `compare --study` (apps/compare.cpp + study/run_cache.hpp) end to end on the tiny
 // study (~90 balls, a DEM run of a few seconds): the first call runs the DEM and stores it,
 // the second reuses it (asserted on the cache log line and on the cache's content, not on
 // timing) and gives the same table; the table lists every model and every creep hold; a
