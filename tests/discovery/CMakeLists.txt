@@ -6,6 +6,11 @@ creepdem_add_test(NAME discovery_hidden_effect_test
   LABELS verification
   TIMEOUT 900)  # 20-60 s each on an idle 2-core machine; a loaded one needs more
 target_compile_definitions(discovery_hidden_effect_test PRIVATE CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The report's tabulate and write steps on a hand-made result (no fit, milliseconds).
+creepdem_add_test(NAME discovery_report_test
+  SOURCES report_test.cpp
+  LIBS creepdem::discovery
+  LABELS unit)
 creepdem_add_test(NAME discovery_statistics_test
   SOURCES statistics_test.cpp
   LIBS creepdem::discovery
