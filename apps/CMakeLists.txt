@@ -1,8 +1,9 @@
 # The command-line programs: every program's main() is here, and only main()s (what they drive
 # lives in the libraries, so dependencies point one way: apps -> libraries). Each program is
 # built when the parts it needs are (CREEPDEM_PARTS); the executables land in <build>/apps/.
-# Target names carry an area prefix where the program name alone could clash with a library
-# target (calibrate, compare, discover); OUTPUT_NAME is the program's name.
+# Each target is named as its program, so `cmake --build build --target calibrate` builds the
+# program (under the Makefile generator a name with no target would be taken for the build
+# directory of that name and silently do nothing).
 
 function(creepdem_app target output)
   add_executable(${target} ${ARGN})
@@ -31,9 +32,9 @@ endif()
 
 # calibrate (the main job) and sweep: the DEM side of calibration (calibrate/dem/).
 if(TARGET creepdem::calibrate_dem)
-  creepdem_app(calibrate_cli calibrate calibrate.cpp)
-  target_link_libraries(calibrate_cli PRIVATE creepdem::calibrate_dem CLI11::CLI11 OpenMP::OpenMP_CXX)
-  creepdem_calibrate_app(calibrate_cli)
+  creepdem_app(calibrate calibrate calibrate.cpp)
+  target_link_libraries(calibrate PRIVATE creepdem::calibrate_dem CLI11::CLI11 OpenMP::OpenMP_CXX)
+  creepdem_calibrate_app(calibrate)
 
   creepdem_app(sweep sweep sweep.cpp)
   target_link_libraries(sweep PRIVATE creepdem::sweep creepdem::calibrate_dem CLI11::CLI11 OpenMP::OpenMP_CXX)
@@ -42,22 +43,22 @@ endif()
 
 # compare and virtual-lab: the continuum creep models (models/).
 if(TARGET creepdem::models)
-  creepdem_app(models_compare compare compare.cpp)
-  target_link_libraries(models_compare PRIVATE creepdem::models creepdem::io CLI11::CLI11)
+  creepdem_app(compare compare compare.cpp)
+  target_link_libraries(compare PRIVATE creepdem::models creepdem::io CLI11::CLI11)
   # `compare --study` runs (or reuses) the study's DEM creep test through study/run_cache.hpp:
   # only the program links study/, the models library stays free of it.
   if(TARGET creepdem::study)
-    target_link_libraries(models_compare PRIVATE creepdem::study)
-    target_compile_definitions(models_compare PRIVATE CREEPDEM_HAVE_STUDY)
+    target_link_libraries(compare PRIVATE creepdem::study)
+    target_compile_definitions(compare PRIVATE CREEPDEM_HAVE_STUDY)
   endif()
 
-  creepdem_app(models_virtual_lab virtual-lab virtual_lab.cpp)
-  target_link_libraries(models_virtual_lab PRIVATE creepdem::models CLI11::CLI11)
+  creepdem_app(virtual-lab virtual-lab virtual_lab.cpp)
+  target_link_libraries(virtual-lab PRIVATE creepdem::models CLI11::CLI11)
 endif()
 
 # discover: discrepancy discovery (discovery/), with the DEM base when study/ is built
 # (CREEPDEM_HAVE_DEM_BASE comes with creepdem::discovery).
 if(TARGET creepdem::discovery)
-  creepdem_app(discovery_discover discover discover.cpp)
-  target_link_libraries(discovery_discover PRIVATE creepdem::discovery CLI11::CLI11)
+  creepdem_app(discover discover discover.cpp)
+  target_link_libraries(discover PRIVATE creepdem::discovery CLI11::CLI11)
 endif()

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "calibrate/csv.hpp"
 #include "calibrate/dem/parameters.hpp"
@@ -72,12 +74,29 @@ std::string calibration_markdown(const study::Study& st, const CalibrationFile& 
   for (const auto& t : cf.problem.ties)
     md << "\nTied: " << t.name << " = " << t.ratio << " × " << t.reference
        << " (fixed ratio resolves the c/σt trade-off).\n";
-  const auto& fjp = st.contacts.flat_joint;
-  md << "\nFixed by the study: κ* = " << fjp.stiffness_ratio
-     << ", φ = " << fjp.friction_angle * 180.0 / 3.14159265358979 << "°, Nr = " << fjp.num_elements
-     << ", φ_B = " << fjp.bonded_fraction << ", φ_G = " << fjp.gapped_fraction
-     << ", g_o (gapped initial gap) = " << fjp.initial_gap * 1e3
-     << " mm, g_i (installation gap) = " << st.genesis.installation_gap * 1e3
+  if (std::holds_alternative<::creepdem::dem::FlatJointParams>(st.contacts.bonds())) {
+    const auto& fjp = st.contacts.flat_joint;
+    md << "\nFixed by the study: κ* = " << fjp.stiffness_ratio
+       << ", φ = " << fjp.friction_angle * 180.0 / 3.14159265358979 << "°, Nr = " << fjp.num_elements
+       << ", φ_B = " << fjp.bonded_fraction << ", φ_G = " << fjp.gapped_fraction
+       << ", g_o (gapped initial gap) = " << fjp.initial_gap * 1e3 << " mm";
+  } else {
+    // Another bond model: its own parameters, from its field list (SI, as stored).
+    md << "\nFixed by the study: ";
+    std::visit(
+        [&](const auto& bp) {
+          ::creepdem::dem::each_model([&]<class M>() {
+            if constexpr (std::is_same_v<std::decay_t<decltype(bp)>, typename M::Params>) {
+              md << "[contacts." << M::kName << "]";
+              ::creepdem::dem::for_each_field(M::kParamFields, [&](const auto& f) {
+                md << " " << f.name << " = " << static_cast<double>(bp.*f.member) << (f.unit[0] ? " " : "") << f.unit << ";";
+              });
+            }
+          });
+        },
+        st.contacts.bonds());
+  }
+  md << ", g_i (installation gap) = " << st.genesis.installation_gap * 1e3
      << " mm, ρ = " << st.sample.density << " kg/m³, R_min = " << st.sample.radius_min * 1e3
      << " mm, R_max/R_min = " << st.sample.radius_ratio << ".\n";
   md << "\n## Seed-to-seed noise (" << r.noise.seeds.size() << " specimens)\n\n";

@@ -76,19 +76,19 @@ if(TARGET creepdem::sweep AND TARGET sweep)
     LIBS creepdem::sweep creepdem::calibrate_dem
     LABELS unit)
   target_compile_definitions(calibrate_parameters_test PRIVATE
-    SWEEP_EXE="$<TARGET_FILE:sweep>" CALIBRATE_EXE="$<TARGET_FILE:calibrate_cli>")
-  add_dependencies(calibrate_parameters_test sweep calibrate_cli)
+    SWEEP_EXE="$<TARGET_FILE:sweep>" CALIBRATE_EXE="$<TARGET_FILE:calibrate>")
+  add_dependencies(calibrate_parameters_test sweep calibrate)
 endif()
 
 # `calibrate` itself on the real DEM: one process against mpirun -n 2 (studies/quick_calibrate.toml).
-if(TARGET calibrate_cli AND TARGET creepdem_calibrate_mpi AND MPIEXEC_EXECUTABLE)
+if(TARGET calibrate AND TARGET creepdem_calibrate_mpi AND MPIEXEC_EXECUTABLE)
   creepdem_add_test(NAME calibrate_dem_mpi_test
     SOURCES dem_calibrate_mpi_test.cpp
     LABELS verification
     TIMEOUT 900)
   target_compile_definitions(calibrate_dem_mpi_test PRIVATE
-    CALIBRATE_EXE="$<TARGET_FILE:calibrate_cli>" CALIBRATE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  add_dependencies(calibrate_dem_mpi_test calibrate_cli)
+    CALIBRATE_EXE="$<TARGET_FILE:calibrate>" CALIBRATE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(calibrate_dem_mpi_test calibrate)
 endif()
 creepdem_add_test(NAME calibrate_trace_io_test
   SOURCES trace_io_test.cpp

@@ -16,15 +16,15 @@ creepdem_add_test(NAME discovery_statistics_test
   LIBS creepdem::discovery
   LABELS verification)
 # The `discover` program (apps/discover.cpp): built with apps/ in CREEPDEM_PARTS.
-if(TARGET discovery_discover)
+if(TARGET discover)
   creepdem_add_test(NAME discovery_cli_test
     SOURCES cli_test.cpp
     LIBS creepdem::discovery
     LABELS verification)
   target_compile_definitions(discovery_cli_test PRIVATE
     CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    DISCOVERY_DISCOVER_EXE="$<TARGET_FILE:discovery_discover>")
-  add_dependencies(discovery_cli_test discovery_discover)
+    DISCOVERY_DISCOVER_EXE="$<TARGET_FILE:discover>")
+  add_dependencies(discovery_cli_test discover)
 endif()
 # ~60 records: minutes, so not in CI.
 creepdem_add_test(NAME discovery_false_positive_test
@@ -46,15 +46,15 @@ if(TARGET creepdem::study)
     LIBS creepdem::discovery
     LABELS studies)
   # Input errors (no DEM run) and the disk cache (one DEM run of the tiny study, seconds).
-  if(TARGET discovery_discover)
+  if(TARGET discover)
     creepdem_add_test(NAME discovery_dem_cli_test
       SOURCES dem_cli_test.cpp
       LIBS creepdem::discovery
       LABELS unit studies)
     target_compile_definitions(discovery_dem_cli_test PRIVATE
       CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      DISCOVERY_DISCOVER_EXE="$<TARGET_FILE:discovery_discover>")
-    add_dependencies(discovery_dem_cli_test discovery_discover)
+      DISCOVERY_DISCOVER_EXE="$<TARGET_FILE:discover>")
+    add_dependencies(discovery_dem_cli_test discover)
   endif()
   # ~30 DEM runs of the 4-stage quick study (8-15 s each): ~6 min, so not in CI.
   creepdem_add_test(NAME discovery_dem_hidden_effect_test

@@ -14,16 +14,16 @@ creepdem_add_test(NAME models_fit_test
   LIBS creepdem::models
   LABELS verification)
 # The `compare` and `virtual-lab` programs (apps/): built with apps/ in CREEPDEM_PARTS.
-if(TARGET models_compare AND TARGET models_virtual_lab)
+if(TARGET compare AND TARGET virtual-lab)
   creepdem_add_test(NAME models_cli_test
     SOURCES cli_test.cpp
     LIBS creepdem::models
     LABELS verification)
   target_compile_definitions(models_cli_test PRIVATE
     CREEPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    MODELS_COMPARE_EXE="$<TARGET_FILE:models_compare>"
-    MODELS_VIRTUAL_LAB_EXE="$<TARGET_FILE:models_virtual_lab>")
-  add_dependencies(models_cli_test models_compare models_virtual_lab)
+    MODELS_COMPARE_EXE="$<TARGET_FILE:compare>"
+    MODELS_VIRTUAL_LAB_EXE="$<TARGET_FILE:virtual-lab>")
+  add_dependencies(models_cli_test compare virtual-lab)
 endif()
 creepdem_add_test(NAME models_effect_test
   SOURCES effect_burgers_test.cpp

@@ -28,11 +28,11 @@ creepdem_add_test(NAME study_fuzz_test SOURCES study_fuzz_test.cpp LIBS creepdem
 creepdem_add_test(NAME study_run_cache_test SOURCES run_cache_test.cpp LIBS creepdem::study creepdem::io LABELS unit)
 # compare --study: DEM run once, then reused from the cache; ranking table; tertiary hold;
 # bad input. One DEM run of the tiny study (seconds) and four compare calls.
-if(TARGET models_compare)
+if(TARGET compare)
   creepdem_add_test(NAME study_compare_study_test SOURCES compare_study_test.cpp
     LIBS creepdem::study creepdem::io LABELS regression TIMEOUT 300)
-  target_compile_definitions(study_compare_study_test PRIVATE COMPARE_EXE="$<TARGET_FILE:models_compare>")
-  add_dependencies(study_compare_study_test models_compare)
+  target_compile_definitions(study_compare_study_test PRIVATE COMPARE_EXE="$<TARGET_FILE:compare>")
+  add_dependencies(study_compare_study_test compare)
 endif()
 # Static fatigue: the ln t_f fit against closed forms, bad input, and failure-time ordering on
 # the tiny specimen with stress corrosion.
