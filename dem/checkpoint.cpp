@@ -7,20 +7,14 @@
 #include "dem/archive_fields.hpp"
 #include "dem/checkpoint_check.hpp"
 #include "dem/simulation.hpp"
+#include "dem/simulation_detail.hpp"
 
 namespace creepdem::dem {
 
+using detail::from_i64;
+using detail::to_i64;
+
 namespace {
-template <class T>
-std::vector<std::int64_t> to_i64(const std::vector<T>& v) {
-  return std::vector<std::int64_t>(v.begin(), v.end());
-}
-template <class T>
-std::vector<T> from_i64(const std::vector<std::int64_t>& v) {
-  std::vector<T> out(v.size());
-  std::transform(v.begin(), v.end(), out.begin(), [](std::int64_t q) { return static_cast<T>(q); });
-  return out;
-}
 std::vector<double> settings_vector(const EngineSettings& s, const LinearParams& a, const LinearParams& b,
                                     double wall_mu) {
   return {s.timestep_safety, s.skin, s.track_energy ? 1.0 : 0.0, s.density_scaling_dt,
@@ -34,25 +28,21 @@ std::vector<double> settings_vector(const EngineSettings& s, const LinearParams&
 Archive Simulation::checkpoint() const {
   Archive a;
   a.texts["format"] = kCheckpointFormat;
-  a.reals["settings/values"] = settings_vector(settings_, neighbour_set().params, wall_lm_, wall_friction_.mu);
+  a.reals["settings/values"] = settings_vector(settings_, neighbour_set().params, walls_.contact(), walls_.friction().mu);
   a.texts["settings/friction_law"] = rpt::to_string(friction_);
   // Stress corrosion can be switched between cycles, so it is state, not a fixed setting.
   const auto& sc = settings_.stress_corrosion;
   a.reals["state/stress_corrosion"] = {sc.enabled ? 1.0 : 0.0, sc.rate, sc.exponent, sc.activation_ratio};
   a.reals["state/local_damping"] = {settings_.local_damping};
   a.ints["settings/friction_law_index"] = {static_cast<std::int64_t>(friction_.index())};
-  a.reals["clock/time"] = {time_};
-  a.reals["clock/dt"] = {dt_};
-  a.reals["clock/skin"] = {skin_};
   a.reals["boundary/periodic_x"] = {periodic_.x0, periodic_.length};
   a.units["boundary/periodic_x"] = "m";
   a.reals["energy/dropped_slip_work"] = {dropped_slip_work_};
   a.reals["energy/dashpot_work"] = {dashpot_work_};
-  a.ints["clock/steps"] = {steps_};
-  a.ints["clock/rebuilds"] = {rebuilds_};
   a.ints["clock/stage"] = {stage_};
-  a.ints["clock/flags"] = {neighbors_valid_ ? 1 : 0, forces_valid_ ? 1 : 0, dt_fixed_ ? 1 : 0};
-  a.units["clock/time"] = "s"; a.units["clock/dt"] = "s"; a.units["clock/skin"] = "m";
+  a.ints["clock/flags"] = {nl_.valid() ? 1 : 0, forces_valid_ ? 1 : 0, integ_.fixed() ? 1 : 0};
+  integ_.save(a);
+  nl_.save(a);
 
   Particles::each_real(p_, [&](const char* k, const std::vector<double>& v) { a.reals[std::string("particles/") + k] = v; });
   a.units["particles/x"] = "m"; a.units["particles/y"] = "m"; a.units["particles/r"] = "m";
@@ -60,28 +50,14 @@ Archive Simulation::checkpoint() const {
   a.units["particles/mass"] = "kg"; a.units["particles/fx"] = "N"; a.units["particles/fy"] = "N";
   a.units["particles/torque"] = "N m";
   a.ints["particles/fixity"] = to_i64(p_.fixity);
-  a.reals["reference/x"] = x_ref_; a.reals["reference/y"] = y_ref_; a.reals["reference/r"] = r_ref_;
 
   each_set([&](const auto& set) { set.save(a); });
-
-  a.ints["wall_contacts/wall"] = to_i64(wc_wall_); a.ints["wall_contacts/ball"] = to_i64(wc_ball_);
-  a.reals["wall_contacts/kn"] = wc_kn_; a.reals["wall_contacts/ks"] = wc_ks_;
-  a.reals["wall_contacts/fs"] = wc_fs_; a.reals["wall_contacts/slip_work"] = wc_slip_work_;
-  a.reals["wall_contacts/fn_out"] = wc_fn_out_; a.reals["wall_contacts/fs_out"] = wc_fs_out_;
+  walls_.save(a);
 
   write_fields(a, "cracks", cracks_, kCrackFields);
   a.ints["cracks/counts"] = {tension_cracks_, shear_cracks_};
-  write_fields(a, "walls", walls_, kWallFields);
-  a.ints["walls/count"] = {static_cast<std::int64_t>(walls_.size())};
 
-  write_fields(a, "circles", circles_, kCircleFields);
-  std::vector<std::int64_t> coff{0}, cmem;
-  for (const auto& c : circles_) {
-    cmem.insert(cmem.end(), c.members.begin(), c.members.end());
-    coff.push_back(static_cast<std::int64_t>(cmem.size()));
-  }
-  a.ints["circles/member_offsets"] = coff;
-  a.ints["circles/members"] = cmem;
+  circles_.save(a);
   return a;
 }
 
@@ -90,7 +66,7 @@ void Simulation::restore(const Archive& a) {
   if (a.text("format") != kCheckpointFormat)
     throw InputError("restore: checkpoint format '" + a.text("format") + "' is not " + kCheckpointFormat +
                      " (written by another version; rerun from the start)");
-  if (a.real("settings/values") != settings_vector(settings_, neighbour_set().params, wall_lm_, wall_friction_.mu) ||
+  if (a.real("settings/values") != settings_vector(settings_, neighbour_set().params, walls_.contact(), walls_.friction().mu) ||
       a.integer("settings/friction_law_index").at(0) != static_cast<std::int64_t>(friction_.index()))
     throw InputError("restore: the checkpoint was written with other engine or contact settings");
   {
@@ -100,9 +76,6 @@ void Simulation::restore(const Archive& a) {
     settings_.stress_corrosion = p;
     settings_.local_damping = a.real("state/local_damping").at(0);
   }
-  time_ = a.real("clock/time").at(0);
-  dt_ = a.real("clock/dt").at(0);
-  skin_ = a.real("clock/skin").at(0);
   {
     const auto& px = a.real("boundary/periodic_x");
     if (px.size() != 2) throw InputError("restore: boundary/periodic_x has " + std::to_string(px.size()) + " values, expected 2 (x0, length)");
@@ -114,41 +87,26 @@ void Simulation::restore(const Archive& a) {
   }
   dropped_slip_work_ = a.real("energy/dropped_slip_work").at(0);
   dashpot_work_ = a.real("energy/dashpot_work").at(0);
-  steps_ = a.integer("clock/steps").at(0);
-  rebuilds_ = a.integer("clock/rebuilds").at(0);
   stage_ = static_cast<std::int32_t>(a.integer("clock/stage").at(0));
   const auto& flags = a.integer("clock/flags");
 
   Particles::each_real(p_, [&](const char* k, std::vector<double>& v) { v = a.real(std::string("particles/") + k); });
   p_.fixity = from_i64<std::uint8_t>(a.integer("particles/fixity"));
-  x_ref_ = a.real("reference/x"); y_ref_ = a.real("reference/y"); r_ref_ = a.real("reference/r");
 
   each_set([&](auto& set) { set.load(a); });
 
-  wc_wall_ = from_i64<std::int32_t>(a.integer("wall_contacts/wall"));
-  wc_ball_ = from_i64<std::int32_t>(a.integer("wall_contacts/ball"));
-  wc_kn_ = a.real("wall_contacts/kn"); wc_ks_ = a.real("wall_contacts/ks");
-  wc_fs_ = a.real("wall_contacts/fs"); wc_slip_work_ = a.real("wall_contacts/slip_work");
-  wc_fn_out_ = a.real("wall_contacts/fn_out"); wc_fs_out_ = a.real("wall_contacts/fs_out");
+  walls_.load(a);
 
   cracks_.assign(a.real("cracks/time").size(), Crack{});
   read_fields(a, "cracks", cracks_, kCrackFields);
   const auto& cc = a.integer("cracks/counts");
   tension_cracks_ = cc.at(0); shear_cracks_ = cc.at(1);
-  walls_.assign(static_cast<std::size_t>(a.integer("walls/count").at(0)), Wall{});
-  read_fields(a, "walls", walls_, kWallFields);
 
-  const auto& coff = a.integer("circles/member_offsets");
-  const auto& cmem = a.integer("circles/members");
-  if (coff.empty()) throw InputError("restore: circles/member_offsets is empty");
-  circles_.assign(coff.size() - 1, MeasurementCircle{});
-  read_fields(a, "circles", circles_, kCircleFields);
-  for (std::size_t k = 0; k < circles_.size(); ++k)
-    circles_[k].members.assign(cmem.begin() + coff[k], cmem.begin() + coff[k + 1]);
-  build_adjacency();
-  neighbors_valid_ = flags.at(0) != 0;
+  circles_.load(a);
+  nl_.load(a, flags.at(0) != 0);
+  nl_.build_adjacency(sets_, p_.size());
   forces_valid_ = flags.at(1) != 0;
-  dt_fixed_ = flags.at(2) != 0;
+  integ_.load(a, flags.at(2) != 0);
 }
 
 }  // namespace creepdem::dem

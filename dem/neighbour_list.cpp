@@ -1,7 +1,7 @@
 // Neighbour list: cell list over the current bounding box, pairs within R1 + R2 + skin, bonds
 // kept or deleted by their model, the forming model's pairs merged with their history (sorted
 // merges), and the CSR adjacency of the slots.
-#include "dem/simulation.hpp"
+#include "dem/neighbour_list.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,56 +11,67 @@
 
 namespace creepdem::dem {
 
+using detail::each_bond_set;
+using detail::each_set;
 using detail::merge_sorted;
+using detail::num;
 
-void Simulation::rebuild_neighbors() {
-  const std::size_t n = p_.size();
+void NeighbourList::prepare(Particles& p, const PeriodicX& px, double requested_skin) {
+  const std::size_t n = p.size();
   if (skin_ <= 0.0) {
     double rmin = std::numeric_limits<double>::max();
-    for (double r : p_.r) rmin = std::min(rmin, r);
-    skin_ = settings_.skin > 0.0 ? settings_.skin : (n ? 0.2 * rmin : 0.0);
+    for (double r : p.r) rmin = std::min(rmin, r);
+    skin_ = requested_skin > 0.0 ? requested_skin : (n ? 0.2 * rmin : 0.0);
   }
-  if (periodic_.on()) {
+  if (px.on()) {
     double rmax = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      p_.x[i] = periodic_.wrap(p_.x[i]);
-      rmax = std::max(rmax, p_.r[i]);
+      p.x[i] = px.wrap(p.x[i]);
+      rmax = std::max(rmax, p.r[i]);
     }
-    check_periodic_cell(rmax);
+    const double reach = 2.0 * rmax + skin_;
+    if (!(px.length > 2.0 * reach))
+      throw InputError("periodic x: length = " + num(px.length) +
+                       " m must exceed twice the contact reach 2 (2 R_max + skin) = " + num(2.0 * reach) + " m");
   }
+}
+
+void NeighbourList::rebuild(Particles& p, const PeriodicX& px, ContactSets& sets, double& dropped_slip_work) {
+  const std::size_t n = p.size();
+  auto branch_x = [&](std::int32_t i, std::int32_t j) { return px.image(p.x[j] - p.x[i]); };
   // A bond with nothing bonded left whose faces have separated by more than the skin is
   // deleted (the model's keep()); if the balls meet again they form a contact of the forming
   // model (docs/physics.md 2.6).
-  each_bond_set([&](auto& set) {
+  each_bond_set(sets, [&](auto& set) {
     using M = typename std::decay_t<decltype(set)>::Model;
     set.compact([&](std::size_t k) {
       const std::int32_t i = set.first[k], j = set.second[k];
-      const double gap = std::hypot(branch_x(i, j), p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+      const double gap = std::hypot(branch_x(i, j), p.y[j] - p.y[i]) - p.r[i] - p.r[j];
       return M::keep(set.state[k], gap, skin_);
     });
   });
   std::vector<std::int32_t> ni, nj;
   if (n > 1) {
-    double xmin = p_.x[0], xmax = p_.x[0], ymin = p_.y[0], ymax = p_.y[0], rmax = 0.0;
+    double xmin = p.x[0], xmax = p.x[0], ymin = p.y[0], ymax = p.y[0], rmax = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      xmin = std::min(xmin, p_.x[i]); xmax = std::max(xmax, p_.x[i]);
-      ymin = std::min(ymin, p_.y[i]); ymax = std::max(ymax, p_.y[i]);
-      rmax = std::max(rmax, p_.r[i]);
+      xmin = std::min(xmin, p.x[i]); xmax = std::max(xmax, p.x[i]);
+      ymin = std::min(ymin, p.y[i]); ymax = std::max(ymax, p.y[i]);
+      rmax = std::max(rmax, p.r[i]);
     }
-    const bool per = periodic_.on();
-    if (per) { xmin = periodic_.x0; xmax = periodic_.x0 + periodic_.length; }
+    const bool per = px.on();
+    if (per) { xmin = px.x0; xmax = px.x0 + px.length; }
     double h = 2.0 * rmax + skin_;
     // A runaway ball must not blow up the grid: at most ~4 cells per ball.
     while (((xmax - xmin) / h + 1.0) * ((ymax - ymin) / h + 1.0) > 4.0 * static_cast<double>(n) + 16.0) h *= 2.0;
     // Periodic: whole columns tile the cell (width hx >= h), so column ncx - 1 borders column 0.
-    const auto ncx = per ? std::max<std::int64_t>(1, static_cast<std::int64_t>(periodic_.length / h))
+    const auto ncx = per ? std::max<std::int64_t>(1, static_cast<std::int64_t>(px.length / h))
                          : static_cast<std::int64_t>((xmax - xmin) / h) + 1;
-    const double hx = per ? periodic_.length / static_cast<double>(ncx) : h;
+    const double hx = per ? px.length / static_cast<double>(ncx) : h;
     const auto ncy = static_cast<std::int64_t>((ymax - ymin) / h) + 1;
     std::vector<std::int32_t> cell_of(n), start(static_cast<std::size_t>(ncx * ncy) + 1, 0), list(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const auto cx = std::min<std::int64_t>(static_cast<std::int64_t>((p_.x[i] - xmin) / hx), ncx - 1);
-      const auto cy = std::min<std::int64_t>(static_cast<std::int64_t>((p_.y[i] - ymin) / h), ncy - 1);
+      const auto cx = std::min<std::int64_t>(static_cast<std::int64_t>((p.x[i] - xmin) / hx), ncx - 1);
+      const auto cy = std::min<std::int64_t>(static_cast<std::int64_t>((p.y[i] - ymin) / h), ncy - 1);
       cell_of[i] = static_cast<std::int32_t>(cy * ncx + cx);
       ++start[cell_of[i] + 1];
     }
@@ -94,8 +105,8 @@ void Simulation::rebuild_neighbors() {
           for (std::int32_t q = start[c]; q < start[c + 1]; ++q) {
             const std::int32_t j = list[q];
             if (j <= static_cast<std::int32_t>(i)) continue;
-            const double ddx = branch_x(static_cast<std::int32_t>(i), j), ddy = p_.y[j] - p_.y[i];
-            const double reach = p_.r[i] + p_.r[j] + skin_;
+            const double ddx = branch_x(static_cast<std::int32_t>(i), j), ddy = p.y[j] - p.y[i];
+            const double reach = p.r[i] + p.r[j] + skin_;
             if (ddx * ddx + ddy * ddy < reach * reach) cand.push_back(j);
           }
         }
@@ -105,7 +116,7 @@ void Simulation::rebuild_neighbors() {
     }
   }
   // Pairs that are bonds live in their own sets.
-  each_bond_set([&](const auto& set) {
+  each_bond_set(sets, [&](const auto& set) {
     std::vector<std::uint8_t> bonded(ni.size(), 0);
     merge_sorted(set.first, set.second, ni, nj, [&](std::size_t, std::size_t k) { bonded[k] = 1; },
                  [](std::size_t) {});
@@ -116,51 +127,39 @@ void Simulation::rebuild_neighbors() {
     }
     ni.resize(w); nj.resize(w);
   });
-  merge_neighbour_history(ni, nj);
-  rebuild_wall_contacts();
-
-  build_adjacency();
-  x_ref_ = p_.x; y_ref_ = p_.y; r_ref_ = p_.r;
-  for (auto& w : walls_) { w.ref_x0 = w.x0; w.ref_y0 = w.y0; }
-  for (auto& c : circles_) {
-    c.members.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = p_.x[i] - c.cx, dy = p_.y[i] - c.cy;
-      if (dx * dx + dy * dy < c.radius * c.radius) c.members.push_back(static_cast<std::int32_t>(i));
-    }
-  }
-  if (settings_.density_scaling_dt > 0.0) recompute_inertias();
-  neighbors_valid_ = true;
+  merge_forming_history(sets, p, ni, nj, dropped_slip_work);
+  build_adjacency(sets, n);
+  x_ref_ = p.x; y_ref_ = p.y; r_ref_ = p.r;
+  valid_ = true;
   ++rebuilds_;
-  if (!dt_fixed_) dt_ = stable_timestep();
 }
 
 // The new candidate list (ni, nj) becomes the forming model's set: pairs already in contact keep
 // their state, new ones start from form(); stiffnesses follow the current radii and params.
-void Simulation::merge_neighbour_history(std::vector<std::int32_t>& ni, std::vector<std::int32_t>& nj) {
-  using M = Neighbours::Model;
-  auto& set = neighbour_set();
-  std::vector<M::State> ns(ni.size(), M::State{});
+void NeighbourList::merge_forming_history(ContactSets& sets, const Particles& p, std::vector<std::int32_t>& ni,
+                                          std::vector<std::int32_t>& nj, double& dropped_slip_work) {
+  auto& set = std::get<0>(sets);
+  using M = typename std::decay_t<decltype(set)>::Model;
+  std::vector<typename M::State> ns(ni.size(), typename M::State{});
   merge_sorted(set.first, set.second, ni, nj, [&](std::size_t o, std::size_t k) { ns[k] = set.state[o]; },
-               [&](std::size_t o) { dropped_slip_work_ += M::slip_work(set.state[o]); });
+               [&](std::size_t o) { dropped_slip_work += M::slip_work(set.state[o]); });
   set.first = std::move(ni); set.second = std::move(nj); set.state = std::move(ns);
   for (std::size_t k = 0; k < set.size(); ++k)
-    M::rebuild(set.state[k], set.params, p_.r[set.first[k]], p_.r[set.second[k]]);
+    M::rebuild(set.state[k], set.params, p.r[set.first[k]], p.r[set.second[k]]);
   set.reset_outputs();
 }
 
-void Simulation::build_adjacency() {
-  const std::size_t n = p_.size();
+void NeighbourList::build_adjacency(ContactSets& sets, std::size_t n) {
   std::size_t nslots = 0;
-  each_set([&](auto& set) { set.slot0 = nslots; nslots += set.size(); });
+  each_set(sets, [&](auto& set) { set.slot0 = nslots; nslots += set.size(); });
   adj_offset_.assign(n + 1, 0);
-  each_set([&](const auto& set) {
+  each_set(sets, [&](const auto& set) {
     for (std::size_t k = 0; k < set.size(); ++k) { ++adj_offset_[set.first[k] + 1]; ++adj_offset_[set.second[k] + 1]; }
   });
   for (std::size_t i = 1; i <= n; ++i) adj_offset_[i] += adj_offset_[i - 1];
   adj_entry_.assign(2 * nslots, 0);
   std::vector<std::int32_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
-  each_set([&](const auto& set) {  // slot order: each body sums in increasing slot
+  each_set(sets, [&](const auto& set) {  // slot order: each body sums in increasing slot
     for (std::size_t k = 0; k < set.size(); ++k) {
       const std::size_t s = set.slot0 + k;
       adj_entry_[fill[set.first[k]]++] = static_cast<std::int32_t>(2 * s);
@@ -170,37 +169,73 @@ void Simulation::build_adjacency() {
   slots_.fx.assign(nslots, 0.0); slots_.fy.assign(nslots, 0.0); slots_.t.assign(2 * nslots, 0.0);
 }
 
-void Simulation::set_periodic_x(double x0, double length) {
-  if (!std::isfinite(x0) || !(length >= 0.0) || !std::isfinite(length))
-    throw InputError("periodic x: x0 = " + detail::num(x0) + " m, length = " + detail::num(length) +
-                     " m: x0 must be finite and length finite and >= 0");
-  periodic_.x0 = length > 0.0 ? x0 : 0.0;
-  periodic_.length = length;
-  neighbors_valid_ = false;
-  forces_valid_ = false;
-}
-
-void Simulation::check_periodic_cell(double rmax) const {
-  const double reach = 2.0 * rmax + skin_;
-  if (!(periodic_.length > 2.0 * reach))
-    throw InputError("periodic x: length = " + detail::num(periodic_.length) + " m must exceed twice the contact reach 2 (2 R_max + skin) = " +
-                     detail::num(2.0 * reach) + " m");
-  for (const auto& c : circles_)
-    if (c.cx - c.radius < periodic_.x0 || c.cx + c.radius > periodic_.x0 + periodic_.length)
-      throw InputError("periodic x: measurement circle at x = " + detail::num(c.cx) + " m, radius " + detail::num(c.radius) +
-                       " m, crosses the periodic cell [" + detail::num(periodic_.x0) + ", " +
-                       detail::num(periodic_.x0 + periodic_.length) + ") m");
-}
-
-std::vector<double> Simulation::pair_gaps() {
-  if (!neighbors_valid_) rebuild_neighbors();
-  const auto& set = neighbour_set();
-  std::vector<double> g(set.size());
-  for (std::size_t k = 0; k < set.size(); ++k) {
-    const std::int32_t i = set.first[k], j = set.second[k];
-    g[k] = std::hypot(branch_x(i, j), p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
+void NeighbourList::gather(Particles& p) {
+  const std::int64_t n = static_cast<std::int64_t>(p.size());
+  const std::int32_t* __restrict off = adj_offset_.data();
+  const std::int32_t* __restrict ent = adj_entry_.data();
+  const double* __restrict sfx = slots_.fx.data();
+  const double* __restrict sfy = slots_.fy.data();
+  const double* __restrict st = slots_.t.data();
+  double* __restrict fx = p.fx.data();
+  double* __restrict fy = p.fy.data();
+  double* __restrict tq = p.torque.data();
+  split_gather_.run(n, n <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
+  for (std::int64_t i = lo; i < hi; ++i) {
+    double ax = 0.0, ay = 0.0, at = 0.0;
+    for (std::int32_t q = off[i]; q < off[i + 1]; ++q) {
+      const std::int32_t e = ent[q];
+      const std::int32_t s = e >> 1;
+      const double sign = (e & 1) ? 1.0 : -1.0;  // ball 2 gets +F, ball 1 gets -F
+      ax += sign * sfx[s];
+      ay += sign * sfy[s];
+      at += st[e];
+    }
+    fx[i] = ax; fy[i] = ay; tq[i] = at;
   }
-  return g;
+  });
+}
+
+// The model's carries_load for the contacts of ball i (sets own consecutive slot ranges).
+bool NeighbourList::carries_load(const ContactSets& sets, std::int32_t i) const {
+  for (std::int32_t q = adj_offset_[i]; q < adj_offset_[i + 1]; ++q) {
+    const std::size_t slot = static_cast<std::size_t>(adj_entry_[q] >> 1);
+    bool found = false, carries = false;
+    each_set(sets, [&](const auto& set) {
+      if (found || slot < set.slot0 || slot >= set.slot0 + set.size()) return;
+      found = true;
+      const std::size_t k = slot - set.slot0;
+      carries = std::decay_t<decltype(set)>::Model::carries_load(set.state[k], set.fn_out[k]);
+    });
+    if (carries) return true;
+  }
+  return false;
+}
+
+void NeighbourList::add_ball(double x, double y, double r) {
+  x_ref_.push_back(x); y_ref_.push_back(y); r_ref_.push_back(r);
+  valid_ = false;
+}
+
+void NeighbourList::permute(const std::vector<std::int32_t>& order) {
+  for (auto* v : {&x_ref_, &y_ref_, &r_ref_}) {
+    const auto old = *v;
+    for (std::size_t q = 0; q < order.size(); ++q) (*v)[q] = old[static_cast<std::size_t>(order[q])];
+  }
+  valid_ = false;
+}
+
+void NeighbourList::save(Archive& a) const {
+  a.reals["clock/skin"] = {skin_};
+  a.units["clock/skin"] = "m";
+  a.ints["clock/rebuilds"] = {rebuilds_};
+  a.reals["reference/x"] = x_ref_; a.reals["reference/y"] = y_ref_; a.reals["reference/r"] = r_ref_;
+}
+
+void NeighbourList::load(const Archive& a, bool valid) {
+  skin_ = a.real("clock/skin").at(0);
+  rebuilds_ = a.integer("clock/rebuilds").at(0);
+  x_ref_ = a.real("reference/x"); y_ref_ = a.real("reference/y"); r_ref_ = a.real("reference/r");
+  valid_ = valid;
 }
 
 }  // namespace creepdem::dem

@@ -1,6 +1,7 @@
-// Simulation: construction and editing of the state, bond installation and the force pass
-// (contact sets, gather). The other parts of the cycle are in neighbour_list.cpp, walls.cpp,
-// measurement.cpp, energy.cpp, integrator.cpp and checkpoint.cpp.
+// Simulation: construction and editing of the state, bond installation, the force pass (contact
+// sets, gather, walls) and the neighbour rebuild over the parts. The parts are NeighbourList
+// (neighbour_list.cpp), Walls (walls.cpp), Measurement (measurement.cpp) and Integrator
+// (integrator.cpp, with Simulation::step); energy.cpp and checkpoint.cpp sum and save the parts.
 #include "dem/simulation.hpp"
 
 #include <algorithm>
@@ -28,18 +29,20 @@ std::vector<std::string> EngineSettings::validate() const {
   return e;
 }
 
+// The checks in the order of the arguments (settings, ball contact, then the walls' own).
+EngineSettings Simulation::validated(const EngineSettings& s, const LinearParams& ball_contact) {
+  throw_if_invalid("engine settings", s.validate());
+  throw_if_invalid("ball-ball linear contact", ball_contact.validate("contact.linear"));
+  return s;
+}
+
 Simulation::Simulation(EngineSettings settings, LinearParams ball_contact,
                        rpt::FrictionLaw ball_friction, LinearParams wall_contact,
                        rpt::ConstantFriction wall_friction)
-    : settings_(settings),
+    : settings_(validated(settings, ball_contact)),
       friction_(std::move(ball_friction)),
-      wall_lm_(wall_contact),
-      wall_friction_(wall_friction) {
-  throw_if_invalid("engine settings", settings_.validate());
-  throw_if_invalid("ball-ball linear contact", ball_contact.validate("contact.linear"));
+      walls_(wall_contact, wall_friction) {
   neighbour_set().params = ball_contact;
-  throw_if_invalid("ball-wall linear contact", wall_lm_.validate("contact.wall"));
-  throw_if_invalid("wall friction", wall_friction_.validate());
   throw_if_invalid("stress corrosion", settings_.stress_corrosion.validate());
   std::visit([](const auto& law) { throw_if_invalid("ball friction", law.validate()); }, friction_);
 }
@@ -58,10 +61,22 @@ std::int32_t Simulation::add_particle(double x, double y, double radius, double 
   p_.inv_mass.push_back(1.0 / m); p_.inv_inertia.push_back(1.0 / (0.5 * m * radius * radius));
   p_.fx.push_back(0); p_.fy.push_back(0); p_.torque.push_back(0); p_.damping_work.push_back(0);
   p_.ext_fx.push_back(0); p_.ext_fy.push_back(0); p_.ext_torque.push_back(0); p_.fixity.push_back(0);
-  x_ref_.push_back(x); y_ref_.push_back(y); r_ref_.push_back(radius);
-  neighbors_valid_ = false;
+  nl_.add_ball(x, y, radius);
   forces_valid_ = false;
   return static_cast<std::int32_t>(p_.size() - 1);
+}
+
+std::int32_t Simulation::add_wall(const Wall& w) {
+  const std::int32_t id = walls_.add(w);
+  nl_.invalidate();
+  forces_valid_ = false;
+  return id;
+}
+
+void Simulation::remove_wall(std::int32_t w) {
+  walls_.remove(w, dropped_slip_work_);
+  nl_.invalidate();
+  forces_valid_ = false;
 }
 
 void Simulation::set_radius(std::int32_t i, double radius, double density) {
@@ -87,7 +102,7 @@ void Simulation::set_fixity(std::int32_t i, bool translation, bool rotation) {
   p_.fixity.at(i) = static_cast<std::uint8_t>((translation ? 1 : 0) | (rotation ? 2 : 0));
   p_.inv_mass[i] = translation ? 0.0 : 1.0 / p_.mass[i];
   p_.inv_inertia[i] = rotation ? 0.0 : 1.0 / p_.inertia[i];
-  if (settings_.density_scaling_dt > 0.0) neighbors_valid_ = false;  // re-scale at the rebuild
+  if (settings_.density_scaling_dt > 0.0) nl_.invalidate();  // re-scale at the rebuild
 }
 
 void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
@@ -107,23 +122,21 @@ void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
   for (const auto& st : neighbour_set().state)
     if (Neighbours::Model::has_history(st))
       throw InputError("permute_particles: a ball-ball contact carries history (shear force or reference gap)");
-  for (double v : wc_fs_)
-    if (v != 0.0) throw InputError("permute_particles: a ball-wall shear spring carries force (contact history)");
+  if (walls_.has_shear_history())
+    throw InputError("permute_particles: a ball-wall shear spring carries force (contact history)");
   auto apply = [&](auto& v) {
     auto old = v;
     for (std::size_t q = 0; q < n; ++q) v[q] = old[static_cast<std::size_t>(order[q])];
   };
   Particles::each_real(p_, [&](const char*, std::vector<double>& v) { apply(v); });
-  for (auto* v : {&x_ref_, &y_ref_, &r_ref_}) apply(*v);
+  nl_.permute(order);
   apply(p_.fixity);
   // The contact lists are rebuilt from the new numbering; their slip work stays in the total.
   auto& nb = neighbour_set();
   for (const auto& st : nb.state) dropped_slip_work_ += Neighbours::Model::slip_work(st);
-  for (double v : wc_slip_work_) dropped_slip_work_ += v;
+  walls_.clear_contacts(dropped_slip_work_);
   nb.first.clear(); nb.second.clear(); nb.state.clear(); nb.reset_outputs();
-  for (auto* v : {&wc_wall_, &wc_ball_}) v->clear();
-  for (auto* v : {&wc_kn_, &wc_ks_, &wc_fs_, &wc_slip_work_, &wc_fn_out_, &wc_fs_out_}) v->clear();
-  neighbors_valid_ = false;
+  nl_.invalidate();
   forces_valid_ = false;
 }
 
@@ -135,9 +148,9 @@ void Simulation::set_stress_corrosion(const StressCorrosionParams& p) {
 void Simulation::set_linear_model(const LinearParams& p) {
   throw_if_invalid("ball-ball linear contact", p.validate("contact.linear"));
   neighbour_set().params = p;
-  neighbors_valid_ = false;  // the pair stiffnesses are cached at the rebuild
+  nl_.invalidate();  // the pair stiffnesses are cached at the rebuild
   forces_valid_ = false;
-  if (!dt_fixed_) dt_ = 0.0;
+  integ_.forget_automatic();
 }
 
 void Simulation::set_local_damping(double alpha) {
@@ -168,7 +181,7 @@ void Simulation::record_cracks(const Set& set) {
       if (!ten && !shr) continue;
       const PartGeometry g = M::part_geometry(st, e);
       Crack c;
-      c.time = time_;
+      c.time = integ_.time();
       c.x = xc - ny * g.offset;  // along t = (-n_y, n_x)
       if (periodic_.on()) c.x = periodic_.wrap(c.x);  // logged inside the cell
       c.y = yc + nx * g.offset;
@@ -238,8 +251,8 @@ HybridCounts Simulation::install_bond_set(const typename M::Params& bp, double c
   if (!(installation_gap >= control_gap))
     throw InputError("installation_gap = " + num(installation_gap) + " must be >= control_gap = " + num(control_gap));
   const auto gaps = pair_gaps();
-  if (installation_gap > skin_)
-    throw InputError("installation_gap = " + num(installation_gap) + " m exceeds the neighbour skin " + num(skin_) +
+  if (installation_gap > nl_.skin())
+    throw InputError("installation_gap = " + num(installation_gap) + " m exceeds the neighbour skin " + num(nl_.skin()) +
                      " m: pairs beyond the skin would be missed (raise engine.skin)");
   auto& set = std::get<ContactSet<M>>(sets_);
   const auto& nb = neighbour_set();
@@ -263,14 +276,13 @@ HybridCounts Simulation::install_bond_set(const typename M::Params& bp, double c
   set.params = bp;
   set.first = std::move(ni); set.second = std::move(nj); set.state = std::move(ns);
   set.reset_outputs();
-  neighbors_valid_ = false;  // the new bonds leave the forming model's pair list at the rebuild
+  nl_.invalidate();  // the new bonds leave the forming model's pair list at the rebuild
   forces_valid_ = false;
-  if (!dt_fixed_) dt_ = 0.0;
+  integ_.forget_automatic();
   return counts;
 }
 
 void Simulation::compute_forces(double increment_dt) {
-  incr_dt_ = increment_dt;
   const bool fused = omp_get_max_threads() == 1;
   if (fused) {
     std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
@@ -281,38 +293,58 @@ void Simulation::compute_forces(double increment_dt) {
   std::visit(
       [&](const auto& law) {
         each_set([&](auto& set) {
-          if (set.update(law, p_, slots_, ctx, fused, periodic_)) record_cracks(set);
+          if (set.update(law, p_, nl_.slots(), ctx, fused, periodic_)) record_cracks(set);
         });
       },
       friction_);
-  if (!fused) gather_forces();
-  finish_forces();
+  if (!fused) nl_.gather(p_);
+  if (settings_.track_energy) {
+    each_set([&](const auto& set) {
+      for (double v : set.dashpot_work) dashpot_work_ += v;  // empty without dashpots
+    });
+  }
+  walls_.add_forces(p_, increment_dt, settings_.track_energy, dashpot_work_);
+  forces_valid_ = true;
 }
 
-void Simulation::gather_forces() {
-  const std::int64_t n = static_cast<std::int64_t>(p_.size());
-  const std::int32_t* __restrict off = adj_offset_.data();
-  const std::int32_t* __restrict ent = adj_entry_.data();
-  const double* __restrict sfx = slots_.fx.data();
-  const double* __restrict sfy = slots_.fy.data();
-  const double* __restrict st = slots_.t.data();
-  double* __restrict fx = p_.fx.data();
-  double* __restrict fy = p_.fy.data();
-  double* __restrict tq = p_.torque.data();
-  split_gather_.run(n, n <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int) {
-  for (std::int64_t i = lo; i < hi; ++i) {
-    double ax = 0.0, ay = 0.0, at = 0.0;
-    for (std::int32_t q = off[i]; q < off[i + 1]; ++q) {
-      const std::int32_t e = ent[q];
-      const std::int32_t s = e >> 1;
-      const double sign = (e & 1) ? 1.0 : -1.0;  // ball 2 gets +F, ball 1 gets -F
-      ax += sign * sfx[s];
-      ay += sign * sfy[s];
-      at += st[e];
-    }
-    fx[i] = ax; fy[i] = ay; tq[i] = at;
+// ------------------------------------------------------------------------------------------
+// Neighbour rebuild and the periodic cell
+
+void Simulation::rebuild_neighbors() {
+  nl_.prepare(p_, periodic_, settings_.skin);
+  circles_.check_inside(periodic_);
+  nl_.rebuild(p_, periodic_, sets_, dropped_slip_work_);
+  walls_.rebuild_contacts(p_, nl_.skin(), dropped_slip_work_);
+  circles_.rebuild_members(p_);
+  if (settings_.density_scaling_dt > 0.0) recompute_inertias();
+  if (!integ_.fixed()) integ_.set_automatic_value(stable_timestep());
+}
+
+std::size_t Simulation::add_measurement_circle(double cx, double cy, double radius) {
+  const std::size_t k = circles_.add(cx, cy, radius, periodic_);
+  nl_.invalidate();  // membership is set at the next rebuild
+  return k;
+}
+
+void Simulation::set_periodic_x(double x0, double length) {
+  if (!std::isfinite(x0) || !(length >= 0.0) || !std::isfinite(length))
+    throw InputError("periodic x: x0 = " + num(x0) + " m, length = " + num(length) +
+                     " m: x0 must be finite and length finite and >= 0");
+  periodic_.x0 = length > 0.0 ? x0 : 0.0;
+  periodic_.length = length;
+  nl_.invalidate();
+  forces_valid_ = false;
+}
+
+std::vector<double> Simulation::pair_gaps() {
+  if (!nl_.valid()) rebuild_neighbors();
+  const auto& set = neighbour_set();
+  std::vector<double> g(set.size());
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    const std::int32_t i = set.first[k], j = set.second[k];
+    g[k] = std::hypot(branch_x(i, j), p_.y[j] - p_.y[i]) - p_.r[i] - p_.r[j];
   }
-  });
+  return g;
 }
 
 }  // namespace creepdem::dem

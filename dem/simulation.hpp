@@ -7,6 +7,11 @@
 // a skin, rebuilt only when something moved more than the skin allows), (4) force-displacement
 // law at every contact, (5) force sums per body, (6) servo walls pick their next velocity.
 //
+// Simulation owns the balls, the contact sets and the parts, and keeps the cycle order. The
+// parts are classes with their own state: NeighbourList (3; the slot adjacency of 5),
+// Walls (ball-wall contacts, stresses, motion, servo 6), Measurement (circles) and Integrator
+// (1, 2; the clock). Energy and checkpoint are functions over the parts (docs/contact_models.md).
+//
 // Ball-ball contacts live in one ContactSet per contact model of the registry
 // (dem/contact_models/registry.hpp); ball-wall contacts use the linear model.
 //
@@ -22,11 +27,15 @@
 #include "dem/contact_models/registry.hpp"
 #include "dem/conventions.hpp"
 #include "dem/hybrid_assignment.hpp"
+#include "dem/integrator.hpp"
 #include "dem/load_split.hpp"
+#include "dem/measurement.hpp"
+#include "dem/neighbour_list.hpp"
 #include "dem/particles.hpp"
 #include "dem/periodic.hpp"
 #include "dem/rng.hpp"
 #include "dem/stress_corrosion.hpp"
+#include "dem/walls.hpp"
 #include "rpt/friction_laws.hpp"
 
 namespace creepdem::dem {
@@ -34,42 +43,6 @@ namespace creepdem::dem {
 // Name and version of the checkpoint layout (Simulation::checkpoint); part of the genesis cache
 // keys, so cached specimens of another layout are rebuilt rather than rejected.
 inline constexpr const char* kCheckpointFormat = "creepdem-dem-checkpoint-3";  // 3: periodic x
-
-enum class WallMotion : std::uint8_t { fixed = 0, velocity = 1, servo = 2 };
-
-// A straight wall segment from (x0,y0) to (x1,y1); balls touch it from either side.
-struct Wall {
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  double vx = 0, vy = 0;          // current velocity [m/s]
-  WallMotion motion = WallMotion::fixed;
-  // Servo (docs/physics.md 3.4): moves along `servo_dir` (unit, pointing into the specimen) so that
-  // the compressive stress on the wall approaches `servo_target`.
-  double servo_dir_x = 0, servo_dir_y = 0;
-  double servo_target = 0;        // [Pa]
-  double servo_gain = 0.5;        // alpha_s in (0, 1)
-  double servo_max_speed = 1.0;   // [m/s]
-  // Recorded each cycle: total force the balls exert on the wall, stress, contacts.
-  double force_x = 0, force_y = 0;
-  double stress = 0;              // compression positive, along -servo_dir or the wall normal [Pa]
-  int active_contacts = 0;
-  double stiffness_sum = 0;       // sum of kn over active contacts [N/m]
-  double work = 0;                // cumulative work done by the wall on the balls [J]
-  double ref_x0 = 0, ref_y0 = 0;  // position at the last neighbour rebuild
-
-  [[nodiscard]] double length() const;
-};
-
-// Every stored member of Wall (checkpoint: one array walls/<name> per field).
-inline constexpr auto kWallFields = std::tuple{
-    field("x0", &Wall::x0, "m"), field("y0", &Wall::y0, "m"), field("x1", &Wall::x1, "m"),
-    field("y1", &Wall::y1, "m"), field("vx", &Wall::vx, "m/s"), field("vy", &Wall::vy, "m/s"),
-    field("motion", &Wall::motion), field("servo_dir_x", &Wall::servo_dir_x),
-    field("servo_dir_y", &Wall::servo_dir_y), field("servo_target", &Wall::servo_target, "Pa"),
-    field("servo_gain", &Wall::servo_gain), field("servo_max_speed", &Wall::servo_max_speed, "m/s"),
-    field("force_x", &Wall::force_x, "N"), field("force_y", &Wall::force_y, "N"),
-    field("stress", &Wall::stress, "Pa"), field("active_contacts", &Wall::active_contacts),
-    field("stiffness_sum", &Wall::stiffness_sum, "N/m"), field("work", &Wall::work, "J"),
-    field("ref_x0", &Wall::ref_x0, "m"), field("ref_y0", &Wall::ref_y0, "m")};
 
 struct EngineSettings {
   double local_damping = 0.0;      // PFC local damping coefficient alpha, 0 = off (0.7 typical)
@@ -80,20 +53,6 @@ struct EngineSettings {
   StressCorrosionParams stress_corrosion{};  // bond degradation of flat joints (off by default)
   [[nodiscard]] std::vector<std::string> validate() const;
 };
-
-// Average stress and best-fit strain rate inside a circle (docs/physics.md 3.5), compression positive.
-struct MeasurementCircle {
-  double cx = 0, cy = 0, radius = 0;
-  std::array<double, 3> strain{0, 0, 0};       // integrated (xx, yy, xy)
-  std::array<double, 3> strain_rate{0, 0, 0};  // (xx, yy, xy) [1/s]
-  std::vector<std::int32_t> members;           // balls with centroid inside, set at rebuild
-};
-
-// The fixed-size members of MeasurementCircle (members are stored as a ragged list beside).
-inline constexpr auto kCircleFields = std::tuple{
-    field("cx", &MeasurementCircle::cx, "m"), field("cy", &MeasurementCircle::cy, "m"),
-    field("radius", &MeasurementCircle::radius, "m"), field("strain", &MeasurementCircle::strain),
-    field("strain_rate", &MeasurementCircle::strain_rate, "1/s")};
 
 struct Energy {
   double kinetic = 0, strain = 0, slip = 0, dashpot = 0, damping = 0, boundary_work = 0;
@@ -192,12 +151,12 @@ class Simulation {
   [[nodiscard]] double stable_timestep();  // from masses and current contact stiffnesses
   // Fixes the timestep. Without it the step is automatic: the stable estimate, recomputed at
   // every neighbour rebuild from the contacts within the skin (PFC's automatic mode).
-  void set_timestep(double dt);
-  void set_automatic_timestep() { dt_fixed_ = false; dt_ = 0.0; }
-  [[nodiscard]] double timestep() const { return dt_; }
+  void set_timestep(double dt) { integ_.set_fixed(dt); }
+  void set_automatic_timestep() { integ_.set_automatic(); }
+  [[nodiscard]] double timestep() const { return integ_.dt(); }
   void step(std::int64_t n = 1);
-  [[nodiscard]] double time() const { return time_; }
-  [[nodiscard]] std::int64_t step_count() const { return steps_; }
+  [[nodiscard]] double time() const { return integ_.time(); }
+  [[nodiscard]] std::int64_t step_count() const { return integ_.steps(); }
   // Starts a new experiment on this state (a test on a genesis specimen): the clock restarts
   // at 0, logged crack times move with it (earlier cracks get negative times), and the
   // accumulated work (damping, slip, dashpot, boundary) restarts at 0, so the test's time and
@@ -207,9 +166,9 @@ class Simulation {
 
   // --- access -----------------------------------------------------------------------------
   [[nodiscard]] const Particles& particles() const { return p_; }
-  [[nodiscard]] Particles& mutable_particles() { neighbors_valid_ = false; forces_valid_ = false; return p_; }
-  [[nodiscard]] std::vector<Wall>& walls() { return walls_; }
-  [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
+  [[nodiscard]] Particles& mutable_particles() { nl_.invalidate(); forces_valid_ = false; return p_; }
+  [[nodiscard]] std::vector<Wall>& walls() { return walls_.list(); }
+  [[nodiscard]] const std::vector<Wall>& walls() const { return walls_.list(); }
   // The contacts of one model (read only; sorted by (ball 1, ball 2)).
   template <class M>
   [[nodiscard]] const ContactSet<M>& contact_set() const { return std::get<ContactSet<M>>(sets_); }
@@ -223,36 +182,29 @@ class Simulation {
   [[nodiscard]] const std::vector<std::int32_t>& fj_second() const { return contact_set<FlatJointContact>().second; }
   [[nodiscard]] const std::vector<Crack>& cracks() const { return cracks_; }
   [[nodiscard]] std::int64_t crack_count(CrackMode m) const { return m == CrackMode::tension ? tension_cracks_ : shear_cracks_; }
-  [[nodiscard]] std::size_t wall_contact_count() const;
-  [[nodiscard]] std::int64_t rebuild_count() const { return rebuilds_; }
+  [[nodiscard]] std::size_t wall_contact_count() const { return walls_.contact_count(); }
+  [[nodiscard]] std::int64_t rebuild_count() const { return nl_.rebuild_count(); }
   [[nodiscard]] std::vector<std::int32_t> contact_counts() const;  // per ball (active contacts)
   [[nodiscard]] Energy energy() const;
   [[nodiscard]] const EngineSettings& settings() const { return settings_; }
 
-  // Per-contact views for output and measurement: the ball-ball contacts of every set in
-  // registry order (forming-model contacts only while they carry force). `model` is the
-  // registry index, `bond` says it is a bond model, `bonded` counts its intact bond parts.
-  struct ContactView {
-    std::int32_t i, j;
-    double fn, fs, moment;
-    bool flat_joint;
-    bool bond;
-    int bonded;
-    int model;
-  };
+  // Per-contact views for output and measurement (dem/measurement.hpp).
+  using ContactView = dem::ContactView;
   void for_each_contact(const std::function<void(const ContactView&)>& f) const;
 
   // Measurement circles: updated every cycle once added.
   std::size_t add_measurement_circle(double cx, double cy, double radius);
-  [[nodiscard]] const MeasurementCircle& circle(std::size_t k) const { return circles_[k]; }
+  [[nodiscard]] const MeasurementCircle& circle(std::size_t k) const { return circles_.circle(k); }
   // Average stress (xx, yy, xy) in the circle from the contact forces, compression positive.
-  [[nodiscard]] std::array<double, 3> circle_stress(std::size_t k) const;
+  [[nodiscard]] std::array<double, 3> circle_stress(std::size_t k) const {
+    return circles_.stress(k, p_, periodic_, sets_);
+  }
 
   // --- state ------------------------------------------------------------------------------
   [[nodiscard]] Archive checkpoint() const;
   void restore(const Archive& a);
   // Forces the neighbour list to be rebuilt at the next cycle (after moving or resizing balls).
-  void invalidate_neighbors() { neighbors_valid_ = false; forces_valid_ = false; }
+  void invalidate_neighbors() { nl_.invalidate(); forces_valid_ = false; }
 
  private:
   using Neighbours = std::tuple_element_t<0, ContactSets>;
@@ -272,60 +224,40 @@ class Simulation {
                                 double installation_gap, Rng& rng);
   template <class Set> void record_cracks(const Set& set);
 
+  static EngineSettings validated(const EngineSettings& s, const LinearParams& ball_contact);
   void ensure_ready();
+  // The parts of a neighbour rebuild in order: list, wall contacts, circle members, inertias
+  // (density scaling), automatic time step.
   void rebuild_neighbors();
-  void merge_neighbour_history(std::vector<std::int32_t>& ni, std::vector<std::int32_t>& nj);
-  void rebuild_wall_contacts();
   // increment_dt: the time over which shear springs, bend rotations, friction relaxation and
-  // corrosion advance; dt_ in a cycle, 0 when forces are only refreshed.
+  // corrosion advance; the step in a cycle, 0 when forces are only refreshed.
   void compute_forces(double increment_dt);
-  void gather_forces();
-  void finish_forces();
-  void update_servos();
-  void update_circles();
-  [[nodiscard]] bool slot_carries_load(std::size_t slot) const;
   void recompute_inertias();
   void body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const;
-  void build_adjacency();
-  void check_periodic_cell(double rmax) const;
   // Branch vector x_j - x_i along x (the minimum image when x is periodic; the identity, bit
   // for bit, when it is not).
   [[nodiscard]] double branch_x(std::int32_t i, std::int32_t j) const { return periodic_.image(p_.x[j] - p_.x[i]); }
 
   EngineSettings settings_;
   rpt::FrictionLaw friction_;
-  LinearParams wall_lm_;
-  rpt::ConstantFriction wall_friction_;
 
+  // The parts. Simulation owns the balls and the contact sets and runs the cycle; each part
+  // keeps its own state and sees the balls and sets only through its arguments.
   Particles p_;
   PeriodicX periodic_;
-  std::vector<double> x_ref_, y_ref_, r_ref_;
-  std::vector<Wall> walls_;
+  Walls walls_;
+  NeighbourList nl_;
+  Measurement circles_;
+  Integrator integ_;
 
   // Ball-ball contacts, one set per registry model; slots = the sets one after the other.
   ContactSets sets_;
   std::vector<Crack> cracks_;
   std::int64_t tension_cracks_ = 0, shear_cracks_ = 0;
-  SlotForces slots_;
-  std::vector<std::int32_t> adj_offset_, adj_entry_;  // CSR: entry = 2*slot + side (1 = ball 2)
-  // Ball-wall contacts, sorted by (wall, ball).
-  std::vector<std::int32_t> wc_wall_, wc_ball_;
-  std::vector<double> wc_kn_, wc_ks_, wc_fs_, wc_slip_work_;
-  std::vector<double> wc_fn_out_, wc_fs_out_;
 
-  std::vector<MeasurementCircle> circles_;
-  // Per-loop thread ranges sized by measured thread speed (dem/load_split.hpp); speed only.
-  LoadSplit split_gather_, split_step_;
-  std::vector<double> step_max_;  // per-thread partial maxima of step()
-  std::vector<char> circle_use_;  // scratch of update_circles: member in the fit (no state)
-
-  double dt_ = 0.0, time_ = 0.0;
-  double incr_dt_ = 0.0;  // see compute_forces
-  std::int64_t steps_ = 0, rebuilds_ = 0;
   std::int32_t stage_ = 0;
-  double skin_ = 0.0;
   double dropped_slip_work_ = 0.0, dashpot_work_ = 0.0;
-  bool neighbors_valid_ = false, forces_valid_ = false, dt_fixed_ = false;
+  bool forces_valid_ = false;
 };
 
 }  // namespace creepdem::dem

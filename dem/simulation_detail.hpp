@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "dem/conventions.hpp"
@@ -14,6 +16,29 @@ namespace creepdem::dem::detail {
 inline constexpr std::size_t kMaxPad = 8;  // per-thread partial maxima one cache line apart
 
 inline std::string num(double v) { return format_value(v); }
+
+// f(set) for every contact set in registry order; bond sets only (after the forming model).
+template <class Sets, class F>
+void each_set(Sets& sets, F&& f) {
+  std::apply([&](auto&... s) { (f(s), ...); }, sets);
+}
+template <class Sets, class F>
+void each_bond_set(Sets& sets, F&& f) {
+  each_set(sets, [&](auto& s) {
+    if constexpr (!std::decay_t<decltype(s)>::Model::kFormsOnContact) f(s);
+  });
+}
+
+template <class T>
+std::vector<std::int64_t> to_i64(const std::vector<T>& v) {
+  return std::vector<std::int64_t>(v.begin(), v.end());
+}
+template <class T>
+std::vector<T> from_i64(const std::vector<std::int64_t>& v) {
+  std::vector<T> out(v.size());
+  std::transform(v.begin(), v.end(), out.begin(), [](std::int64_t q) { return static_cast<T>(q); });
+  return out;
+}
 
 // Closest point of segment (x0,y0)-(x1,y1) to (px,py).
 inline void closest_on_segment(const Wall& w, double px, double py, double& qx, double& qy) {
