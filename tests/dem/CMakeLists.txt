@@ -12,3 +12,5 @@ creepdem_add_test(NAME dem_parallel_bond_test SOURCES parallel_bond_test.cpp
                   LIBS creepdem::dem LABELS unit verification)
 creepdem_add_test(NAME dem_periodic_test SOURCES periodic_test.cpp
                   LIBS creepdem::dem LABELS verification property)
+creepdem_add_test(NAME dem_parts_test SOURCES parts_test.cpp
+                  LIBS creepdem::dem LABELS unit verification)
