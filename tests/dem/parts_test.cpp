@@ -23,9 +23,13 @@ void add_ball(Particles& p, double x, double y, double r, double density = 2600.
   for (auto* v : {&p.vx, &p.vy, &p.w, &p.theta, &p.fx, &p.fy, &p.torque, &p.damping_work, &p.ext_fx,
                   &p.ext_fy, &p.ext_torque})
     v->push_back(0.0);
-  p.x.push_back(x); p.y.push_back(y); p.r.push_back(r);
-  p.mass.push_back(m); p.inertia.push_back(0.5 * m * r * r);
-  p.inv_mass.push_back(1.0 / m); p.inv_inertia.push_back(1.0 / (0.5 * m * r * r));
+  p.x.push_back(x);
+  p.y.push_back(y);
+  p.r.push_back(r);
+  p.mass.push_back(m);
+  p.inertia.push_back(0.5 * m * r * r);
+  p.inv_mass.push_back(1.0 / m);
+  p.inv_inertia.push_back(1.0 / (0.5 * m * r * r));
   p.fixity.push_back(0);
 }
 
@@ -39,7 +43,8 @@ Particles random_balls(std::size_t n, double width, double height, std::uint32_t
 
 // Every pair i < j with centre distance below R_i + R_j + skin, sorted by (i, j); minimum image
 // in x when `px` is on.
-std::vector<std::pair<std::int32_t, std::int32_t>> brute_force_pairs(const Particles& p, double skin,
+std::vector<std::pair<std::int32_t, std::int32_t>> brute_force_pairs(const Particles& p,
+                                                                     double skin,
                                                                      const PeriodicX& px) {
   std::vector<std::pair<std::int32_t, std::int32_t>> out;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -105,8 +110,10 @@ TEST(NeighbourList, HistoryIsCarriedOverAndADroppedPairBooksItsSlipWork) {
   nl.rebuild(p, {}, sets, dropped);
   auto& s = std::get<0>(sets);
   ASSERT_EQ(s.size(), 2u);
-  s.state[0].fs = 3.0; s.state[0].slip_work = 0.25;
-  s.state[1].fs = -2.0; s.state[1].slip_work = 0.5;
+  s.state[0].fs = 3.0;
+  s.state[0].slip_work = 0.25;
+  s.state[1].fs = -2.0;
+  s.state[1].slip_work = 0.5;
   p.x[2] = 10e-3;  // pair (1, 2) leaves the reach
   nl.rebuild(p, {}, sets, dropped);
   ASSERT_EQ(s.size(), 1u);
@@ -128,7 +135,8 @@ Walls explicit_walls() {
 TEST(Walls, OverlappingBallGetsKnTimesOverlapAndTheWallItsStress) {
   Walls walls = explicit_walls();
   Wall w;
-  w.x0 = -0.01; w.x1 = 0.01;  // horizontal wall at y = 0, length 0.02 m
+  w.x0 = -0.01;
+  w.x1 = 0.01;  // horizontal wall at y = 0, length 0.02 m
   walls.add(w);
   Particles p;
   const double r = 1e-3, overlap = 2e-6;
@@ -150,14 +158,19 @@ TEST(Walls, OverlappingBallGetsKnTimesOverlapAndTheWallItsStress) {
 TEST(Walls, ServoVelocityFollowsTheStressErrorAndItsSpeedLimit) {
   Walls walls = explicit_walls();
   Wall w;
-  w.x0 = -0.01; w.x1 = 0.01;
+  w.x0 = -0.01;
+  w.x1 = 0.01;
   w.motion = WallMotion::servo;
-  w.servo_dir_x = 0.0; w.servo_dir_y = 2.0;  // normalised by add()
-  w.servo_target = 1e6; w.servo_gain = 0.5; w.servo_max_speed = 1.0;
+  w.servo_dir_x = 0.0;
+  w.servo_dir_y = 2.0;  // normalised by add()
+  w.servo_target = 1e6;
+  w.servo_gain = 0.5;
+  w.servo_max_speed = 1.0;
   walls.add(w);
   Wall& s = walls.list()[0];
   EXPECT_EQ(s.servo_dir_y, 1.0);
-  s.stress = 0.4e6; s.stiffness_sum = 2e7;
+  s.stress = 0.4e6;
+  s.stiffness_sum = 2e7;
   const double dt = 1e-3;
   walls.update_servos(dt);
   // v = alpha_s A_w (target - stress) / (k_sum dt) along the servo direction.
@@ -175,7 +188,9 @@ TEST(Walls, ServoVelocityFollowsTheStressErrorAndItsSpeedLimit) {
 TEST(Integrator, ConstantForceGivesTheLeapfrogPositions) {
   Particles p;
   add_ball(p, 0.0, 0.0, 1e-3);
-  p.ext_fx[0] = 2.0; p.ext_fy[0] = -1.0; p.ext_torque[0] = 1e-6;
+  p.ext_fx[0] = 2.0;
+  p.ext_fy[0] = -1.0;
+  p.ext_torque[0] = 1e-6;
   ContactSets sets;
   NeighbourList nl;
   double dropped = 0.0;
@@ -186,13 +201,19 @@ TEST(Integrator, ConstantForceGivesTheLeapfrogPositions) {
   integ.set_fixed(dt);
   const int n = 50;
   Integrator::Motion m;
-  for (int k = 0; k < n; ++k) { m = integ.advance(p, nl, 0.0, false); integ.tick(dt); }
+  for (int k = 0; k < n; ++k) {
+    m = integ.advance(p, nl, 0.0, false);
+    integ.tick(dt);
+  }
   // v_n = n a dt, x_n = a dt^2 n (n + 1) / 2 (velocity first, then position).
   const double ax = 2.0 * p.inv_mass[0], ay = -1.0 * p.inv_mass[0], al = 1e-6 * p.inv_inertia[0];
   EXPECT_NEAR(p.vx[0], n * ax * dt, 1e-12 * std::fabs(n * ax * dt));
-  EXPECT_NEAR(p.x[0], ax * dt * dt * n * (n + 1) / 2.0, 1e-12 * std::fabs(ax * dt * dt * n * (n + 1) / 2.0));
-  EXPECT_NEAR(p.y[0], ay * dt * dt * n * (n + 1) / 2.0, 1e-12 * std::fabs(ay * dt * dt * n * (n + 1) / 2.0));
-  EXPECT_NEAR(p.theta[0], al * dt * dt * n * (n + 1) / 2.0, 1e-12 * std::fabs(al * dt * dt * n * (n + 1) / 2.0));
+  EXPECT_NEAR(p.x[0], ax * dt * dt * n * (n + 1) / 2.0,
+              1e-12 * std::fabs(ax * dt * dt * n * (n + 1) / 2.0));
+  EXPECT_NEAR(p.y[0], ay * dt * dt * n * (n + 1) / 2.0,
+              1e-12 * std::fabs(ay * dt * dt * n * (n + 1) / 2.0));
+  EXPECT_NEAR(p.theta[0], al * dt * dt * n * (n + 1) / 2.0,
+              1e-12 * std::fabs(al * dt * dt * n * (n + 1) / 2.0));
   EXPECT_NEAR(m.max_displacement, std::hypot(p.x[0], p.y[0]), 1e-15);
   EXPECT_EQ(m.max_radius_growth, 0.0);
   EXPECT_EQ(integ.steps(), n);
@@ -205,7 +226,8 @@ TEST(Integrator, StableStepIsSafetyTimesTheSmallestSingleBodyPeriod) {
   add_ball(p, 0.01, 0.0, 2e-3);
   const std::vector<double> kt{4e7, 1e7}, kr{1.0, 1e-3};
   LinearParams lm;
-  lm.normal_stiffness = 1e7; lm.shear_stiffness = 5e6;
+  lm.normal_stiffness = 1e7;
+  lm.shear_stiffness = 5e6;
   double expected = 1e300;
   for (std::size_t i = 0; i < 2; ++i) {
     expected = std::min(expected, std::sqrt(p.mass[i] / kt[i]));
