@@ -30,8 +30,8 @@
 #include "io/output_dir.hpp"
 #include "study/genesis.hpp"
 #include "study/record_io.hpp"
-#include "study/study_file.hpp"
 #include "study/run_driver.hpp"
+#include "study/study_file.hpp"
 #include "study/ucmct.hpp"
 #ifdef CREEPDEM_HAVE_MPI
 #include "calibrate/mpi_farm.hpp"
@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
 #else
   const bool root = true;
 #endif
-  CLI::App app{"calibrate: DEM micro-parameters of a study to its lab targets, then the creep test"};
+  CLI::App app{
+      "calibrate: DEM micro-parameters of a study to its lab targets, then the creep test"};
   std::string study_path, out, cache;
   std::size_t workers = 0, max_evals = 0;
   int threads = 0;
@@ -55,15 +56,21 @@ int main(int argc, char** argv) {
   bool no_ucmct = false, validate_only = false, force = false;
   app.add_option("study", study_path, "study TOML with a [calibration] table")->required();
   app.add_option("--out", out, "output folder (default out/<study name>)");
-  app.add_option("--cache", cache, "evaluation and specimen cache folder (default .creepdem-cache)");
-  app.add_option("--workers", workers, "parallel DEM evaluations on this machine (default: the study's)");
-  app.add_option("--threads", threads, "OpenMP threads per evaluation and for the creep test (default: OMP_NUM_THREADS or all cores, shared among the evaluations running at once; all of them for the creep test; 1 per MPI rank)");
+  app.add_option("--cache", cache,
+                 "evaluation and specimen cache folder (default .creepdem-cache)");
+  app.add_option("--workers", workers,
+                 "parallel DEM evaluations on this machine (default: the study's)");
+  app.add_option("--threads", threads,
+                 "OpenMP threads per evaluation and for the creep test (default: OMP_NUM_THREADS "
+                 "or all cores, shared among the evaluations running at once; all of them for the "
+                 "creep test; 1 per MPI rank)");
   app.add_option("--max-evaluations", max_evals, "evaluation budget (default: the study's)");
   app.add_option("--strategy", strategy, "staged | newton | joint | nlopt (default: the study's)")
       ->check(CLI::IsMember({"staged", "newton", "joint", "nlopt"}));
   app.add_flag("--no-ucmct", no_ucmct, "skip the creep test after calibration");
   app.add_flag("--force", force, "replace --out even if it is not a creepdem result");
-  app.add_flag("--validate", validate_only, "check the study and its [calibration] table, run nothing");
+  app.add_flag("--validate", validate_only,
+               "check the study and its [calibration] table, run nothing");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -97,15 +104,19 @@ int main(int argc, char** argv) {
       if (!e.empty()) throw calibrate::dem::CalibrationFileError(study_path, e);
     }
     if (validate_only) {
-      if (root) std::fprintf(stderr, "calibrate: %s is valid (%zu parameters, %zu targets)\n", study_path.c_str(),
-                             cf.problem.parameters.size(), cf.problem.targets.size());
+      if (root)
+        std::fprintf(stderr, "calibrate: %s is valid (%zu parameters, %zu targets)\n",
+                     study_path.c_str(), cf.problem.parameters.size(), cf.problem.targets.size());
       return 0;
     }
 #ifdef CREEPDEM_HAVE_MPI
     std::unique_ptr<calibrate::MpiFarm> farm;
     if (mpi.size() > 1) {
       farm = std::make_unique<calibrate::MpiFarm>(model);
-      if (!farm->is_root()) { farm->serve(); return 0; }
+      if (!farm->is_root()) {
+        farm->serve();
+        return 0;
+      }
       opt.executor = farm.get();
     }
 #endif
@@ -116,9 +127,10 @@ int main(int argc, char** argv) {
     fs::create_directories(work);
     io::write_result_marker(work, "calibrate (work directory)");
     const std::string per_eval_text = per_eval > 0 ? std::to_string(per_eval) : "auto";
-    std::fprintf(stderr, "calibrate: %s, strategy %s, budget %zu, %zu worker(s) x %s thread(s) of %d\n",
-                 st.name.c_str(), opt.strategy.c_str(), opt.max_evaluations, opt.workers, per_eval_text.c_str(),
-                 default_threads);
+    std::fprintf(stderr,
+                 "calibrate: %s, strategy %s, budget %zu, %zu worker(s) x %s thread(s) of %d\n",
+                 st.name.c_str(), opt.strategy.c_str(), opt.max_evaluations, opt.workers,
+                 per_eval_text.c_str(), default_threads);
     auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
     const bool ucmct_after = cf.run_ucmct && !no_ucmct;
     const auto progress = [&](const calibrate::ProgressReport& p) {
@@ -127,41 +139,52 @@ int main(int argc, char** argv) {
       last = now;
       // The ETA covers the evaluations the strategy still expects (calibrate/eta.hpp), not the
       // creep test that follows them.
-      std::fprintf(stderr, "calibrate: [%s] evaluation %zu/%zu (%zu run), ~%.0f left, best misfit %.4g, elapsed %s, ETA %s%s\n",
-                   p.stage.c_str(), p.evaluations, p.budget, p.model_runs, p.evaluations_left, p.best_misfit,
-                   calibrate::format_duration(p.elapsed_seconds).c_str(), p.eta_text.c_str(), ucmct_after ? " + creep test" : "");
+      std::fprintf(stderr,
+                   "calibrate: [%s] evaluation %zu/%zu (%zu run), ~%.0f left, best misfit %.4g, "
+                   "elapsed %s, ETA %s%s\n",
+                   p.stage.c_str(), p.evaluations, p.budget, p.model_runs, p.evaluations_left,
+                   p.best_misfit, calibrate::format_duration(p.elapsed_seconds).c_str(),
+                   p.eta_text.c_str(), ucmct_after ? " + creep test" : "");
     };
-    const calibrate::CalibrationResult r = calibrate::run_calibration(cf.problem, model, opt, progress);
+    const calibrate::CalibrationResult r =
+        calibrate::run_calibration(cf.problem, model, opt, progress);
 #ifdef CREEPDEM_HAVE_MPI
     if (farm) farm->shutdown();
 #endif
     calibrate::write_trace_csv((work / "trace.csv").string(), r);
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    calibrate::write_text_atomically((work / "calibration.md").string(), calibrate::dem::calibration_markdown(st, cf, r, wall, started));
-    calibrate::write_text_atomically((work / "calibration.json").string(), calibrate::dem::calibration_json(st, r, wall));
-    std::fprintf(stderr, "calibrate: %s after %zu evaluations, misfit %.4g\n", r.converged ? "converged" : "NOT converged",
-                 r.evaluations, r.misfit);
+    calibrate::write_text_atomically(
+        (work / "calibration.md").string(),
+        calibrate::dem::calibration_markdown(st, cf, r, wall, started));
+    calibrate::write_text_atomically((work / "calibration.json").string(),
+                                     calibrate::dem::calibration_json(st, r, wall));
+    std::fprintf(stderr, "calibrate: %s after %zu evaluations, misfit %.4g\n",
+                 r.converged ? "converged" : "NOT converged", r.evaluations, r.misfit);
     if (cf.run_ucmct && !no_ucmct) {
-      study::Study calibrated = calibrate::dem::apply_parameters(st, r.parameters, /*ucs_only=*/true);
+      study::Study calibrated =
+          calibrate::dem::apply_parameters(st, r.parameters, /*ucs_only=*/true);
       calibrated.seed = opt.specimen_seed;
       // OpenMP's default unless asked (OMP_NUM_THREADS, else all cores): the creep test is one run.
       omp_set_num_threads(threads > 0 ? threads : default_threads);
       const study::Sample sample = study::make_sample(
-          calibrated, {(fs::path(cache) / "specimens").string(),
-                       [](const std::string& m) { std::fprintf(stderr, "creep test: %s\n", m.c_str()); }});
+          calibrated, {(fs::path(cache) / "specimens").string(), [](const std::string& m) {
+                         std::fprintf(stderr, "creep test: %s\n", m.c_str());
+                       }});
       // The checkpoint lives in the cache (work/ is cleared at every start) and is named by the
       // study text, the calibrated specimen (seed, packing, every bond parameter) and the code
       // version, so a rerun after a kill continues this creep test and never another one's;
       // the final checkpoint stays, so rerunning a finished job only rewrites the reports.
       fs::create_directories(fs::path(cache) / "ucmct");
       char key[17];
-      std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(
-                        study::fnv1a64(st.text + "|" + study::sample_cache_key(calibrated) + "|" + kGitDescribe)));
+      std::snprintf(key, sizeof key, "%016llx",
+                    static_cast<unsigned long long>(study::fnv1a64(
+                        st.text + "|" + study::sample_cache_key(calibrated) + "|" + kGitDescribe)));
       const fs::path ckpt = fs::path(cache) / "ucmct" / (std::string("ucmct-") + key + ".h5");
       std::unique_ptr<study::UcmctRun> run;
       if (fs::exists(ckpt)) {
         run = study::read_run_checkpoint(calibrated, ckpt.string());
-        std::fprintf(stderr, "calibrate: creep test resumed from %s at t_DEM = %.6e s\n", ckpt.c_str(), run->progress().t_dem);
+        std::fprintf(stderr, "calibrate: creep test resumed from %s at t_DEM = %.6e s\n",
+                     ckpt.c_str(), run->progress().t_dem);
       } else {
         std::fprintf(stderr, "calibrate: running the creep test with the calibrated parameters\n");
         run = std::make_unique<study::UcmctRun>(calibrated, sample);
@@ -170,10 +193,14 @@ int main(int argc, char** argv) {
       d.checkpoint_file = ckpt.string();
       d.checkpoint_interval = calibrated.output.checkpoint_interval;
       d.progress = [](const study::Progress& p, const study::DriveReport& r) {
-        std::fprintf(stderr, "creep test: [stage %d %s] t_DEM %.4e s  sigma1 %.3f MPa  eps1 %.4e  cracks T %lld S %lld  %.0f steps/s (%d thread%s)  %.0f %%  ETA %s%s\n",
-                     p.stage, p.phase.c_str(), p.t_dem, p.sigma1 / 1e6, p.eps1, static_cast<long long>(p.tension_cracks),
-                     static_cast<long long>(p.shear_cracks), r.recent_rate, r.threads, r.threads == 1 ? "" : "s",
-                     100.0 * p.fraction, r.eta_upper_bound ? "<= " : "", calibrate::format_duration(r.eta_s).c_str());
+        std::fprintf(stderr,
+                     "creep test: [stage %d %s] t_DEM %.4e s  sigma1 %.3f MPa  eps1 %.4e  cracks T "
+                     "%lld S %lld  %.0f steps/s (%d thread%s)  %.0f %%  ETA %s%s\n",
+                     p.stage, p.phase.c_str(), p.t_dem, p.sigma1 / 1e6, p.eps1,
+                     static_cast<long long>(p.tension_cracks),
+                     static_cast<long long>(p.shear_cracks), r.recent_rate, r.threads,
+                     r.threads == 1 ? "" : "s", 100.0 * p.fraction, r.eta_upper_bound ? "<= " : "",
+                     calibrate::format_duration(r.eta_s).c_str());
       };
       (void)study::drive_run(*run, d);
       const study::RunRecord rec = run->finish();
@@ -181,10 +208,13 @@ int main(int argc, char** argv) {
       study::write_outputs((work / "ucmct").string(), rec);
     }
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    calibrate::write_text_atomically((work / "calibration.md").string(), calibrate::dem::calibration_markdown(st, cf, r, wall, started));
+    calibrate::write_text_atomically(
+        (work / "calibration.md").string(),
+        calibrate::dem::calibration_markdown(st, cf, r, wall, started));
     // Replace the previous results only now that the new ones are complete.
     io::publish_result_dir(work, final_dir, "calibrate");
-    std::fprintf(stderr, "calibrate: wrote %s (%s)\n", final_dir.c_str(), calibrate::format_duration(wall).c_str());
+    std::fprintf(stderr, "calibrate: wrote %s (%s)\n", final_dir.c_str(),
+                 calibrate::format_duration(wall).c_str());
     return r.converged ? 0 : 3;
   } catch (const study::StudyError& e) {
     if (root) std::fprintf(stderr, "calibrate: %s\n", e.what());

@@ -31,14 +31,18 @@ int main(int argc, char** argv) {
   m::CompareOptions o;
   bool no_plots = false, no_per_hold = false, no_lateral = false, quiet = false;
   std::string study_file, cache_dir;
-  app.add_option("--reference-kind", kind, "reference reader: lab (CSV + mapping) or dem (a creepdem results.h5)")
+  app.add_option("--reference-kind", kind,
+                 "reference reader: lab (CSV + mapping) or dem (a creepdem results.h5)")
       ->capture_default_str();
-  app.add_option("--data", data, "reference data file (lab CSV, or results.h5 with --reference-kind dem); optional if a lab mapping names it");
+  app.add_option("--data", data,
+                 "reference data file (lab CSV, or results.h5 with --reference-kind dem); optional "
+                 "if a lab mapping names it");
   app.add_option("--mapping", mapping, "lab mapping TOML (columns, units, segmentation)");
   app.add_option("--study", study_file,
                  "reference = this study's DEM creep test (UCMCT), run once and cached on disk");
   app.add_option("--cache", cache_dir,
-                 "with --study: cache of DEM runs and specimens (default: --out's parent/.creepdem-cache, as creep run)");
+                 "with --study: cache of DEM runs and specimens (default: --out's "
+                 "parent/.creepdem-cache, as creep run)");
   app.add_flag("--quiet", quiet, "with --study: no cache and genesis lines on stderr");
   app.add_option("--out", o.out_dir, "output directory (replaced atomically)")->required();
   app.add_option("--models", o.models, "models to fit")->capture_default_str();
@@ -50,7 +54,8 @@ int main(int argc, char** argv) {
   app.add_option("--rtol", o.relative_tolerance, "CVODE relative tolerance")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip gnuplot figures");
   app.add_flag("--force", o.force, "replace --out even if it is not a creepdem result");
-  app.add_flag("--no-per-hold", no_per_hold, "skip the per-hold fits (every model on each hold alone)");
+  app.add_flag("--no-per-hold", no_per_hold,
+               "skip the per-hold fits (every model on each hold alone)");
   app.add_flag("--no-lateral", no_lateral, "do not fit the lateral strain");
   app.add_option("--max-hold-points", o.max_hold_points, "samples per hold for the per-hold fits")
       ->capture_default_str();
@@ -67,7 +72,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<m::ReferenceReader> reader;
     if (!study_file.empty()) {
       if (!data.empty() || !mapping.empty() || kind != "lab")
-        throw m::InputError("--study is the reference: give it without --data, --mapping and --reference-kind");
+        throw m::InputError(
+            "--study is the reference: give it without --data, --mapping and --reference-kind");
 #ifdef CREEPDEM_HAVE_STUDY
       // Options and the output are refused before the DEM run (it can take hours).
       if (const auto e = o.validate(); !e.empty()) {
@@ -77,12 +83,15 @@ int main(int argc, char** argv) {
       }
       const auto out_dir = creepdem::io::normalize_output_path(o.out_dir);
       if (!std::filesystem::is_directory(out_dir.parent_path()))
-        throw m::InputError("output parent directory " + out_dir.parent_path().string() + " does not exist");
+        throw m::InputError("output parent directory " + out_dir.parent_path().string() +
+                            " does not exist");
       creepdem::io::check_replaceable(out_dir, o.force);
       const auto study = creepdem::study::load_study(study_file);
       creepdem::study::RunCacheOptions ro;
-      ro.cache_dir = cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : cache_dir;
-      if (!quiet) ro.log = [](const std::string& line) { std::cerr << "compare: " << line << "\n"; };
+      ro.cache_dir =
+          cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : cache_dir;
+      if (!quiet)
+        ro.log = [](const std::string& line) { std::cerr << "compare: " << line << "\n"; };
       // A failure of the DEM itself (genesis not in equilibrium, a diverged run) is a solver
       // failure of this command (exit 2); bad study values were refused above (exit 1).
       const auto run = [&] {
@@ -127,12 +136,15 @@ int main(int argc, char** argv) {
       std::cout << "  " << mc.fit.model << ": RMSE " << num(mc.overall.rmse * 100) << " %, R^2 "
                 << num(mc.overall.r2) << "\n";
     if (!s.ranking.empty()) {
-      std::cout << "  best: " << s.models[s.ranking.front()].fit.model << " (model_ranking.csv); fails in holds:\n";
+      std::cout << "  best: " << s.models[s.ranking.front()].fit.model
+                << " (model_ranking.csv); fails in holds:\n";
       for (const std::size_t i : s.ranking) {
         std::string failing;
         for (const auto& e : s.models[i].hold_rates)
-          if (e.fails) failing += (failing.empty() ? "" : " ") + std::to_string(e.stage) + "(" + e.why + ")";
-        std::cout << "    " << s.models[i].fit.model << ": " << (failing.empty() ? "none" : failing) << "\n";
+          if (e.fails)
+            failing += (failing.empty() ? "" : " ") + std::to_string(e.stage) + "(" + e.why + ")";
+        std::cout << "    " << s.models[i].fit.model << ": " << (failing.empty() ? "none" : failing)
+                  << "\n";
       }
     }
     if (!s.holds.empty())
@@ -149,12 +161,14 @@ int main(int argc, char** argv) {
     std::cerr << "compare: " << e.what() << "\n";
     return 1;
 #ifdef CREEPDEM_HAVE_STUDY
-  } catch (const creepdem::dem::InputError& e) {  // study file errors (StudyError: file:line:col: key)
+  } catch (
+      const creepdem::dem::InputError& e) {  // study file errors (StudyError: file:line:col: key)
     std::cerr << "compare: error: " << e.what() << "\n";
     return 1;
 #endif
   } catch (const creepdem::io::GnuplotError& e) {
-    std::cerr << "compare: figures: " << e.what() << " (install gnuplot with a PNG terminal, or pass --no-plots)\n";
+    std::cerr << "compare: figures: " << e.what()
+              << " (install gnuplot with a PNG terminal, or pass --no-plots)\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "compare: unexpected error: " << e.what() << "\n";

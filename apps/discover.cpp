@@ -33,9 +33,14 @@ int main(int argc, char** argv) {
 #ifdef CREEPDEM_HAVE_DEM_BASE
   d::DemBaseFitOptions fo;  // the DEM base's own fit (discovery/dem_base.hpp)
   bool no_base_fit = false;
-  app.add_flag("--no-base-fit", no_base_fit, "DEM base: the study as written, no time-scale/strength fit");
-  app.add_option("--base-fit-runs", fo.max_runs, "DEM base fit: budget of lattice points (DEM runs, cached ones included)")->capture_default_str();
-  app.add_option("--base-fit-strength", fo.strength_key, "DEM base fit: strength parameter (calibrate's table key)")->capture_default_str();
+  app.add_flag("--no-base-fit", no_base_fit,
+               "DEM base: the study as written, no time-scale/strength fit");
+  app.add_option("--base-fit-runs", fo.max_runs,
+                 "DEM base fit: budget of lattice points (DEM runs, cached ones included)")
+      ->capture_default_str();
+  app.add_option("--base-fit-strength", fo.strength_key,
+                 "DEM base fit: strength parameter (calibrate's table key)")
+      ->capture_default_str();
 #endif
   app.add_option("--reference-kind", kind, "record reader (models' make_reference_reader)")
       ->capture_default_str();
@@ -46,7 +51,8 @@ int main(int argc, char** argv) {
   app.add_option("--study", study_file,
                  "DEM base: the creep study (specimen, schedule) whose UCMCT run is the base");
   app.add_option("--cache", cache_dir,
-                 "DEM base: cache of specimens and DEM runs (default: --out's parent/.creepdem-cache, as creep run)");
+                 "DEM base: cache of specimens and DEM runs (default: --out's "
+                 "parent/.creepdem-cache, as creep run)");
   app.add_option("--rate-lower", rate_lower,
                  "DEM base: lower bound of the stress-corrosion rate [Pa per DEM second]");
   app.add_option("--rate-upper", rate_upper,
@@ -68,7 +74,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rtol", o.relative_tolerance, "CVODE relative tolerance")->capture_default_str();
   app.add_option("--temperature-bin-s", o.temperature_bin,
-                 "bin of the temperature history's breakpoints [s]")->capture_default_str();
+                 "bin of the temperature history's breakpoints [s]")
+      ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip the gnuplot figure");
   app.add_flag("--force", force, "replace --out even if it is not a creepdem result");
   try {
@@ -93,33 +100,36 @@ int main(int argc, char** argv) {
     if (o.base == "dem") {
 #ifdef CREEPDEM_HAVE_DEM_BASE
       d::DemBaseOptions bo = d::dem_base_options_for(creepdem::study::load_study(study_file));
-      bo.cache_dir = cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : cache_dir;
+      bo.cache_dir =
+          cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : cache_dir;
       if (rate_lower > 0.0) bo.rate_lower = rate_lower;
       if (rate_upper > 0.0) bo.rate_upper = rate_upper;
       if (!quiet) bo.log = [](const std::string& line) { std::cerr << line << "\n"; };
       fo.enabled = !no_base_fit;
-      const auto fit = d::fit_dem_base(creepdem::study::load_study(study_file), ref.record, ref.segmentation, fo, bo);
+      const auto fit = d::fit_dem_base(creepdem::study::load_study(study_file), ref.record,
+                                       ref.segmentation, fo, bo);
       base_section = d::dem_base_fit_markdown(fit);
       const d::DemBase base(fit.study, bo);
       r = d::discover_with(base, ref.record, ref.segmentation, o);
-      std::cerr << "discover: " << base.dem_runs() + fit.dem_runs << " DEM runs, " << base.dem_runs_from_disk() + fit.from_disk
-                << " from the disk cache, " << base.dem_seconds() + fit.seconds << " s (base fit: "
-                << (fit.enabled ? std::to_string(fit.dem_runs) + " runs" : std::string("off")) << ")\n";
+      std::cerr << "discover: " << base.dem_runs() + fit.dem_runs << " DEM runs, "
+                << base.dem_runs_from_disk() + fit.from_disk << " from the disk cache, "
+                << base.dem_seconds() + fit.seconds << " s (base fit: "
+                << (fit.enabled ? std::to_string(fit.dem_runs) + " runs" : std::string("off"))
+                << ")\n";
 #else
       throw m::InputError("this build has no DEM base (study/ not built)");
 #endif
     } else {
       r = d::discover(ref.record, ref.segmentation, o);
     }
-    d::ReportInfo info{ref.source, ref.mapping, ref.description, "", ref.record.dialect,
-                       ref.record.metadata, base_section};
+    d::ReportInfo info{ref.source,         ref.mapping,         ref.description, "",
+                       ref.record.dialect, ref.record.metadata, base_section};
     for (int i = 0; i < argc; ++i) info.command += (i ? " " : "") + std::string(argv[i]);
     const auto files = d::write_report(r, info, out, !no_plots, force);
     std::cout << "discover: " << ref.source << " (" << ref.record.size() << " rows), base "
-              << r.base << ": named effect "
-              << (r.named ? d::info(*r.named).key : "none") << "; RMSE "
-              << r.rmse_before * 100 << " % -> " << r.rmse_after * 100 << " %; report " << out
-              << "/report.md (" << r.seconds << " s)\n";
+              << r.base << ": named effect " << (r.named ? d::info(*r.named).key : "none")
+              << "; RMSE " << r.rmse_before * 100 << " % -> " << r.rmse_after * 100 << " %; report "
+              << out << "/report.md (" << r.seconds << " s)\n";
     for (const auto& c : r.candidates)
       std::cout << "  " << d::info(c.effect).key << ": Delta BIC "
                 << (c.not_applicable.empty() ? std::to_string(c.delta_bic) : "-") << ", "
@@ -140,7 +150,8 @@ int main(int argc, char** argv) {
     std::cerr << "discover: solver error: " << e.what() << "\n";
     return 2;
   } catch (const creepdem::io::GnuplotError& e) {
-    std::cerr << "discover: figures: " << e.what() << " (install gnuplot with a PNG terminal, or pass --no-plots)\n";
+    std::cerr << "discover: figures: " << e.what()
+              << " (install gnuplot with a PNG terminal, or pass --no-plots)\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "discover: unexpected error: " << e.what() << "\n";

@@ -4,8 +4,9 @@
 // hold against t / stage duration, one curve per ratio. `--parameter KEY --values a,b,c` sweeps
 // any parameter of the table in calibrate/dem/parameters.hpp (effective_modulus_GPa,
 // cohesion_MPa, tensile_strength_MPa, control_gap_mm; temperature_K of the RPT law, creep test
-// only); `--test ucs` uses the UCS test instead of the creep test. Evaluations run on --workers local threads, or on the ranks of `mpirun -n K sweep ...`
-// (same CSVs as one process), and are cached like calibration evaluations.
+// only); `--test ucs` uses the UCS test instead of the creep test. Evaluations run on --workers
+// local threads, or on the ranks of `mpirun -n K sweep ...` (same CSVs as one process), and are
+// cached like calibration evaluations.
 //
 // Output (written in DIR.partial/, renamed to DIR at the end; bad input touches nothing):
 //   summary.csv, curves.csv, provenance.json, study.toml, figures/creep_curves.png
@@ -27,8 +28,8 @@
 #include "calibrate/dem/lm_ratio_sweep.hpp"
 #include "calibrate/dem/parameters.hpp"
 #include "calibrate/errors.hpp"
-#include "io/output_dir.hpp"
 #include "io/gnuplot.hpp"
+#include "io/output_dir.hpp"
 #include "study/study_file.hpp"
 #include "study/ucmct.hpp"
 
@@ -48,19 +49,24 @@ void print_table(const cd::SweepPlan& plan, const calibrate::SweepResult& r) {
   const cd::SweepParameter* p = cd::find_sweep_parameter(plan.parameter);
   const cd::ReportUnit gap = cd::report_unit("control_gap");
   const std::string gap_label = std::string("g_c [") + gap.label + "]";
-  std::fprintf(stderr, "sweep: %-22s %6s %5s %12s %11s  creep strain per hold\n", p->key.c_str(), "seed", "LM",
-               "ratio", gap_label.c_str());
+  std::fprintf(stderr, "sweep: %-22s %6s %5s %12s %11s  creep strain per hold\n", p->key.c_str(),
+               "seed", "LM", "ratio", gap_label.c_str());
   for (const auto& row : r.rows) {
     const auto& m = row.evaluation.responses;
-    auto get = [&](const std::string& k) { const auto it = m.find(k); return it == m.end() ? NAN : it->second; };
+    auto get = [&](const std::string& k) {
+      const auto it = m.find(k);
+      return it == m.end() ? NAN : it->second;
+    };
     std::string holds;
     for (const auto& [k, v] : m)
-      if (k.rfind("creep_strain_stage", 0) == 0) holds += " " + k.substr(13) + "=" + calibrate::format_number(v);
-    std::fprintf(stderr, "sweep: %-22.6g %6llu %5.0f %12.5g %11.4g %s%s%s\n", row.value / p->to_si,
-                 static_cast<unsigned long long>(row.specimen_seed), get("linear_contacts"),
-                 get(plan.test == cd::SweepTest::creep ? "lm_to_fj_ratio_reached" : "lm_to_fj_ratio"),
-                 get("control_gap") * gap.factor, holds.c_str(), row.evaluation.feasible ? "" : " INFEASIBLE: ",
-                 row.evaluation.note.c_str());
+      if (k.rfind("creep_strain_stage", 0) == 0)
+        holds += " " + k.substr(13) + "=" + calibrate::format_number(v);
+    std::fprintf(
+        stderr, "sweep: %-22.6g %6llu %5.0f %12.5g %11.4g %s%s%s\n", row.value / p->to_si,
+        static_cast<unsigned long long>(row.specimen_seed), get("linear_contacts"),
+        get(plan.test == cd::SweepTest::creep ? "lm_to_fj_ratio_reached" : "lm_to_fj_ratio"),
+        get("control_gap") * gap.factor, holds.c_str(),
+        row.evaluation.feasible ? "" : " INFEASIBLE: ", row.evaluation.note.c_str());
   }
 }
 
@@ -73,8 +79,11 @@ int main(int argc, char** argv) {
 #else
   const bool root = true;
 #endif
-  CLI::App app{"sweep: one study parameter over a list of values (default: the LM-to-FJ ratio, seed Fig. 8)"};
-  std::string study_path, out, cache, parameter = cd::kRatioKey, test = "creep", gnuplot = "gnuplot";
+  CLI::App app{
+      "sweep: one study parameter over a list of values (default: the LM-to-FJ ratio, seed Fig. "
+      "8)"};
+  std::string study_path, out, cache, parameter = cd::kRatioKey, test = "creep",
+                                      gnuplot = "gnuplot";
   std::optional<std::string> values_text, seeds_text;
   int stage = 1, threads = 0;
   std::size_t workers = 1;
@@ -82,16 +91,24 @@ int main(int argc, char** argv) {
   app.add_option("study", study_path, "study TOML")->required();
   app.add_option("--parameter", parameter,
                  "swept key (default target_lm_to_fj_ratio), one of " + cd::parameter_keys());
-  app.add_option("--values", values_text, "comma-separated values in the key's unit (default for the ratio: 0,0.05,0.10,0.175,0.25)");
-  app.add_option("--seeds", seeds_text, "comma-separated specimen seeds (default: the study's seed)");
-  app.add_option("--test", test, "creep (UCMCT, default) | ucs")->check(CLI::IsMember({"creep", "ucs"}));
+  app.add_option(
+      "--values", values_text,
+      "comma-separated values in the key's unit (default for the ratio: 0,0.05,0.10,0.175,0.25)");
+  app.add_option("--seeds", seeds_text,
+                 "comma-separated specimen seeds (default: the study's seed)");
+  app.add_option("--test", test, "creep (UCMCT, default) | ucs")
+      ->check(CLI::IsMember({"creep", "ucs"}));
   app.add_option("--stage", stage, "study stage (from 1) whose creep hold is plotted (default 1)");
-  app.add_flag("--through-stage", through, "run the schedule only up to --stage (faster; later holds are not run)");
+  app.add_flag("--through-stage", through,
+               "run the schedule only up to --stage (faster; later holds are not run)");
   app.add_option("--workers", workers, "parallel DEM evaluations on this machine (default 1)");
-  app.add_option("--threads", threads, "OpenMP threads per evaluation (default: cores / concurrency)");
+  app.add_option("--threads", threads,
+                 "OpenMP threads per evaluation (default: cores / concurrency)");
   app.add_option("--out", out, "output folder (default out/<study name>-sweep-<key>)");
-  app.add_option("--cache", cache, "evaluation and specimen cache folder (default .creepdem-cache)");
-  app.add_flag("--no-cache", no_cache, "do not read or write evaluation results (specimens are still cached)");
+  app.add_option("--cache", cache,
+                 "evaluation and specimen cache folder (default .creepdem-cache)");
+  app.add_flag("--no-cache", no_cache,
+               "do not read or write evaluation results (specimens are still cached)");
   app.add_option("--gnuplot", gnuplot, "gnuplot executable");
   app.add_flag("--no-figure", no_figure, "skip the gnuplot figure");
   app.add_flag("--force", force, "replace --out even if it is not a creepdem result");
@@ -111,9 +128,12 @@ int main(int argc, char** argv) {
     plan.test = test == "ucs" ? cd::SweepTest::ucs : cd::SweepTest::creep;
     plan.curve_stage = stage;
     plan.through_stage = through;
-    if (values_text) plan.values = cd::parse_value_list("--values", *values_text, errors);
-    else if (parameter == cd::kRatioKey) plan.values = cd::default_ratios();
-    else errors.push_back("--values: required for --parameter " + parameter);
+    if (values_text)
+      plan.values = cd::parse_value_list("--values", *values_text, errors);
+    else if (parameter == cd::kRatioKey)
+      plan.values = cd::default_ratios();
+    else
+      errors.push_back("--values: required for --parameter " + parameter);
     if (seeds_text) {
       plan.seeds = cd::parse_seed_list("--seeds", *seeds_text, errors);
       if (plan.seeds.empty()) errors.push_back("--seeds: empty seed list");
@@ -154,8 +174,9 @@ int main(int argc, char** argv) {
     }
     if (validate_only) {
       if (root)
-        std::fprintf(stderr, "sweep: %s: %zu value(s) x %zu seed(s) of %s, valid\n", study_path.c_str(),
-                     spec.values.size(), spec.specimen_seeds.size(), plan.parameter.c_str());
+        std::fprintf(stderr, "sweep: %s: %zu value(s) x %zu seed(s) of %s, valid\n",
+                     study_path.c_str(), spec.values.size(), spec.specimen_seeds.size(),
+                     plan.parameter.c_str());
       return 0;
     }
 #ifdef CREEPDEM_HAVE_MPI
@@ -178,16 +199,21 @@ int main(int argc, char** argv) {
     std::unique_ptr<calibrate::EvaluationCache> ecache;
     if (!no_cache) {
       fs::create_directories(cache);
-      ecache = std::make_unique<calibrate::EvaluationCache>((fs::path(cache) / "evaluations.jsonl").string());
+      ecache = std::make_unique<calibrate::EvaluationCache>(
+          (fs::path(cache) / "evaluations.jsonl").string());
     }
-    std::fprintf(stderr, "sweep: %s, %s over %zu value(s) x %zu seed(s), %s test, %zu worker(s)/rank(s) x %d thread(s)\n",
-                 st.name.c_str(), plan.parameter.c_str(), spec.values.size(), spec.specimen_seeds.size(),
-                 test.c_str(), exec.concurrency(), per_eval);
-    const calibrate::SweepResult r = calibrate::run_sweep(spec, *model, exec.executor(), ecache.get());
+    std::fprintf(stderr,
+                 "sweep: %s, %s over %zu value(s) x %zu seed(s), %s test, %zu worker(s)/rank(s) x "
+                 "%d thread(s)\n",
+                 st.name.c_str(), plan.parameter.c_str(), spec.values.size(),
+                 spec.specimen_seeds.size(), test.c_str(), exec.concurrency(), per_eval);
+    const calibrate::SweepResult r =
+        calibrate::run_sweep(spec, *model, exec.executor(), ecache.get());
     exec.finish();
 
     calibrate::write_sweep_csv((work / "summary.csv").string(), cd::without_curves(r));
-    if (plan.test == cd::SweepTest::creep) cd::write_curves_csv((work / "curves.csv").string(), plan, r);
+    if (plan.test == cd::SweepTest::creep)
+      cd::write_curves_csv((work / "curves.csv").string(), plan, r);
     calibrate::write_text_atomically((work / "study.toml").string(), st.text);
     bool figure_ok = true;
     if (plan.test == cd::SweepTest::creep && !no_figure) {
@@ -195,12 +221,14 @@ int main(int argc, char** argv) {
         cd::write_curve_figure((work / "figures").string(), plan, r, gnuplot);
       } catch (const io::GnuplotError& e) {
         figure_ok = false;  // the CSVs stand without the figure
-        std::fprintf(stderr, "sweep: warning: no figure: %s\n%s\n", e.what(), e.gnuplot_message().c_str());
+        std::fprintf(stderr, "sweep: warning: no figure: %s\n%s\n", e.what(),
+                     e.gnuplot_message().c_str());
       }
     }
     cd::SweepRunInfo info;
     info.started_utc = started;
-    info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    info.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     info.workers = workers;
     info.ranks = exec.ranks();
     info.omp_threads = per_eval;
@@ -210,8 +238,8 @@ int main(int argc, char** argv) {
     print_table(plan, r);
     std::size_t infeasible = 0;
     for (const auto& row : r.rows) infeasible += row.evaluation.feasible ? 0 : 1;
-    std::fprintf(stderr, "sweep: wrote %s (%zu model run(s), %.1f s)%s\n", final_dir.c_str(), r.model_runs,
-                 info.wall_seconds, figure_ok ? "" : " without the figure");
+    std::fprintf(stderr, "sweep: wrote %s (%zu model run(s), %.1f s)%s\n", final_dir.c_str(),
+                 r.model_runs, info.wall_seconds, figure_ok ? "" : " without the figure");
     std::printf("%s\n", final_dir.c_str());
     return infeasible ? 3 : 0;
   } catch (const study::StudyError& e) {

@@ -4,11 +4,11 @@
 // Unset parameters take the model's typical values. Exit codes as for compare.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <algorithm>
 
 #include "models/errors.hpp"
 #include "models/lab/schedule.hpp"
@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
       if (eq == std::string::npos) throw m::InputError("--param '" + kv + "': expected name=value");
       const std::string key = kv.substr(0, eq);
       const auto it = std::find(names.begin(), names.end(), key);
-      if (it == names.end()) throw m::InputError("--param: " + model_name + " has no parameter '" + key + "'");
+      if (it == names.end())
+        throw m::InputError("--param: " + model_name + " has no parameter '" + key + "'");
       std::size_t used = 0;
       const std::string val = kv.substr(eq + 1);
       double v = 0.0;
@@ -61,7 +62,8 @@ int main(int argc, char** argv) {
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0 || used != val.size()) throw m::InputError("--param " + key + ": '" + val + "' is not a number");
+      if (used == 0 || used != val.size())
+        throw m::InputError("--param " + key + ": '" + val + "' is not a number");
       p[static_cast<std::size_t>(it - names.begin())] = v;
     }
     const auto sch = m::read_schedule(schedule);

@@ -42,7 +42,6 @@ void fnv_str(std::uint64_t& h, const std::string& s) {
   fnv(h, s.data(), s.size());
 }
 
-
 // Minimal reader for the lines this file writes: objects of strings, numbers, bools, objects.
 class LineParser {
  public:
@@ -51,8 +50,10 @@ class LineParser {
 
   void expect(char c) {
     ws();
-    if (pos_ < s_.size() && s_[pos_] == c) ++pos_;
-    else ok_ = false;
+    if (pos_ < s_.size() && s_[pos_] == c)
+      ++pos_;
+    else
+      ok_ = false;
   }
   bool peek(char c) {
     ws();
@@ -64,15 +65,24 @@ class LineParser {
     while (ok_ && pos_ < s_.size() && s_[pos_] != '"') {
       char c = s_[pos_++];
       if (c == '\\') {
-        if (pos_ >= s_.size()) { ok_ = false; break; }
+        if (pos_ >= s_.size()) {
+          ok_ = false;
+          break;
+        }
         const char n = s_[pos_++];
-        if (n == 'n') o += '\n';
-        else if (n == 't') o += '\t';
+        if (n == 'n')
+          o += '\n';
+        else if (n == 't')
+          o += '\t';
         else if (n == 'u') {
-          if (pos_ + 4 > s_.size()) { ok_ = false; break; }
+          if (pos_ + 4 > s_.size()) {
+            ok_ = false;
+            break;
+          }
           o += static_cast<char>(std::strtol(s_.substr(pos_, 4).c_str(), nullptr, 16));
           pos_ += 4;
-        } else o += n;
+        } else
+          o += n;
       } else {
         o += c;
       }
@@ -109,21 +119,32 @@ class LineParser {
   }
   bool boolean() {
     ws();
-    if (s_.compare(pos_, 4, "true") == 0) { pos_ += 4; return true; }
-    if (s_.compare(pos_, 5, "false") == 0) { pos_ += 5; return false; }
+    if (s_.compare(pos_, 4, "true") == 0) {
+      pos_ += 4;
+      return true;
+    }
+    if (s_.compare(pos_, 5, "false") == 0) {
+      pos_ += 5;
+      return false;
+    }
     ok_ = false;
     return false;
   }
   std::map<std::string, double> number_map() {
     std::map<std::string, double> m;
     expect('{');
-    if (peek('}')) { expect('}'); return m; }
+    if (peek('}')) {
+      expect('}');
+      return m;
+    }
     while (ok_) {
       const std::string k = string();
       expect(':');
       m[k] = number();
-      if (peek(',')) expect(',');
-      else break;
+      if (peek(','))
+        expect(',');
+      else
+        break;
     }
     expect('}');
     return m;
@@ -144,7 +165,8 @@ class LineParser {
 
 std::string number_map_json(const std::map<std::string, double>& m) {
   std::string o = "{";
-  for (const auto& [k, v] : m) o += (o.size() > 1 ? "," : "") + ("\"" + json_escape(k) + "\":" + encode_double(v));
+  for (const auto& [k, v] : m)
+    o += (o.size() > 1 ? "," : "") + ("\"" + json_escape(k) + "\":" + encode_double(v));
   return o + "}";
 }
 
@@ -232,13 +254,13 @@ EvaluationCache::EvaluationCache(std::string path) : path_(std::move(path)) {
   }
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0)
-    throw EvaluationError("evaluation cache '" + path_ + "': cannot open for append: " +
-                          std::strerror(errno));
+    throw EvaluationError("evaluation cache '" + path_ +
+                          "': cannot open for append: " + std::strerror(errno));
   if (keep < text.size() && ::ftruncate(fd_, static_cast<off_t>(keep)) != 0) {
     const int err = errno;
     ::close(fd_);
-    throw EvaluationError("evaluation cache '" + path_ + "': cannot drop truncated last line: " +
-                          std::strerror(err));
+    throw EvaluationError("evaluation cache '" + path_ +
+                          "': cannot drop truncated last line: " + std::strerror(err));
   }
 }
 
@@ -275,12 +297,12 @@ void EvaluationCache::store(const std::string& identity, const EvaluationRequest
   const std::uint64_t k = cache_key(identity, r);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(k));
-  const std::string line = std::string("{\"key\":\"") + hex + "\",\"identity\":\"" +
-                           json_escape(identity) + "\",\"seed\":" + std::to_string(r.specimen_seed) +
-                           ",\"parameters\":" + number_map_json(r.parameters) +
-                           ",\"feasible\":" + (ev.feasible ? "true" : "false") + ",\"note\":\"" +
-                           json_escape(ev.note) + "\",\"responses\":" + number_map_json(ev.responses) +
-                           "}\n";
+  const std::string line =
+      std::string("{\"key\":\"") + hex + "\",\"identity\":\"" + json_escape(identity) +
+      "\",\"seed\":" + std::to_string(r.specimen_seed) +
+      ",\"parameters\":" + number_map_json(r.parameters) +
+      ",\"feasible\":" + (ev.feasible ? "true" : "false") + ",\"note\":\"" + json_escape(ev.note) +
+      "\",\"responses\":" + number_map_json(ev.responses) + "}\n";
   // One write per entry: with O_APPEND the line lands whole at the end or (if killed) as a
   // truncated tail that the next open drops.
   std::size_t done = 0;
@@ -288,12 +310,14 @@ void EvaluationCache::store(const std::string& identity, const EvaluationRequest
     const ssize_t w = ::write(fd_, line.data() + done, line.size() - done);
     if (w < 0) {
       if (errno == EINTR) continue;
-      throw EvaluationError("evaluation cache '" + path_ + "': write failed: " + std::strerror(errno));
+      throw EvaluationError("evaluation cache '" + path_ +
+                            "': write failed: " + std::strerror(errno));
     }
     done += static_cast<std::size_t>(w);
   }
   if (::fsync(fd_) != 0)
-    throw EvaluationError("evaluation cache '" + path_ + "': fsync failed: " + std::strerror(errno));
+    throw EvaluationError("evaluation cache '" + path_ +
+                          "': fsync failed: " + std::strerror(errno));
   entries_.emplace(k, Entry{identity, r, ev});
 }
 

@@ -30,7 +30,9 @@ class EvaluationCache {
   void store(const std::string& identity, const EvaluationRequest& request, const Evaluation& e);
 
   [[nodiscard]] std::size_t size() const { return entries_.size(); }
-  [[nodiscard]] std::size_t skipped_lines() const { return skipped_; }  // unparsable (truncated) lines
+  [[nodiscard]] std::size_t skipped_lines() const {
+    return skipped_;
+  }  // unparsable (truncated) lines
   [[nodiscard]] const std::string& path() const { return path_; }
 
  private:

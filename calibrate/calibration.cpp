@@ -20,25 +20,34 @@ std::vector<std::string> CalibrationOptions::validate(const CalibrationProblem& 
                                                       const ParameterSpace& space) const {
   std::vector<std::string> e;
   if (strategy != "staged" && strategy != "newton" && strategy != "joint" && strategy != "nlopt")
-    e.push_back("calibration.strategy = '" + strategy + "' is unknown (known: staged, newton, joint, nlopt)");
+    e.push_back("calibration.strategy = '" + strategy +
+                "' is unknown (known: staged, newton, joint, nlopt)");
   if (max_evaluations == 0) e.push_back("calibration.max_evaluations = 0 violates > 0");
   if (noise_seeds >= max_evaluations)
     e.push_back("calibration.noise_seeds = " + std::to_string(noise_seeds) +
                 " violates noise_seeds < max_evaluations = " + std::to_string(max_evaluations));
   if (!(noise_stop_fraction >= 0.0))
-    e.push_back("calibration.noise_stop_fraction = " + format_number(noise_stop_fraction) + " violates >= 0");
+    e.push_back("calibration.noise_stop_fraction = " + format_number(noise_stop_fraction) +
+                " violates >= 0");
   if (!(noise_tolerance_factor >= 0.0))
-    e.push_back("calibration.noise_tolerance_factor = " + format_number(noise_tolerance_factor) + " violates >= 0");
+    e.push_back("calibration.noise_tolerance_factor = " + format_number(noise_tolerance_factor) +
+                " violates >= 0");
   if (roughness_probes == 1)
-    e.push_back("calibration.roughness_probes = 1 violates 0 (no probe) or >= 2 (a scatter needs two points besides the start)");
-  if (roughness_probes > 0 && roughness_probes + std::max<std::size_t>(noise_seeds, 1) >= max_evaluations)
+    e.push_back(
+        "calibration.roughness_probes = 1 violates 0 (no probe) or >= 2 (a scatter needs two "
+        "points besides the start)");
+  if (roughness_probes > 0 &&
+      roughness_probes + std::max<std::size_t>(noise_seeds, 1) >= max_evaluations)
     e.push_back("calibration.roughness_probes = " + std::to_string(roughness_probes) +
-                " violates roughness_probes + max(noise_seeds, 1) < max_evaluations = " + std::to_string(max_evaluations));
+                " violates roughness_probes + max(noise_seeds, 1) < max_evaluations = " +
+                std::to_string(max_evaluations));
   if (!(roughness_step > 0.0 && roughness_step <= 0.01))
-    e.push_back("calibration.roughness_step = " + format_number(roughness_step) +
-                " violates 0 < step <= 0.01 (a larger step measures the smooth trend, not roughness)");
+    e.push_back(
+        "calibration.roughness_step = " + format_number(roughness_step) +
+        " violates 0 < step <= 0.01 (a larger step measures the smooth trend, not roughness)");
   if (!(roughness_tolerance_factor >= 0.0) || !std::isfinite(roughness_tolerance_factor))
-    e.push_back("calibration.roughness_tolerance_factor = " + format_number(roughness_tolerance_factor) + " violates >= 0");
+    e.push_back("calibration.roughness_tolerance_factor = " +
+                format_number(roughness_tolerance_factor) + " violates >= 0");
   if (!(identifiability_step > 0.0 && identifiability_step <= 0.25))
     e.push_back("calibration.identifiability_step = " + format_number(identifiability_step) +
                 " violates 0 < step <= 0.25");
@@ -50,7 +59,8 @@ std::vector<std::string> CalibrationOptions::validate(const CalibrationProblem& 
     for (const auto& t : problem.targets)
       if (!covered.count(t.name))
         e.push_back("staged: target '" + t.name +
-                    "' has no stage (pair it with a free parameter in staged.stages or use strategy = joint)");
+                    "' has no stage (pair it with a free parameter in staged.stages or use "
+                    "strategy = joint)");
   }
   if (strategy == "nlopt")
     for (auto& x : nlopt.validate()) e.push_back(x);
@@ -76,8 +86,8 @@ std::pair<double, double> mean_and_std_dev(const std::vector<double>& v) {
 // batch. So close that the smooth response cannot change: their scatter is the roughness the
 // optimiser meets on this packing (on sample2, 0.03 % in E* moved sigma_peak by 1.2 %,
 // docs/calibrate.md "Roughness probe").
-RoughnessEstimate estimate_roughness(Evaluator& ev, const std::vector<double>& u, std::uint64_t seed,
-                                     std::size_t n, double step) {
+RoughnessEstimate estimate_roughness(Evaluator& ev, const std::vector<double>& u,
+                                     std::uint64_t seed, std::size_t n, double step) {
   RoughnessEstimate re;
   re.step = step;
   if (n < 2) return re;
@@ -105,7 +115,8 @@ RoughnessEstimate estimate_roughness(Evaluator& ev, const std::vector<double>& u
   const auto& problem = ev.problem();
   for (std::size_t i = 0; i < problem.targets.size(); ++i) {
     const auto it = re.std_dev.find(problem.targets[i].name);
-    if (it != re.std_dev.end()) re.relative[problem.targets[i].name] = it->second / problem.scale(i);
+    if (it != re.std_dev.end())
+      re.relative[problem.targets[i].name] = it->second / problem.scale(i);
   }
   re.estimated = !re.relative.empty();
   return re;
@@ -146,7 +157,8 @@ NoiseEstimate estimate_noise(Evaluator& ev, const std::vector<double>& u, std::u
   return ne;
 }
 
-long pick_best(const Evaluator& ev, std::uint64_t seed, const std::vector<double>& tol, std::size_t end) {
+long pick_best(const Evaluator& ev, std::uint64_t seed, const std::vector<double>& tol,
+               std::size_t end) {
   long best = -1;
   bool best_within = false;
   for (std::size_t k = 0; k < std::min(end, ev.evaluations()); ++k) {
@@ -198,17 +210,21 @@ CalibrationResult run_calibration(const CalibrationProblem& problem, Model& mode
   // What each phase expects to cost after it (calibrate/eta.hpp): the strategy's prior until it
   // says more, and the identifiability stencil at the end (a budget of its own).
   const std::size_t w = exec->concurrency();
-  const std::size_t pairs = (options.strategy == "staged" || options.strategy == "newton")
-                                ? (options.staged.stages.empty() ? default_stages(problem, space).size()
-                                                                 : options.staged.stages.size())
-                                : 0;
-  const std::size_t roughness_points = options.roughness_probes >= 2 ? options.roughness_probes + 1 : 0;
+  const std::size_t pairs =
+      (options.strategy == "staged" || options.strategy == "newton")
+          ? (options.staged.stages.empty() ? default_stages(problem, space).size()
+                                           : options.staged.stages.size())
+          : 0;
+  const std::size_t roughness_points =
+      options.roughness_probes >= 2 ? options.roughness_probes + 1 : 0;
   auto strategy_prior = [&] {
     const double left = static_cast<double>(ev.remaining());
     if (options.strategy == "newton")  // Jacobian batch, then 1-5 steps (newton.cpp)
       return batch_work(pairs, w) + lone_work(1.0, 2.0, 5.0);
-    if (options.strategy == "staged") {  // 2-3 rounds per stage, one more sweep at most (staged.cpp)
-      const auto p = static_cast<double>(pairs) * static_cast<double>(rounds(options.staged.probes, w));
+    if (options.strategy ==
+        "staged") {  // 2-3 rounds per stage, one more sweep at most (staged.cpp)
+      const auto p =
+          static_cast<double>(pairs) * static_cast<double>(rounds(options.staged.probes, w));
       return lone_work(p, 2.5 * p, 5.0 * p);
     }
     WorkEstimate b = lone_work(1.0, left, left);  // joint, nlopt: bounded by the budget only
@@ -231,15 +247,18 @@ CalibrationResult run_calibration(const CalibrationProblem& problem, Model& mode
   for (std::size_t i = 0; i < m; ++i) {
     const std::string& name = problem.targets[i].name;
     double t = problem.tolerance(i) / problem.scale(i);
-    auto raise = [&](const std::map<std::string, double>& relative, double factor, const std::string& why) {
+    auto raise = [&](const std::map<std::string, double>& relative, double factor,
+                     const std::string& why) {
       const auto it = relative.find(name);
       if (it == relative.end() || !(factor * it->second > t)) return;
       t = factor * it->second;
-      res.notes.push_back("target " + name + ": tolerance raised to " + format_number(t * problem.scale(i)) + " (" + why + ")");
+      res.notes.push_back("target " + name + ": tolerance raised to " +
+                          format_number(t * problem.scale(i)) + " (" + why + ")");
     };
     raise(res.noise.relative, options.noise_tolerance_factor, "seed-to-seed noise");
     raise(res.roughness.relative, options.roughness_tolerance_factor,
-          format_number(options.roughness_tolerance_factor) + " x its roughness on the calibration specimen");
+          format_number(options.roughness_tolerance_factor) +
+              " x its roughness on the calibration specimen");
     tol[i] = t;
   }
   auto best_within = [&] {
@@ -253,18 +272,24 @@ CalibrationResult run_calibration(const CalibrationProblem& problem, Model& mode
 
   if (options.strategy == "staged") {
     const StagedOutcome so = run_staged(ev, u, seed, options.staged, tol);
-    res.termination = so.converged ? "all targets within tolerance after " + std::to_string(so.sweeps) + " sweep(s)"
-                                   : "stopped after " + std::to_string(so.sweeps) + " sweep(s) without meeting every target";
+    res.termination = so.converged ? "all targets within tolerance after " +
+                                         std::to_string(so.sweeps) + " sweep(s)"
+                                   : "stopped after " + std::to_string(so.sweeps) +
+                                         " sweep(s) without meeting every target";
     for (const auto& n : so.notes) res.notes.push_back(n);
   } else if (options.strategy == "newton") {
     const NewtonOutcome no = run_newton(ev, u, seed, options.staged, tol);
-    res.termination = no.converged ? "all targets within tolerance after " + std::to_string(no.iterations) + " quasi-Newton step(s)"
-                                   : "stopped after " + std::to_string(no.iterations) + " quasi-Newton step(s) without meeting every target";
+    res.termination = no.converged ? "all targets within tolerance after " +
+                                         std::to_string(no.iterations) + " quasi-Newton step(s)"
+                                   : "stopped after " + std::to_string(no.iterations) +
+                                         " quasi-Newton step(s) without meeting every target";
     for (const auto& n : no.notes) res.notes.push_back(n);
     if (no.stalled && ev.remaining() > 0) {
       const StagedOutcome so = run_staged(ev, u, seed, options.staged, tol);
-      res.termination += "; staged fallback: " + std::string(so.converged ? "all targets within tolerance" : "targets not met") +
-                         " after " + std::to_string(so.sweeps) + " sweep(s)";
+      res.termination +=
+          "; staged fallback: " +
+          std::string(so.converged ? "all targets within tolerance" : "targets not met") +
+          " after " + std::to_string(so.sweeps) + " sweep(s)";
       for (const auto& n : so.notes) res.notes.push_back(n);
     }
   } else if (options.strategy == "joint") {
@@ -282,7 +307,8 @@ CalibrationResult run_calibration(const CalibrationProblem& problem, Model& mode
       return out;
     };
     CeresOptions co = options.ceres;
-    co.cost_resolution = std::max(co.cost_resolution, 0.5 * options.noise_stop_fraction * resolution);
+    co.cost_resolution =
+        std::max(co.cost_resolution, 0.5 * options.noise_stop_fraction * resolution);
     co.evaluation_reserve = 2 * space.size() + 2;
     CeresHooks hooks{best_within, [&] { return ev.remaining(); }};
     const CeresOutcome out = minimize_ceres(f, m, u, co, hooks);
@@ -354,9 +380,9 @@ CalibrationResult run_calibration(const CalibrationProblem& problem, Model& mode
     }
     std::vector<std::string> tnames;
     for (const auto& t : problem.targets) tnames.push_back(t.name);
-    res.identifiability = analyse_identifiability(space.free_names(), tnames, J,
-                                                  std::sqrt(2.0) * sigma / (2.0 * h),
-                                                  options.identifiability_options);
+    res.identifiability =
+        analyse_identifiability(space.free_names(), tnames, J, std::sqrt(2.0) * sigma / (2.0 * h),
+                                options.identifiability_options);
   }
   res.evaluations = ev.evaluations();
   res.model_runs = ev.model_runs();
@@ -375,12 +401,14 @@ void write_trace_csv(const std::string& path, const CalibrationResult& r) {
     return it == u.end() ? std::string() : it->second;
   };
   std::string s = "index,stage,specimen_seed,from_cache,feasible";
-  for (const auto& p : pnames) s += "," + csv_field(header_with_unit(p, unit(r.parameter_units, p)));
+  for (const auto& p : pnames)
+    s += "," + csv_field(header_with_unit(p, unit(r.parameter_units, p)));
   for (const auto& x : rnames) s += "," + csv_field(header_with_unit(x, unit(r.response_units, x)));
   s += ",misfit,note\n";
   for (const auto& t : r.trace) {
-    s += std::to_string(t.index) + "," + csv_field(t.stage) + "," + std::to_string(t.specimen_seed) + "," +
-         (t.from_cache ? "1" : "0") + "," + (t.evaluation.feasible ? "1" : "0");
+    s += std::to_string(t.index) + "," + csv_field(t.stage) + "," +
+         std::to_string(t.specimen_seed) + "," + (t.from_cache ? "1" : "0") + "," +
+         (t.evaluation.feasible ? "1" : "0");
     for (const auto& p : pnames) {
       const auto it = t.parameters.find(p);
       s += "," + (it == t.parameters.end() ? std::string() : csv_number(it->second));
@@ -389,7 +417,8 @@ void write_trace_csv(const std::string& path, const CalibrationResult& r) {
       const auto it = t.evaluation.responses.find(x);
       s += "," + (it == t.evaluation.responses.end() ? std::string() : csv_number(it->second));
     }
-    s += "," + (t.usable ? csv_number(t.misfit) : std::string()) + "," + csv_field(t.evaluation.note) + "\n";
+    s += "," + (t.usable ? csv_number(t.misfit) : std::string()) + "," +
+         csv_field(t.evaluation.note) + "\n";
   }
   write_text_atomically(path, s);
 }

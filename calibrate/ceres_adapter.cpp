@@ -72,7 +72,8 @@ class StopCallback final : public ceres::IterationCallback {
   StopCallback(const CeresOptions& o, const CeresHooks& h) : o_(o), h_(h) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (h_.stop && h_.stop()) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    if (h_.remaining && h_.remaining() < o_.evaluation_reserve) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    if (h_.remaining && h_.remaining() < o_.evaluation_reserve)
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     // Improvements below the seed-to-seed noise are not improvements (see docs/calibrate.md).
     if (s.iteration > 0 && s.step_is_successful && s.cost_change < o_.cost_resolution)
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
@@ -91,7 +92,8 @@ std::vector<std::string> CeresOptions::validate() const {
   if (!(relative_step > 0.0 && relative_step <= 0.25))
     e.push_back("ceres.relative_step = " + format_number(relative_step) +
                 " violates 0 < step <= 0.25 (fraction of the parameter range)");
-  if (max_iterations <= 0) e.push_back("ceres.max_iterations = " + std::to_string(max_iterations) + " violates > 0");
+  if (max_iterations <= 0)
+    e.push_back("ceres.max_iterations = " + std::to_string(max_iterations) + " violates > 0");
   if (!(cost_resolution >= 0.0))
     e.push_back("ceres.cost_resolution = " + format_number(cost_resolution) + " violates >= 0");
   return e;
@@ -109,8 +111,9 @@ CeresOutcome minimize_ceres(const BatchResiduals& f, std::size_t num_residuals,
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;  // the Problem owns the cost it creates
   ceres::Problem problem(po);
-  problem.AddResidualBlock(new BatchDiffCost(f, static_cast<int>(num_residuals), n, o.relative_step, error),
-                           nullptr, u.data());
+  problem.AddResidualBlock(
+      new BatchDiffCost(f, static_cast<int>(num_residuals), n, o.relative_step, error), nullptr,
+      u.data());
   for (int j = 0; j < n; ++j) {
     problem.SetParameterLowerBound(u.data(), j, 0.0);
     problem.SetParameterUpperBound(u.data(), j, 1.0);
@@ -139,8 +142,8 @@ CeresOutcome minimize_ceres(const BatchResiduals& f, std::size_t num_residuals,
   out.cost = summary.final_cost;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.termination = summary.message;
-  out.usable = summary.termination_type != ceres::FAILURE &&
-               summary.termination_type != ceres::USER_FAILURE;
+  out.usable =
+      summary.termination_type != ceres::FAILURE && summary.termination_type != ceres::USER_FAILURE;
   return out;
 }
 

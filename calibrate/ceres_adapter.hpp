@@ -11,21 +11,21 @@
 namespace creepdem::calibrate {
 
 struct CeresOptions {
-  double relative_step = 0.05;      // h as a fraction of each (unit) parameter range
+  double relative_step = 0.05;  // h as a fraction of each (unit) parameter range
   int max_iterations = 30;
-  double cost_resolution = 0.0;     // stop when a successful step lowers 0.5*sum r^2 by less
+  double cost_resolution = 0.0;        // stop when a successful step lowers 0.5*sum r^2 by less
   std::size_t evaluation_reserve = 0;  // stop when fewer evaluations than a step needs remain
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
 // Residuals of each point (weighted, normalised); nullopt = infeasible point.
-using BatchResiduals =
-    std::function<std::vector<std::optional<std::vector<double>>>(const std::vector<std::vector<double>>& u)>;
+using BatchResiduals = std::function<std::vector<std::optional<std::vector<double>>>(
+    const std::vector<std::vector<double>>& u)>;
 
 struct CeresHooks {
-  std::function<bool()> stop;                  // e.g. all targets within tolerance
-  std::function<std::size_t()> remaining;      // evaluations left in the budget
+  std::function<bool()> stop;              // e.g. all targets within tolerance
+  std::function<std::size_t()> remaining;  // evaluations left in the budget
 };
 
 struct CeresOutcome {

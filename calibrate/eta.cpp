@@ -25,7 +25,9 @@ WorkEstimate batch_work(std::size_t points, std::size_t workers) {
   return {r, r, r, static_cast<double>(points), false};
 }
 
-WorkEstimate lone_work(double low, double expected, double high) { return {low, expected, high, expected, false}; }
+WorkEstimate lone_work(double low, double expected, double high) {
+  return {low, expected, high, expected, false};
+}
 
 WorkEstimate capped(WorkEstimate w, double evaluations) {
   const double c = std::max(0.0, evaluations);
@@ -43,8 +45,8 @@ void RoundTimes::add(double s) {
   mean += (s - mean) / static_cast<double>(++count);
 }
 
-EtaRange eta_range(const WorkEstimate& w, const RoundTimes& t, double left_low, double left_expected,
-                   double left_high) {
+EtaRange eta_range(const WorkEstimate& w, const RoundTimes& t, double left_low,
+                   double left_expected, double left_high) {
   EtaRange e;
   e.budget_bound = w.budget_bound;
   if (t.count == 0) return e;  // nothing measured yet
@@ -66,7 +68,8 @@ std::string format_eta(const EtaRange& e) {
   if (!(e.expected >= 0.0)) return "?";
   if (e.budget_bound) return "<= " + format_duration(e.high) + " (evaluation budget)";
   if (e.high - e.low > 0.1 * e.expected)
-    return "~" + format_duration(e.expected) + " (" + format_duration(e.low) + "-" + format_duration(e.high) + ")";
+    return "~" + format_duration(e.expected) + " (" + format_duration(e.low) + "-" +
+           format_duration(e.high) + ")";
   return "~" + format_duration(e.expected);
 }
 
@@ -83,7 +86,10 @@ StepRange steps_left(double before, double now, double prior_high, double max_st
   double m = now, low = 0.0;
   while (m > 1.0 && low < high) {
     const double next = c * m * m;
-    if (!(next < m)) { low = high; break; }
+    if (!(next < m)) {
+      low = high;
+      break;
+    }
     m = next;
     low += 1.0;
   }

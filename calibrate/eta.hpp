@@ -11,11 +11,13 @@ namespace creepdem::calibrate {
 
 struct WorkEstimate {
   double low = 0.0, expected = 0.0, high = 0.0;  // rounds
-  double evaluations = 0.0;                       // expected evaluations
+  double evaluations = 0.0;                      // expected evaluations
   bool budget_bound = false;  // no model of the strategy's path: `high` is the budget
   WorkEstimate& operator+=(const WorkEstimate& o);
 };
-[[nodiscard]] inline WorkEstimate operator+(WorkEstimate a, const WorkEstimate& b) { return a += b; }
+[[nodiscard]] inline WorkEstimate operator+(WorkEstimate a, const WorkEstimate& b) {
+  return a += b;
+}
 
 // ceil(points / workers); 0 points take no round.
 [[nodiscard]] std::size_t rounds(std::size_t points, std::size_t workers);
@@ -39,8 +41,9 @@ struct EtaRange {
 };
 // Rounds times round time (low rounds x shortest, expected x mean, high x longest), plus what
 // is left of a batch in progress; unknown while no round was measured.
-[[nodiscard]] EtaRange eta_range(const WorkEstimate& work, const RoundTimes& times, double batch_left_low,
-                                 double batch_left_expected, double batch_left_high);
+[[nodiscard]] EtaRange eta_range(const WorkEstimate& work, const RoundTimes& times,
+                                 double batch_left_low, double batch_left_expected,
+                                 double batch_left_high);
 // "~12m30s", "~12m30s (9m10s-15m40s)" when the range is wider than 10 % of the estimate,
 // "<= 2h31m00s (evaluation budget)" without a model of the path, "?" unknown.
 [[nodiscard]] std::string format_eta(const EtaRange& eta);
@@ -56,6 +59,7 @@ struct EtaRange {
 struct StepRange {
   double low = 0.0, expected = 0.0, high = 0.0;
 };
-[[nodiscard]] StepRange steps_left(double merit_before, double merit_now, double prior_high, double max_steps);
+[[nodiscard]] StepRange steps_left(double merit_before, double merit_now, double prior_high,
+                                   double max_steps);
 
 }  // namespace creepdem::calibrate

@@ -10,7 +10,8 @@ namespace creepdem::calibrate {
 namespace {
 
 bool same_request(const EvaluationRequest& a, const EvaluationRequest& b) {
-  if (a.specimen_seed != b.specimen_seed || a.parameters.size() != b.parameters.size()) return false;
+  if (a.specimen_seed != b.specimen_seed || a.parameters.size() != b.parameters.size())
+    return false;
   for (auto p = a.parameters.begin(), q = b.parameters.begin(); p != a.parameters.end(); ++p, ++q)
     if (p->first != q->first ||
         std::bit_cast<std::uint64_t>(p->second) != std::bit_cast<std::uint64_t>(q->second))
@@ -40,7 +41,8 @@ std::size_t Evaluator::remaining() const {
 long Evaluator::best(std::uint64_t seed) const {
   long b = -1;
   for (const auto& e : trace_)
-    if (e.usable && e.specimen_seed == seed && (b < 0 || e.misfit < trace_[static_cast<std::size_t>(b)].misfit))
+    if (e.usable && e.specimen_seed == seed &&
+        (b < 0 || e.misfit < trace_[static_cast<std::size_t>(b)].misfit))
       b = static_cast<long>(e.index);
   return b;
 }
@@ -56,7 +58,7 @@ std::vector<TraceEntry> Evaluator::evaluate(const std::vector<std::vector<double
   // Resolve each point to an existing trace entry, a disk-cache hit, or a new model run.
   std::vector<long> slot(points.size(), -1);  // trace index per point
   std::vector<EvaluationRequest> to_run;
-  std::vector<std::size_t> run_slot;          // trace index of each request to run
+  std::vector<std::size_t> run_slot;  // trace index of each request to run
   for (std::size_t i = 0; i < points.size(); ++i) {
     std::vector<double> u = points[i];
     for (double& x : u) x = std::clamp(x, 0.0, 1.0);
@@ -108,14 +110,18 @@ std::vector<TraceEntry> Evaluator::evaluate(const std::vector<std::vector<double
       ++finished;
       if (finished < to_run.size()) {
         running.finished = finished;
-        running.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        report_progress(stage, trace_.size() - (to_run.size() - finished), model_runs_ + finished, &running);
+        running.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report_progress(stage, trace_.size() - (to_run.size() - finished), model_runs_ + finished,
+                        &running);
       }
     };
     std::vector<Evaluation> results = executor_.evaluate(model_, to_run, done);
-    const double batch_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double batch_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     round_times_.add(batch_s / static_cast<double>(running.rounds));
-    for (std::size_t j = 0; j < results.size(); ++j) trace_[run_slot[j]].evaluation = std::move(results[j]);
+    for (std::size_t j = 0; j < results.size(); ++j)
+      trace_[run_slot[j]].evaluation = std::move(results[j]);
     model_runs_ += to_run.size();
   }
 
@@ -157,18 +163,21 @@ void Evaluator::report_progress(const std::string& stage, std::size_t evaluation
   p.best_misfit = std::numeric_limits<double>::infinity();
   for (const auto& t : trace_)
     if (t.usable) p.best_misfit = std::min(p.best_misfit, t.misfit);
-  p.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  p.elapsed_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   // The strategy's own expectation, never more than the budget allows (the identifiability
   // stencil after it has a budget of its own); rounds are the measured waves of concurrent runs.
   const std::size_t w = executor_.concurrency();
-  const double budget_left = evaluations >= budget_ ? 0.0 : static_cast<double>(budget_ - evaluations);
+  const double budget_left =
+      evaluations >= budget_ ? 0.0 : static_cast<double>(budget_ - evaluations);
   const WorkEstimate work = capped(expected_, budget_left) + later_;
   RoundTimes times = round_times_;
   double left_low = 0.0, left_expected = 0.0, left_high = 0.0;
   if (running != nullptr) {
     // The batch in progress: its rounds at the measured round times, less its elapsed time.
     // Before any round was measured, its own finished evaluations time it.
-    const double done_rounds = std::floor(static_cast<double>(running->finished) / static_cast<double>(w));
+    const double done_rounds =
+        std::floor(static_cast<double>(running->finished) / static_cast<double>(w));
     if (times.count == 0) times.add(running->seconds / std::max(1.0, done_rounds));
     const auto r = static_cast<double>(running->rounds);
     left_low = r * times.min - running->seconds;
@@ -176,11 +185,11 @@ void Evaluator::report_progress(const std::string& stage, std::size_t evaluation
     left_high = r * times.max - running->seconds;
     // Past its estimate (a batch slower than the rounds before it): at least its own pace so
     // far, elapsed x unfinished / max(finished, workers) (the first `workers` ran together).
-    const double floor_s =
-        running->finished > 0
-            ? running->seconds * static_cast<double>(running->total - running->finished) /
-                  static_cast<double>(std::max(running->finished, w))
-            : 0.0;
+    const double floor_s = running->finished > 0
+                               ? running->seconds *
+                                     static_cast<double>(running->total - running->finished) /
+                                     static_cast<double>(std::max(running->finished, w))
+                               : 0.0;
     left_low = std::max(left_low, floor_s);
     left_expected = std::max(left_expected, floor_s);
     left_high = std::max(left_high, floor_s);
@@ -191,8 +200,9 @@ void Evaluator::report_progress(const std::string& stage, std::size_t evaluation
   p.eta_high_seconds = eta.high;
   p.eta_budget_bound = eta.budget_bound;
   p.eta_text = format_eta(eta);
-  p.evaluations_left = work.evaluations +
-                       (running != nullptr ? static_cast<double>(running->total - running->finished) : 0.0);
+  p.evaluations_left =
+      work.evaluations +
+      (running != nullptr ? static_cast<double>(running->total - running->finished) : 0.0);
   p.stage = stage;
   progress_(p);
 }

@@ -19,30 +19,31 @@ namespace creepdem::calibrate {
 
 struct TraceEntry {
   std::size_t index = 0;  // position in the run's evaluation sequence
-  std::string stage;      // "noise", "staged:control_gap", "ceres", "nlopt:bobyqa", "identifiability", ...
+  std::string
+      stage;  // "noise", "staged:control_gap", "ceres", "nlopt:bobyqa", "identifiability", ...
   std::uint64_t specimen_seed = 0;
-  std::vector<double> unit;                 // free parameters in [0,1]
-  std::map<std::string, double> parameters; // physical, all problem parameters
+  std::vector<double> unit;                  // free parameters in [0,1]
+  std::map<std::string, double> parameters;  // physical, all problem parameters
   Evaluation evaluation;
-  std::vector<double> residuals;            // normalised, target order (0 if unusable)
-  bool usable = false;                      // feasible and every target response present
-  double misfit = 0.0;                      // sum w r^2; +inf if not usable
-  bool from_cache = false;                  // served by the disk cache (no model run)
+  std::vector<double> residuals;  // normalised, target order (0 if unusable)
+  bool usable = false;            // feasible and every target response present
+  double misfit = 0.0;            // sum w r^2; +inf if not usable
+  bool from_cache = false;        // served by the disk cache (no model run)
 };
 
 struct ProgressReport {
-  std::size_t evaluations = 0;      // unique evaluations of this run so far
-  std::size_t model_runs = 0;       // of which actually run (not from the disk cache)
+  std::size_t evaluations = 0;  // unique evaluations of this run so far
+  std::size_t model_runs = 0;   // of which actually run (not from the disk cache)
   std::size_t budget = 0;
-  double best_misfit = 0.0;         // +inf while none is usable
+  double best_misfit = 0.0;  // +inf while none is usable
   double elapsed_seconds = 0.0;
   // Wall time left, from the work the strategy still expects (Evaluator::expect) times the
   // measured round times (calibrate/eta.hpp): expected, shortest and longest; < 0 unknown.
   double eta_seconds = 0.0;
   double eta_low_seconds = 0.0, eta_high_seconds = 0.0;
-  bool eta_budget_bound = false;    // the strategy has no model of its path: the budget bounds it
-  double evaluations_left = 0.0;    // expected, this phase and the later ones
-  std::string eta_text;             // format_eta: "~12m30s (9m10s-15m40s)"
+  bool eta_budget_bound = false;  // the strategy has no model of its path: the budget bounds it
+  double evaluations_left = 0.0;  // expected, this phase and the later ones
+  std::string eta_text;           // format_eta: "~12m30s (9m10s-15m40s)"
   std::string stage;
 };
 using ProgressCallback = std::function<void(const ProgressReport&)>;
@@ -67,7 +68,8 @@ class Evaluator {
                                    std::uint64_t seed, const std::string& stage);
   // Same, with one specimen seed per point (noise estimates, sweeps over seeds).
   std::vector<TraceEntry> evaluate(const std::vector<std::vector<double>>& unit_points,
-                                   const std::vector<std::uint64_t>& seeds, const std::string& stage);
+                                   const std::vector<std::uint64_t>& seeds,
+                                   const std::string& stage);
   TraceEntry evaluate_one(const std::vector<double>& unit_point, std::uint64_t seed,
                           const std::string& stage);
 

@@ -8,7 +8,8 @@
 
 namespace creepdem::calibrate {
 
-std::vector<Evaluation> SerialExecutor::evaluate(Model& model, const std::vector<EvaluationRequest>& batch,
+std::vector<Evaluation> SerialExecutor::evaluate(Model& model,
+                                                 const std::vector<EvaluationRequest>& batch,
                                                  const Completion& done) {
   std::vector<Evaluation> out;
   out.reserve(batch.size());
@@ -22,7 +23,8 @@ std::vector<Evaluation> SerialExecutor::evaluate(Model& model, const std::vector
 ThreadPoolExecutor::ThreadPoolExecutor(std::size_t workers)
     : workers_(workers > 0 ? workers : std::max(1u, std::thread::hardware_concurrency())) {}
 
-std::vector<Evaluation> ThreadPoolExecutor::evaluate(Model& model, const std::vector<EvaluationRequest>& batch,
+std::vector<Evaluation> ThreadPoolExecutor::evaluate(Model& model,
+                                                     const std::vector<EvaluationRequest>& batch,
                                                      const Completion& done) {
   std::vector<Evaluation> out(batch.size());
   std::vector<std::exception_ptr> errors(batch.size());

@@ -17,7 +17,8 @@ using Completion = std::function<void(std::size_t, const Evaluation&)>;
 class BatchExecutor {
  public:
   virtual ~BatchExecutor() = default;
-  virtual std::vector<Evaluation> evaluate(Model& model, const std::vector<EvaluationRequest>& batch,
+  virtual std::vector<Evaluation> evaluate(Model& model,
+                                           const std::vector<EvaluationRequest>& batch,
                                            const Completion& done) = 0;
   std::vector<Evaluation> evaluate(Model& model, const std::vector<EvaluationRequest>& batch) {
     return evaluate(model, batch, Completion{});

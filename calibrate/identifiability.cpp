@@ -33,7 +33,8 @@ IdentifiabilityReport analyse_identifiability(const std::vector<std::string>& pa
   if (n == 0 || m == 0) return rep;
   Eigen::MatrixXd J(m, n);
   for (Eigen::Index i = 0; i < m; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) J(i, j) = jac[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+    for (Eigen::Index j = 0; j < n; ++j)
+      J(i, j) = jac[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
   rep.computed = true;
 
   // Full V so that a parameter direction missing from the row space (n > m) shows up too.
@@ -47,7 +48,8 @@ IdentifiabilityReport analyse_identifiability(const std::vector<std::string>& pa
   for (double x : sv)
     if (x > rep.resolution) ++rep.rank;
   const double smin = sv.back();
-  rep.condition_number = smin > 0.0 ? (smax / smin) * (smax / smin) : std::numeric_limits<double>::infinity();
+  rep.condition_number =
+      smin > 0.0 ? (smax / smin) * (smax / smin) : std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd V = svd.matrixV();
   for (Eigen::Index k = 0; k < n; ++k) {
     if (sv[static_cast<std::size_t>(k)] > rep.resolution) continue;
@@ -64,14 +66,16 @@ IdentifiabilityReport analyse_identifiability(const std::vector<std::string>& pa
     const double sk = sv[static_cast<std::size_t>(k)];
     if (sk > rep.resolution) C += V.col(k) * V.col(k).transpose() / (sk * sk);
   }
-  rep.correlation.assign(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
+  rep.correlation.assign(static_cast<std::size_t>(n),
+                         std::vector<double>(static_cast<std::size_t>(n), 0.0));
   for (Eigen::Index a = 0; a < n; ++a)
     for (Eigen::Index b = 0; b < n; ++b) {
       const double d = std::sqrt(C(a, a) * C(b, b));
       rep.correlation[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
           d > 0.0 ? C(a, b) / d : (a == b ? 1.0 : 0.0);
     }
-  std::vector<std::vector<bool>> flagged(static_cast<std::size_t>(n), std::vector<bool>(static_cast<std::size_t>(n), false));
+  std::vector<std::vector<bool>> flagged(static_cast<std::size_t>(n),
+                                         std::vector<bool>(static_cast<std::size_t>(n), false));
   for (const auto& d : rep.null_directions) {
     double dmax = 0.0;
     for (double x : d) dmax = std::max(dmax, std::abs(x));
@@ -89,7 +93,8 @@ IdentifiabilityReport analyse_identifiability(const std::vector<std::string>& pa
       const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
       if (flagged[ua][ub]) continue;
       const double r = rep.correlation[ua][ub];
-      if (std::abs(r) >= o.correlation_threshold) rep.trade_offs.push_back({parameters[ua], parameters[ub], r});
+      if (std::abs(r) >= o.correlation_threshold)
+        rep.trade_offs.push_back({parameters[ua], parameters[ub], r});
     }
 
   rep.identifiable = rep.rank == static_cast<std::size_t>(n) && rep.trade_offs.empty();
@@ -110,7 +115,8 @@ IdentifiabilityReport analyse_identifiability(const std::vector<std::string>& pa
     rep.messages.push_back(s);
   }
   if (rep.identifiable)
-    rep.messages.push_back("all " + std::to_string(n) + " free parameters are locally identifiable (cond(J^T J) = " +
+    rep.messages.push_back("all " + std::to_string(n) +
+                           " free parameters are locally identifiable (cond(J^T J) = " +
                            fmt("%.3g", rep.condition_number) + ")");
   return rep;
 }

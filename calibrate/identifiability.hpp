@@ -17,18 +17,19 @@ struct TradeOff {
 
 struct IdentifiabilityReport {
   bool computed = false;
-  std::vector<std::string> parameters;           // free parameters (columns)
-  std::vector<std::string> targets;              // rows
-  std::vector<std::vector<double>> jacobian;     // d(sqrt(w) r)/du, rows = targets
-  std::vector<double> singular_values;           // of J, descending
-  double condition_number = 0.0;                 // of J^T J = (s_max / s_min)^2; inf if singular
-  std::size_t rank = 0;                          // singular values above the resolution
-  double resolution = 0.0;                       // singular values below this count as zero
-  std::vector<std::vector<double>> correlation;  // of the pseudo-inverse of J^T J; +-1 along null directions
+  std::vector<std::string> parameters;        // free parameters (columns)
+  std::vector<std::string> targets;           // rows
+  std::vector<std::vector<double>> jacobian;  // d(sqrt(w) r)/du, rows = targets
+  std::vector<double> singular_values;        // of J, descending
+  double condition_number = 0.0;              // of J^T J = (s_max / s_min)^2; inf if singular
+  std::size_t rank = 0;                       // singular values above the resolution
+  double resolution = 0.0;                    // singular values below this count as zero
+  std::vector<std::vector<double>>
+      correlation;  // of the pseudo-inverse of J^T J; +-1 along null directions
   std::vector<std::vector<double>> null_directions;  // unit vectors in parameter space
   std::vector<TradeOff> trade_offs;
   bool identifiable = false;
-  std::vector<std::string> messages;             // plain-language findings for the report
+  std::vector<std::string> messages;  // plain-language findings for the report
 };
 
 struct IdentifiabilityOptions {

@@ -78,7 +78,9 @@ void bcast_bytes(std::vector<char>& b) {
   std::uint64_t n = b.size();
   check_mpi(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast(size)");
   b.resize(n);
-  if (n > 0) check_mpi(MPI_Bcast(b.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD), "MPI_Bcast(batch)");
+  if (n > 0)
+    check_mpi(MPI_Bcast(b.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD),
+              "MPI_Bcast(batch)");
 }
 
 std::vector<EvaluationRequest> decode_batch(const std::vector<char>& b) {
@@ -96,10 +98,12 @@ std::vector<EvaluationRequest> decode_batch(const std::vector<char>& b) {
 }
 
 // Evaluates this rank's share (i % size == rank) and encodes (index, outcome) records.
-std::vector<char> evaluate_share(Model& model, const std::vector<EvaluationRequest>& batch, int rank,
-                                 int size, std::vector<std::tuple<std::size_t, Evaluation, std::string>>* local) {
+std::vector<char> evaluate_share(
+    Model& model, const std::vector<EvaluationRequest>& batch, int rank, int size,
+    std::vector<std::tuple<std::size_t, Evaluation, std::string>>* local) {
   Writer w;
-  for (std::size_t i = static_cast<std::size_t>(rank); i < batch.size(); i += static_cast<std::size_t>(size)) {
+  for (std::size_t i = static_cast<std::size_t>(rank); i < batch.size();
+       i += static_cast<std::size_t>(size)) {
     Evaluation e;
     std::string error;
     try {
@@ -162,7 +166,8 @@ void MpiFarm::shutdown() {
 
 std::vector<Evaluation> MpiFarm::evaluate(Model& model, const std::vector<EvaluationRequest>& batch,
                                           const Completion& done) {
-  if (!is_root()) throw EvaluationError("MpiFarm::evaluate called on rank " + std::to_string(rank_));
+  if (!is_root())
+    throw EvaluationError("MpiFarm::evaluate called on rank " + std::to_string(rank_));
   if (stopped_) throw EvaluationError("MpiFarm::evaluate after shutdown");
   int cmd = kEvaluate;
   check_mpi(MPI_Bcast(&cmd, 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Bcast(command)");
@@ -196,9 +201,11 @@ std::vector<Evaluation> MpiFarm::evaluate(Model& model, const std::vector<Evalua
     int n = 0;
     MPI_Get_count(&st, MPI_CHAR, &n);
     std::vector<char> b(static_cast<std::size_t>(n));
-    check_mpi(MPI_Recv(b.data(), n, MPI_CHAR, src, kResultTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+    check_mpi(MPI_Recv(b.data(), n, MPI_CHAR, src, kResultTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+              "MPI_Recv");
     Reader r(b);
-    for (std::size_t i = static_cast<std::size_t>(src); i < batch.size(); i += static_cast<std::size_t>(size_)) {
+    for (std::size_t i = static_cast<std::size_t>(src); i < batch.size();
+         i += static_cast<std::size_t>(size_)) {
       const std::size_t idx = r.u64();
       const std::string err = r.str();
       Evaluation e;
@@ -209,9 +216,11 @@ std::vector<Evaluation> MpiFarm::evaluate(Model& model, const std::vector<Evalua
         std::string name = r.str();
         e.responses[name] = r.f64();
       }
-      if (idx != i) throw EvaluationError("MPI farm: result order mismatch from rank " + std::to_string(src));
+      if (idx != i)
+        throw EvaluationError("MPI farm: result order mismatch from rank " + std::to_string(src));
       failed[i] = !err.empty();
-      if (!err.empty()) errors += "\n  rank " + std::to_string(src) + ", item " + std::to_string(i) + ": " + err;
+      if (!err.empty())
+        errors += "\n  rank " + std::to_string(src) + ", item " + std::to_string(i) + ": " + err;
       out[i] = std::move(e);
     }
   }
@@ -232,8 +241,9 @@ void MpiFarm::serve() {
     bcast_bytes(b);
     const auto batch = decode_batch(b);
     std::vector<char> res = evaluate_share(model_, batch, rank_, size_, nullptr);
-    check_mpi(MPI_Send(res.data(), static_cast<int>(res.size()), MPI_CHAR, 0, kResultTag, MPI_COMM_WORLD),
-              "MPI_Send");
+    check_mpi(
+        MPI_Send(res.data(), static_cast<int>(res.size()), MPI_CHAR, 0, kResultTag, MPI_COMM_WORLD),
+        "MPI_Send");
   }
 }
 

@@ -9,7 +9,8 @@ namespace creepdem::calibrate {
 namespace {
 
 // Solves A x = b (n small) by Gaussian elimination with partial pivoting; false if singular.
-bool solve_dense(std::vector<std::vector<double>> a, std::vector<double> b, std::vector<double>& x) {
+bool solve_dense(std::vector<std::vector<double>> a, std::vector<double> b,
+                 std::vector<double>& x) {
   const std::size_t n = b.size();
   for (std::size_t c = 0; c < n; ++c) {
     std::size_t p = c;
@@ -138,7 +139,10 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
   }
   // A probe may already be better than the start.
   for (const auto& p : probes)
-    if (merit(p) < merit(cur)) { cur = p; u = p.unit; }
+    if (merit(p) < merit(cur)) {
+      cur = p;
+      u = p.unit;
+    }
 
   double shrink = 1.0;
   double merit_before = inf;  // rms_merit before the last accepted step
@@ -171,8 +175,10 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     ++out.iterations;
     {
       // After this step: the steps the merit history predicts, less this one.
-      const StepRange k = steps_left(merit_before, rms_merit(cur), prior_high, static_cast<double>(ev.remaining()));
-      ev.expect(lone_work(std::max(0.0, k.low - 1.0), std::max(0.0, k.expected - 1.0), std::max(0.0, k.high - 1.0)));
+      const StepRange k =
+          steps_left(merit_before, rms_merit(cur), prior_high, static_cast<double>(ev.remaining()));
+      ev.expect(lone_work(std::max(0.0, k.low - 1.0), std::max(0.0, k.expected - 1.0),
+                          std::max(0.0, k.high - 1.0)));
     }
     const TraceEntry e = ev.evaluate_one(p, seed, "newton:step");
     if (!e.usable) {
@@ -180,7 +186,7 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       shrink *= 0.5;  // infeasible: retreat towards the current point
       if (shrink < 1.0 / 16.0) {
         out.notes.push_back("newton: no usable point along the step");
-      out.stalled = true;
+        out.stalled = true;
         break;
       }
       continue;
@@ -201,8 +207,9 @@ NewtonOutcome run_newton(Evaluator& ev, std::vector<double>& u, std::uint64_t se
     } else {
       shrink *= 0.5;
       if (shrink < 1.0 / 16.0) {
-        out.notes.push_back("newton: no decrease along the step (response rougher than the tolerance?)");
-      out.stalled = true;
+        out.notes.push_back(
+            "newton: no decrease along the step (response rougher than the tolerance?)");
+        out.stalled = true;
         break;
       }
     }

@@ -18,8 +18,8 @@ namespace creepdem::calibrate {
 
 struct NewtonOutcome {
   bool converged = false;
-  std::size_t iterations = 0;       // quasi-Newton steps after the Jacobian batch
-  bool stalled = false;             // stopped for a reason other than success or budget
+  std::size_t iterations = 0;  // quasi-Newton steps after the Jacobian batch
+  bool stalled = false;        // stopped for a reason other than success or budget
   std::vector<std::string> notes;
 };
 

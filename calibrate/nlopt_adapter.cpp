@@ -21,9 +21,12 @@ struct AlgorithmName {
 };
 
 constexpr AlgorithmName kAlgorithms[] = {
-    {"bobyqa", NLOPT_LN_BOBYQA, false},     {"cobyla", NLOPT_LN_COBYLA, false},
-    {"neldermead", NLOPT_LN_NELDERMEAD, false}, {"sbplx", NLOPT_LN_SBPLX, false},
-    {"crs2_lm", NLOPT_GN_CRS2_LM, true},    {"esch", NLOPT_GN_ESCH, true},
+    {"bobyqa", NLOPT_LN_BOBYQA, false},
+    {"cobyla", NLOPT_LN_COBYLA, false},
+    {"neldermead", NLOPT_LN_NELDERMEAD, false},
+    {"sbplx", NLOPT_LN_SBPLX, false},
+    {"crs2_lm", NLOPT_GN_CRS2_LM, true},
+    {"esch", NLOPT_GN_ESCH, true},
     {"isres", NLOPT_GN_ISRES, true},
 };
 
@@ -73,18 +76,30 @@ double trampoline(unsigned n, const double* x, double* grad, void* data) {
 
 const char* result_text(nlopt_result r) {
   switch (r) {
-    case NLOPT_SUCCESS: return "success";
-    case NLOPT_STOPVAL_REACHED: return "stopval reached";
-    case NLOPT_FTOL_REACHED: return "ftol reached (improvement below the noise resolution)";
-    case NLOPT_XTOL_REACHED: return "xtol reached";
-    case NLOPT_MAXEVAL_REACHED: return "evaluation budget reached";
-    case NLOPT_MAXTIME_REACHED: return "time limit reached";
-    case NLOPT_FORCED_STOP: return "stopped (targets within tolerance or budget)";
-    case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
-    case NLOPT_OUT_OF_MEMORY: return "out of memory";
-    case NLOPT_INVALID_ARGS: return "invalid arguments";
-    case NLOPT_FAILURE: return "failure";
-    default: return "unknown";
+    case NLOPT_SUCCESS:
+      return "success";
+    case NLOPT_STOPVAL_REACHED:
+      return "stopval reached";
+    case NLOPT_FTOL_REACHED:
+      return "ftol reached (improvement below the noise resolution)";
+    case NLOPT_XTOL_REACHED:
+      return "xtol reached";
+    case NLOPT_MAXEVAL_REACHED:
+      return "evaluation budget reached";
+    case NLOPT_MAXTIME_REACHED:
+      return "time limit reached";
+    case NLOPT_FORCED_STOP:
+      return "stopped (targets within tolerance or budget)";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "roundoff limited";
+    case NLOPT_OUT_OF_MEMORY:
+      return "out of memory";
+    case NLOPT_INVALID_ARGS:
+      return "invalid arguments";
+    case NLOPT_FAILURE:
+      return "failure";
+    default:
+      return "unknown";
   }
 }
 
@@ -98,10 +113,13 @@ std::vector<std::string> NloptOptions::validate() const {
     e.push_back("nlopt.algorithm = '" + algorithm + "' is unknown (known: " + known + ")");
   }
   if (max_evaluations == 0) e.push_back("nlopt.max_evaluations = 0 violates > 0");
-  if (!(ftol_abs >= 0.0)) e.push_back("nlopt.ftol_abs = " + format_number(ftol_abs) + " violates >= 0");
-  if (!(xtol_rel >= 0.0)) e.push_back("nlopt.xtol_rel = " + format_number(xtol_rel) + " violates >= 0");
+  if (!(ftol_abs >= 0.0))
+    e.push_back("nlopt.ftol_abs = " + format_number(ftol_abs) + " violates >= 0");
+  if (!(xtol_rel >= 0.0))
+    e.push_back("nlopt.xtol_rel = " + format_number(xtol_rel) + " violates >= 0");
   if (!(initial_step > 0.0 && initial_step <= 0.5))
-    e.push_back("nlopt.initial_step = " + format_number(initial_step) + " violates 0 < step <= 0.5");
+    e.push_back("nlopt.initial_step = " + format_number(initial_step) +
+                " violates 0 < step <= 0.5");
   return e;
 }
 

@@ -13,7 +13,7 @@ namespace creepdem::calibrate {
 
 // One calibrated or fixed parameter of a study. SI units; `unit` only labels CSV headers.
 struct ParameterSpec {
-  std::string name;        // e.g. "effective_modulus", "cohesion", "tensile_strength", "control_gap"
+  std::string name;  // e.g. "effective_modulus", "cohesion", "tensile_strength", "control_gap"
   double initial = 0.0;
   double lower = 0.0;
   double upper = 0.0;
@@ -24,7 +24,7 @@ struct ParameterSpec {
 // One lab quantity to match. Residual r = (response - value) / scale, scale = |value| unless
 // given (a target of 0, e.g. an LM ratio of 0 %, needs an explicit scale).
 struct TargetSpec {
-  std::string name;        // e.g. "youngs_modulus", "peak_stress", "lm_to_fj_ratio"
+  std::string name;  // e.g. "youngs_modulus", "peak_stress", "lm_to_fj_ratio"
   double value = 0.0;
   double weight = 1.0;     // misfit = sum_i weight_i * r_i^2
   double tolerance = 0.0;  // accepted |response - value| in response units; 0 = 1 % of scale

@@ -54,9 +54,11 @@ std::vector<std::string> CalibrationProblem::validate(
       continue;
     }
     bool finite = true;
-    for (auto [field, v] : {std::pair{"initial", p.initial}, {"lower", p.lower}, {"upper", p.upper}})
+    for (auto [field, v] :
+         {std::pair{"initial", p.initial}, {"lower", p.lower}, {"upper", p.upper}})
       if (!std::isfinite(v)) {
-        e.push_back(key("parameters", p.name, field) + " = " + format_number(v) + " must be finite");
+        e.push_back(key("parameters", p.name, field) + " = " + format_number(v) +
+                    " must be finite");
         finite = false;
       }
     if (!finite) continue;
@@ -110,7 +112,8 @@ std::vector<std::string> CalibrationProblem::validate(
     if (find_by_name(known_responses, t.name) == nullptr)
       e.push_back(tk + ": unknown target (model responses: " + join_names(known_responses) + ")");
     if (!std::isfinite(t.value))
-      e.push_back(key("targets", t.name, "value") + " = " + format_number(t.value) + " must be finite");
+      e.push_back(key("targets", t.name, "value") + " = " + format_number(t.value) +
+                  " must be finite");
     if (!(t.weight > 0.0) || !std::isfinite(t.weight))
       e.push_back(key("targets", t.name, "weight") + " = " + format_number(t.weight) +
                   " violates 0 < weight < inf");

@@ -22,11 +22,13 @@ struct CalibrationProblem {
   std::vector<ParameterSpec> parameters;
   std::vector<TargetSpec> targets;
   std::vector<ParameterTie> ties;
-  std::vector<std::string> required_targets;  // e.g. {"peak_stress","youngs_modulus"}; the study sets it
+  std::vector<std::string>
+      required_targets;  // e.g. {"peak_stress","youngs_modulus"}; the study sets it
 
   // Every violation, each naming key, value and constraint; empty = valid.
-  [[nodiscard]] std::vector<std::string> validate(const std::vector<ParameterInfo>& known_parameters,
-                                                  const std::vector<ResponseInfo>& known_responses) const;
+  [[nodiscard]] std::vector<std::string> validate(
+      const std::vector<ParameterInfo>& known_parameters,
+      const std::vector<ResponseInfo>& known_responses) const;
   // Throws InputError listing all violations.
   void check(const Model& model) const;
 

@@ -29,7 +29,8 @@ std::vector<std::string> StagedOptions::validate(const CalibrationProblem& probl
   if (!(probe_step > 0.0 && probe_step <= 0.5))
     e.push_back("staged.probe_step = " + format_number(probe_step) + " violates 0 < step <= 0.5");
   if (!(max_step >= probe_step && max_step <= 1.0))
-    e.push_back("staged.max_step = " + format_number(max_step) + " violates probe_step <= step <= 1");
+    e.push_back("staged.max_step = " + format_number(max_step) +
+                " violates probe_step <= step <= 1");
   if (probes == 0) e.push_back("staged.probes = 0 violates > 0");
   return e;
 }
@@ -40,7 +41,8 @@ std::vector<Stage> default_stages(const CalibrationProblem& problem, const Param
   static const std::pair<const char*, const char*> kPairs[] = {
       {"control_gap", "lm_to_fj_ratio"},
       {"effective_modulus", "youngs_modulus"},
-      {"effective_modulus", "youngs_modulus_platen"},  // E from the platen strain, if that is the target
+      {"effective_modulus",
+       "youngs_modulus_platen"},  // E from the platen strain, if that is the target
       {"tensile_strength", "tensile_strength_macro"},
       {"tensile_strength", "ucs_to_bts_ratio"},
       {"cohesion", "peak_stress"},
@@ -73,7 +75,8 @@ struct Sample {
 // sign change is known and the secant leaves the bracket, bisect the bracket instead.
 double next_point(const std::vector<Sample>& s, double max_step, bool& bracketed) {
   std::vector<Sample> v = s;
-  std::sort(v.begin(), v.end(), [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
+  std::sort(v.begin(), v.end(),
+            [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
   const Sample& best = v[0];
   double lo = -1.0, hi = 2.0;  // bracket [lo, hi] around the root if any
   bracketed = false;
@@ -92,8 +95,10 @@ double next_point(const std::vector<Sample>& s, double max_step, bool& bracketed
   const Sample& second = bracketed ? (best.g < 0 ? *pos : *neg) : v[1];
   const double du = second.u - best.u;
   const double dg = second.g - best.g;
-  if (du != 0.0 && dg != 0.0) cand = best.u - best.g * du / dg;
-  else cand = 0.5 * (lo + hi);
+  if (du != 0.0 && dg != 0.0)
+    cand = best.u - best.g * du / dg;
+  else
+    cand = 0.5 * (lo + hi);
   if (bracketed) {
     // Stay strictly inside the bracket, off its ends, so each step shrinks it.
     const double w = hi - lo;
@@ -167,7 +172,8 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
         } else if (hist.size() == 1) {
           const auto it = slope.find(st.parameter);
           if (it != slope.end() && it->second != 0.0)
-            cand.push_back(std::clamp(u[j] - hist[0].g / it->second, u[j] - o.max_step, u[j] + o.max_step));
+            cand.push_back(
+                std::clamp(u[j] - hist[0].g / it->second, u[j] - o.max_step, u[j] + o.max_step));
           else
             cand.push_back(u[j] + (u[j] + o.probe_step <= 1.0 ? o.probe_step : -o.probe_step));
         } else {
@@ -188,12 +194,16 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
         {
           // This stage after this round (its two best residuals in tolerance units), then the rest.
           auto v = hist;
-          std::sort(v.begin(), v.end(), [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
+          std::sort(v.begin(), v.end(),
+                    [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
           const double tt = std::max(tol[t], 1e-12);
           const double now = std::abs(v[0].g) / tt;
-          const double before = v.size() > 1 ? std::abs(v[1].g) / tt : std::numeric_limits<double>::infinity();
-          const StepRange k = steps_left(before, now, 3.0, cap - static_cast<double>(used) / static_cast<double>(o.probes));
-          ev.expect(work(std::max(0.0, k.low - 1.0), std::max(0.0, k.expected - 1.0), std::max(0.0, k.high - 1.0)) +
+          const double before =
+              v.size() > 1 ? std::abs(v[1].g) / tt : std::numeric_limits<double>::infinity();
+          const StepRange k = steps_left(
+              before, now, 3.0, cap - static_cast<double>(used) / static_cast<double>(o.probes));
+          ev.expect(work(std::max(0.0, k.low - 1.0), std::max(0.0, k.expected - 1.0),
+                         std::max(0.0, k.high - 1.0)) +
                     later_stages(si + 1, sweep, cur));
         }
         const auto res = ev.evaluate(pts, seed, label);
@@ -215,9 +225,9 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
         if (!progressed) {
           // Infeasible: retreat halfway towards the best feasible sample (a first probe flips
           // to the other side instead); give up once the retreat is below a probe step.
-          const auto bestf = std::min_element(hist.begin(), hist.end(), [](const Sample& a, const Sample& b) {
-            return std::abs(a.g) < std::abs(b.g);
-          });
+          const auto bestf = std::min_element(
+              hist.begin(), hist.end(),
+              [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
           if (infeasible.empty() || used >= o.max_evaluations_per_stage) break;
           const double bad = infeasible.back();
           double next = hist.size() == 1 ? bestf->u - (bad - bestf->u) : 0.5 * (bestf->u + bad);
@@ -226,16 +236,17 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
           retreat = next;
           continue;
         }
-        const auto best = std::min_element(hist.begin(), hist.end(), [](const Sample& a, const Sample& b) {
-          return std::abs(a.g) < std::abs(b.g);
-        });
+        const auto best = std::min_element(
+            hist.begin(), hist.end(),
+            [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
         if (std::abs(best->g) <= tol[t]) break;
         // Pinned at a bound with the residual keeping its sign: the target is out of reach.
         if ((best->u == 0.0 || best->u == 1.0) && hist.size() >= 3) {
           bool same_sign = true;
           for (const auto& h : hist) same_sign = same_sign && (h.g > 0) == (best->g > 0);
           if (same_sign) {
-            out.notes.push_back(st.target + " not reachable by " + st.parameter + " within its bounds");
+            out.notes.push_back(st.target + " not reachable by " + st.parameter +
+                                " within its bounds");
             break;
           }
         }
@@ -243,7 +254,8 @@ StagedOutcome run_staged(Evaluator& ev, std::vector<double>& u, std::uint64_t se
       // Remember the secant slope through the two best samples for the next sweep.
       if (hist.size() >= 2) {
         auto v = hist;
-        std::sort(v.begin(), v.end(), [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
+        std::sort(v.begin(), v.end(),
+                  [](const Sample& a, const Sample& b) { return std::abs(a.g) < std::abs(b.g); });
         if (v[1].u != v[0].u) {
           const double s = (v[1].g - v[0].g) / (v[1].u - v[0].u);
           if (s != 0.0 && std::isfinite(s)) slope[st.parameter] = s;

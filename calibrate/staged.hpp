@@ -19,12 +19,12 @@ struct Stage {
 };
 
 struct StagedOptions {
-  std::vector<Stage> stages;         // empty = default_stages(problem)
+  std::vector<Stage> stages;  // empty = default_stages(problem)
   std::size_t max_sweeps = 4;
   std::size_t max_evaluations_per_stage = 8;
-  double probe_step = 0.05;          // unit-cube step of the first slope probe
-  double max_step = 0.35;            // largest unit-cube move per secant step
-  std::size_t probes = 1;            // points per round (>1 uses a worker pool; changes the path)
+  double probe_step = 0.05;  // unit-cube step of the first slope probe
+  double max_step = 0.35;    // largest unit-cube move per secant step
+  std::size_t probes = 1;    // points per round (>1 uses a worker pool; changes the path)
 
   [[nodiscard]] std::vector<std::string> validate(const CalibrationProblem& problem,
                                                   const ParameterSpace& space) const;

@@ -16,22 +16,26 @@ std::vector<std::string> SweepSpec::validate(const Model& model) const {
   const ParameterInfo* info = nullptr;
   for (const auto& i : infos)
     if (i.name == parameter) info = &i;
-  if (info == nullptr) e.push_back("sweep.parameter = '" + parameter + "' is not a model parameter");
+  if (info == nullptr)
+    e.push_back("sweep.parameter = '" + parameter + "' is not a model parameter");
   if (values.empty()) e.push_back("sweep.values: empty (at least one value is required)");
   for (std::size_t k = 0; k < values.size(); ++k) {
     const std::string key = "sweep.values[" + std::to_string(k) + "] = " + format_number(values[k]);
-    if (!std::isfinite(values[k])) e.push_back(key + " must be finite");
+    if (!std::isfinite(values[k]))
+      e.push_back(key + " must be finite");
     else if (info && (values[k] < info->physical_lower || values[k] > info->physical_upper))
-      e.push_back(key + " violates " + format_number(info->physical_lower) + " <= value <= " +
-                  format_number(info->physical_upper));
+      e.push_back(key + " violates " + format_number(info->physical_lower) +
+                  " <= value <= " + format_number(info->physical_upper));
   }
   for (const auto& [k, v] : base_parameters) {
     bool known = false;
     for (const auto& i : infos) known = known || i.name == k;
     if (!known) e.push_back("sweep.base_parameters." + k + ": unknown parameter");
-    if (!std::isfinite(v)) e.push_back("sweep.base_parameters." + k + " = " + format_number(v) + " must be finite");
+    if (!std::isfinite(v))
+      e.push_back("sweep.base_parameters." + k + " = " + format_number(v) + " must be finite");
   }
-  if (specimen_seeds.empty()) e.push_back("sweep.specimen_seeds: empty (at least one seed is required)");
+  if (specimen_seeds.empty())
+    e.push_back("sweep.specimen_seeds: empty (at least one seed is required)");
   return e;
 }
 
@@ -86,7 +90,8 @@ SweepResult run_sweep(const SweepSpec& spec, Model& model, BatchExecutor& execut
     p.model_runs = to_run.size();
     p.budget = all.size();
     p.best_misfit = 0.0;
-    p.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    p.elapsed_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     p.stage = "sweep:" + spec.parameter;
     progress(p);
   }
@@ -101,12 +106,14 @@ void write_sweep_csv(const std::string& path, const SweepResult& r) {
     const auto it = u.find(n);
     return it == u.end() ? std::string() : it->second;
   };
-  std::string s = csv_field(header_with_unit(r.spec.parameter, unit(r.parameter_units, r.spec.parameter))) +
-                  ",specimen_seed,feasible";
+  std::string s =
+      csv_field(header_with_unit(r.spec.parameter, unit(r.parameter_units, r.spec.parameter))) +
+      ",specimen_seed,feasible";
   for (const auto& x : rnames) s += "," + csv_field(header_with_unit(x, unit(r.response_units, x)));
   s += ",note\n";
   for (const auto& row : r.rows) {
-    s += csv_number(row.value) + "," + std::to_string(row.specimen_seed) + "," + (row.evaluation.feasible ? "1" : "0");
+    s += csv_number(row.value) + "," + std::to_string(row.specimen_seed) + "," +
+         (row.evaluation.feasible ? "1" : "0");
     for (const auto& x : rnames) {
       const auto it = row.evaluation.responses.find(x);
       s += "," + (it == row.evaluation.responses.end() ? std::string() : csv_number(it->second));

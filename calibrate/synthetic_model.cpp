@@ -23,7 +23,8 @@ double get(const std::map<std::string, double>& p, const char* k, double d) {
 
 }  // namespace
 
-std::map<std::string, double> SyntheticRockModel::smooth(const std::map<std::string, double>& p) const {
+std::map<std::string, double> SyntheticRockModel::smooth(
+    const std::map<std::string, double>& p) const {
   const double e_star = get(p, "effective_modulus", 30e9);
   const double c = get(p, "cohesion", 10e6);
   const double st = get(p, "tensile_strength", 3e6);
@@ -33,14 +34,15 @@ std::map<std::string, double> SyntheticRockModel::smooth(const std::map<std::str
   std::map<std::string, double> r;
   r["lm_to_fj_ratio"] = ratio;
   r["youngs_modulus"] = s_.modulus_factor * e_star * (1.0 - s_.softening * ratio);
-  r["peak_stress"] = s_.strength_factor * std::pow(c, a) * std::pow(st, 1.0 - a) * (1.0 - 0.8 * ratio) *
-                     std::pow(e_star / 30e9, 0.05);
+  r["peak_stress"] = s_.strength_factor * std::pow(c, a) * std::pow(st, 1.0 - a) *
+                     (1.0 - 0.8 * ratio) * std::pow(e_star / 30e9, 0.05);
   r["tensile_strength_macro"] = s_.tensile_factor * st * (1.0 - 0.5 * ratio);
   r["ucs_to_bts_ratio"] = r["peak_stress"] / r["tensile_strength_macro"];
   return r;
 }
 
-Evaluation SyntheticRockModel::evaluate(const std::map<std::string, double>& p, std::uint64_t seed) {
+Evaluation SyntheticRockModel::evaluate(const std::map<std::string, double>& p,
+                                        std::uint64_t seed) {
   Evaluation e;
   if (get(p, "control_gap", 1e-5) > s_.collapse_above_gap) {
     e.feasible = false;
@@ -68,18 +70,24 @@ Evaluation SyntheticRockModel::evaluate(const std::map<std::string, double>& p, 
                      0.4 * normal(bits + k);
     // Variance 0.36 + 0.36 + 0.16 = 0.88 (sin^2 averages 1/2): scale to unit standard deviation.
     const double zn = z / std::sqrt(0.88);
-    if (name == "lm_to_fj_ratio") v = std::max(0.0, v + s_.ratio_noise * zn);
-    else v *= 1.0 + s_.noise * zn;
+    if (name == "lm_to_fj_ratio")
+      v = std::max(0.0, v + s_.ratio_noise * zn);
+    else
+      v *= 1.0 + s_.noise * zn;
   }
-  e.responses["ucs_to_bts_ratio"] = e.responses["peak_stress"] / e.responses["tensile_strength_macro"];
+  e.responses["ucs_to_bts_ratio"] =
+      e.responses["peak_stress"] / e.responses["tensile_strength_macro"];
   return e;
 }
 
 std::string SyntheticRockModel::cache_identity() const {
   char b[512];
-  std::snprintf(b, sizeof b, "synthetic-rock-1 k=%.17g s=%.17g b=%.17g a=%.17g rm=%.17g g=%.17g t=%.17g n=%.17g rn=%.17g cg=%.17g",
-                s_.modulus_factor, s_.softening, s_.strength_factor, s_.cohesion_exponent, s_.ratio_max,
-                s_.gap_scale, s_.tensile_factor, s_.noise, s_.ratio_noise, s_.collapse_above_gap);
+  std::snprintf(b, sizeof b,
+                "synthetic-rock-1 k=%.17g s=%.17g b=%.17g a=%.17g rm=%.17g g=%.17g t=%.17g n=%.17g "
+                "rn=%.17g cg=%.17g",
+                s_.modulus_factor, s_.softening, s_.strength_factor, s_.cohesion_exponent,
+                s_.ratio_max, s_.gap_scale, s_.tensile_factor, s_.noise, s_.ratio_noise,
+                s_.collapse_above_gap);
   return b;
 }
 

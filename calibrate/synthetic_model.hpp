@@ -13,16 +13,17 @@
 namespace creepdem::calibrate {
 
 struct SyntheticRockSettings {
-  double modulus_factor = 0.8;        // E = k E* (1 - softening * ratio)
+  double modulus_factor = 0.8;  // E = k E* (1 - softening * ratio)
   double softening = 0.6;
-  double strength_factor = 5.0;       // sigma_peak = b c^a sigma_t^(1-a) (1 - 0.8 ratio) (E*/30 GPa)^0.05
-  double cohesion_exponent = 0.6;     // a
-  double ratio_max = 0.4;             // ratio = ratio_max (1 - exp(-g_c / gap_scale))
-  double gap_scale = 2e-5;            // m
-  double tensile_factor = 0.7;        // tensile_strength_macro = k sigma_t (1 - 0.5 ratio)
-  double noise = 0.01;                // total relative noise (standard deviation) per response
-  double ratio_noise = 0.002;         // absolute noise of the ratio (fraction)
-  double collapse_above_gap = 1.0;   // m; g_c above this: too few bonds, the specimen collapses
+  double strength_factor =
+      5.0;  // sigma_peak = b c^a sigma_t^(1-a) (1 - 0.8 ratio) (E*/30 GPa)^0.05
+  double cohesion_exponent = 0.6;   // a
+  double ratio_max = 0.4;           // ratio = ratio_max (1 - exp(-g_c / gap_scale))
+  double gap_scale = 2e-5;          // m
+  double tensile_factor = 0.7;      // tensile_strength_macro = k sigma_t (1 - 0.5 ratio)
+  double noise = 0.01;              // total relative noise (standard deviation) per response
+  double ratio_noise = 0.002;       // absolute noise of the ratio (fraction)
+  double collapse_above_gap = 1.0;  // m; g_c above this: too few bonds, the specimen collapses
 };
 
 class SyntheticRockModel final : public Model {
@@ -33,7 +34,8 @@ class SyntheticRockModel final : public Model {
   [[nodiscard]] std::vector<ParameterInfo> parameters() const override;
   [[nodiscard]] std::vector<ResponseInfo> responses() const override;
   // The noise-free responses, for checks.
-  [[nodiscard]] std::map<std::string, double> smooth(const std::map<std::string, double>& params) const;
+  [[nodiscard]] std::map<std::string, double> smooth(
+      const std::map<std::string, double>& params) const;
 
  private:
   SyntheticRockSettings s_;

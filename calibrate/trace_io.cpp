@@ -59,7 +59,9 @@ std::vector<Row> split_csv(const std::string& text, const std::string& source) {
       any = true;
     }
   }
-  if (quoted) throw std::runtime_error(source + ":" + std::to_string(row.line) + ": unterminated quoted field");
+  if (quoted)
+    throw std::runtime_error(source + ":" + std::to_string(row.line) +
+                             ": unterminated quoted field");
   if (any || !field.empty()) {
     row.fields.push_back(field);
     rows.push_back(row);
@@ -77,21 +79,25 @@ TraceTable parse_trace_csv(const std::string& text, const std::string& source) {
   TraceTable t;
   std::vector<std::size_t> numeric_cols;
   for (std::size_t c = 0; c < header.size(); ++c) {
-    if (header[c] == "stage") stage_col = static_cast<long>(c);
-    else if (header[c] == "note") note_col = static_cast<long>(c);
+    if (header[c] == "stage")
+      stage_col = static_cast<long>(c);
+    else if (header[c] == "note")
+      note_col = static_cast<long>(c);
     else {
       t.numeric_names.push_back(header[c]);
       numeric_cols.push_back(c);
     }
   }
   if (stage_col < 0 || note_col < 0)
-    throw std::runtime_error(source + ":1: not a calibration trace (no 'stage' and 'note' columns)");
+    throw std::runtime_error(source +
+                             ":1: not a calibration trace (no 'stage' and 'note' columns)");
   t.numeric.resize(numeric_cols.size());
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const auto& f = rows[r].fields;
     if (f.size() != header.size())
-      throw std::runtime_error(source + ":" + std::to_string(rows[r].line) + ": " + std::to_string(f.size()) +
-                               " fields, the header has " + std::to_string(header.size()));
+      throw std::runtime_error(source + ":" + std::to_string(rows[r].line) + ": " +
+                               std::to_string(f.size()) + " fields, the header has " +
+                               std::to_string(header.size()));
     t.stage.push_back(f[static_cast<std::size_t>(stage_col)]);
     t.note.push_back(f[static_cast<std::size_t>(note_col)]);
     for (std::size_t k = 0; k < numeric_cols.size(); ++k) {

@@ -7,9 +7,9 @@
 namespace creepdem::calibrate {
 
 struct TraceTable {
-  std::vector<std::string> numeric_names;      // headers as written ("cohesion_Pa", "misfit", ...)
-  std::vector<std::vector<double>> numeric;    // numeric[c][row]; an empty field is NaN
-  std::vector<std::string> stage, note;        // per row
+  std::vector<std::string> numeric_names;    // headers as written ("cohesion_Pa", "misfit", ...)
+  std::vector<std::vector<double>> numeric;  // numeric[c][row]; an empty field is NaN
+  std::vector<std::string> stage, note;      // per row
   [[nodiscard]] std::size_t rows() const noexcept { return stage.size(); }
 };
 

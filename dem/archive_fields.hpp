@@ -14,7 +14,8 @@
 namespace creepdem::dem {
 
 template <class S, class T>
-void write_field(Archive& a, const std::string& prefix, const std::vector<S>& v, const Field<S, T>& f) {
+void write_field(Archive& a, const std::string& prefix, const std::vector<S>& v,
+                 const Field<S, T>& f) {
   const std::string key = prefix + "/" + f.name;
   constexpr std::size_t n = kFieldExtent<T>;
   auto put = [&](auto& out) {
@@ -42,14 +43,15 @@ void write_field(Archive& a, const std::string& prefix, const std::vector<S>& v,
 
 // `v` has its final size already (the element count comes from another array).
 template <class S, class T>
-void read_field(const Archive& a, const std::string& prefix, std::vector<S>& v, const Field<S, T>& f) {
+void read_field(const Archive& a, const std::string& prefix, std::vector<S>& v,
+                const Field<S, T>& f) {
   const std::string key = prefix + "/" + f.name;
   constexpr std::size_t n = kFieldExtent<T>;
   auto get = [&](const auto& in) {
     if (in.size() != v.size() * n)
-      throw InputError("restore: " + key + " has " + std::to_string(in.size()) + " values, expected " +
-                       std::to_string(v.size() * n) + " (" + std::to_string(v.size()) + " x " +
-                       std::to_string(n) + ")");
+      throw InputError("restore: " + key + " has " + std::to_string(in.size()) +
+                       " values, expected " + std::to_string(v.size() * n) + " (" +
+                       std::to_string(v.size()) + " x " + std::to_string(n) + ")");
     for (std::size_t k = 0; k < v.size(); ++k) {
       if constexpr (ArrayExtent<T>::value == 0) {
         v[k].*f.member = static_cast<T>(in[k]);
@@ -59,17 +61,21 @@ void read_field(const Archive& a, const std::string& prefix, std::vector<S>& v, 
       }
     }
   };
-  if constexpr (kFieldIsReal<T>) get(a.real(key));
-  else get(a.integer(key));
+  if constexpr (kFieldIsReal<T>)
+    get(a.real(key));
+  else
+    get(a.integer(key));
 }
 
 template <class S, class Fields>
-void write_fields(Archive& a, const std::string& prefix, const std::vector<S>& v, const Fields& fields) {
+void write_fields(Archive& a, const std::string& prefix, const std::vector<S>& v,
+                  const Fields& fields) {
   for_each_field(fields, [&](const auto& f) { write_field(a, prefix, v, f); });
 }
 
 template <class S, class Fields>
-void read_fields(const Archive& a, const std::string& prefix, std::vector<S>& v, const Fields& fields) {
+void read_fields(const Archive& a, const std::string& prefix, std::vector<S>& v,
+                 const Fields& fields) {
   for_each_field(fields, [&](const auto& f) { read_field(a, prefix, v, f); });
 }
 

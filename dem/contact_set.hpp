@@ -140,8 +140,9 @@ class ContactSet {
             continue;
           }
         }
-        const PairMotion m{pair_frame(dx, dy, std::sqrt(d2), r[i], r[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j]),
-                           w[i], w[j], p.mass[i], p.mass[j]};
+        const PairMotion m{
+            pair_frame(dx, dy, std::sqrt(d2), r[i], r[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j]),
+            w[i], w[j], p.mass[i], p.mass[j]};
         const PairResult res = M::update(st[k], prm, law, m, c);
         fn[k] = res.normal_force;
         fs[k] = res.shear_force;
@@ -162,8 +163,12 @@ class ContactSet {
           t2 += res.moment;
         }
         if (fused) {
-          bfx[i] -= Fx; bfy[i] -= Fy; btq[i] += t1;
-          bfx[j] += Fx; bfy[j] += Fy; btq[j] += t2;
+          bfx[i] -= Fx;
+          bfy[i] -= Fy;
+          btq[i] += t1;
+          bfx[j] += Fx;
+          bfy[j] += Fy;
+          btq[j] += t2;
         } else {
           sfx[k] = Fx;
           sfy[k] = Fy;

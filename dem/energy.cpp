@@ -7,7 +7,6 @@
 
 namespace creepdem::dem {
 
-
 Energy Simulation::energy() const {
   Energy e;
   // Leapfrog velocities lag the positions by half a step; advance them by dt/2 with the

@@ -48,16 +48,21 @@ HybridCounts count_hybrid(std::span<const double> gaps, double control_gap,
   HybridCounts c;
   for (const double g : gaps) {
     switch (classify_hybrid(g, control_gap, installation_gap)) {
-      case HybridModel::flat_joint: ++c.flat_joint; break;
-      case HybridModel::linear: ++c.linear; break;
-      case HybridModel::none: ++c.none; break;
+      case HybridModel::flat_joint:
+        ++c.flat_joint;
+        break;
+      case HybridModel::linear:
+        ++c.linear;
+        break;
+      case HybridModel::none:
+        ++c.none;
+        break;
     }
   }
   return c;
 }
 
-ControlGapSolution solve_control_gap_detailed(std::span<const double> gaps,
-                                              double installation_gap,
+ControlGapSolution solve_control_gap_detailed(std::span<const double> gaps, double installation_gap,
                                               double target_lm_to_fj_ratio) {
   const double r = target_lm_to_fj_ratio;
   if (!std::isfinite(installation_gap) || !std::isfinite(r) || r < 0.0) {
@@ -108,8 +113,8 @@ ControlGapSolution solve_control_gap_detailed(std::span<const double> gaps,
     std::ostringstream os;
     os.precision(10);
     os << "solve_control_gap: target N_LM/N_FJ = " << r << " over " << n
-       << " contacts within installation_gap = " << installation_gap
-       << " needs N_FJ = " << target << " (to within one contact), but ";
+       << " contacts within installation_gap = " << installation_gap << " needs N_FJ = " << target
+       << " (to within one contact), but ";
     if (lo_n < 1.0)
       os << "N_FJ = 0 would leave no flat joint and N_FJ = 1 needs a gap below "
             "installation_gap that is not tied with the next one";

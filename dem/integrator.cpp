@@ -31,7 +31,8 @@ void Simulation::step(std::int64_t nsteps) {
     // A rebuild may change the automatic step: the cycle's increments use the step it moved
     // with, the servo and the circles the new one.
     const double dt = integ_.dt();
-    const Integrator::Motion m = integ_.advance(p_, nl_, settings_.local_damping, settings_.track_energy);
+    const Integrator::Motion m =
+        integ_.advance(p_, nl_, settings_.local_damping, settings_.track_energy);
     const double max_wall = walls_.move(dt, settings_.track_energy);
     if (nl_.due(m.max_displacement, m.max_radius_growth, max_wall)) rebuild_neighbors();
     integ_.tick(dt);
@@ -45,7 +46,7 @@ void Simulation::step(std::int64_t nsteps) {
 }
 
 Integrator::Motion Integrator::advance(Particles& p, const NeighbourList& nl, double local_damping,
-                                      bool track_energy) {
+                                       bool track_energy) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   const double dt = dt_;
   const double alpha = local_damping;
@@ -73,33 +74,35 @@ Integrator::Motion Integrator::advance(Particles& p, const NeighbourList& nl, do
   step_max_.assign(nt * kMaxPad, 0.0);  // a serial run (few balls) writes only slot 0
   double* part = step_max_.data();
   split_.run(n, n <= kParallelMin, [&](std::int64_t lo, std::int64_t hi, int t) {
-  double max_d2 = 0.0, max_dr = 0.0;
-  for (std::int64_t i = lo; i < hi; ++i) {
-    double Fx = fx[i] + efx[i], Fy = fy[i] + efy[i], T = tq[i] + etq[i];
-    const double vx0 = vx[i], vy0 = vy[i], w0 = w[i];
-    double Dx = 0.0, Dy = 0.0, Dt = 0.0;
-    if (alpha > 0.0) {
-      // Local damping (docs/physics.md 3.2): F - alpha |F| sign(v), per degree of freedom.
-      Dx = -alpha * std::fabs(Fx) * ((vx0 > 0) - (vx0 < 0));
-      Dy = -alpha * std::fabs(Fy) * ((vy0 > 0) - (vy0 < 0));
-      Dt = -alpha * std::fabs(T) * ((w0 > 0) - (w0 < 0));
-      Fx += Dx; Fy += Dy; T += Dt;
+    double max_d2 = 0.0, max_dr = 0.0;
+    for (std::int64_t i = lo; i < hi; ++i) {
+      double Fx = fx[i] + efx[i], Fy = fy[i] + efy[i], T = tq[i] + etq[i];
+      const double vx0 = vx[i], vy0 = vy[i], w0 = w[i];
+      double Dx = 0.0, Dy = 0.0, Dt = 0.0;
+      if (alpha > 0.0) {
+        // Local damping (docs/physics.md 3.2): F - alpha |F| sign(v), per degree of freedom.
+        Dx = -alpha * std::fabs(Fx) * ((vx0 > 0) - (vx0 < 0));
+        Dy = -alpha * std::fabs(Fy) * ((vy0 > 0) - (vy0 < 0));
+        Dt = -alpha * std::fabs(T) * ((w0 > 0) - (w0 < 0));
+        Fx += Dx;
+        Fy += Dy;
+        T += Dt;
+      }
+      vx[i] += Fx * im[i] * dt;
+      vy[i] += Fy * im[i] * dt;
+      w[i] += T * ii[i] * dt;
+      // Damping work at the mid-step velocity (the one consistent with leapfrog).
+      if (energy && alpha > 0.0)
+        dw[i] -= 0.5 * (Dx * (vx0 + vx[i]) + Dy * (vy0 + vy[i]) + Dt * (w0 + w[i])) * dt;
+      x[i] += vx[i] * dt;
+      y[i] += vy[i] * dt;
+      th[i] += w[i] * dt;
+      const double ddx = x[i] - xr[i], ddy = y[i] - yr[i];
+      max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+      max_dr = std::max(max_dr, r[i] - rr[i]);
     }
-    vx[i] += Fx * im[i] * dt;
-    vy[i] += Fy * im[i] * dt;
-    w[i] += T * ii[i] * dt;
-    // Damping work at the mid-step velocity (the one consistent with leapfrog).
-    if (energy && alpha > 0.0)
-      dw[i] -= 0.5 * (Dx * (vx0 + vx[i]) + Dy * (vy0 + vy[i]) + Dt * (w0 + w[i])) * dt;
-    x[i] += vx[i] * dt;
-    y[i] += vy[i] * dt;
-    th[i] += w[i] * dt;
-    const double ddx = x[i] - xr[i], ddy = y[i] - yr[i];
-    max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
-    max_dr = std::max(max_dr, r[i] - rr[i]);
-  }
-  part[t * kMaxPad] = max_d2;
-  part[t * kMaxPad + 1] = max_dr;
+    part[t * kMaxPad] = max_d2;
+    part[t * kMaxPad + 1] = max_dr;
   });
   double max_d2 = 0.0, max_dr = 0.0;
   for (std::size_t t = 0; t < nt; ++t) {
@@ -111,8 +114,8 @@ Integrator::Motion Integrator::advance(Particles& p, const NeighbourList& nl, do
 
 // Translational and rotational stiffness each body sees from its contacts (the forming model's
 // pairs in the Verlet list, walls, bonds with bending and the shear spring on the lever arm):
-// the single-body oscillator bound of docs/physics.md 3.1, used by the timestep and density scaling.
-// Order: forming contacts, wall contacts, bonds (fixed, so the sums are reproducible).
+// the single-body oscillator bound of docs/physics.md 3.1, used by the timestep and density
+// scaling. Order: forming contacts, wall contacts, bonds (fixed, so the sums are reproducible).
 void Simulation::body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const {
   const std::size_t n = p_.size();
   kt.assign(n, 0.0);
@@ -122,7 +125,8 @@ void Simulation::body_stiffness(std::vector<double>& kt, std::vector<double>& kr
     for (std::size_t k = 0; k < set.size(); ++k) {
       const BodyStiffness st = M::stiffness(set.state[k]);
       const std::int32_t i = set.first[k], j = set.second[k];
-      kt[i] += st.translational; kt[j] += st.translational;
+      kt[i] += st.translational;
+      kt[j] += st.translational;
       kr[i] += st.rotational + st.shear * p_.r[i] * p_.r[i];
       kr[j] += st.rotational + st.shear * p_.r[j] * p_.r[j];
     }
@@ -134,8 +138,9 @@ void Simulation::body_stiffness(std::vector<double>& kt, std::vector<double>& kr
 
 // Density scaling (PFC "scaled" mode, docs/physics.md 3.3): inertia raised so that the requested dt
 // is stable for each body. Destroys physical time; for quasi-static stages only.
-void Integrator::scale_inertias(Particles& p, const std::vector<double>& kt, const std::vector<double>& kr,
-                                double density_scaling_dt, double safety) {
+void Integrator::scale_inertias(Particles& p, const std::vector<double>& kt,
+                                const std::vector<double>& kr, double density_scaling_dt,
+                                double safety) {
   const double f = density_scaling_dt / safety;
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.inv_mass[i] = (p.fixity[i] & 1) ? 0.0 : 1.0 / std::max(p.mass[i], kt[i] * f * f);
@@ -143,19 +148,25 @@ void Integrator::scale_inertias(Particles& p, const std::vector<double>& kt, con
   }
 }
 
-double Integrator::stable_step(const Particles& p, const std::vector<double>& kt, const std::vector<double>& kr,
-                               const LinearParams& forming, double safety) {
+double Integrator::stable_step(const Particles& p, const std::vector<double>& kt,
+                               const std::vector<double>& kr, const LinearParams& forming,
+                               double safety) {
   const std::size_t n = p.size();
   double best = std::numeric_limits<double>::max();
   for (std::size_t i = 0; i < n; ++i) {
-    if (kt[i] > 0.0 && p.inv_mass[i] > 0.0) best = std::min(best, std::sqrt(1.0 / (p.inv_mass[i] * kt[i])));
-    if (kr[i] > 0.0 && p.inv_inertia[i] > 0.0) best = std::min(best, std::sqrt(1.0 / (p.inv_inertia[i] * kr[i])));
+    if (kt[i] > 0.0 && p.inv_mass[i] > 0.0)
+      best = std::min(best, std::sqrt(1.0 / (p.inv_mass[i] * kt[i])));
+    if (kr[i] > 0.0 && p.inv_inertia[i] > 0.0)
+      best = std::min(best, std::sqrt(1.0 / (p.inv_inertia[i] * kr[i])));
   }
   if (best == std::numeric_limits<double>::max()) {
     // No contact within the skin yet: assume six neighbours of the ball-ball stiffness (the
     // densest 2D arrangement of equal disks).
     double mmin = std::numeric_limits<double>::max(), rmax = 0.0;
-    for (std::size_t i = 0; i < n; ++i) { mmin = std::min(mmin, p.mass[i]); rmax = std::max(rmax, p.r[i]); }
+    for (std::size_t i = 0; i < n; ++i) {
+      mmin = std::min(mmin, p.mass[i]);
+      rmax = std::max(rmax, p.r[i]);
+    }
     const double kn = forming.kn_ball_ball(rmax, rmax);
     best = std::sqrt(mmin / (6.0 * (kn + forming.ks_from_kn(kn))));
   }
@@ -163,7 +174,8 @@ double Integrator::stable_step(const Particles& p, const std::vector<double>& kt
 }
 
 void Integrator::set_fixed(double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("timestep = " + num(dt) + ": must be > 0");
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw InputError("timestep = " + num(dt) + ": must be > 0");
   dt_ = dt;
   fixed_ = true;
 }

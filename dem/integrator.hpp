@@ -23,25 +23,34 @@ class Integrator {
   };
   // One step of every ball over dt(): damped velocities, positions, rotations, damping work.
   Motion advance(Particles& p, const NeighbourList& nl, double local_damping, bool track_energy);
-  void tick(double dt) { time_ += dt; ++steps_; }
+  void tick(double dt) {
+    time_ += dt;
+    ++steps_;
+  }
 
   // safety x min over bodies of sqrt(m/k) with the inertial masses; without any stiffness, six
   // neighbours of the forming model's stiffness at the largest radius.
   [[nodiscard]] static double stable_step(const Particles& p, const std::vector<double>& kt,
-                                          const std::vector<double>& kr, const LinearParams& forming,
-                                          double safety);
+                                          const std::vector<double>& kr,
+                                          const LinearParams& forming, double safety);
   // Inertial masses raised so that density_scaling_dt is stable for each body (PFC "scaled").
-  static void scale_inertias(Particles& p, const std::vector<double>& kt, const std::vector<double>& kr,
-                             double density_scaling_dt, double safety);
+  static void scale_inertias(Particles& p, const std::vector<double>& kt,
+                             const std::vector<double>& kr, double density_scaling_dt,
+                             double safety);
 
   [[nodiscard]] double dt() const { return dt_; }
   [[nodiscard]] bool fixed() const { return fixed_; }
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] std::int64_t steps() const { return steps_; }
-  void set_fixed(double dt);                          // throws unless dt is finite and > 0
-  void set_automatic() { fixed_ = false; dt_ = 0.0; }
+  void set_fixed(double dt);  // throws unless dt is finite and > 0
+  void set_automatic() {
+    fixed_ = false;
+    dt_ = 0.0;
+  }
   void set_automatic_value(double dt) { dt_ = dt; }  // the automatic mode's current estimate
-  void forget_automatic() { if (!fixed_) dt_ = 0.0; }  // recomputed before the next cycle
+  void forget_automatic() {
+    if (!fixed_) dt_ = 0.0;
+  }  // recomputed before the next cycle
   void restart_clock() { time_ = 0.0; }
   void rebalance() { split_.rebalance(); }
 

@@ -31,7 +31,8 @@ class LoadSplit {
     }
     prepare(nt);
     std::int64_t* bounds = bounds_.data();
-    for (int t = 0; t <= nt; ++t) bounds[t] = static_cast<std::int64_t>(cumulative_[t] * static_cast<double>(n));
+    for (int t = 0; t <= nt; ++t)
+      bounds[t] = static_cast<std::int64_t>(cumulative_[t] * static_cast<double>(n));
     bounds[nt] = n;
     double* busy = busy_.data();
 #pragma omp parallel num_threads(nt)

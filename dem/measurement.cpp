@@ -24,9 +24,12 @@ std::string crossing(const MeasurementCircle& c, const PeriodicX& px) {
 }  // namespace
 
 std::size_t Measurement::add(double cx, double cy, double radius, const PeriodicX& px) {
-  if (!(radius > 0.0)) throw InputError("measurement circle radius = " + num(radius) + ": must be > 0");
+  if (!(radius > 0.0))
+    throw InputError("measurement circle radius = " + num(radius) + ": must be > 0");
   MeasurementCircle c;
-  c.cx = cx; c.cy = cy; c.radius = radius;
+  c.cx = cx;
+  c.cy = cy;
+  c.radius = radius;
   if (crosses(c, px)) throw InputError(crossing(c, px));
   circles_.push_back(c);
   return circles_.size() - 1;
@@ -43,12 +46,14 @@ void Measurement::rebuild_members(const Particles& p) {
     c.members.clear();
     for (std::size_t i = 0; i < n; ++i) {
       const double dx = p.x[i] - c.cx, dy = p.y[i] - c.cy;
-      if (dx * dx + dy * dy < c.radius * c.radius) c.members.push_back(static_cast<std::int32_t>(i));
+      if (dx * dx + dy * dy < c.radius * c.radius)
+        c.members.push_back(static_cast<std::int32_t>(i));
     }
   }
 }
 
-void Measurement::update(const Particles& p, const NeighbourList& nl, const ContactSets& sets, double dt) {
+void Measurement::update(const Particles& p, const NeighbourList& nl, const ContactSets& sets,
+                         double dt) {
   // A ball with no active contact (a floater in its pore) is not part of the deforming solid:
   // it keeps its velocity, since local damping needs a force, and one such ball bouncing in its
   // cage drove the sample1 circle strain at a constant +2.6e-4 /s and then -1.0e-4 /s in a hold
@@ -61,17 +66,32 @@ void Measurement::update(const Particles& p, const NeighbourList& nl, const Cont
     auto& use = use_;
     use.resize(c.members.size());
     std::size_t m = 0;
-    for (std::size_t q = 0; q < c.members.size(); ++q) { use[q] = carries(c.members[q]) ? 1 : 0; m += use[q]; }
-    if (m < 3) { std::fill(use.begin(), use.end(), 1); m = c.members.size(); }
-    if (m < 3) { c.strain_rate = {0, 0, 0}; continue; }
+    for (std::size_t q = 0; q < c.members.size(); ++q) {
+      use[q] = carries(c.members[q]) ? 1 : 0;
+      m += use[q];
+    }
+    if (m < 3) {
+      std::fill(use.begin(), use.end(), 1);
+      m = c.members.size();
+    }
+    if (m < 3) {
+      c.strain_rate = {0, 0, 0};
+      continue;
+    }
     double mx = 0, my = 0, mvx = 0, mvy = 0;
     for (std::size_t q = 0; q < c.members.size(); ++q) {
       if (!use[q]) continue;
       const std::int32_t i = c.members[q];
-      mx += p.x[i]; my += p.y[i]; mvx += p.vx[i]; mvy += p.vy[i];
+      mx += p.x[i];
+      my += p.y[i];
+      mvx += p.vx[i];
+      mvy += p.vy[i];
     }
     const double inv = 1.0 / static_cast<double>(m);
-    mx *= inv; my *= inv; mvx *= inv; mvy *= inv;
+    mx *= inv;
+    my *= inv;
+    mvx *= inv;
+    mvy *= inv;
     Eigen::Matrix2d A = Eigen::Matrix2d::Zero(), B = Eigen::Matrix2d::Zero();
     for (std::size_t q = 0; q < c.members.size(); ++q) {
       if (!use[q]) continue;
@@ -92,7 +112,8 @@ std::array<double, 3> Measurement::stress(std::size_t k, const Particles& p, con
   const auto& c = circles_.at(k);
   double sxx = 0, syy = 0, sxy = 0;
   for_each_contact(sets, [&](const ContactView& v) {
-    const double dx = px.image(p.x[v.j] - p.x[v.i]), dy = p.y[v.j] - p.y[v.i];  // minimum image if periodic
+    const double dx = px.image(p.x[v.j] - p.x[v.i]),
+                 dy = p.y[v.j] - p.y[v.i];  // minimum image if periodic
     const double d = std::hypot(dx, dy);
     if (d <= 0.0) return;
     const double nx = dx / d, ny = dy / d;
@@ -103,7 +124,9 @@ std::array<double, 3> Measurement::stress(std::size_t k, const Particles& p, con
     if ((xc - c.cx) * (xc - c.cx) + (yc - c.cy) * (yc - c.cy) >= c.radius * c.radius) return;
     const double Fx = v.fn * nx - v.fs * ny, Fy = v.fn * ny + v.fs * nx;  // on ball 2
     // sigma_ij = (1/V) sum F_i L_j, compression positive with F on ball 2 and L = x2 - x1.
-    sxx += Fx * dx; syy += Fy * dy; sxy += 0.5 * (Fx * dy + Fy * dx);
+    sxx += Fx * dx;
+    syy += Fy * dy;
+    sxy += 0.5 * (Fx * dy + Fy * dx);
   });
   const double V = kPi * c.radius * c.radius * kThickness;
   return {sxx / V, syy / V, sxy / V};
@@ -138,8 +161,9 @@ void for_each_contact(const ContactSets& sets, const std::function<void(const Co
       if constexpr (M::kFormsOnContact)
         if (set.fn_out[k] == 0.0 && set.fs_out[k] == 0.0) continue;
       const double m = M::kHasMoment ? set.m_out[k] : 0.0;
-      f({set.first[k], set.second[k], set.fn_out[k], set.fs_out[k], m, std::is_same_v<M, FlatJointContact>,
-         !M::kFormsOnContact, M::bonded_parts(set.state[k]), model});
+      f({set.first[k], set.second[k], set.fn_out[k], set.fs_out[k], m,
+         std::is_same_v<M, FlatJointContact>, !M::kFormsOnContact, M::bonded_parts(set.state[k]),
+         model});
     }
     ++model;
   });
@@ -167,7 +191,10 @@ std::vector<std::int32_t> Simulation::contact_counts() const {
   each_set([&](const auto& set) {
     using M = typename std::decay_t<decltype(set)>::Model;
     for (std::size_t k = 0; k < set.size(); ++k)
-      if (M::carries_load(set.state[k], set.fn_out[k])) { ++c[set.first[k]]; ++c[set.second[k]]; }
+      if (M::carries_load(set.state[k], set.fn_out[k])) {
+        ++c[set.first[k]];
+        ++c[set.second[k]];
+      }
   });
   walls_.add_contact_counts(c);
   return c;

@@ -18,7 +18,8 @@
 
 namespace creepdem::dem {
 
-// Average stress and best-fit strain rate inside a circle (docs/physics.md 3.5), compression positive.
+// Average stress and best-fit strain rate inside a circle (docs/physics.md 3.5), compression
+// positive.
 struct MeasurementCircle {
   double cx = 0, cy = 0, radius = 0;
   std::array<double, 3> strain{0, 0, 0};       // integrated (xx, yy, xy)

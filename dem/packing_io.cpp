@@ -20,8 +20,11 @@ std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out;
   std::string cur;
   for (char c : line) {
-    if (c == ',') { out.push_back(cur); cur.clear(); }
-    else if (c != '\r') cur.push_back(c);
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r')
+      cur.push_back(c);
   }
   out.push_back(cur);
   for (auto& s : out) {
@@ -39,7 +42,8 @@ double parse_number(const std::string& s, const std::string& where, const std::s
   auto [ptr, ec] = std::from_chars(b, e, v);
   if (s.empty() || ec != std::errc() || ptr != e)
     throw InputError(where + ": column '" + col + "' value '" + s + "' is not a number");
-  if (!std::isfinite(v)) throw InputError(where + ": column '" + col + "' value '" + s + "' is not finite");
+  if (!std::isfinite(v))
+    throw InputError(where + ": column '" + col + "' value '" + s + "' is not finite");
   return v;
 }
 }  // namespace
@@ -59,7 +63,9 @@ std::vector<Disk> read_packing_csv(const std::string& path) {
     if (header[k] == "r") cr = static_cast<int>(k);
   }
   for (auto [name, idx] : {std::pair{"x", cx}, std::pair{"y", cy}, std::pair{"r", cr}})
-    if (idx < 0) throw InputError(path + ":1: header '" + line + "' has no column '" + name + "' (expected x,y,r in metres)");
+    if (idx < 0)
+      throw InputError(path + ":1: header '" + line + "' has no column '" + name +
+                       "' (expected x,y,r in metres)");
   const std::size_t need = static_cast<std::size_t>(std::max({cx, cy, cr})) + 1;
   std::vector<Disk> disks;
   std::vector<std::size_t> lines;
@@ -69,8 +75,10 @@ std::vector<Disk> read_packing_csv(const std::string& path) {
     const auto f = split_csv(line);
     const std::string where = path + ":" + std::to_string(lineno);
     if (f.size() < need)
-      throw InputError(where + ": " + std::to_string(f.size()) + " columns, header has " + std::to_string(header.size()));
-    Disk d{parse_number(f[cx], where, "x"), parse_number(f[cy], where, "y"), parse_number(f[cr], where, "r")};
+      throw InputError(where + ": " + std::to_string(f.size()) + " columns, header has " +
+                       std::to_string(header.size()));
+    Disk d{parse_number(f[cx], where, "x"), parse_number(f[cy], where, "y"),
+           parse_number(f[cr], where, "r")};
     if (!(d.r > 0.0)) throw InputError(where + ": column 'r' value " + f[cr] + " must be > 0");
     disks.push_back(d);
     lines.push_back(lineno);
@@ -92,8 +100,9 @@ std::vector<Disk> read_packing_csv(const std::string& path) {
         for (std::size_t q : it->second) {
           const double dist = std::hypot(disks[k].x - disks[q].x, disks[k].y - disks[q].y);
           if (dist < 0.01 * std::min(disks[k].r, disks[q].r))
-            throw InputError(path + ":" + std::to_string(lines[k]) + ": disk duplicates the disk of line " +
-                             std::to_string(lines[q]) + " (centres " + std::to_string(dist) + " m apart)");
+            throw InputError(path + ":" + std::to_string(lines[k]) +
+                             ": disk duplicates the disk of line " + std::to_string(lines[q]) +
+                             " (centres " + std::to_string(dist) + " m apart)");
         }
       }
     grid[key(gx, gy)].push_back(k);
@@ -111,17 +120,21 @@ void write_csv(const std::string& path, const Simulation& sim, bool state) {
     const auto& p = sim.particles();
     char buf[256];
     for (std::size_t i = 0; i < p.size(); ++i) {
-      int n = state ? std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p.x[i], p.y[i], p.r[i], p.vx[i], p.vy[i], p.w[i])
+      int n = state ? std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                                    p.x[i], p.y[i], p.r[i], p.vx[i], p.vy[i], p.w[i])
                     : std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g\n", p.x[i], p.y[i], p.r[i]);
       out.write(buf, n);
     }
     if (!out) throw InputError(path + ": write failed");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw InputError(path + ": cannot rename from " + tmp);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw InputError(path + ": cannot rename from " + tmp);
 }
 }  // namespace
 
-void write_packing_csv(const std::string& path, const Simulation& sim) { write_csv(path, sim, false); }
+void write_packing_csv(const std::string& path, const Simulation& sim) {
+  write_csv(path, sim, false);
+}
 void write_state_csv(const std::string& path, const Simulation& sim) { write_csv(path, sim, true); }
 
 }  // namespace creepdem::dem

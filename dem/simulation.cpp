@@ -55,12 +55,25 @@ std::int32_t Simulation::add_particle(double x, double y, double radius, double 
   if (!(density > 0.0) || !std::isfinite(density))
     throw InputError("particle density = " + num(density) + ": must be finite and > 0");
   const double m = density * kPi * radius * radius * kThickness;
-  p_.x.push_back(x); p_.y.push_back(y);
-  p_.vx.push_back(0); p_.vy.push_back(0); p_.w.push_back(0); p_.theta.push_back(0);
-  p_.r.push_back(radius); p_.mass.push_back(m); p_.inertia.push_back(0.5 * m * radius * radius);
-  p_.inv_mass.push_back(1.0 / m); p_.inv_inertia.push_back(1.0 / (0.5 * m * radius * radius));
-  p_.fx.push_back(0); p_.fy.push_back(0); p_.torque.push_back(0); p_.damping_work.push_back(0);
-  p_.ext_fx.push_back(0); p_.ext_fy.push_back(0); p_.ext_torque.push_back(0); p_.fixity.push_back(0);
+  p_.x.push_back(x);
+  p_.y.push_back(y);
+  p_.vx.push_back(0);
+  p_.vy.push_back(0);
+  p_.w.push_back(0);
+  p_.theta.push_back(0);
+  p_.r.push_back(radius);
+  p_.mass.push_back(m);
+  p_.inertia.push_back(0.5 * m * radius * radius);
+  p_.inv_mass.push_back(1.0 / m);
+  p_.inv_inertia.push_back(1.0 / (0.5 * m * radius * radius));
+  p_.fx.push_back(0);
+  p_.fy.push_back(0);
+  p_.torque.push_back(0);
+  p_.damping_work.push_back(0);
+  p_.ext_fx.push_back(0);
+  p_.ext_fy.push_back(0);
+  p_.ext_torque.push_back(0);
+  p_.fixity.push_back(0);
   nl_.add_ball(x, y, radius);
   forces_valid_ = false;
   return static_cast<std::int32_t>(p_.size() - 1);
@@ -91,11 +104,15 @@ void Simulation::set_radius(std::int32_t i, double radius, double density) {
 }
 
 void Simulation::set_velocity(std::int32_t i, double vx, double vy, double w) {
-  p_.vx[i] = vx; p_.vy[i] = vy; p_.w[i] = w;
+  p_.vx[i] = vx;
+  p_.vy[i] = vy;
+  p_.w[i] = w;
 }
 
 void Simulation::set_external_load(std::int32_t i, double fx, double fy, double torque) {
-  p_.ext_fx.at(i) = fx; p_.ext_fy.at(i) = fy; p_.ext_torque.at(i) = torque;
+  p_.ext_fx.at(i) = fx;
+  p_.ext_fy.at(i) = fy;
+  p_.ext_torque.at(i) = torque;
 }
 
 void Simulation::set_fixity(std::int32_t i, bool translation, bool rotation) {
@@ -108,20 +125,21 @@ void Simulation::set_fixity(std::int32_t i, bool translation, bool rotation) {
 void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
   const std::size_t n = p_.size();
   if (order.size() != n)
-    throw InputError("permute_particles: order has " + std::to_string(order.size()) + " entries for " +
-                     std::to_string(n) + " balls");
+    throw InputError("permute_particles: order has " + std::to_string(order.size()) +
+                     " entries for " + std::to_string(n) + " balls");
   std::vector<std::uint8_t> seen(n, 0);
   for (std::int32_t o : order) {
     if (o < 0 || static_cast<std::size_t>(o) >= n || seen[static_cast<std::size_t>(o)])
-      throw InputError("permute_particles: order is not a permutation of 0.." + std::to_string(n - 1) +
-                       " (entry " + std::to_string(o) + ")");
+      throw InputError("permute_particles: order is not a permutation of 0.." +
+                       std::to_string(n - 1) + " (entry " + std::to_string(o) + ")");
     seen[static_cast<std::size_t>(o)] = 1;
   }
   if (bond_count() != 0 || !cracks_.empty())
     throw InputError("permute_particles: the packing has bonds or cracks (contact history)");
   for (const auto& st : neighbour_set().state)
     if (Neighbours::Model::has_history(st))
-      throw InputError("permute_particles: a ball-ball contact carries history (shear force or reference gap)");
+      throw InputError(
+          "permute_particles: a ball-ball contact carries history (shear force or reference gap)");
   if (walls_.has_shear_history())
     throw InputError("permute_particles: a ball-wall shear spring carries force (contact history)");
   auto apply = [&](auto& v) {
@@ -135,7 +153,10 @@ void Simulation::permute_particles(const std::vector<std::int32_t>& order) {
   auto& nb = neighbour_set();
   for (const auto& st : nb.state) dropped_slip_work_ += Neighbours::Model::slip_work(st);
   walls_.clear_contacts(dropped_slip_work_);
-  nb.first.clear(); nb.second.clear(); nb.state.clear(); nb.reset_outputs();
+  nb.first.clear();
+  nb.second.clear();
+  nb.state.clear();
+  nb.reset_outputs();
   nl_.invalidate();
   forces_valid_ = false;
 }
@@ -174,7 +195,8 @@ void Simulation::record_cracks(const Set& set) {
     const double d = std::hypot(dx, dy);
     const double nx = dx / d, ny = dy / d;
     const double gap = d - p_.r[i] - p_.r[j];
-    const double xc = p_.x[i] + (p_.r[i] + 0.5 * gap) * nx, yc = p_.y[i] + (p_.r[i] + 0.5 * gap) * ny;
+    const double xc = p_.x[i] + (p_.r[i] + 0.5 * gap) * nx,
+                 yc = p_.y[i] + (p_.r[i] + 0.5 * gap) * ny;
     const auto& st = set.state[k];
     for (int e = 0; e < M::parts(st); ++e) {
       const bool ten = (b >> e) & 1, shr = (b >> (4 + e)) & 1;
@@ -182,12 +204,14 @@ void Simulation::record_cracks(const Set& set) {
       const PartGeometry g = M::part_geometry(st, e);
       Crack c;
       c.time = integ_.time();
-      c.x = xc - ny * g.offset;  // along t = (-n_y, n_x)
+      c.x = xc - ny * g.offset;                       // along t = (-n_y, n_x)
       if (periodic_.on()) c.x = periodic_.wrap(c.x);  // logged inside the cell
       c.y = yc + nx * g.offset;
       c.length = g.length;
       c.normal_angle = std::atan2(ny, nx);
-      c.ball1 = i; c.ball2 = j; c.element = e;
+      c.ball1 = i;
+      c.ball2 = j;
+      c.element = e;
       c.mode = ten ? CrackMode::tension : CrackMode::shear;
       c.stage = stage_;
       (ten ? tension_cracks_ : shear_cracks_) += 1;
@@ -199,7 +223,11 @@ void Simulation::record_cracks(const Set& set) {
 void Simulation::for_each_bond_strength(const std::function<void(double&, double&)>& f) {
   each_bond_set([&](auto& set) {
     for (auto& st : set.state) {
-      if constexpr (requires { st.tensile_strength; st.cohesion; }) f(st.tensile_strength, st.cohesion);
+      if constexpr (requires {
+                      st.tensile_strength;
+                      st.cohesion;
+                    })
+        f(st.tensile_strength, st.cohesion);
     }
   });
   forces_valid_ = false;
@@ -229,8 +257,8 @@ std::size_t Simulation::make_linear_contacts_stress_free() {
   return n;
 }
 
-HybridCounts Simulation::install_bonds(const BondParams& p, double control_gap, double installation_gap,
-                                       Rng& rng) {
+HybridCounts Simulation::install_bonds(const BondParams& p, double control_gap,
+                                       double installation_gap, Rng& rng) {
   return std::visit(
       [&](const auto& params) {
         HybridCounts c;
@@ -249,10 +277,12 @@ HybridCounts Simulation::install_bond_set(const typename M::Params& bp, double c
                                           double installation_gap, Rng& rng) {
   throw_if_invalid(std::string(M::kName) + " parameters", bp.validate());
   if (!(installation_gap >= control_gap))
-    throw InputError("installation_gap = " + num(installation_gap) + " must be >= control_gap = " + num(control_gap));
+    throw InputError("installation_gap = " + num(installation_gap) +
+                     " must be >= control_gap = " + num(control_gap));
   const auto gaps = pair_gaps();
   if (installation_gap > nl_.skin())
-    throw InputError("installation_gap = " + num(installation_gap) + " m exceeds the neighbour skin " + num(nl_.skin()) +
+    throw InputError("installation_gap = " + num(installation_gap) +
+                     " m exceeds the neighbour skin " + num(nl_.skin()) +
                      " m: pairs beyond the skin would be missed (raise engine.skin)");
   auto& set = std::get<ContactSet<M>>(sets_);
   const auto& nb = neighbour_set();
@@ -261,20 +291,35 @@ HybridCounts Simulation::install_bond_set(const typename M::Params& bp, double c
   std::vector<typename M::State> ns;
   // Merge the new bonds into the (sorted) existing set.
   std::size_t f = 0;
-  auto keep_old = [&] { ni.push_back(set.first[f]); nj.push_back(set.second[f]); ns.push_back(set.state[f]); ++f; };
+  auto keep_old = [&] {
+    ni.push_back(set.first[f]);
+    nj.push_back(set.second[f]);
+    ns.push_back(set.state[f]);
+    ++f;
+  };
   for (std::size_t k = 0; k < nb.size(); ++k) {
     const std::int32_t i = nb.first[k], j = nb.second[k];
     const HybridModel m = classify_hybrid(gaps[k], control_gap, installation_gap);
-    if (m == HybridModel::linear) { ++counts.linear; continue; }
-    if (m == HybridModel::none) { ++counts.none; continue; }
+    if (m == HybridModel::linear) {
+      ++counts.linear;
+      continue;
+    }
+    if (m == HybridModel::none) {
+      ++counts.none;
+      continue;
+    }
     ++counts.flat_joint;
-    while (f < set.size() && (set.first[f] < i || (set.first[f] == i && set.second[f] < j))) keep_old();
-    ni.push_back(i); nj.push_back(j);
+    while (f < set.size() && (set.first[f] < i || (set.first[f] == i && set.second[f] < j)))
+      keep_old();
+    ni.push_back(i);
+    nj.push_back(j);
     ns.push_back(M::install(bp, p_.r[i], p_.r[j], gaps[k], rng.uniform()));
   }
   while (f < set.size()) keep_old();
   set.params = bp;
-  set.first = std::move(ni); set.second = std::move(nj); set.state = std::move(ns);
+  set.first = std::move(ni);
+  set.second = std::move(nj);
+  set.state = std::move(ns);
   set.reset_outputs();
   nl_.invalidate();  // the new bonds leave the forming model's pair list at the rebuild
   forces_valid_ = false;

@@ -42,14 +42,15 @@ namespace creepdem::dem {
 
 // Name and version of the checkpoint layout (Simulation::checkpoint); part of the genesis cache
 // keys, so cached specimens of another layout are rebuilt rather than rejected.
-inline constexpr const char* kCheckpointFormat = "creepdem-dem-checkpoint-4";  // 3: periodic x; 4: viscous_bonds group
+inline constexpr const char* kCheckpointFormat =
+    "creepdem-dem-checkpoint-4";  // 3: periodic x; 4: viscous_bonds group
 
 struct EngineSettings {
-  double local_damping = 0.0;      // PFC local damping coefficient alpha, 0 = off (0.7 typical)
-  double timestep_safety = 0.8;    // dt = safety * min over bodies of sqrt(m/k)
-  double skin = 0.0;               // Verlet skin [m]; 0 = 0.2 * smallest radius
-  bool track_energy = false;       // accumulate slip, dashpot, damping and boundary work
-  double density_scaling_dt = 0.0; // > 0: scale inertias so this dt is stable (quasi-static only)
+  double local_damping = 0.0;       // PFC local damping coefficient alpha, 0 = off (0.7 typical)
+  double timestep_safety = 0.8;     // dt = safety * min over bodies of sqrt(m/k)
+  double skin = 0.0;                // Verlet skin [m]; 0 = 0.2 * smallest radius
+  bool track_energy = false;        // accumulate slip, dashpot, damping and boundary work
+  double density_scaling_dt = 0.0;  // > 0: scale inertias so this dt is stable (quasi-static only)
   StressCorrosionParams stress_corrosion{};  // bond degradation of flat joints (off by default)
   [[nodiscard]] std::vector<std::string> validate() const;
 };
@@ -63,21 +64,26 @@ struct Energy {
 
 // A broken bond part: a flat-joint element or a parallel bond (crack log entry).
 struct Crack {
-  double time = 0;          // [s] DEM time
-  double x = 0, y = 0;      // element centre [m]
-  double length = 0;        // element length [m]
-  double normal_angle = 0;  // direction of the contact normal [rad]
+  double time = 0;                    // [s] DEM time
+  double x = 0, y = 0;                // element centre [m]
+  double length = 0;                  // element length [m]
+  double normal_angle = 0;            // direction of the contact normal [rad]
   std::int32_t ball1 = 0, ball2 = 0;  // the contact id is the ball pair
   std::int32_t element = 0;
   CrackMode mode = CrackMode::tension;
   std::int32_t stage = 0;
 };
 
-inline constexpr auto kCrackFields = std::tuple{
-    field("time", &Crack::time, "s"), field("x", &Crack::x, "m"), field("y", &Crack::y, "m"),
-    field("length", &Crack::length, "m"), field("normal_angle", &Crack::normal_angle, "rad"),
-    field("ball1", &Crack::ball1), field("ball2", &Crack::ball2), field("element", &Crack::element),
-    field("mode", &Crack::mode), field("stage", &Crack::stage)};
+inline constexpr auto kCrackFields = std::tuple{field("time", &Crack::time, "s"),
+                                                field("x", &Crack::x, "m"),
+                                                field("y", &Crack::y, "m"),
+                                                field("length", &Crack::length, "m"),
+                                                field("normal_angle", &Crack::normal_angle, "rad"),
+                                                field("ball1", &Crack::ball1),
+                                                field("ball2", &Crack::ball2),
+                                                field("element", &Crack::element),
+                                                field("mode", &Crack::mode),
+                                                field("stage", &Crack::stage)};
 
 class Simulation {
  public:
@@ -166,22 +172,36 @@ class Simulation {
 
   // --- access -----------------------------------------------------------------------------
   [[nodiscard]] const Particles& particles() const { return p_; }
-  [[nodiscard]] Particles& mutable_particles() { nl_.invalidate(); forces_valid_ = false; return p_; }
+  [[nodiscard]] Particles& mutable_particles() {
+    nl_.invalidate();
+    forces_valid_ = false;
+    return p_;
+  }
   [[nodiscard]] std::vector<Wall>& walls() { return walls_.list(); }
   [[nodiscard]] const std::vector<Wall>& walls() const { return walls_.list(); }
   // The contacts of one model (read only; sorted by (ball 1, ball 2)).
   template <class M>
-  [[nodiscard]] const ContactSet<M>& contact_set() const { return std::get<ContactSet<M>>(sets_); }
+  [[nodiscard]] const ContactSet<M>& contact_set() const {
+    return std::get<ContactSet<M>>(sets_);
+  }
   [[nodiscard]] std::size_t pair_count() const { return neighbour_set().size(); }
   [[nodiscard]] std::size_t active_contact_count() const;  // LM pairs overlapping + bonds
   [[nodiscard]] std::size_t lm_active_count() const;
   [[nodiscard]] std::size_t bond_count() const;  // contacts of all bond models
   [[nodiscard]] std::size_t fj_count() const { return contact_set<FlatJointContact>().size(); }
-  [[nodiscard]] const std::vector<FlatJointState>& flat_joints() const { return contact_set<FlatJointContact>().state; }
-  [[nodiscard]] const std::vector<std::int32_t>& fj_first() const { return contact_set<FlatJointContact>().first; }
-  [[nodiscard]] const std::vector<std::int32_t>& fj_second() const { return contact_set<FlatJointContact>().second; }
+  [[nodiscard]] const std::vector<FlatJointState>& flat_joints() const {
+    return contact_set<FlatJointContact>().state;
+  }
+  [[nodiscard]] const std::vector<std::int32_t>& fj_first() const {
+    return contact_set<FlatJointContact>().first;
+  }
+  [[nodiscard]] const std::vector<std::int32_t>& fj_second() const {
+    return contact_set<FlatJointContact>().second;
+  }
   [[nodiscard]] const std::vector<Crack>& cracks() const { return cracks_; }
-  [[nodiscard]] std::int64_t crack_count(CrackMode m) const { return m == CrackMode::tension ? tension_cracks_ : shear_cracks_; }
+  [[nodiscard]] std::int64_t crack_count(CrackMode m) const {
+    return m == CrackMode::tension ? tension_cracks_ : shear_cracks_;
+  }
   [[nodiscard]] std::size_t wall_contact_count() const { return walls_.contact_count(); }
   [[nodiscard]] std::int64_t rebuild_count() const { return nl_.rebuild_count(); }
   [[nodiscard]] std::vector<std::int32_t> contact_counts() const;  // per ball (active contacts)
@@ -204,25 +224,41 @@ class Simulation {
   [[nodiscard]] Archive checkpoint() const;
   void restore(const Archive& a);
   // Forces the neighbour list to be rebuilt at the next cycle (after moving or resizing balls).
-  void invalidate_neighbors() { nl_.invalidate(); forces_valid_ = false; }
+  void invalidate_neighbors() {
+    nl_.invalidate();
+    forces_valid_ = false;
+  }
 
  private:
   using Neighbours = std::tuple_element_t<0, ContactSets>;
   [[nodiscard]] const Neighbours& neighbour_set() const { return std::get<0>(sets_); }
   [[nodiscard]] Neighbours& neighbour_set() { return std::get<0>(sets_); }
-  template <class F> void each_set(F&& f) { std::apply([&](auto&... s) { (f(s), ...); }, sets_); }
-  template <class F> void each_set(F&& f) const { std::apply([&](const auto&... s) { (f(s), ...); }, sets_); }
-  // Bond sets only (registry order after the forming model).
-  template <class F> void each_bond_set(F&& f) {
-    each_set([&](auto& s) { if constexpr (!std::decay_t<decltype(s)>::Model::kFormsOnContact) f(s); });
+  template <class F>
+  void each_set(F&& f) {
+    std::apply([&](auto&... s) { (f(s), ...); }, sets_);
   }
-  template <class F> void each_bond_set(F&& f) const {
-    each_set([&](const auto& s) { if constexpr (!std::decay_t<decltype(s)>::Model::kFormsOnContact) f(s); });
+  template <class F>
+  void each_set(F&& f) const {
+    std::apply([&](const auto&... s) { (f(s), ...); }, sets_);
+  }
+  // Bond sets only (registry order after the forming model).
+  template <class F>
+  void each_bond_set(F&& f) {
+    each_set([&](auto& s) {
+      if constexpr (!std::decay_t<decltype(s)>::Model::kFormsOnContact) f(s);
+    });
+  }
+  template <class F>
+  void each_bond_set(F&& f) const {
+    each_set([&](const auto& s) {
+      if constexpr (!std::decay_t<decltype(s)>::Model::kFormsOnContact) f(s);
+    });
   }
   template <class M>
   HybridCounts install_bond_set(const typename M::Params& p, double control_gap,
                                 double installation_gap, Rng& rng);
-  template <class Set> void record_cracks(const Set& set);
+  template <class Set>
+  void record_cracks(const Set& set);
 
   static EngineSettings validated(const EngineSettings& s, const LinearParams& ball_contact);
   void ensure_ready();
@@ -236,7 +272,9 @@ class Simulation {
   void body_stiffness(std::vector<double>& kt, std::vector<double>& kr) const;
   // Branch vector x_j - x_i along x (the minimum image when x is periodic; the identity, bit
   // for bit, when it is not).
-  [[nodiscard]] double branch_x(std::int32_t i, std::int32_t j) const { return periodic_.image(p_.x[j] - p_.x[i]); }
+  [[nodiscard]] double branch_x(std::int32_t i, std::int32_t j) const {
+    return periodic_.image(p_.x[j] - p_.x[i]);
+  }
 
   EngineSettings settings_;
   rpt::FrictionLaw friction_;

@@ -54,8 +54,8 @@ inline void closest_on_segment(const Wall& w, double px, double py, double& qx, 
 // in both, drop(o) for an old pair that is not in the new list, in increasing old order.
 template <class Match, class Drop>
 void merge_sorted(const std::vector<std::int32_t>& oi, const std::vector<std::int32_t>& oj,
-                  const std::vector<std::int32_t>& ni, const std::vector<std::int32_t>& nj, Match&& match,
-                  Drop&& drop) {
+                  const std::vector<std::int32_t>& ni, const std::vector<std::int32_t>& nj,
+                  Match&& match, Drop&& drop) {
   std::size_t o = 0;
   for (std::size_t k = 0; k < ni.size(); ++k) {
     while (o < oi.size() && (oi[o] < ni[k] || (oi[o] == ni[k] && oj[o] < nj[k]))) drop(o++);

@@ -19,17 +19,17 @@ enum class WallMotion : std::uint8_t { fixed = 0, velocity = 1, servo = 2 };
 // A straight wall segment from (x0,y0) to (x1,y1); balls touch it from either side.
 struct Wall {
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  double vx = 0, vy = 0;          // current velocity [m/s]
+  double vx = 0, vy = 0;  // current velocity [m/s]
   WallMotion motion = WallMotion::fixed;
   // Servo (docs/physics.md 3.4): moves along `servo_dir` (unit, pointing into the specimen) so that
   // the compressive stress on the wall approaches `servo_target`.
   double servo_dir_x = 0, servo_dir_y = 0;
-  double servo_target = 0;        // [Pa]
-  double servo_gain = 0.5;        // alpha_s in (0, 1)
-  double servo_max_speed = 1.0;   // [m/s]
+  double servo_target = 0;       // [Pa]
+  double servo_gain = 0.5;       // alpha_s in (0, 1)
+  double servo_max_speed = 1.0;  // [m/s]
   // Recorded each cycle: total force the balls exert on the wall, stress, contacts.
   double force_x = 0, force_y = 0;
-  double stress = 0;              // compression positive, along -servo_dir or the wall normal [Pa]
+  double stress = 0;  // compression positive, along -servo_dir or the wall normal [Pa]
   int active_contacts = 0;
   double stiffness_sum = 0;       // sum of kn over active contacts [N/m]
   double work = 0;                // cumulative work done by the wall on the balls [J]
@@ -39,16 +39,27 @@ struct Wall {
 };
 
 // Every stored member of Wall (checkpoint: one array walls/<name> per field).
-inline constexpr auto kWallFields = std::tuple{
-    field("x0", &Wall::x0, "m"), field("y0", &Wall::y0, "m"), field("x1", &Wall::x1, "m"),
-    field("y1", &Wall::y1, "m"), field("vx", &Wall::vx, "m/s"), field("vy", &Wall::vy, "m/s"),
-    field("motion", &Wall::motion), field("servo_dir_x", &Wall::servo_dir_x),
-    field("servo_dir_y", &Wall::servo_dir_y), field("servo_target", &Wall::servo_target, "Pa"),
-    field("servo_gain", &Wall::servo_gain), field("servo_max_speed", &Wall::servo_max_speed, "m/s"),
-    field("force_x", &Wall::force_x, "N"), field("force_y", &Wall::force_y, "N"),
-    field("stress", &Wall::stress, "Pa"), field("active_contacts", &Wall::active_contacts),
-    field("stiffness_sum", &Wall::stiffness_sum, "N/m"), field("work", &Wall::work, "J"),
-    field("ref_x0", &Wall::ref_x0, "m"), field("ref_y0", &Wall::ref_y0, "m")};
+inline constexpr auto kWallFields =
+    std::tuple{field("x0", &Wall::x0, "m"),
+               field("y0", &Wall::y0, "m"),
+               field("x1", &Wall::x1, "m"),
+               field("y1", &Wall::y1, "m"),
+               field("vx", &Wall::vx, "m/s"),
+               field("vy", &Wall::vy, "m/s"),
+               field("motion", &Wall::motion),
+               field("servo_dir_x", &Wall::servo_dir_x),
+               field("servo_dir_y", &Wall::servo_dir_y),
+               field("servo_target", &Wall::servo_target, "Pa"),
+               field("servo_gain", &Wall::servo_gain),
+               field("servo_max_speed", &Wall::servo_max_speed, "m/s"),
+               field("force_x", &Wall::force_x, "N"),
+               field("force_y", &Wall::force_y, "N"),
+               field("stress", &Wall::stress, "Pa"),
+               field("active_contacts", &Wall::active_contacts),
+               field("stiffness_sum", &Wall::stiffness_sum, "N/m"),
+               field("work", &Wall::work, "J"),
+               field("ref_x0", &Wall::ref_x0, "m"),
+               field("ref_y0", &Wall::ref_y0, "m")};
 
 class Walls {
  public:

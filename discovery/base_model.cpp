@@ -36,10 +36,13 @@ std::vector<std::string> ContinuumBaseOptions::validate() const {
   return e;
 }
 
-ContinuumBase::ContinuumBase(m::LoadHistory history, std::vector<double> start,
-                             double peak_stress, double duration, ContinuumBaseOptions options)
-    : history_(std::move(history)), start_(std::move(start)), peak_stress_(peak_stress),
-      duration_(duration), options_(std::move(options)) {
+ContinuumBase::ContinuumBase(m::LoadHistory history, std::vector<double> start, double peak_stress,
+                             double duration, ContinuumBaseOptions options)
+    : history_(std::move(history)),
+      start_(std::move(start)),
+      peak_stress_(peak_stress),
+      duration_(duration),
+      options_(std::move(options)) {
   if (const auto e = options_.validate(); !e.empty()) {
     std::string msg = "invalid discovery base options:";
     for (const auto& x : e) msg += "\n  " + x;
@@ -85,7 +88,8 @@ std::vector<std::pair<Effect, std::string>> ContinuumBase::effects() const {
       why = "already part of the base model";
     if (i.effect == Effect::arrhenius) {
       const auto& v = history_.temperature.values();
-      if (v.empty()) why = "the record has no temperature";
+      if (v.empty())
+        why = "the record has no temperature";
       else if (*std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end()) <
                options_.min_temperature_range)
         why = "temperature varies by less than the testable range";
@@ -103,10 +107,14 @@ std::vector<double> ContinuumBase::start_values(std::optional<Effect> effect,
   if (!options_.included.empty()) {
     // Iterative step: every parameter the warm fit (or the previous step) has, by name; the
     // candidate's own parameters from the single-effect rules below.
-    const std::vector<double> single = ContinuumBase(
-        history_, start_, peak_stress_, duration_,
-        [&] { ContinuumBaseOptions o = options_; o.included.clear(); o.start_by_name.clear(); return o; }())
-        .start_values(effect, nullptr);
+    const std::vector<double> single = ContinuumBase(history_, start_, peak_stress_, duration_,
+                                                     [&] {
+                                                       ContinuumBaseOptions o = options_;
+                                                       o.included.clear();
+                                                       o.start_by_name.clear();
+                                                       return o;
+                                                     }())
+                                           .start_values(effect, nullptr);
     const m::EffectBurgersModel alone(switches_for(options_.base, effect), options_.effects);
     const auto alone_specs = alone.parameters();
     std::vector<double> p;
@@ -115,11 +123,20 @@ std::vector<double> ContinuumBase::start_values(std::optional<Effect> effect,
       bool found = false;
       if (warm)
         for (std::size_t i = 0; i < warm->names.size() && !found; ++i)
-          if (warm->names[i] == sp.name) { v = warm->values[i]; found = true; }
+          if (warm->names[i] == sp.name) {
+            v = warm->values[i];
+            found = true;
+          }
       for (std::size_t i = 0; i < options_.start_by_name.size() && !found; ++i)
-        if (options_.start_by_name[i].first == sp.name) { v = options_.start_by_name[i].second; found = true; }
+        if (options_.start_by_name[i].first == sp.name) {
+          v = options_.start_by_name[i].second;
+          found = true;
+        }
       for (std::size_t i = 0; i < alone_specs.size() && !found; ++i)
-        if (alone_specs[i].name == sp.name) { v = single[i]; found = true; }
+        if (alone_specs[i].name == sp.name) {
+          v = single[i];
+          found = true;
+        }
       p.push_back(std::clamp(v, sp.lower, sp.upper));
     }
     return p;
@@ -130,28 +147,37 @@ std::vector<double> ContinuumBase::start_values(std::optional<Effect> effect,
   std::vector<double> p;
   std::size_t b = 0;
   for (const auto& s : specs) {
-    if (s.name == "seating_amplitude") p.push_back(0.05);
-    else if (s.name == "seating_stress") p.push_back(0.25 * peak_stress_);
+    if (s.name == "seating_amplitude")
+      p.push_back(0.05);
+    else if (s.name == "seating_stress")
+      p.push_back(0.25 * peak_stress_);
     else if (s.name == "norton_exponent")
       p.push_back(options_.base == "norton_burgers" && b < base.size() ? base[b++] : 1.0);
     else if (s.name == "damage_rate") {
       // t_f at the peak stress = 5 record durations (damage_burgers.hpp closed form).
       const double r = options_.effects.damage_exponent;
-      p.push_back(1.0 / ((r + 1.0) * std::pow(peak_stress_ / m::kReferenceStress, r) * 5.0 *
-                         duration_));
-    } else if (s.name == "activation_energy") p.push_back(20e3);
-    else if (s.name == "degradation_time") p.push_back(5.0 * duration_);
-    else if (s.name == "drift_rate" || s.name == "strain_offset") p.push_back(0.0);
+      p.push_back(1.0 /
+                  ((r + 1.0) * std::pow(peak_stress_ / m::kReferenceStress, r) * 5.0 * duration_));
+    } else if (s.name == "activation_energy")
+      p.push_back(20e3);
+    else if (s.name == "degradation_time")
+      p.push_back(5.0 * duration_);
+    else if (s.name == "drift_rate" || s.name == "strain_offset")
+      p.push_back(0.0);
     else if (s.name == "transient_amplitude")
       // A tenth of the start's Kelvin strain at the reference stress: off neutral, where the
       // amplitude has a gradient.
-      p.push_back(0.1 * options_.effects.norton_reference_stress / (base.size() > 2 ? base[2] : start_[2]));
-    else if (s.name == "transient_time_exponent") p.push_back(0.3);
+      p.push_back(0.1 * options_.effects.norton_reference_stress /
+                  (base.size() > 2 ? base[2] : start_[2]));
+    else if (s.name == "transient_time_exponent")
+      p.push_back(0.3);
     else if (s.name == "kelvin_modulus_exponent" || s.name == "kelvin_viscosity_exponent")
       p.push_back(0.0);
-    else p.push_back(b < base.size() ? base[b++] : s.typical);
+    else
+      p.push_back(b < base.size() ? base[b++] : s.typical);
   }
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = std::clamp(p[i], specs[i].lower, specs[i].upper);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p[i] = std::clamp(p[i], specs[i].lower, specs[i].upper);
   return p;
 }
 

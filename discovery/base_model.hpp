@@ -19,7 +19,7 @@ struct EffectFit {
   std::string model;             // e.g. "burgers+damage"
   std::vector<std::string> names, units;
   std::vector<double> values, std_errors;  // SI; std_errors NaN when unavailable
-  double sse = 0.0;              // sum of squared strain residuals over the fitted points
+  double sse = 0.0;                        // sum of squared strain residuals over the fitted points
   std::size_t points = 0;
   std::size_t free_parameters = 0;
   bool converged = false;

@@ -9,8 +9,8 @@
 
 #include "calibrate/dem/parameters.hpp"
 #include "models/creep_model.hpp"
-#include "models/lab/segmentation.hpp"
 #include "models/errors.hpp"
+#include "models/lab/segmentation.hpp"
 #include "study/run_cache.hpp"
 #include "study/ucmct.hpp"
 
@@ -34,7 +34,8 @@ std::string num(double v) {
 void lab_columns(const study::RunRecord& r, std::vector<double>& t, std::vector<double>& eps,
                  std::vector<double>* sigma) {
   for (const auto& row : r.series) {
-    if (!std::isfinite(row.t_lab) || !std::isfinite(row.eps1) || !std::isfinite(row.sigma1)) continue;
+    if (!std::isfinite(row.t_lab) || !std::isfinite(row.eps1) || !std::isfinite(row.sigma1))
+      continue;
     if (!t.empty() && !(row.t_lab > t.back())) {
       eps.back() = row.eps1;
       if (sigma) sigma->back() = row.sigma1;
@@ -77,7 +78,8 @@ class TabulatedStrain final : public m::CreepModel {
     return interpolate(t_, eps_, in.time);
   }
   [[nodiscard]] double strain_rate(const m::ModelInput& in, std::span<const double>,
-                                   std::span<const double>, std::span<const double>) const override {
+                                   std::span<const double>,
+                                   std::span<const double>) const override {
     const double h = 1e-6 * (t_.back() - t_.front());
     return (interpolate(t_, eps_, in.time + h) - interpolate(t_, eps_, in.time - h)) / (2.0 * h);
   }
@@ -85,7 +87,6 @@ class TabulatedStrain final : public m::CreepModel {
  private:
   std::vector<double> t_, eps_;
 };
-
 
 // The base's form of a study: no stress corrosion (the candidate adds it), no snapshots (only
 // the time series is read). DemBase and fit_dem_base share it, so their runs share cache keys.
@@ -115,7 +116,8 @@ study::RunRecord run_test(const study::Study& s, const study::Sample& specimen,
 std::vector<std::string> DemBaseOptions::validate() const {
   std::vector<std::string> e;
   if (!(corrosion_exponent >= 0.0) || !std::isfinite(corrosion_exponent))
-    e.push_back("dem_base.corrosion_exponent = " + num(corrosion_exponent) + ": must be finite and >= 0");
+    e.push_back("dem_base.corrosion_exponent = " + num(corrosion_exponent) +
+                ": must be finite and >= 0");
   if (!(corrosion_activation_ratio >= 0.0 && corrosion_activation_ratio < 1.0))
     e.push_back("dem_base.corrosion_activation_ratio = " + num(corrosion_activation_ratio) +
                 ": must be in [0, 1)");
@@ -167,8 +169,9 @@ std::vector<std::pair<Effect, std::string>> DemBase::effects() const {
         why = "no DEM switch: the stress dependence of DEM creep is the RPT law's own";
         break;
       case Effect::damage:
-        why = "no DEM switch: bond breakage is part of the DEM; its time-dependent form is the "
-              "stress-corrosion candidate (degradation)";
+        why =
+            "no DEM switch: bond breakage is part of the DEM; its time-dependent form is the "
+            "stress-corrosion candidate (degradation)";
         break;
       case Effect::arrhenius:
         if (study_.contacts.friction.law == "constant")
@@ -179,7 +182,8 @@ std::vector<std::pair<Effect, std::string>> DemBase::effects() const {
         why = "no DEM switch: the transient creep of the DEM is the RPT friction law's own";
         break;
       case Effect::degradation:
-      case Effect::drift: break;
+      case Effect::drift:
+        break;
     }
     out.emplace_back(i.effect, why);
   }
@@ -189,14 +193,27 @@ std::vector<std::pair<Effect, std::string>> DemBase::effects() const {
 EffectInfo DemBase::effect_info(Effect e) const {
   switch (e) {
     case Effect::degradation:
-      return {e, "degradation",
-              "stress corrosion of flat-joint bonds, dsigma_t/dt = -beta_1 exp(beta_2 sigma/sigma_t) "
-              "(Potyondy 2007 PSC analogue)",
-              "stress_corrosion_rate", "Pa/s", true, 0.0, 1};
+      return {
+          e,
+          "degradation",
+          "stress corrosion of flat-joint bonds, dsigma_t/dt = -beta_1 exp(beta_2 sigma/sigma_t) "
+          "(Potyondy 2007 PSC analogue)",
+          "stress_corrosion_rate",
+          "Pa/s",
+          true,
+          0.0,
+          1};
     case Effect::arrhenius:
-      return {e, "arrhenius", "test temperature T of the RPT friction law", "temperature", "K",
-              false, temperature0_, 1};
-    default: return info(e);
+      return {e,
+              "arrhenius",
+              "test temperature T of the RPT friction law",
+              "temperature",
+              "K",
+              false,
+              temperature0_,
+              1};
+    default:
+      return info(e);
   }
 }
 
@@ -310,7 +327,11 @@ EffectFit DemBase::fit(std::optional<Effect> effect, std::span<const double> t,
     double s0 = 0, s1 = 0, s2 = 0, sr = 0, str = 0;
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double r = y[i] - b[i];
-      s0 += 1; s1 += t[i]; s2 += t[i] * t[i]; sr += r; str += t[i] * r;
+      s0 += 1;
+      s1 += t[i];
+      s2 += t[i] * t[i];
+      sr += r;
+      str += t[i] * r;
     }
     const double det = s0 * s2 - s1 * s1;
     const double d = det > 0.0 ? (s0 * str - s1 * sr) / det : 0.0;
@@ -365,9 +386,11 @@ EffectFit DemBase::fit(std::optional<Effect> effect, std::span<const double> t,
       if (sse[b] < sse[nb]) nb = b;
       best = nb;
     }
-    f.message = "lattice search, step " +
-                (corr ? "x" + num(std::exp((std::log(options_.rate_upper) - std::log(options_.rate_lower)) / n))
-                      : num(2.0 * options_.temperature_span / n) + " K");
+    f.message =
+        "lattice search, step " +
+        (corr ? "x" + num(std::exp((std::log(options_.rate_upper) - std::log(options_.rate_lower)) /
+                                   n))
+              : num(2.0 * options_.temperature_span / n) + " K");
     if (best == 0 || best == n) {
       f.message += "; at the bracket bound";
       f.converged = false;
@@ -436,20 +459,23 @@ std::vector<std::string> DemBaseFitOptions::validate() const {
     e.push_back("max DEM runs of the base fit (--base-fit-runs) = " + std::to_string(max_runs) +
                 ": must be in [3, 1000] (3: the study's run and one coarse step each way)");
   if (!(time_scale_span > 0.0 && time_scale_span <= 20.0))
-    e.push_back("time-scale span of the base fit = " + num(time_scale_span) + ": must be in (0, 20] (log2)");
+    e.push_back("time-scale span of the base fit = " + num(time_scale_span) +
+                ": must be in (0, 20] (log2)");
   if (time_scale_refine_levels < 0 || time_scale_refine_levels > 6)
-    e.push_back("time-scale refine levels of the base fit = " + std::to_string(time_scale_refine_levels) +
-                ": must be in [0, 6]");
+    e.push_back("time-scale refine levels of the base fit = " +
+                std::to_string(time_scale_refine_levels) + ": must be in [0, 6]");
   if (!(strength_step > 0.0 && strength_step < 1.0))
     e.push_back("strength step of the base fit = " + num(strength_step) + ": must be in (0, 1)");
-  if (!(strength_lower > 0.0 && strength_lower <= 1.0 && strength_upper >= 1.0 && std::isfinite(strength_upper)))
-    e.push_back("strength bracket of the base fit = [" + num(strength_lower) + ", " + num(strength_upper) +
+  if (!(strength_lower > 0.0 && strength_lower <= 1.0 && strength_upper >= 1.0 &&
+        std::isfinite(strength_upper)))
+    e.push_back("strength bracket of the base fit = [" + num(strength_lower) + ", " +
+                num(strength_upper) +
                 "]: need 0 < lower <= 1 <= upper < inf (relative to the study's value)");
   if (max_rounds < 1 || max_rounds > 10)
     e.push_back("rounds of the base fit = " + std::to_string(max_rounds) + ": must be in [1, 10]");
   if (strength_refine_levels < 0 || strength_refine_levels > 6)
-    e.push_back("strength refine levels of the base fit = " + std::to_string(strength_refine_levels) +
-                ": must be in [0, 6]");
+    e.push_back("strength refine levels of the base fit = " +
+                std::to_string(strength_refine_levels) + ": must be in [0, 6]");
   return e;
 }
 
@@ -535,8 +561,8 @@ std::vector<HoldCurve> run_holds(const study::RunRecord& r) {
 // SSE of the paired holds' creep strains. A hold the run did not reach (it failed before)
 // counts each of its record samples at the study's failure strain limit: worse than any hold
 // it did reach.
-double hold_sse(const std::vector<HoldCurve>& rec, const std::vector<HoldCurve>& dem, std::size_t pairs,
-                double limit) {
+double hold_sse(const std::vector<HoldCurve>& rec, const std::vector<HoldCurve>& dem,
+                std::size_t pairs, double limit) {
   double sse = 0.0;
   for (std::size_t k = 0; k < pairs; ++k) {
     const auto& h = rec[k];
@@ -619,8 +645,8 @@ LatticeOutcome lattice_search(int k0, int kmin, int kmax, int coarse,
 }  // namespace
 
 DemBaseFitResult fit_dem_base(const study::Study& study_in, const m::LabRecord& record,
-                              const m::SegmentationSettings& segmentation, const DemBaseFitOptions& o,
-                              const DemBaseOptions& base) {
+                              const m::SegmentationSettings& segmentation,
+                              const DemBaseFitOptions& o, const DemBaseOptions& base) {
   if (const auto e = o.validate(); !e.empty()) {
     std::string msg = "invalid DEM base fit options:";
     for (const auto& x : e) msg += "\n  " + x;
@@ -640,20 +666,23 @@ DemBaseFitResult fit_dem_base(const study::Study& study_in, const m::LabRecord& 
   r.strength0 = r.strength = param->value(study_in);
   if (!o.enabled) return r;
   if (!(r.strength0 > 0.0) || !std::isfinite(r.strength0))
-    throw m::InputError("DEM base fit: " + std::string(param->key) + " of the study = " +
-                        num(r.strength0 * r.strength_to_user) + ": a relative search needs a finite value > 0");
+    throw m::InputError("DEM base fit: " + std::string(param->key) +
+                        " of the study = " + num(r.strength0 * r.strength_to_user) +
+                        ": a relative search needs a finite value > 0");
   const auto t_start = std::chrono::steady_clock::now();
   const study::Study s0 = as_base(study_in);
-  const auto rec_holds = record_holds(record, m::segment_stress(record.time, record.deviator(), segmentation), s0);
+  const auto rec_holds =
+      record_holds(record, m::segment_stress(record.time, record.deviator(), segmentation), s0);
   const std::size_t pairs = rec_holds.size();
   for (const auto& h : rec_holds) {
     r.holds += !h.tau.empty();
     r.points += h.tau.size();
   }
   if (r.points == 0)
-    throw m::InputError("DEM base fit: none of the study's " + std::to_string(pairs) +
-                        " creep stages has a creep hold in the record within 5 % of its stress "
-                        "(segmentation): nothing to fit (pass --no-base-fit to use the study as written)");
+    throw m::InputError(
+        "DEM base fit: none of the study's " + std::to_string(pairs) +
+        " creep stages has a creep hold in the record within 5 % of its stress "
+        "(segmentation): nothing to fit (pass --no-base-fit to use the study as written)");
 
   // Lattices: time scale x 2^(ku / 2^L), strength x (1 + kv * step / 2^Ls).
   const int cu = 1 << o.time_scale_refine_levels, cv = 1 << o.strength_refine_levels;
@@ -774,22 +803,28 @@ std::string dem_base_fit_markdown(const DemBaseFitResult& r) {
      << " samples; docs/discovery.md \"DEM base fit\"), in " << r.rounds << " round(s).\n\n"
      << "| quantity | study | fitted |\n|---|---|---|\n"
      << "| t_DEM / t_lab | " << num(r.time_scale0) << " | " << num(r.time_scale) << " (x"
-     << num(r.time_scale / r.time_scale0) << ")" << (r.time_scale_at_bound ? ", at the bracket bound" : "")
+     << num(r.time_scale / r.time_scale0) << ")"
+     << (r.time_scale_at_bound ? ", at the bracket bound" : "")
      << (r.time_scale_seen ? "" : ", not seen by the record") << " |\n"
-     << "| " << r.strength_key << " | " << num(r.strength0 * u) << " | " << num(r.strength * u) << " (x"
-     << num(r.strength / r.strength0) << ")" << (r.strength_at_bound ? ", at the bracket bound" : "")
+     << "| " << r.strength_key << " | " << num(r.strength0 * u) << " | " << num(r.strength * u)
+     << " (x" << num(r.strength / r.strength0) << ")"
+     << (r.strength_at_bound ? ", at the bracket bound" : "")
      << (r.strength_seen ? "" : ", not seen by the record: kept") << " |\n"
-     << "| hold creep-strain RMSE [-] | " << num(r.rmse_before) << " | " << num(r.rmse_after) << " |\n\n"
-     << r.points_evaluated.size() << " lattice points: " << r.dem_runs << " DEM runs, " << r.from_disk
-     << " from the disk cache; " << num(r.seconds) << " s wall time."
-     << (r.budget_reached ? " **The budget (--base-fit-runs) was reached: the search stopped early.**" : "")
-     << "\n\n| point | time scale factor | strength factor | hold RMSE [-] | source | s |\n|---|---|---|---|---|---|\n";
+     << "| hold creep-strain RMSE [-] | " << num(r.rmse_before) << " | " << num(r.rmse_after)
+     << " |\n\n"
+     << r.points_evaluated.size() << " lattice points: " << r.dem_runs << " DEM runs, "
+     << r.from_disk << " from the disk cache; " << num(r.seconds) << " s wall time."
+     << (r.budget_reached
+             ? " **The budget (--base-fit-runs) was reached: the search stopped early.**"
+             : "")
+     << "\n\n| point | time scale factor | strength factor | hold RMSE [-] | source | s "
+        "|\n|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < r.points_evaluated.size(); ++i) {
     const auto& p = r.points_evaluated[i];
-    md << "| " << i + 1 << " | " << num(p.time_scale_factor) << " | " << num(p.strength_factor) << " | "
-       << num(std::sqrt(p.sse / static_cast<double>(r.points))) << " | "
-       << (p.from_disk ? "disk cache" : "DEM run") << (p.failed ? ", failed" : "") << " | " << num(p.seconds)
-       << " |\n";
+    md << "| " << i + 1 << " | " << num(p.time_scale_factor) << " | " << num(p.strength_factor)
+       << " | " << num(std::sqrt(p.sse / static_cast<double>(r.points))) << " | "
+       << (p.from_disk ? "disk cache" : "DEM run") << (p.failed ? ", failed" : "") << " | "
+       << num(p.seconds) << " |\n";
   }
   md << "\n";
   return md.str();

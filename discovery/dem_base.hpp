@@ -38,13 +38,13 @@ struct DemBaseOptions {
   std::string cache_dir;
   // Stress-corrosion candidate (Potyondy 2007 Eq. 3 form). The exponent and activation ratio
   // are held fixed: one record of a few stages cannot separate them from the rate.
-  double corrosion_exponent = 10.0;      // beta_2 [-]
-  double corrosion_activation_ratio = 0.3;  // sigma_a / sigma_t
+  double corrosion_exponent = 10.0;           // beta_2 [-]
+  double corrosion_activation_ratio = 0.3;    // sigma_a / sigma_t
   double rate_lower = 1e4, rate_upper = 1e8;  // [Pa per DEM second] bracket of beta_1
-  int rate_coarse_points = 7;            // log-spaced over the bracket
-  int rate_refine_levels = 4;            // lattice step = coarse step / 2^levels
+  int rate_coarse_points = 7;                 // log-spaced over the bracket
+  int rate_refine_levels = 4;                 // lattice step = coarse step / 2^levels
   // Temperature candidate: T of the RPT law within +- span of the study's temperature.
-  double temperature_span = 30.0;        // [K]
+  double temperature_span = 30.0;  // [K]
   int temperature_coarse_points = 5;
   int temperature_refine_levels = 2;
   std::function<void(const std::string&)> log;  // one line per DEM run (may be empty)
@@ -71,12 +71,12 @@ class DemBase final : public BaseModel {
 
   // The DEM run behind a fit (cached): the whole record of the creep test.
   [[nodiscard]] const study::RunRecord& run_for(const EffectFit& fit) const;
-  [[nodiscard]] std::size_t dem_runs() const;        // runs made so far (cache misses)
+  [[nodiscard]] std::size_t dem_runs() const;            // runs made so far (cache misses)
   [[nodiscard]] std::size_t dem_runs_from_disk() const;  // runs read from cache_dir instead
-  [[nodiscard]] double dem_seconds() const;          // their wall time
+  [[nodiscard]] double dem_seconds() const;              // their wall time
   [[nodiscard]] const study::Study& study() const { return study_; }
-  [[nodiscard]] double corrosion_rate_at(int index) const;   // lattice -> beta_1 [Pa/s]
-  [[nodiscard]] double temperature_at(int index) const;      // lattice -> T [K]
+  [[nodiscard]] double corrosion_rate_at(int index) const;  // lattice -> beta_1 [Pa/s]
+  [[nodiscard]] double temperature_at(int index) const;     // lattice -> T [K]
 
  private:
   enum class Knob { none, corrosion, temperature };
@@ -112,46 +112,47 @@ class DemBase final : public BaseModel {
 // lab duration. The ramps' lab duration (the DEM loads at a DEM strain rate) and the elastic
 // strain do not enter it.
 struct DemBaseFitOptions {
-  bool enabled = true;                       // false: the study as written (no fit)
-  std::string strength_key = "cohesion_MPa"; // calibrate/dem/parameters.hpp key
-  int max_runs = 24;                         // budget: lattice points evaluated (cached included)
-  double time_scale_span = 4.0;              // bracket: study's time scale x 2^(+-span)
-  int time_scale_refine_levels = 2;          // lattice step 2^(-levels) in log2 (x1.19)
-  double strength_step = 0.1;                // coarse step, relative to the study's value
+  bool enabled = true;                        // false: the study as written (no fit)
+  std::string strength_key = "cohesion_MPa";  // calibrate/dem/parameters.hpp key
+  int max_runs = 24;                          // budget: lattice points evaluated (cached included)
+  double time_scale_span = 4.0;               // bracket: study's time scale x 2^(+-span)
+  int time_scale_refine_levels = 2;           // lattice step 2^(-levels) in log2 (x1.19)
+  double strength_step = 0.1;                 // coarse step, relative to the study's value
   double strength_lower = 0.5, strength_upper = 1.5;  // bracket, relative
-  int strength_refine_levels = 1;            // lattice step = strength_step / 2^levels
-  int max_rounds = 3;                        // rounds (time scale, strength, diagonals)
+  int strength_refine_levels = 1;                     // lattice step = strength_step / 2^levels
+  int max_rounds = 3;                                 // rounds (time scale, strength, diagonals)
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
-struct DemBaseFitPoint {         // one lattice point evaluated
+struct DemBaseFitPoint {  // one lattice point evaluated
   double time_scale_factor = 1, strength_factor = 1;
-  double sse = 0;                // hold creep-strain SSE [-^2]
+  double sse = 0;  // hold creep-strain SSE [-^2]
   bool from_disk = false, failed = false;
-  double seconds = 0;            // wall time of the run (or of reading it)
+  double seconds = 0;  // wall time of the run (or of reading it)
 };
 
 struct DemBaseFitResult {
   bool enabled = false;
   std::string strength_key, strength_name, strength_unit;  // key, SI name, user unit
-  double strength_to_user = 1;   // SI value * this = user value
-  double time_scale0 = 0, time_scale = 0;  // t_DEM / t_lab: the study's run, fitted
-  double strength0 = 0, strength = 0;      // [SI]: the study's, fitted
-  double rmse_before = 0, rmse_after = 0;  // hold creep strain [-]
-  std::size_t holds = 0, points = 0;       // stages with a record hold, their record samples
+  double strength_to_user = 1;                             // SI value * this = user value
+  double time_scale0 = 0, time_scale = 0;                  // t_DEM / t_lab: the study's run, fitted
+  double strength0 = 0, strength = 0;                      // [SI]: the study's, fitted
+  double rmse_before = 0, rmse_after = 0;                  // hold creep strain [-]
+  std::size_t holds = 0, points = 0;  // stages with a record hold, their record samples
   std::size_t dem_runs = 0, from_disk = 0;
-  int rounds = 0;                          // coordinate rounds made
-  double seconds = 0;                      // wall time of the fit (genesis included)
+  int rounds = 0;      // coordinate rounds made
+  double seconds = 0;  // wall time of the fit (genesis included)
   bool budget_reached = false, time_scale_at_bound = false, strength_at_bound = false;
   bool time_scale_seen = true, strength_seen = true;  // false: misfit flat over the walk
   std::vector<DemBaseFitPoint> points_evaluated;      // in evaluation order
-  study::Study study;                      // the fitted study (the base to localise with)
+  study::Study study;  // the fitted study (the base to localise with)
 };
 
 // Fits the base study to the record (or, with options.enabled false, only reports the study
 // as written). `base` supplies cache_dir and log. Throws models::InputError for invalid
 // options (naming the option), an unknown strength key, or a record with no creep hold.
-[[nodiscard]] DemBaseFitResult fit_dem_base(const study::Study& study, const models::LabRecord& record,
+[[nodiscard]] DemBaseFitResult fit_dem_base(const study::Study& study,
+                                            const models::LabRecord& record,
                                             const models::SegmentationSettings& segmentation,
                                             const DemBaseFitOptions& options,
                                             const DemBaseOptions& base);

@@ -183,10 +183,18 @@ Localisation localise(const m::LabRecord& rec, const std::vector<m::Stage>& stag
     const double d = st.t_end - st.t_begin;
     std::vector<std::pair<std::string, double>> cuts;  // phase name and its end time
     switch (st.kind) {
-      case m::StageKind::loading: cuts = {{"loading jump", st.t_end}}; break;
-      case m::StageKind::unloading: cuts = {{"unloading", st.t_end}}; break;
-      case m::StageKind::recovery_hold: cuts = {{"recovery", st.t_end}}; break;
-      case m::StageKind::other_hold: cuts = {{"other hold", st.t_end}}; break;
+      case m::StageKind::loading:
+        cuts = {{"loading jump", st.t_end}};
+        break;
+      case m::StageKind::unloading:
+        cuts = {{"unloading", st.t_end}};
+        break;
+      case m::StageKind::recovery_hold:
+        cuts = {{"recovery", st.t_end}};
+        break;
+      case m::StageKind::other_hold:
+        cuts = {{"other hold", st.t_end}};
+        break;
       case m::StageKind::creep_hold:
         // Primary: the first quarter of the hold; tertiary: the last quarter of a hold whose
         // rate rises (models' accelerating flag), secondary in between.
@@ -228,7 +236,8 @@ Localisation localise(const m::LabRecord& rec, const std::vector<m::Stage>& stag
       loc.phases.push_back(p);
     }
   }
-  const double alpha = o.significance / (3.0 * static_cast<double>(std::max<std::size_t>(loc.phases.size(), 1)));
+  const double alpha =
+      o.significance / (3.0 * static_cast<double>(std::max<std::size_t>(loc.phases.size(), 1)));
   for (auto& p : loc.phases)
     p.significant = p.bias_p < alpha || p.runs.p < alpha || p.ljung_box.p < alpha;
   // Covariate regression on hold samples.
@@ -325,8 +334,10 @@ m::PiecewiseLinear ramp_fitted_history(const std::vector<double>& t, const std::
     add(t_down, b.level);
   }
   // A record ending on a ramp follows it to its last sample.
-  if (!seg.stages.empty() && !m::is_hold(seg.stages.back().kind)) add(t.back(), q.back());
-  else add(t.back(), bv.back());
+  if (!seg.stages.empty() && !m::is_hold(seg.stages.back().kind))
+    add(t.back(), q.back());
+  else
+    add(t.back(), bv.back());
   return {bt, bv};
 }
 
@@ -597,8 +608,8 @@ DiscoveryResult discover(const m::LabRecord& rec, const m::SegmentationSettings&
   bo.effects.time_origin = rec.time.front();
   const std::vector<double> start = m::burgers_start_values(rec, summary);
   const double duration = rec.time.back() - rec.time.front();
-  DiscoveryResult res = run_discovery(ContinuumBase(history, start, peak, duration, bo), rec, seg,
-                                      summary, o);
+  DiscoveryResult res =
+      run_discovery(ContinuumBase(history, start, peak, duration, bo), rec, seg, summary, o);
   // Iterate: the named effect joins the base, which is re-fitted (from the step's final fit)
   // and localised again, and the remaining candidates are scored against it.
   DiscoveryResult last = res;

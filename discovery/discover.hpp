@@ -16,23 +16,23 @@
 namespace creepdem::discovery {
 
 struct DiscoveryOptions {
-  std::string base = "burgers";        // burgers | norton_burgers (discover), dem (DemBase)
-  std::vector<std::string> effects;    // candidate keys; empty = the whole library
-  std::size_t max_fit_points = 600;    // uniform subsample of the record used by every fit
-  double bic_threshold = 10.0;         // accept only if Delta BIC > this (Kass & Raftery 1995)
+  std::string base = "burgers";      // burgers | norton_burgers (discover), dem (DemBase)
+  std::vector<std::string> effects;  // candidate keys; empty = the whole library
+  std::size_t max_fit_points = 600;  // uniform subsample of the record used by every fit
+  double bic_threshold = 10.0;       // accept only if Delta BIC > this (Kass & Raftery 1995)
   std::size_t bootstrap_resamples = 10;
-  double bootstrap_acceptance = 0.8;   // fraction of resamples that must accept, stably
-  double stability_factor = 3.0;       // resampled effect size within this factor of the fit
-  double noise_window = 0.0;           // [s] local-regression window of the noise estimate;
-                                       // 0 = a sixth of the median hold duration
-  double significance = 0.01;          // family-wise level of the localisation flags
-  std::uint64_t seed = 1;              // block-bootstrap draws (models/random.hpp)
-  double relative_tolerance = 1e-8;    // CVODE
-  int max_iterations = 300;            // Ceres, per fit (60 left some fits short of convergence)
-  double damage_exponent = 4.0;        // fixed r of the damage effect
-  double temperature_bin = 2.0 * 3600; // [s] bin of the temperature history's breakpoints
-  bool correlated_noise = true;        // N_eff = N/tau_int in the BIC; false = plain N (the
-                                       // uncorrected criterion, kept to show what it does)
+  double bootstrap_acceptance = 0.8;    // fraction of resamples that must accept, stably
+  double stability_factor = 3.0;        // resampled effect size within this factor of the fit
+  double noise_window = 0.0;            // [s] local-regression window of the noise estimate;
+                                        // 0 = a sixth of the median hold duration
+  double significance = 0.01;           // family-wise level of the localisation flags
+  std::uint64_t seed = 1;               // block-bootstrap draws (models/random.hpp)
+  double relative_tolerance = 1e-8;     // CVODE
+  int max_iterations = 300;             // Ceres, per fit (60 left some fits short of convergence)
+  double damage_exponent = 4.0;         // fixed r of the damage effect
+  double temperature_bin = 2.0 * 3600;  // [s] bin of the temperature history's breakpoints
+  bool correlated_noise = true;         // N_eff = N/tau_int in the BIC; false = plain N (the
+                                        // uncorrected criterion, kept to show what it does)
   // Iterative discovery (continuum bases): after an effect is named it joins the base, which
   // is re-fitted and localised again, until no candidate is accepted or this many effects are
   // named. 1 = a single step.
@@ -49,19 +49,19 @@ struct PhaseResidual {
   std::string phase;
   double t_begin = 0.0, t_end = 0.0;  // [s]
   std::size_t points = 0;
-  double bias = 0.0, rmse = 0.0;  // [-] model - data
+  double bias = 0.0, rmse = 0.0;      // [-] model - data
   double bias_z = 0.0, bias_p = 1.0;  // against the AR(1) noise (N_eff-corrected)
-  RunsTest runs;                  // on the prewhitened residuals
-  LjungBox ljung_box;             // on the prewhitened residuals
-  bool significant = false;       // any p below significance / (3 x number of phases)
+  RunsTest runs;                      // on the prewhitened residuals
+  LjungBox ljung_box;                 // on the prewhitened residuals
+  bool significant = false;           // any p below significance / (3 x number of phases)
 };
 
 struct Localisation {
-  NoiseEstimate noise;            // from the record (base residuals detrended per hold)
-  double rmse = 0.0;              // [-] over the whole record
-  RunsTest runs;                  // whole record, prewhitened
-  LjungBox ljung_box;             // whole record, prewhitened
-  Regression covariates;          // hold residuals on stress, time in stage, T, strain
+  NoiseEstimate noise;    // from the record (base residuals detrended per hold)
+  double rmse = 0.0;      // [-] over the whole record
+  RunsTest runs;          // whole record, prewhitened
+  LjungBox ljung_box;     // whole record, prewhitened
+  Regression covariates;  // hold residuals on stress, time in stage, T, strain
   std::vector<PhaseResidual> phases;
 };
 
@@ -75,7 +75,7 @@ struct BootstrapSummary {
 
 struct CandidateScore {
   Effect effect = Effect::seating;
-  std::string not_applicable;     // reason, empty when the candidate was fitted
+  std::string not_applicable;  // reason, empty when the candidate was fitted
   EffectFit fit;
   double delta_bic = 0.0;
   double n_eff = 0.0, tau_int = 1.0;  // effective sample size of the candidate's residuals
@@ -98,9 +98,9 @@ struct GapRow {
 // One round of an iterative discovery: the base (with the effects named before it), its
 // candidates, what was named, and the gap after the round.
 struct DiscoveryRound {
-  std::string base;                     // e.g. "burgers+norton"
+  std::string base;  // e.g. "burgers+norton"
   std::vector<CandidateScore> candidates;
-  std::optional<Effect> named;          // nullopt: the round that stopped the sequence
+  std::optional<Effect> named;  // nullopt: the round that stopped the sequence
   std::vector<Effect> competing;
   double rmse_before = 0.0, rmse_after = 0.0;  // [-] whole record, this round's base / result
   std::vector<double> stage_rmse_after;        // [-] per stage, after this round
@@ -118,12 +118,12 @@ struct DiscoveryResult {
   // Candidates that also passed Delta BIC and the held-out check with a Delta BIC within
   // bic_threshold of the named one: the record does not discriminate between them.
   std::vector<Effect> competing;
-  EffectFit final_fit;                         // the base fit when nothing is named
+  EffectFit final_fit;  // the base fit when nothing is named
   std::vector<double> times, data, prediction_before, prediction_after;  // full record
   std::vector<GapRow> gap;
   double rmse_before = 0.0, rmse_after = 0.0;  // [-] whole record
   double seconds = 0.0;
-  std::vector<EffectInfo> effect_infos;        // the base's realisation of each effect
+  std::vector<EffectInfo> effect_infos;  // the base's realisation of each effect
   // Iterative discovery: every round in order (the first is the one above), and the effects
   // named, in order. final_fit, prediction_after, after, gap and rmse_after then describe the
   // model with all of them.

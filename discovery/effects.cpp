@@ -18,8 +18,8 @@ const std::vector<EffectInfo>& effect_library() {
       {Effect::degradation, "degradation",
        "time-dependent degradation eta_M(t) = eta_M exp(-t/tau_d) (stress-corrosion analogue)",
        "degradation_time", "s", true, 0.0, 1},
-      {Effect::drift, "drift", "measurement: gauge drift linear in time plus offset",
-       "drift_rate", "1/s", false, 0.0, 2},
+      {Effect::drift, "drift", "measurement: gauge drift linear in time plus offset", "drift_rate",
+       "1/s", false, 0.0, 2},
       {Effect::power_transient, "power_transient",
        "power-law (Andrade) transient eps_tr = A (s/s_ref)^n (t/1 h)^m, strain hardening",
        "transient_amplitude", "-", true, 0.0, 2},
@@ -47,19 +47,36 @@ Effect parse_effect(const std::string& key) {
 
 models::EffectSwitches switches_for(const std::string& base, std::optional<Effect> e) {
   models::EffectSwitches s;
-  if (base == "norton_burgers") s.norton = true;
+  if (base == "norton_burgers")
+    s.norton = true;
   else if (base != "burgers")
     throw models::InputError("unknown base model '" + base + "' (known: burgers, norton_burgers)");
   if (!e) return s;
   switch (*e) {
-    case Effect::seating: s.seating = true; break;
-    case Effect::norton: s.norton = true; break;
-    case Effect::damage: s.damage = true; break;
-    case Effect::arrhenius: s.arrhenius = true; break;
-    case Effect::degradation: s.degradation = true; break;
-    case Effect::drift: s.drift = true; break;
-    case Effect::power_transient: s.power_transient = true; break;
-    case Effect::stress_transient: s.stress_transient = true; break;
+    case Effect::seating:
+      s.seating = true;
+      break;
+    case Effect::norton:
+      s.norton = true;
+      break;
+    case Effect::damage:
+      s.damage = true;
+      break;
+    case Effect::arrhenius:
+      s.arrhenius = true;
+      break;
+    case Effect::degradation:
+      s.degradation = true;
+      break;
+    case Effect::drift:
+      s.drift = true;
+      break;
+    case Effect::power_transient:
+      s.power_transient = true;
+      break;
+    case Effect::stress_transient:
+      s.stress_transient = true;
+      break;
   }
   return s;
 }

@@ -10,18 +10,25 @@
 namespace creepdem::discovery {
 
 enum class Effect {
-  seating, norton, damage, arrhenius, degradation, drift, power_transient, stress_transient
+  seating,
+  norton,
+  damage,
+  arrhenius,
+  degradation,
+  drift,
+  power_transient,
+  stress_transient
 };
 
 struct EffectInfo {
   Effect effect;
-  const char* key;          // "seating", ... (CLI, JSON)
-  const char* title;        // one line for the report
-  const char* parameter;    // the parameter reported and recovered in tests
+  const char* key;        // "seating", ... (CLI, JSON)
+  const char* title;      // one line for the report
+  const char* parameter;  // the parameter reported and recovered in tests
   const char* unit;
-  bool log_neutral;         // neutral value is a bound of a log-scale parameter (size by ratio)
-  double neutral;           // neutral value of `parameter` for signed effects
-  int extra_parameters;     // parameters the effect adds to the base model
+  bool log_neutral;      // neutral value is a bound of a log-scale parameter (size by ratio)
+  double neutral;        // neutral value of `parameter` for signed effects
+  int extra_parameters;  // parameters the effect adds to the base model
 };
 
 [[nodiscard]] const std::vector<EffectInfo>& effect_library();
@@ -30,6 +37,6 @@ struct EffectInfo {
 [[nodiscard]] Effect parse_effect(const std::string& key);
 // Switches of base + effect; base "norton_burgers" already has the Norton dashpot.
 [[nodiscard]] models::EffectSwitches switches_for(const std::string& base,
-                                                 std::optional<Effect> effect);
+                                                  std::optional<Effect> effect);
 
 }  // namespace creepdem::discovery

@@ -183,8 +183,7 @@ LjungBox ljung_box(std::span<const double> r, std::size_t lags, std::size_t fitt
   if (lags == 0 || lags <= fitted) return out;
   const auto rho = autocorrelation(r, lags);
   double q = 0.0;
-  for (std::size_t k = 1; k <= lags; ++k)
-    q += rho[k - 1] * rho[k - 1] / static_cast<double>(n - k);
+  for (std::size_t k = 1; k <= lags; ++k) q += rho[k - 1] * rho[k - 1] / static_cast<double>(n - k);
   out.q = static_cast<double>(n) * static_cast<double>(n + 2) * q;
   out.lags = lags;
   out.dof = static_cast<double>(lags - fitted);
@@ -243,7 +242,8 @@ Regression gls_regression(std::span<const double> y, const std::vector<std::vect
   // the result by names (a report once read past the empty vectors).
   const auto undetermined = [&out] {
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    for (auto* v : {&out.coefficient, &out.std_error, &out.t, &out.p}) v->assign(out.names.size(), nan);
+    for (auto* v : {&out.coefficient, &out.std_error, &out.t, &out.p})
+      v->assign(out.names.size(), nan);
     out.wald = nan;
     out.wald_p = nan;
     return out;

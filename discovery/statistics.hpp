@@ -29,9 +29,9 @@ namespace creepdem::discovery {
 
 // Noise of a record estimated from the data themselves.
 struct NoiseEstimate {
-  double white = 0.0;          // [-] high-frequency noise: 1.4826 MAD(second differences)/sqrt(6)
-  double total = 0.0;          // [-] robust std of the detrended series
-  double ar1 = 0.0;            // lag-1 autocorrelation of the detrended series (native sampling)
+  double white = 0.0;  // [-] high-frequency noise: 1.4826 MAD(second differences)/sqrt(6)
+  double total = 0.0;  // [-] robust std of the detrended series
+  double ar1 = 0.0;    // lag-1 autocorrelation of the detrended series (native sampling)
   double correlation_time = 0.0;  // [s] -dt/ln(phi) for the median interval dt; 0 if phi <= 0
   double median_interval = 0.0;   // [s]
   std::size_t samples = 0;

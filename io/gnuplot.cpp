@@ -68,8 +68,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   }
   Fd read_end(p[0]), write_end(p[1]);
   SpawnActions actions;
-  if (!actions.ok() ||
-      ::posix_spawn_file_actions_addchdir_np(actions.get(), dir.c_str()) != 0 ||
+  if (!actions.ok() || ::posix_spawn_file_actions_addchdir_np(actions.get(), dir.c_str()) != 0 ||
       ::posix_spawn_file_actions_addopen(actions.get(), 0, "/dev/null", O_RDONLY, 0) != 0 ||
       ::posix_spawn_file_actions_addopen(actions.get(), 1, "/dev/null", O_WRONLY, 0) != 0 ||
       ::posix_spawn_file_actions_adddup2(actions.get(), write_end.get(), 2) != 0) {
@@ -96,8 +95,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
       break;
     }
   }
-  while (::waitpid(pid, &res.status, 0) < 0 && errno == EINTR) {
-  }
+  while (::waitpid(pid, &res.status, 0) < 0 && errno == EINTR) {}
   return res;
 }
 
@@ -138,10 +136,10 @@ void run_gnuplot(const GnuplotJob& job, const std::string& executable) {
     std::error_code ec;
     for (const std::string& o : job.outputs) fs::remove(dir / (o + suffix), ec);
   };
-  const ProcessResult r = run_process(
-      {executable, "-e", std::string(kGnuplotTmpVariable) + "=" + gnuplot_quote(suffix),
-       job.script_name},
-      job.dir);
+  const ProcessResult r =
+      run_process({executable, "-e", std::string(kGnuplotTmpVariable) + "=" + gnuplot_quote(suffix),
+                   job.script_name},
+                  job.dir);
   if (!succeeded(r)) {
     remove_temporaries();
     const std::string message = r.started ? trimmed(r.stderr_text) : r.start_error;
@@ -176,7 +174,8 @@ std::string png_terminal(const std::string& executable) {
     const ProcessResult r =
         run_process({executable, "-e", std::string("set terminal ") + terminal}, ".");
     if (succeeded(r)) return terminal;
-    messages += std::string(terminal) + ": " + (r.started ? trimmed(r.stderr_text) : r.start_error) + "; ";
+    messages +=
+        std::string(terminal) + ": " + (r.started ? trimmed(r.stderr_text) : r.start_error) + "; ";
   }
   throw GnuplotError("", messages, "gnuplot '" + executable + "' has no PNG terminal: " + messages);
 }

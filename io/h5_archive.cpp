@@ -3,19 +3,19 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <bit>
 #include <algorithm>
-#include <iterator>
-#include <fstream>
-#include <cstdio>
+#include <bit>
 #include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
-#include <type_traits>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "io/atomic_file.hpp"
 #include "io/h5_path.hpp"
@@ -59,7 +59,8 @@ class Fnv64 {
 // Checksum of one dataset: its kind, its values' bytes (IEEE doubles and int64 as stored in
 // memory, little-endian on every platform io/ supports) and its unit.
 template <class T>
-std::uint64_t dataset_checksum(char kind, const T& values, const dem::Archive& a, const std::string& key) {
+std::uint64_t dataset_checksum(char kind, const T& values, const dem::Archive& a,
+                               const std::string& key) {
   Fnv64 h;
   h.bytes(&kind, 1);
   if constexpr (std::is_same_v<T, std::string>) {
@@ -78,9 +79,21 @@ std::uint64_t dataset_checksum(char kind, const T& values, const dem::Archive& a
 // added or missing dataset is caught as well as a changed one.
 std::uint64_t archive_checksum(const dem::Archive& a) {
   Fnv64 h;
-  for (const auto& [k, v] : a.reals) { h.text("r" + k); const auto c = dataset_checksum('r', v, a, k); h.bytes(&c, sizeof c); }
-  for (const auto& [k, v] : a.ints) { h.text("i" + k); const auto c = dataset_checksum('i', v, a, k); h.bytes(&c, sizeof c); }
-  for (const auto& [k, v] : a.texts) { h.text("t" + k); const auto c = dataset_checksum('t', v, a, k); h.bytes(&c, sizeof c); }
+  for (const auto& [k, v] : a.reals) {
+    h.text("r" + k);
+    const auto c = dataset_checksum('r', v, a, k);
+    h.bytes(&c, sizeof c);
+  }
+  for (const auto& [k, v] : a.ints) {
+    h.text("i" + k);
+    const auto c = dataset_checksum('i', v, a, k);
+    h.bytes(&c, sizeof c);
+  }
+  for (const auto& [k, v] : a.texts) {
+    h.text("t" + k);
+    const auto c = dataset_checksum('t', v, a, k);
+    h.bytes(&c, sizeof c);
+  }
   return h.value();
 }
 
@@ -112,7 +125,8 @@ void write_into(h5::File& f, const std::string& group, const dem::Archive& a) {
   h5::Group root = f.root();
   h5::Group g = group == "/" ? std::move(root) : root.create_group(group.substr(1));
   const auto tag = [&](h5::Dataset& d, const std::string& key, std::uint64_t checksum) {
-    if (auto it = a.units.find(key); it != a.units.end()) d.write_text_attribute("units", it->second);
+    if (auto it = a.units.find(key); it != a.units.end())
+      d.write_text_attribute("units", it->second);
     d.write_int64_attribute(kChecksumAttribute, as_attribute(checksum));
   };
   for (const auto& [key, v] : a.reals) {
@@ -158,7 +172,8 @@ std::vector<std::string> validate_archive(const dem::Archive& a) {
     }
   }
   for (const auto& [key, unit] : a.units) {
-    if (!keys.count(key)) errors.push_back("units given for key '" + key + "' which holds no value");
+    if (!keys.count(key))
+      errors.push_back("units given for key '" + key + "' which holds no value");
     check_text("unit of", key, unit, errors);
   }
   return errors;
@@ -206,10 +221,12 @@ void write_archives(const std::string& file,
     f.close();
   } catch (const H5Error& e) {
     // Report the target the caller named; the temporary appears in the detail.
-    throw H5Error(file, e.object(), e.operation(), e.detail() + " (building the image as '" + label + "')");
+    throw H5Error(file, e.object(), e.operation(),
+                  e.detail() + " (building the image as '" + label + "')");
   }
   try {
-    write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    write_file_atomic(file,
+                      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
   } catch (const FileWriteError& e) {
     throw H5Error(file, "", e.operation(), e.reason());
   }
@@ -217,13 +234,18 @@ void write_archives(const std::string& file,
 
 namespace {
 
-[[noreturn]] void corrupted(const std::string& file, const std::string& object, const std::string& why) {
-  throw H5Error(file, object, "verify checksum", why + ": the file is corrupted or was changed after it was written; refusing it");
+[[noreturn]] void corrupted(const std::string& file, const std::string& object,
+                            const std::string& why) {
+  throw H5Error(file, object, "verify checksum",
+                why + ": the file is corrupted or was changed after it was written; refusing it");
 }
 
-[[noreturn]] void unverifiable(const std::string& file, const std::string& object, const std::string& why) {
+[[noreturn]] void unverifiable(const std::string& file, const std::string& object,
+                               const std::string& why) {
   throw H5Error(file, object, "verify checksum",
-                why + ": written by an older creepdem or another program, or damaged; it cannot be verified, refusing it");
+                why +
+                    ": written by an older creepdem or another program, or damaged; it cannot be "
+                    "verified, refusing it");
 }
 
 std::string hex(std::uint64_t v) {
@@ -244,9 +266,15 @@ void read_tree(const h5::Group& g, const std::string& prefix, dem::Archive& a, C
     std::uint64_t computed = 0;
     if (d.has_attribute("units")) a.units[key] = d.read_text_attribute("units");
     switch (d.type()) {
-      case h5::Dataset::Type::real: computed = dataset_checksum('r', a.reals[key] = d.read_reals(), a, key); break;
-      case h5::Dataset::Type::integer: computed = dataset_checksum('i', a.ints[key] = d.read_ints(), a, key); break;
-      case h5::Dataset::Type::text: computed = dataset_checksum('t', a.texts[key] = d.read_text(), a, key); break;
+      case h5::Dataset::Type::real:
+        computed = dataset_checksum('r', a.reals[key] = d.read_reals(), a, key);
+        break;
+      case h5::Dataset::Type::integer:
+        computed = dataset_checksum('i', a.ints[key] = d.read_ints(), a, key);
+        break;
+      case h5::Dataset::Type::text:
+        computed = dataset_checksum('t', a.texts[key] = d.read_text(), a, key);
+        break;
       case h5::Dataset::Type::other:
         throw H5Error(d.file_path(), d.path(), "read archive",
                       "datatype is neither float, integer nor string");
@@ -254,9 +282,11 @@ void read_tree(const h5::Group& g, const std::string& prefix, dem::Archive& a, C
     if (d.has_attribute(kChecksumAttribute)) {
       const auto stored = std::bit_cast<std::uint64_t>(d.read_int64_attribute(kChecksumAttribute));
       if (stored != computed)
-        corrupted(d.file_path(), d.path(), "dataset checksum " + hex(computed) + " differs from the stored " + hex(stored));
+        corrupted(d.file_path(), d.path(),
+                  "dataset checksum " + hex(computed) + " differs from the stored " + hex(stored));
     } else if (mode == Checksum::required) {
-      unverifiable(d.file_path(), d.path(), std::string("dataset has no ") + kChecksumAttribute + " attribute");
+      unverifiable(d.file_path(), d.path(),
+                   std::string("dataset has no ") + kChecksumAttribute + " attribute");
     }
   }
 }
@@ -268,30 +298,37 @@ void read_tree(const h5::Group& g, const std::string& prefix, dem::Archive& a, C
 void verify_image(const std::string& file, Checksum mode) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return;  // HDF5's open reports the missing or unreadable file
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
   const std::string magic = kImageMagic;
-  const bool sealed = bytes.size() >= kUserBlock && std::equal(magic.begin(), magic.end(), bytes.begin());
+  const bool sealed =
+      bytes.size() >= kUserBlock && std::equal(magic.begin(), magic.end(), bytes.begin());
   if (!sealed) {
-    if (mode == Checksum::required) corrupted(file, "/", "the file has no whole-file checksum header");
+    if (mode == Checksum::required)
+      corrupted(file, "/", "the file has no whole-file checksum header");
     return;
   }
   unsigned long long stored = 0, length = 0;
-  const std::string header(bytes.begin() + static_cast<std::ptrdiff_t>(magic.size()), bytes.begin() + 96);
+  const std::string header(bytes.begin() + static_cast<std::ptrdiff_t>(magic.size()),
+                           bytes.begin() + 96);
   if (std::sscanf(header.c_str(), "%16llx %llu", &stored, &length) != 2)
     corrupted(file, "/", "the whole-file checksum header is unreadable");
   if (length != bytes.size() - kUserBlock)
-    corrupted(file, "/", "the file holds " + std::to_string(bytes.size() - kUserBlock) + " bytes after its header, the header says " +
-                             std::to_string(length) + " (truncated or extended)");
+    corrupted(file, "/",
+              "the file holds " + std::to_string(bytes.size() - kUserBlock) +
+                  " bytes after its header, the header says " + std::to_string(length) +
+                  " (truncated or extended)");
   Fnv64 h;
   h.bytes(bytes.data() + kUserBlock, bytes.size() - kUserBlock);
   if (h.value() != stored)
-    corrupted(file, "/", "whole-file checksum " + hex(h.value()) + " differs from the stored " + hex(stored));
+    corrupted(file, "/",
+              "whole-file checksum " + hex(h.value()) + " differs from the stored " + hex(stored));
 }
 
 dem::Archive read_archive(const std::string& file, const std::string& root_group, Checksum mode) {
   if (auto why = detail::group_problem(root_group)) {
-    throw std::invalid_argument("read_archive('" + file + "'): group '" + root_group + "': " +
-                                *why);
+    throw std::invalid_argument("read_archive('" + file + "'): group '" + root_group +
+                                "': " + *why);
   }
   const std::string name = detail::normalize_group(root_group);
   verify_image(file, mode);
@@ -302,13 +339,16 @@ dem::Archive read_archive(const std::string& file, const std::string& root_group
     const h5::Group g = root.open_group(name.substr(1));
     read_tree(g, "", a, mode);
     if (g.has_attribute(kArchiveChecksumAttribute)) {
-      const auto stored = std::bit_cast<std::uint64_t>(g.read_int64_attribute(kArchiveChecksumAttribute));
+      const auto stored =
+          std::bit_cast<std::uint64_t>(g.read_int64_attribute(kArchiveChecksumAttribute));
       const std::uint64_t computed = archive_checksum(a);
       if (stored != computed)
-        corrupted(file, name, "archive checksum over the keys " + hex(computed) + " differs from the stored " + hex(stored) +
-                                  " (a dataset was renamed, added or removed)");
+        corrupted(file, name,
+                  "archive checksum over the keys " + hex(computed) + " differs from the stored " +
+                      hex(stored) + " (a dataset was renamed, added or removed)");
     } else if (mode == Checksum::required) {
-      unverifiable(file, name, std::string("group has no ") + kArchiveChecksumAttribute + " attribute");
+      unverifiable(file, name,
+                   std::string("group has no ") + kArchiveChecksumAttribute + " attribute");
     }
     return a;
   } catch (const H5Error& e) {

@@ -110,8 +110,8 @@ std::string join(const std::string& base, const std::string& rel) {
 Where at(const Where& w, const std::string& rel) { return {w.file, join(w.object, rel)}; }
 
 Handle vlen_utf8_type(const Where& w) {
-  Handle t(checked(w, "copy string type", [] { return H5Tcopy(H5T_C_S1); }),
-           Handle::Kind::datatype, w);
+  Handle t(checked(w, "copy string type", [] { return H5Tcopy(H5T_C_S1); }), Handle::Kind::datatype,
+           w);
   checked(w, "set string size", [&] { return H5Tset_size(t.id(), H5T_VARIABLE); });
   checked(w, "set string charset", [&] { return H5Tset_cset(t.id(), H5T_CSET_UTF8); });
   return t;
@@ -130,9 +130,8 @@ std::vector<std::string> read_strings(const Where& w, Id file_type, Id space, st
     std::vector<char*> ptrs(n, nullptr);
     checked(w, "read strings", [&] { return read(file_type, static_cast<void*>(ptrs.data())); });
     for (char* p : ptrs) out.emplace_back(p ? p : "");
-    checked(w, "reclaim strings", [&] {
-      return H5Dvlen_reclaim(file_type, space, H5P_DEFAULT, ptrs.data());
-    });
+    checked(w, "reclaim strings",
+            [&] { return H5Dvlen_reclaim(file_type, space, H5P_DEFAULT, ptrs.data()); });
     return out;
   }
   const std::size_t size = [&] {
@@ -150,8 +149,9 @@ std::vector<std::string> read_strings(const Where& w, Id file_type, Id space, st
   std::error_code ec;
   const std::uintmax_t bytes = std::filesystem::file_size(w.file, ec);
   if (!ec && size > bytes / std::max<std::size_t>(n, 1))
-    fail(w, "read strings", "the strings claim " + std::to_string(size) + " bytes each, more than the file's " +
-                                std::to_string(bytes) + " (damaged file)");
+    fail(w, "read strings",
+         "the strings claim " + std::to_string(size) + " bytes each, more than the file's " +
+             std::to_string(bytes) + " (damaged file)");
   std::string buf(size * n, '\0');
   checked(w, "read strings", [&] { return read(file_type, static_cast<void*>(buf.data())); });
   for (std::size_t i = 0; i < n; ++i) {
@@ -201,14 +201,22 @@ struct Closer {
 
 Closer closer_for(Handle::Kind kind) noexcept {
   switch (kind) {
-    case Handle::Kind::file: return {H5Fclose, "close file"};
-    case Handle::Kind::group: return {H5Gclose, "close group"};
-    case Handle::Kind::dataset: return {H5Dclose, "close dataset"};
-    case Handle::Kind::dataspace: return {H5Sclose, "close dataspace"};
-    case Handle::Kind::attribute: return {H5Aclose, "close attribute"};
-    case Handle::Kind::property_list: return {H5Pclose, "close property list"};
-    case Handle::Kind::datatype: return {H5Tclose, "close datatype"};
-    case Handle::Kind::object: return {H5Oclose, "close object"};
+    case Handle::Kind::file:
+      return {H5Fclose, "close file"};
+    case Handle::Kind::group:
+      return {H5Gclose, "close group"};
+    case Handle::Kind::dataset:
+      return {H5Dclose, "close dataset"};
+    case Handle::Kind::dataspace:
+      return {H5Sclose, "close dataspace"};
+    case Handle::Kind::attribute:
+      return {H5Aclose, "close attribute"};
+    case Handle::Kind::property_list:
+      return {H5Pclose, "close property list"};
+    case Handle::Kind::datatype:
+      return {H5Tclose, "close datatype"};
+    case Handle::Kind::object:
+      return {H5Oclose, "close object"};
   }
   return {H5Oclose, "close object"};
 }
@@ -236,18 +244,18 @@ void Handle::close() {
 // ------------------------------------------------------------------------------------- Dataspace
 
 Dataspace Dataspace::scalar(const Where& where) {
-  return Dataspace(Handle(checked(where, "create scalar dataspace",
-                                  [] { return H5Screate(H5S_SCALAR); }),
-                          Handle::Kind::dataspace, where));
+  return Dataspace(
+      Handle(checked(where, "create scalar dataspace", [] { return H5Screate(H5S_SCALAR); }),
+             Handle::Kind::dataspace, where));
 }
 
 Dataspace Dataspace::simple(const Where& where, std::uint64_t size,
                             std::optional<std::uint64_t> max_size) {
   const hsize_t dim = size;
   const hsize_t max = max_size ? static_cast<hsize_t>(*max_size) : H5S_UNLIMITED;
-  return Dataspace(Handle(checked(where, "create dataspace",
-                                  [&] { return H5Screate_simple(1, &dim, &max); }),
-                          Handle::Kind::dataspace, where));
+  return Dataspace(
+      Handle(checked(where, "create dataspace", [&] { return H5Screate_simple(1, &dim, &max); }),
+             Handle::Kind::dataspace, where));
 }
 
 bool Dataspace::is_scalar() const {
@@ -258,8 +266,8 @@ bool Dataspace::is_scalar() const {
 }
 
 std::vector<std::uint64_t> Dataspace::dims() const {
-  const int rank = checked(h_.where(), "query dataspace rank",
-                           [&] { return H5Sget_simple_extent_ndims(id()); });
+  const int rank =
+      checked(h_.where(), "query dataspace rank", [&] { return H5Sget_simple_extent_ndims(id()); });
   std::vector<hsize_t> d(static_cast<std::size_t>(rank));
   if (rank > 0) {
     checked(h_.where(), "query dataspace dims",
@@ -278,15 +286,19 @@ std::uint64_t Dataspace::element_count() const {
 PropertyList PropertyList::create(Class cls, const Where& where) {
   const auto create = [cls]() -> hid_t {
     switch (cls) {
-      case Class::file_access: return H5Pcreate(H5P_FILE_ACCESS);
-      case Class::file_create: return H5Pcreate(H5P_FILE_CREATE);
-      case Class::link_create: return H5Pcreate(H5P_LINK_CREATE);
-      case Class::dataset_create: return H5Pcreate(H5P_DATASET_CREATE);
+      case Class::file_access:
+        return H5Pcreate(H5P_FILE_ACCESS);
+      case Class::file_create:
+        return H5Pcreate(H5P_FILE_CREATE);
+      case Class::link_create:
+        return H5Pcreate(H5P_LINK_CREATE);
+      case Class::dataset_create:
+        return H5Pcreate(H5P_DATASET_CREATE);
     }
     return H5I_INVALID_HID;
   };
-  return PropertyList(Handle(checked(where, "create property list", create),
-                             Handle::Kind::property_list, where));
+  return PropertyList(
+      Handle(checked(where, "create property list", create), Handle::Kind::property_list, where));
 }
 
 void PropertyList::set_close_semi() {
@@ -303,8 +315,7 @@ void PropertyList::set_create_intermediate_groups() {
 
 bool Object::has_attribute(const std::string& name) const {
   const Where w = {where().file, where().object + "@" + name};
-  return checked(w, "query attribute",
-                 [&] { return H5Aexists(id(), name.c_str()); }) > 0;
+  return checked(w, "query attribute", [&] { return H5Aexists(id(), name.c_str()); }) > 0;
 }
 
 void Object::write_text_attribute(const std::string& name, const std::string& value) {
@@ -326,8 +337,9 @@ void Object::write_text_attribute(const std::string& name, const std::string& va
 
 std::string Object::read_text_attribute(const std::string& name) const {
   const Where w = {where().file, where().object + "@" + name};
-  Attribute a(Handle(checked(w, "open attribute", [&] { return H5Aopen(id(), name.c_str(), H5P_DEFAULT); }),
-                     Handle::Kind::attribute, w));
+  Attribute a(
+      Handle(checked(w, "open attribute", [&] { return H5Aopen(id(), name.c_str(), H5P_DEFAULT); }),
+             Handle::Kind::attribute, w));
   Handle type(checked(w, "query attribute type", [&] { return H5Aget_type(a.id()); }),
               Handle::Kind::datatype, w);
   Dataspace space(Handle(checked(w, "query attribute space", [&] { return H5Aget_space(a.id()); }),
@@ -356,8 +368,9 @@ void Object::write_int64_attribute(const std::string& name, std::int64_t value) 
 
 std::int64_t Object::read_int64_attribute(const std::string& name) const {
   const Where w = {where().file, where().object + "@" + name};
-  Attribute a(Handle(checked(w, "open attribute", [&] { return H5Aopen(id(), name.c_str(), H5P_DEFAULT); }),
-                     Handle::Kind::attribute, w));
+  Attribute a(
+      Handle(checked(w, "open attribute", [&] { return H5Aopen(id(), name.c_str(), H5P_DEFAULT); }),
+             Handle::Kind::attribute, w));
   Dataspace space(Handle(checked(w, "query attribute space", [&] { return H5Aget_space(a.id()); }),
                          Handle::Kind::dataspace, w));
   if (space.element_count() != 1) fail(w, "read integer attribute", "expected a scalar");
@@ -373,17 +386,23 @@ Dataset::Type Dataset::type() const {
            Handle::Kind::datatype, where());
   QuietErrors quiet;
   switch (H5Tget_class(t.id())) {
-    case H5T_FLOAT: return Type::real;
-    case H5T_INTEGER: return Type::integer;
-    case H5T_STRING: return Type::text;
-    case H5T_NO_CLASS: fail(where(), "query type class");
-    default: return Type::other;
+    case H5T_FLOAT:
+      return Type::real;
+    case H5T_INTEGER:
+      return Type::integer;
+    case H5T_STRING:
+      return Type::text;
+    case H5T_NO_CLASS:
+      fail(where(), "query type class");
+    default:
+      return Type::other;
   }
 }
 
 Dataspace Dataset::space() const {
-  return Dataspace(Handle(checked(where(), "query dataset space", [&] { return H5Dget_space(id()); }),
-                          Handle::Kind::dataspace, where()));
+  return Dataspace(
+      Handle(checked(where(), "query dataset space", [&] { return H5Dget_space(id()); }),
+             Handle::Kind::dataspace, where()));
 }
 
 namespace {
@@ -391,7 +410,8 @@ namespace {
 // Element count of a dataset that must be one-dimensional. A damaged header can claim any
 // size; io/ writes uncompressed data only, so more elements than the file has bytes for is
 // refused before allocating for them.
-std::size_t vector_length(const Dataspace& s, const Where& w, const char* operation, std::size_t element_size) {
+std::size_t vector_length(const Dataspace& s, const Where& w, const char* operation,
+                          std::size_t element_size) {
   const auto d = s.dims();
   if (s.is_scalar() || d.size() != 1) {
     fail(w, operation, "expected a 1-D dataset, found rank " + std::to_string(d.size()));
@@ -399,8 +419,9 @@ std::size_t vector_length(const Dataspace& s, const Where& w, const char* operat
   std::error_code ec;
   const std::uintmax_t bytes = std::filesystem::file_size(w.file, ec);
   if (!ec && d[0] > bytes / element_size)
-    fail(w, operation, "the dataset claims " + std::to_string(d[0]) + " elements, more than the file's " +
-                           std::to_string(bytes) + " bytes can hold (damaged file)");
+    fail(w, operation,
+         "the dataset claims " + std::to_string(d[0]) + " elements, more than the file's " +
+             std::to_string(bytes) + " bytes can hold (damaged file)");
   return static_cast<std::size_t>(d[0]);
 }
 
@@ -408,7 +429,8 @@ std::size_t vector_length(const Dataspace& s, const Where& w, const char* operat
 // IEEE floats of at most 64 bits, integers of at most 8 bytes. A corrupted type message can
 // claim a 2e10-bit float, whose conversion HDF5 would grind through for minutes.
 void check_stored_type(hid_t dataset, H5T_class_t expected, const Where& w, const char* operation) {
-  Handle t(checked(w, "query dataset type", [&] { return H5Dget_type(dataset); }), Handle::Kind::datatype, w);
+  Handle t(checked(w, "query dataset type", [&] { return H5Dget_type(dataset); }),
+           Handle::Kind::datatype, w);
   QuietErrors quiet;
   const H5T_class_t cls = H5Tget_class(t.id());
   const std::size_t size = H5Tget_size(t.id());
@@ -416,9 +438,11 @@ void check_stored_type(hid_t dataset, H5T_class_t expected, const Where& w, cons
   const bool ok = cls == expected && size >= 1 && size <= 8 && precision >= 1 && precision <= 64;
   if (!ok)
     fail(w, operation,
-         "stored element type is not a " + std::string(expected == H5T_FLOAT ? "float" : "integer") +
+         "stored element type is not a " +
+             std::string(expected == H5T_FLOAT ? "float" : "integer") +
              " of at most 64 bits (class " + std::to_string(static_cast<int>(cls)) + ", " +
-             std::to_string(size) + " bytes, " + std::to_string(precision) + " bits): the file is corrupt");
+             std::to_string(size) + " bytes, " + std::to_string(precision) +
+             " bits): the file is corrupt");
 }
 
 }  // namespace
@@ -450,9 +474,11 @@ std::string Dataset::read_text() const {
            Handle::Kind::datatype, where());
   Dataspace s = space();
   if (s.element_count() != 1) fail(where(), "read text", "expected exactly one string");
-  return read_strings(where(), t.id(), s.id(), 1, [&](Id mem, void* buf) {
-           return H5Dread(id(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
-         }).front();
+  return read_strings(where(), t.id(), s.id(), 1,
+                      [&](Id mem, void* buf) {
+                        return H5Dread(id(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+                      })
+      .front();
 }
 
 // ----------------------------------------------------------------------------------------- Group
@@ -482,28 +508,26 @@ bool Group::exists(const std::string& rel) const {
 Group Group::open_group(const std::string& rel) const {
   const Where w = at(where(), rel);
   const std::string name = rel.empty() ? "." : rel;
-  return Group(Handle(checked(w, "open group",
-                              [&] { return H5Gopen2(id(), name.c_str(), H5P_DEFAULT); }),
-                      Handle::Kind::group, w));
+  return Group(
+      Handle(checked(w, "open group", [&] { return H5Gopen2(id(), name.c_str(), H5P_DEFAULT); }),
+             Handle::Kind::group, w));
 }
 
 Group Group::create_group(const std::string& rel) {
   const Where w = at(where(), rel);
   PropertyList lcpl = PropertyList::create(PropertyList::Class::link_create, w);
   lcpl.set_create_intermediate_groups();
-  return Group(Handle(checked(w, "create group",
-                              [&] {
-                                return H5Gcreate2(id(), rel.c_str(), lcpl.id(), H5P_DEFAULT,
-                                                  H5P_DEFAULT);
-                              }),
-                      Handle::Kind::group, w));
+  return Group(Handle(
+      checked(w, "create group",
+              [&] { return H5Gcreate2(id(), rel.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT); }),
+      Handle::Kind::group, w));
 }
 
 Dataset Group::open_dataset(const std::string& rel) const {
   const Where w = at(where(), rel);
-  return Dataset(Handle(checked(w, "open dataset",
-                                [&] { return H5Dopen2(id(), rel.c_str(), H5P_DEFAULT); }),
-                        Handle::Kind::dataset, w));
+  return Dataset(
+      Handle(checked(w, "open dataset", [&] { return H5Dopen2(id(), rel.c_str(), H5P_DEFAULT); }),
+             Handle::Kind::dataset, w));
 }
 
 namespace {
@@ -564,7 +588,8 @@ namespace {
 herr_t collect_hard_link(hid_t /*group*/, const char* name, const H5L_info_t* info,
                          void* out) noexcept {
   try {
-    if (info->type == H5L_TYPE_HARD) static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    if (info->type == H5L_TYPE_HARD)
+      static_cast<std::vector<std::string>*>(out)->emplace_back(name);
     return 0;
   } catch (...) {
     return -1;
@@ -598,12 +623,10 @@ File File::create(const std::string& path, bool strict_close) {
   const Where w = {path, ""};
   PropertyList fapl = PropertyList::create(PropertyList::Class::file_access, w);
   if (strict_close) fapl.set_close_semi();
-  return File(Handle(checked(w, "create file",
-                             [&] {
-                               return H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT,
-                                                fapl.id());
-                             }),
-                     Handle::Kind::file, w));
+  return File(Handle(
+      checked(w, "create file",
+              [&] { return H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()); }),
+      Handle::Kind::file, w));
 }
 
 File File::create_in_memory(const std::string& name) {
@@ -611,9 +634,10 @@ File File::create_in_memory(const std::string& name) {
   PropertyList fapl = PropertyList::create(PropertyList::Class::file_access, w);
   fapl.set_close_semi();
   checked(w, "select in-memory driver", [&] { return H5Pset_fapl_core(fapl.id(), 1 << 20, 0); });
-  return File(Handle(checked(w, "create in-memory file",
-                             [&] { return H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()); }),
-                     Handle::Kind::file, w));
+  return File(Handle(
+      checked(w, "create in-memory file",
+              [&] { return H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()); }),
+      Handle::Kind::file, w));
 }
 
 File File::open_read(const std::string& path) {
@@ -626,9 +650,9 @@ File File::open_read(const std::string& path) {
 
 Group File::root() const {
   const Where w = {path(), "/"};
-  return Group(Handle(checked(w, "open root group",
-                              [&] { return H5Gopen2(h_.id(), "/", H5P_DEFAULT); }),
-                      Handle::Kind::group, w));
+  return Group(
+      Handle(checked(w, "open root group", [&] { return H5Gopen2(h_.id(), "/", H5P_DEFAULT); }),
+             Handle::Kind::group, w));
 }
 
 std::vector<unsigned char> File::image() {

@@ -55,7 +55,8 @@ std::string replace_refusal(const fs::path& dir) {
   if (!fs::is_directory(st)) return "exists and is not a directory";
   if (fs::exists(dir / kResultMarker, ec)) return {};
   if (fs::is_empty(dir, ec) && !ec) return {};
-  return "is a directory that does not hold a creepdem result (no " + std::string(kResultMarker) + ")";
+  return "is a directory that does not hold a creepdem result (no " + std::string(kResultMarker) +
+         ")";
 }
 
 void check_replaceable(const fs::path& dir, bool force, const std::string& flag) {
@@ -94,13 +95,16 @@ void publish_result_dir(const fs::path& staged, const fs::path& dir, const std::
   const bool had_old = fs::exists(fs::symlink_status(dir, ec));
   if (had_old) {
     fs::rename(dir, old, ec);
-    if (ec) throw OutputError(dir.string() + ": move the previous result aside to " + old.string() + ": " + ec.message());
+    if (ec)
+      throw OutputError(dir.string() + ": move the previous result aside to " + old.string() +
+                        ": " + ec.message());
   }
   fs::rename(staged, dir, ec);
   if (ec) {
     std::error_code ignored;
     if (had_old) fs::rename(old, dir, ignored);
-    throw OutputError(dir.string() + ": rename the new result " + staged.string() + " into place: " + ec.message());
+    throw OutputError(dir.string() + ": rename the new result " + staged.string() +
+                      " into place: " + ec.message());
   }
   if (had_old) fs::remove_all(old, ec);  // the new result is in place; a leftover is harmless
   // Makes the renames durable (best effort: the renames are already atomic for every reader).
@@ -128,13 +132,15 @@ OutputLock::OutputLock(const fs::path& out, const std::string& flag)
       std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "";
       while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
       throw OutputError(flag + " " + dir.string() + " is in use by another run" +
-                        (holder.empty() ? "" : " (pid " + holder + ")") + ", which holds " + file_.string() +
-                        "; wait for it to finish or choose another output");
+                        (holder.empty() ? "" : " (pid " + holder + ")") + ", which holds " +
+                        file_.string() + "; wait for it to finish or choose another output");
     }
     // The holder before us may have removed the file after we opened it: the lock is ours only
     // if the path still names the file we locked.
-    struct stat a{}, b{};
-    if (::fstat(fd, &a) == 0 && ::stat(file_.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
+    struct stat a {
+    }, b{};
+    if (::fstat(fd, &a) == 0 && ::stat(file_.c_str(), &b) == 0 && a.st_dev == b.st_dev &&
+        a.st_ino == b.st_ino) {
       const std::string pid = std::to_string(::getpid()) + "\n";
       if (::ftruncate(fd, 0) == 0) {
         try {

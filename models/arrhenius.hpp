@@ -12,7 +12,7 @@ namespace creepdem::models {
 inline constexpr double kGasConstant = 8.314462618;  // R [J/(mol K)], CODATA 2018
 
 struct ArrheniusLaw {
-  double activation_energy = 0.0;        // Q [J/mol]
+  double activation_energy = 0.0;         // Q [J/mol]
   double reference_temperature = 293.15;  // T0 [K], at which the fitted viscosities hold
 
   [[nodiscard]] double viscosity_factor(double temperature) const {

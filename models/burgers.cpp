@@ -54,8 +54,8 @@ Unpacked unpack(MaxwellDashpot d, std::span<const double> p) {
 }
 }  // namespace
 
-void BurgersModel::rhs(const ModelInput& in, std::span<const double> p,
-                       std::span<const double> y, std::span<double> ydot) const {
+void BurgersModel::rhs(const ModelInput& in, std::span<const double> p, std::span<const double> y,
+                       std::span<double> ydot) const {
   const Unpacked u = unpack(dashpot_, p);
   const double f = in.viscosity_factor;
   if (dashpot_ == MaxwellDashpot::linear) {

@@ -1,6 +1,7 @@
 #pragma once
 // Closed-form Burgers strain under a piecewise-linear stress history by Boltzmann
-// superposition (Findley, Lai & Onaran 1976; docs/physics.md eq. 6.2-1, exact for the linear model):
+// superposition (Findley, Lai & Onaran 1976; docs/physics.md eq. 6.2-1, exact for the linear
+// model):
 //   eps(t) = sum_jumps dsigma_i J(t - t_i) + sum_ramps rate_j [R(t - a_j) - R(t - min(t, b_j))]
 // with the creep compliance (docs/physics.md eq. 6.1-1)
 //   J(u) = 1/E_M + u/eta_M + (1 - exp(-u/tau))/E_K,   tau = eta_K/E_K,

@@ -14,9 +14,9 @@
 namespace creepdem::models {
 
 struct ParameterSpec {
-  std::string name;      // key used in tables, TOML and CLI flags
-  std::string unit;      // SI unit of the value
-  double lower = 0.0;    // bounds used by the fitter
+  std::string name;    // key used in tables, TOML and CLI flags
+  std::string unit;    // SI unit of the value
+  double lower = 0.0;  // bounds used by the fitter
   double upper = 0.0;
   bool log_scale = true;  // fitted as log(value); requires lower > 0
   double typical = 1.0;   // a plausible value for rock salt, used as a default start

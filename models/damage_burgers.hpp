@@ -26,8 +26,8 @@ struct DamageBurgersParams {
   double damage_exponent = 0.0;    // r [-]
 
   [[nodiscard]] std::vector<double> to_vector() const {
-    return {maxwell_modulus, maxwell_viscosity, kelvin_modulus, kelvin_viscosity, damage_rate,
-            damage_exponent};
+    return {maxwell_modulus,  maxwell_viscosity, kelvin_modulus,
+            kelvin_viscosity, damage_rate,       damage_exponent};
   }
   [[nodiscard]] static DamageBurgersParams from_vector(const std::vector<double>& v);
   [[nodiscard]] std::vector<std::string> validate() const;

@@ -36,15 +36,27 @@ EffectBurgersModel::EffectBurgersModel(EffectSwitches on, EffectSettings setting
     throw InputError(m);
   }
   int k = 4;  // after E_M, eta_M, E_K, eta_K
-  if (on_.seating) { idx_.seating = k; k += 2; }
+  if (on_.seating) {
+    idx_.seating = k;
+    k += 2;
+  }
   if (on_.norton) idx_.norton = k++;
   if (on_.damage) idx_.damage = k++;
   if (on_.arrhenius) idx_.arrhenius = k++;
   if (on_.degradation) idx_.degradation = k++;
-  if (on_.drift) { idx_.drift = k; k += 2; }
+  if (on_.drift) {
+    idx_.drift = k;
+    k += 2;
+  }
   // Appended after the older effects so their parameter layouts stay as they were.
-  if (on_.power_transient) { idx_.transient = k; k += 2; }
-  if (on_.stress_transient) { idx_.stress_transient = k; k += 2; }
+  if (on_.power_transient) {
+    idx_.transient = k;
+    k += 2;
+  }
+  if (on_.stress_transient) {
+    idx_.stress_transient = k;
+    k += 2;
+  }
   idx_.theta = on_.damage ? 3 : 2;
 }
 
@@ -101,12 +113,10 @@ std::vector<std::string> EffectBurgersModel::state_names() const {
   return n;
 }
 
-double EffectBurgersModel::viscosity_factor(const ModelInput& in,
-                                            std::span<const double> p) const {
+double EffectBurgersModel::viscosity_factor(const ModelInput& in, std::span<const double> p) const {
   double f = in.viscosity_factor;
   if (on_.arrhenius && in.temperature > 0.0)
-    f *= ArrheniusLaw{p[static_cast<std::size_t>(idx_.arrhenius)],
-                      settings_.reference_temperature}
+    f *= ArrheniusLaw{p[static_cast<std::size_t>(idx_.arrhenius)], settings_.reference_temperature}
              .viscosity_factor(in.temperature);
   return f;
 }
@@ -125,7 +135,8 @@ void EffectBurgersModel::rhs(const ModelInput& in, std::span<const double> p,
   const double f_t = viscosity_factor(in, p);
   double eta_m = p[1] * f_t;
   if (on_.degradation)
-    eta_m *= std::exp(-(in.time - settings_.time_origin) / p[static_cast<std::size_t>(idx_.degradation)]);
+    eta_m *= std::exp(-(in.time - settings_.time_origin) /
+                      p[static_cast<std::size_t>(idx_.degradation)]);
   // Clamp D for trial states the integrator may try beyond failure.
   const double d = on_.damage ? std::min(std::max(y[2], 0.0), 1.0 - 1e-12) : 0.0;
   const double sn = in.stress / (1.0 - d);
@@ -141,7 +152,8 @@ void EffectBurgersModel::rhs(const ModelInput& in, std::span<const double> p,
     const double m = p[static_cast<std::size_t>(idx_.transient) + 1];
     const double s = in.stress / settings_.norton_reference_stress;
     ydot[idx_.theta] =
-        s > 0.0 ? std::pow(s, settings_.transient_stress_exponent / m) / (kTransientTimeUnit * f_t) : 0.0;
+        s > 0.0 ? std::pow(s, settings_.transient_stress_exponent / m) / (kTransientTimeUnit * f_t)
+                : 0.0;
   }
   if (on_.damage) {
     const double a_d = p[static_cast<std::size_t>(idx_.damage)];

@@ -35,12 +35,12 @@
 namespace creepdem::models {
 
 struct EffectSwitches {
-  bool seating = false;      // stress-dependent stiffness: seating_amplitude, seating_stress
-  bool norton = false;       // power-law Maxwell viscosity: norton_exponent
-  bool damage = false;       // Kachanov damage -> tertiary creep: damage_rate
-  bool arrhenius = false;    // temperature on all viscosities: activation_energy
-  bool degradation = false;  // viscosity decay in time: degradation_time
-  bool drift = false;        // gauge drift and offset: drift_rate, strain_offset
+  bool seating = false;           // stress-dependent stiffness: seating_amplitude, seating_stress
+  bool norton = false;            // power-law Maxwell viscosity: norton_exponent
+  bool damage = false;            // Kachanov damage -> tertiary creep: damage_rate
+  bool arrhenius = false;         // temperature on all viscosities: activation_energy
+  bool degradation = false;       // viscosity decay in time: degradation_time
+  bool drift = false;             // gauge drift and offset: drift_rate, strain_offset
   bool power_transient = false;   // transient_amplitude, transient_time_exponent
   bool stress_transient = false;  // kelvin_modulus_exponent, kelvin_viscosity_exponent
 

@@ -8,7 +8,7 @@
 namespace creepdem::models {
 
 std::vector<std::string> model_names() {
-  return {"burgers",         "norton_burgers", "damage_burgers", "power_transient",
+  return {"burgers",       "norton_burgers", "damage_burgers", "power_transient",
           "log_transient", "lubby2",         "prony"};
 }
 

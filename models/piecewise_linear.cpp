@@ -11,8 +11,8 @@ namespace creepdem::models {
 PiecewiseLinear::PiecewiseLinear(std::vector<double> times, std::vector<double> values)
     : times_(std::move(times)), values_(std::move(values)) {
   if (times_.size() != values_.size())
-    throw InputError("piecewise-linear history: " + std::to_string(times_.size()) +
-                     " times but " + std::to_string(values_.size()) + " values");
+    throw InputError("piecewise-linear history: " + std::to_string(times_.size()) + " times but " +
+                     std::to_string(values_.size()) + " values");
   if (times_.empty()) throw InputError("piecewise-linear history: no breakpoints");
   for (std::size_t i = 0; i < times_.size(); ++i) {
     if (!std::isfinite(times_[i]) || !std::isfinite(values_[i]))

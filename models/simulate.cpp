@@ -121,9 +121,9 @@ SimulationResult simulate(const CreepModel& model, std::span<const double> param
   if (!output_times.empty()) bounds.push_back(output_times.back());
   std::sort(bounds.begin(), bounds.end());
   bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
-  bounds.erase(std::remove_if(bounds.begin(), bounds.end(),
-                              [t_start](double b) { return b < t_start; }),
-               bounds.end());
+  bounds.erase(
+      std::remove_if(bounds.begin(), bounds.end(), [t_start](double b) { return b < t_start; }),
+      bounds.end());
 
   const std::size_t n = model.state_size();
   ModelOde ode(model, params, settings, thermal);
@@ -131,8 +131,8 @@ SimulationResult simulate(const CreepModel& model, std::span<const double> param
   cs.relative_tolerance = settings.relative_tolerance;
   cs.max_steps = settings.max_steps;
   cs.absolute_tolerance.assign(n, settings.strain_absolute_tolerance);
-  if (const auto di = model.damage_index()) cs.absolute_tolerance[*di] =
-      settings.damage_absolute_tolerance;
+  if (const auto di = model.damage_index())
+    cs.absolute_tolerance[*di] = settings.damage_absolute_tolerance;
   CvodeIntegrator integrator(ode, cs);
 
   SimulationResult res;
@@ -180,8 +180,8 @@ SimulationResult simulate(const CreepModel& model, std::span<const double> param
       if (r.status == AdvanceStatus::root) {
         res.failed = true;
         res.failure_time = r.time;
-        res.failure_reason = (!r.roots_found.empty() && r.roots_found[0] != 0) ? "damage"
-                                                                               : "strain_rate";
+        res.failure_reason =
+            (!r.roots_found.empty() && r.roots_found[0] != 0) ? "damage" : "strain_rate";
         res.failure_strain = model.strain(ode.input(r.time), params, y);
         return res;
       }

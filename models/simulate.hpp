@@ -22,20 +22,20 @@ struct SimulationSettings {
   double damage_margin = 1e-6;               // failure when D >= 1 - damage_margin
   double max_strain_rate = 0.0;              // [1/s]; > 0 enables the rate-runaway event
   long max_steps = 500000;
-  std::optional<ArrheniusLaw> arrhenius;     // used only if the history has a temperature
+  std::optional<ArrheniusLaw> arrhenius;  // used only if the history has a temperature
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
 struct SimulationResult {
-  std::vector<double> times;        // [s] output times reached (all, or up to failure)
-  std::vector<double> strain;       // [-]
-  std::vector<double> strain_rate;  // [1/s]
-  std::vector<double> stress;       // [Pa]
+  std::vector<double> times;                // [s] output times reached (all, or up to failure)
+  std::vector<double> strain;               // [-]
+  std::vector<double> strain_rate;          // [1/s]
+  std::vector<double> stress;               // [Pa]
   std::vector<std::vector<double>> states;  // per output time
   bool failed = false;
-  double failure_time = 0.0;        // [s] when failed
-  std::string failure_reason;       // "damage" or "strain_rate"
+  double failure_time = 0.0;   // [s] when failed
+  std::string failure_reason;  // "damage" or "strain_rate"
   double failure_strain = 0.0;
 };
 

@@ -21,8 +21,14 @@ double stress_power_integral(const PiecewiseLinear& stress, double k, double a, 
       return (t1 - t0) * pw(0.5 * (s0 + s1));
     // The positive part of a linear function: cut at its zero.
     const double slope = (s1 - s0) / (t1 - t0);
-    if (s0 < 0.0) { t0 += -s0 / slope; s0 = 0.0; }
-    if (s1 < 0.0) { t1 = t0 + (0.0 - s0) / slope; s1 = 0.0; }
+    if (s0 < 0.0) {
+      t0 += -s0 / slope;
+      s0 = 0.0;
+    }
+    if (s1 < 0.0) {
+      t1 = t0 + (0.0 - s0) / slope;
+      s1 = 0.0;
+    }
     const double u0 = s0 / kReferenceStress, u1 = s1 / kReferenceStress;
     return (t1 - t0) * (std::pow(u1, k + 1.0) - std::pow(u0, k + 1.0)) / ((k + 1.0) * (u1 - u0));
   };
@@ -86,8 +92,7 @@ double PowerTransientModel::strain_rate(const ModelInput& in, std::span<const do
   return in.stress_rate / p[0] + ydot[0] + tr;
 }
 
-double power_transient_strain(std::span<const double> p, const PiecewiseLinear& stress,
-                              double t) {
+double power_transient_strain(std::span<const double> p, const PiecewiseLinear& stress, double t) {
   const double t0 = stress.start_time();
   const double s = stress.value(t);
   const double steady_abs = p[1] * stress_power_integral(stress, p[2], t0, t);
@@ -179,8 +184,8 @@ Lubby2At lubby2_at(std::span<const double> p, double stress) {
 }
 }  // namespace
 
-void Lubby2Model::rhs(const ModelInput& in, std::span<const double> p,
-                      std::span<const double> y, std::span<double> ydot) const {
+void Lubby2Model::rhs(const ModelInput& in, std::span<const double> p, std::span<const double> y,
+                      std::span<double> ydot) const {
   const Lubby2At c = lubby2_at(p, in.stress);
   const double f = in.viscosity_factor;
   ydot[0] = in.stress / (c.eta_m * f);

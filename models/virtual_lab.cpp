@@ -41,8 +41,8 @@ VirtualLabResult run_virtual_lab(const CreepModel& model, std::span<const double
   const double t0 = bt.front(), t1 = bt.back();
   std::vector<double> times;
   for (double t = t0; t <= t1; t += lab.sampling_interval) times.push_back(t);
-  const double ramp_dt = lab.ramp_sampling_interval > 0.0 ? lab.ramp_sampling_interval
-                                                          : lab.sampling_interval;
+  const double ramp_dt =
+      lab.ramp_sampling_interval > 0.0 ? lab.ramp_sampling_interval : lab.sampling_interval;
   for (std::size_t i = 0; i + 1 < bt.size(); ++i)
     if (bt[i + 1] > bt[i] && bv[i + 1] != bv[i])
       for (double t = bt[i]; t <= bt[i + 1]; t += ramp_dt) times.push_back(t);
@@ -67,7 +67,8 @@ VirtualLabResult run_virtual_lab(const CreepModel& model, std::span<const double
     r.time.push_back(s.times[k]);
     r.axial_stress.push_back(s.stress[k] + stress_noise);
     r.axial_strain.push_back(s.strain[k] + white + ar + lab.drift_rate * (s.times[k] - t0));
-    if (!history.temperature.empty()) r.temperature.push_back(history.temperature.value(s.times[k]));
+    if (!history.temperature.empty())
+      r.temperature.push_back(history.temperature.value(s.times[k]));
     r.line.push_back(k + 2);
   }
   return out;

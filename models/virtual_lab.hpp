@@ -19,21 +19,21 @@
 namespace creepdem::models {
 
 struct VirtualLabSettings {
-  double sampling_interval = 60.0;      // [s] logger interval in holds
-  double ramp_sampling_interval = 0.0;  // [s] interval during ramps; 0 = sampling_interval
-  double white_noise = 0.0;             // [-] strain
-  double ar1_noise = 0.0;               // [-] stationary std of the correlated strain noise
-  double ar1_correlation_time = 3600.0; // [s]
-  double drift_rate = 0.0;              // [1/s] gauge drift
-  double stress_noise = 0.0;            // [Pa]
+  double sampling_interval = 60.0;       // [s] logger interval in holds
+  double ramp_sampling_interval = 0.0;   // [s] interval during ramps; 0 = sampling_interval
+  double white_noise = 0.0;              // [-] strain
+  double ar1_noise = 0.0;                // [-] stationary std of the correlated strain noise
+  double ar1_correlation_time = 3600.0;  // [s]
+  double drift_rate = 0.0;               // [1/s] gauge drift
+  double stress_noise = 0.0;             // [Pa]
   std::uint64_t seed = 1;
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
 struct VirtualLabResult {
-  LabRecord record;         // what a logger would have written (SI)
-  SimulationResult model;   // the noise-free model at the same times
+  LabRecord record;        // what a logger would have written (SI)
+  SimulationResult model;  // the noise-free model at the same times
 };
 
 [[nodiscard]] VirtualLabResult run_virtual_lab(const CreepModel& model,

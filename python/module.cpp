@@ -63,7 +63,8 @@ py::dict series_dict(const std::vector<study::SeriesRow>& rows) {
   py::dict d;
   for (std::size_t c = 0; c < study::kSeriesColumns.size(); ++c) {
     const auto member = study::kSeriesMembers[c];
-    d[study::kSeriesColumns[c][0]] = column<double>(rows, [&](const study::SeriesRow& r) { return r.*member; });
+    d[study::kSeriesColumns[c][0]] =
+        column<double>(rows, [&](const study::SeriesRow& r) { return r.*member; });
   }
   return d;
 }
@@ -189,8 +190,10 @@ py::dict progress_dict(const study::Progress& p) {
 // OpenMP threads for a call: the argument, else the study's engine.threads, else OpenMP's
 // default (as the creep CLI).
 void set_threads(int threads, const study::Study& s) {
-  if (threads > 0) omp_set_num_threads(threads);
-  else if (s.engine.threads > 0) omp_set_num_threads(s.engine.threads);
+  if (threads > 0)
+    omp_set_num_threads(threads);
+  else if (s.engine.threads > 0)
+    omp_set_num_threads(s.engine.threads);
 }
 
 // Python errors raised inside callbacks (Ctrl-C, a user's exception) while the GIL is
@@ -234,14 +237,16 @@ study::Study with_parameters(const study::Study& s, const std::map<std::string, 
   for (const auto& [k, v] : o) {
     (void)v;
     if (calibrate::dem::find_parameter_by_name(k) == nullptr)
-      throw py::value_error("ucs: unknown parameter '" + k + "' (SI names of " + calibrate::dem::parameter_keys() +
+      throw py::value_error("ucs: unknown parameter '" + k + "' (SI names of " +
+                            calibrate::dem::parameter_keys() +
                             "; other keys: Study.with_settings)");
   }
   return calibrate::dem::apply_parameters(s, o);
 }
 
-py::dict ucs(const study::Study& s, const std::map<std::string, double>& parameters, const std::string& cache_dir,
-             int threads, const py::object& progress, const py::object& log, double progress_interval) {
+py::dict ucs(const study::Study& s, const std::map<std::string, double>& parameters,
+             const std::string& cache_dir, int threads, const py::object& progress,
+             const py::object& log, double progress_interval) {
   set_threads(threads, s);
   const study::Study u = with_parameters(s, parameters);
   PendingError pending;
@@ -283,8 +288,9 @@ py::dict ucs(const study::Study& s, const std::map<std::string, double>& paramet
   return d;
 }
 
-py::dict run(const study::Study& s, const std::string& out_dir, bool resume, const std::string& cache_dir, int threads,
-             double checkpoint_interval, const py::object& progress, const py::object& log, double progress_interval) {
+py::dict run(const study::Study& s, const std::string& out_dir, bool resume,
+             const std::string& cache_dir, int threads, double checkpoint_interval,
+             const py::object& progress, const py::object& log, double progress_interval) {
   set_threads(threads, s);
   PendingError pending;
   study::RunDirectoryOptions o;
@@ -336,7 +342,8 @@ py::dict read_results(const std::string& file) {
 py::dict read_trace(const std::string& file) {
   const calibrate::TraceTable t = calibrate::read_trace_csv(file);
   py::dict d;
-  for (std::size_t c = 0; c < t.numeric_names.size(); ++c) d[py::str(t.numeric_names[c])] = to_array(t.numeric[c]);
+  for (std::size_t c = 0; c < t.numeric_names.size(); ++c)
+    d[py::str(t.numeric_names[c])] = to_array(t.numeric[c]);
   d["stage"] = t.stage;
   d["note"] = t.note;
   return d;
@@ -399,8 +406,9 @@ py::dict model_dict(const models::ModelComparison& m) {
   return d;
 }
 
-py::dict compare(const std::string& out_dir, const std::string& reference_kind, const std::string& data,
-                 const std::string& mapping, const std::vector<std::string>& model_names, const std::string& loss,
+py::dict compare(const std::string& out_dir, const std::string& reference_kind,
+                 const std::string& data, const std::string& mapping,
+                 const std::vector<std::string>& model_names, const std::string& loss,
                  std::size_t max_fit_points, bool plots, bool per_hold, bool lateral) {
   models::CompareOptions o;
   o.out_dir = out_dir;
@@ -410,7 +418,8 @@ py::dict compare(const std::string& out_dir, const std::string& reference_kind, 
   o.plots = plots;
   o.per_hold = per_hold;
   o.lateral = lateral;
-  if (data.empty() && mapping.empty()) throw models::InputError("compare: give data and/or mapping");
+  if (data.empty() && mapping.empty())
+    throw models::InputError("compare: give data and/or mapping");
   models::CompareSummary s;
   {
     py::gil_scoped_release nogil;
@@ -441,7 +450,8 @@ py::dict compare(const std::string& out_dir, const std::string& reference_kind, 
   d["holds"] = holds;
   py::list ranking;
   for (const std::size_t i : s.ranking) ranking.append(s.models[i].fit.model);
-  d["ranking"] = ranking;  // best first (docs/models.md "Which model represents the reference best")
+  d["ranking"] =
+      ranking;  // best first (docs/models.md "Which model represents the reference best")
   d["hold_norton_exponent"] = s.hold_norton_exponent;
   d["history_rms_error"] = s.history_rms_error;
   d["closed_form_vs_cvode"] = s.closed_form_vs_cvode;
@@ -452,11 +462,13 @@ py::dict compare(const std::string& out_dir, const std::string& reference_kind, 
 }
 
 // The discover CLI's workflow; returns its summary.json (parsed by the Python side).
-std::string discover(const std::string& out_dir, const std::string& reference_kind, const std::string& data,
-                     const std::string& mapping, const std::string& base, const py::object& study_obj,
-                     const std::string& cache_dir, const std::vector<std::string>& effects, std::size_t max_fit_points,
+std::string discover(const std::string& out_dir, const std::string& reference_kind,
+                     const std::string& data, const std::string& mapping, const std::string& base,
+                     const py::object& study_obj, const std::string& cache_dir,
+                     const std::vector<std::string>& effects, std::size_t max_fit_points,
                      std::size_t bootstrap, std::uint64_t seed, bool plots) {
-  if (data.empty() && mapping.empty()) throw models::InputError("discover: give data and/or mapping");
+  if (data.empty() && mapping.empty())
+    throw models::InputError("discover: give data and/or mapping");
   discovery::DiscoveryOptions o;
   o.base = base;
   o.effects = effects;
@@ -466,7 +478,8 @@ std::string discover(const std::string& out_dir, const std::string& reference_ki
   std::optional<study::Study> st;
   if (!study_obj.is_none()) st = study_obj.cast<study::Study>();
   if (o.base == "dem" && !st) throw models::InputError("discover: base 'dem' needs a study");
-  if (o.base != "dem" && st) throw models::InputError("discover: a study is the DEM base: use it with base='dem'");
+  if (o.base != "dem" && st)
+    throw models::InputError("discover: a study is the DEM base: use it with base='dem'");
   py::gil_scoped_release nogil;
   const auto reader = models::make_reference_reader(reference_kind, data, mapping);
   const models::ReferenceRecord ref = reader->read();
@@ -483,7 +496,8 @@ std::string discover(const std::string& out_dir, const std::string& reference_ki
   } else {
     r = discovery::discover(ref.record, ref.segmentation, o);
   }
-  const discovery::ReportInfo info{ref.source, ref.mapping, ref.description, "creepdem.discover (Python)"};
+  const discovery::ReportInfo info{ref.source, ref.mapping, ref.description,
+                                   "creepdem.discover (Python)"};
   if (!out_dir.empty()) (void)discovery::write_report(r, info, out_dir, plots);
   return discovery::summary_json(r, info);
 }
@@ -492,14 +506,16 @@ std::string discover(const std::string& out_dir, const std::string& reference_ki
 class Objective {
  public:
   // The specimen seed defaults to the study's, so obj(p) equals ucs(study, p).
-  Objective(const study::Study& s, std::string cache_dir, int threads, std::optional<std::uint64_t> specimen_seed)
+  Objective(const study::Study& s, std::string cache_dir, int threads,
+            std::optional<std::uint64_t> specimen_seed)
       : model_(s, std::move(cache_dir), threads), seed_(specimen_seed.value_or(s.seed)) {}
   py::dict call(const std::map<std::string, double>& params) {
     const auto known = model_.parameters();
     for (const auto& [k, v] : params) {
       if (std::none_of(known.begin(), known.end(), [&](const auto& p) { return p.name == k; }))
-        throw py::value_error("Objective: unknown parameter '" + k +
-                              "' (effective_modulus, cohesion, tensile_strength [Pa], control_gap [m])");
+        throw py::value_error(
+            "Objective: unknown parameter '" + k +
+            "' (effective_modulus, cohesion, tensile_strength [Pa], control_gap [m])");
     }
     calibrate::Evaluation e;
     {
@@ -545,12 +561,17 @@ class Objective {
 study::StudySetting setting_from(const std::string& key, const py::handle& v) {
   study::StudySetting s;
   s.key = key;
-  if (py::isinstance<py::bool_>(v)) s.value = v.cast<bool>();
-  else if (py::isinstance<py::int_>(v)) s.value = v.cast<std::int64_t>();
-  else if (py::isinstance<py::float_>(v)) s.value = v.cast<double>();
-  else if (py::isinstance<py::str>(v)) s.value = v.cast<std::string>();
+  if (py::isinstance<py::bool_>(v))
+    s.value = v.cast<bool>();
+  else if (py::isinstance<py::int_>(v))
+    s.value = v.cast<std::int64_t>();
+  else if (py::isinstance<py::float_>(v))
+    s.value = v.cast<double>();
+  else if (py::isinstance<py::str>(v))
+    s.value = v.cast<std::string>();
   else
-    throw py::type_error("with_settings: '" + key + "': value must be bool, int, float or str, not " +
+    throw py::type_error("with_settings: '" + key +
+                         "': value must be bool, int, float or str, not " +
                          std::string(py::str(v.get_type().attr("__name__"))));
   return s;
 }
@@ -587,11 +608,14 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("text", &study::Study::text, "the TOML text (with overrides applied)")
       .def_readonly("name", &study::Study::name)
       .def_readonly("seed", &study::Study::seed)
-      .def_property_readonly("particle_count",
-                             [](const study::Study& s) { return study::genesis_particle_count(s.sample); })
-      .def_property_readonly("friction_law", [](const study::Study& s) { return s.contacts.friction.law; })
-      .def_property_readonly("time_scale_mode",
-                             [](const study::Study& s) { return study::to_string(s.test.time_scale.mode); })
+      .def_property_readonly(
+          "particle_count",
+          [](const study::Study& s) { return study::genesis_particle_count(s.sample); })
+      .def_property_readonly("friction_law",
+                             [](const study::Study& s) { return s.contacts.friction.law; })
+      .def_property_readonly(
+          "time_scale_mode",
+          [](const study::Study& s) { return study::to_string(s.test.time_scale.mode); })
       .def_property_readonly("stages",
                              [](const study::Study& s) {
                                py::list l;
@@ -615,35 +639,41 @@ PYBIND11_MODULE(_core, m) {
           "A copy with TOML keys changed ({'contacts.flat_joint.cohesion_MPa': 40, "
           "'test.stage[0].stress_MPa': 3}), validated as a file would be")
       .def("__repr__", [](const study::Study& s) {
-        return "<creepdem.Study '" + s.name + "' from " + s.path + ", " + std::to_string(s.test.stages.size()) +
-               " stages>";
+        return "<creepdem.Study '" + s.name + "' from " + s.path + ", " +
+               std::to_string(s.test.stages.size()) + " stages>";
       });
 
   m.def("load_study", &study::load_study, py::arg("path"),
         "Read and validate a study file; StudyError lists every violation");
-  m.def("parse_study", &study::parse_study, py::arg("text"), py::arg("source"), py::arg("base_dir") = ".",
-        "The same from TOML text; `source` names it in messages");
+  m.def("parse_study", &study::parse_study, py::arg("text"), py::arg("source"),
+        py::arg("base_dir") = ".", "The same from TOML text; `source` names it in messages");
 
   m.def("ucs", &ucs, py::arg("study"), py::arg("parameters") = std::map<std::string, double>{},
-        py::arg("cache_dir") = ".creepdem-cache", py::arg("threads") = 0, py::arg("progress") = py::none(),
-        py::arg("log") = py::none(), py::arg("progress_interval") = 1.0);
-  m.def("run", &run, py::arg("study"), py::arg("out_dir"), py::arg("resume") = false, py::arg("cache_dir") = "",
-        py::arg("threads") = 0, py::arg("checkpoint_interval") = 0.0, py::arg("progress") = py::none(),
-        py::arg("log") = py::none(), py::arg("progress_interval") = 1.0);
+        py::arg("cache_dir") = ".creepdem-cache", py::arg("threads") = 0,
+        py::arg("progress") = py::none(), py::arg("log") = py::none(),
+        py::arg("progress_interval") = 1.0);
+  m.def("run", &run, py::arg("study"), py::arg("out_dir"), py::arg("resume") = false,
+        py::arg("cache_dir") = "", py::arg("threads") = 0, py::arg("checkpoint_interval") = 0.0,
+        py::arg("progress") = py::none(), py::arg("log") = py::none(),
+        py::arg("progress_interval") = 1.0);
   m.def("read_results", &read_results, py::arg("path"));
   m.def("read_trace", &read_trace, py::arg("path"));
-  m.def("compare", &compare, py::arg("out_dir"), py::arg("reference_kind") = "lab", py::arg("data") = "",
-        py::arg("mapping") = "", py::arg("models") = std::vector<std::string>{}, py::arg("loss") = "none",
+  m.def("compare", &compare, py::arg("out_dir"), py::arg("reference_kind") = "lab",
+        py::arg("data") = "", py::arg("mapping") = "",
+        py::arg("models") = std::vector<std::string>{}, py::arg("loss") = "none",
         py::arg("max_fit_points") = 2000, py::arg("plots") = true, py::arg("per_hold") = true,
         py::arg("lateral") = true);
-  m.def("discover_json", &discover, py::arg("out_dir"), py::arg("reference_kind") = "lab", py::arg("data") = "",
-        py::arg("mapping") = "", py::arg("base") = "burgers", py::arg("study") = py::none(),
-        py::arg("cache_dir") = "", py::arg("effects") = std::vector<std::string>{},
-        py::arg("max_fit_points") = 600, py::arg("bootstrap") = 10, py::arg("seed") = 1, py::arg("plots") = true);
+  m.def("discover_json", &discover, py::arg("out_dir"), py::arg("reference_kind") = "lab",
+        py::arg("data") = "", py::arg("mapping") = "", py::arg("base") = "burgers",
+        py::arg("study") = py::none(), py::arg("cache_dir") = "",
+        py::arg("effects") = std::vector<std::string>{}, py::arg("max_fit_points") = 600,
+        py::arg("bootstrap") = 10, py::arg("seed") = 1, py::arg("plots") = true);
 
-  py::class_<Objective>(m, "Objective", "The calibration objective: DEM UCS responses of micro-parameters")
-      .def(py::init<const study::Study&, std::string, int, std::optional<std::uint64_t>>(), py::arg("study"),
-           py::arg("cache_dir") = ".creepdem-cache", py::arg("threads") = 0, py::arg("specimen_seed") = py::none())
+  py::class_<Objective>(m, "Objective",
+                        "The calibration objective: DEM UCS responses of micro-parameters")
+      .def(py::init<const study::Study&, std::string, int, std::optional<std::uint64_t>>(),
+           py::arg("study"), py::arg("cache_dir") = ".creepdem-cache", py::arg("threads") = 0,
+           py::arg("specimen_seed") = py::none())
       .def("__call__", &Objective::call, py::arg("parameters"))
       .def_property_readonly("parameters", &Objective::parameters)
       .def_property_readonly("responses", &Objective::responses)

@@ -11,8 +11,8 @@ std::vector<std::string> RptCreepParams::validate(std::string_view prefix) const
                                   "must be sinh or exp"));
   }
   if (!(std::isfinite(mu_max) && mu_max > 0.0)) {
-    e.push_back(detail::violation(detail::join_key(prefix, "mu_max"), mu_max,
-                                  "must be finite and > 0"));
+    e.push_back(
+        detail::violation(detail::join_key(prefix, "mu_max"), mu_max, "must be finite and > 0"));
   }
   return e;
 }

@@ -48,7 +48,7 @@ struct RptCreepParams {
   }
   const double ek = std::exp(-kappa);
   const double omek = -std::expm1(-kappa);
-  const double y = t * ek;            // tanh(z_new)
+  const double y = t * ek;             // tanh(z_new)
   const double omy = omek + ek * omt;  // 1 - tanh(z_new), a sum of non-negative terms
   if (y < 0.5) return std::atanh(y);
   return 0.5 * (std::log1p(y) - std::log(omy));

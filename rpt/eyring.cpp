@@ -23,8 +23,8 @@ std::vector<std::string> EyringParams::validate(std::string_view prefix) const {
   require_positive(e, prefix, "temperature", temperature, "[K]");
   require_positive(e, prefix, "jump_distance", jump_distance, "[m]");
   if (!(std::isfinite(activation_energy) && activation_energy >= 0.0)) {
-    e.push_back(detail::violation(detail::join_key(prefix, "activation_energy"),
-                                  activation_energy, "must be finite and >= 0 [J/mol]"));
+    e.push_back(detail::violation(detail::join_key(prefix, "activation_energy"), activation_energy,
+                                  "must be finite and >= 0 [J/mol]"));
   }
   require_positive(e, prefix, "bonds_per_newton", bonds_per_newton, "[1/N]");
   require_positive(e, prefix, "rate_scale", rate_scale, "[-]");

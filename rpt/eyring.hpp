@@ -30,11 +30,11 @@ inline constexpr double kPlanck = 6.62607015e-34;    // [J s]
 inline constexpr double kGasConstant = 8.314462618;  // [J/(mol K)] = N_A k, truncated
 
 struct EyringParams {
-  double temperature = 293.0;         // T [K]
-  double jump_distance = 3e-10;       // lambda [m]
-  double activation_energy = 100e3;   // dF [J/mol]
-  double bonds_per_newton = 1e9;      // n1 [1/N]
-  double rate_scale = 1.0;            // S [-], time acceleration
+  double temperature = 293.0;        // T [K]
+  double jump_distance = 3e-10;      // lambda [m]
+  double activation_energy = 100e3;  // dF [J/mol]
+  double bonds_per_newton = 1e9;     // n1 [1/N]
+  double rate_scale = 1.0;           // S [-], time acceleration
 
   // Every violation, each naming `prefix.key`, the value and the constraint.
   [[nodiscard]] std::vector<std::string> validate(std::string_view prefix = "eyring") const;
@@ -64,9 +64,7 @@ class EyringLaw {
   [[nodiscard]] double rate_sinh(double mu) const noexcept {
     return 2.0 * alpha_ * std::sinh(beta_ * mu);
   }
-  [[nodiscard]] double rate_exp(double mu) const noexcept {
-    return alpha_ * std::exp(beta_ * mu);
-  }
+  [[nodiscard]] double rate_exp(double mu) const noexcept { return alpha_ * std::exp(beta_ * mu); }
   [[nodiscard]] double rate(EyringForm f, double mu) const noexcept {
     return f == EyringForm::kSinh ? rate_sinh(mu) : rate_exp(mu);
   }

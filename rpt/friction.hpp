@@ -31,8 +31,8 @@ struct ConstantFriction {
     return e;
   }
   [[nodiscard]] double max_mu() const noexcept { return mu; }
-  [[nodiscard]] ShearUpdate update(double fs_trial, double fn, double /*slip_speed*/,
-                                   double /*ks*/, double /*dt*/) const noexcept {
+  [[nodiscard]] ShearUpdate update(double fs_trial, double fn, double /*slip_speed*/, double /*ks*/,
+                                   double /*dt*/) const noexcept {
     const double cap = mu * fn;
     if (std::abs(fs_trial) <= cap) return {fs_trial, false};
     return {std::copysign(cap, fs_trial), true};

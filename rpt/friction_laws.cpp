@@ -10,9 +10,8 @@ namespace {
 
 template <std::size_t... I>
 bool emplace_by_name(FrictionLaw& out, std::string_view name, std::index_sequence<I...>) {
-  return ((name == std::variant_alternative_t<I, FrictionLaw>::kName
-               ? (out.emplace<I>(), true)
-               : false) ||
+  return ((name == std::variant_alternative_t<I, FrictionLaw>::kName ? (out.emplace<I>(), true)
+                                                                     : false) ||
           ...);
 }
 
@@ -25,7 +24,8 @@ std::string to_string(const FrictionLaw& law) {
 std::vector<std::string> friction_law_names() {
   return []<std::size_t... I>(std::index_sequence<I...>) {
     return std::vector<std::string>{std::variant_alternative_t<I, FrictionLaw>::kName...};
-  }(std::make_index_sequence<std::variant_size_v<FrictionLaw>>{});
+  }
+  (std::make_index_sequence<std::variant_size_v<FrictionLaw>>{});
 }
 
 FrictionLaw make_friction_law(std::string_view name) {
@@ -35,8 +35,8 @@ FrictionLaw make_friction_law(std::string_view name) {
   }
   std::string allowed;
   for (const auto& n : friction_law_names()) allowed += (allowed.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown friction law '" + std::string(name) + "'; allowed: " +
-                              allowed);
+  throw std::invalid_argument("unknown friction law '" + std::string(name) +
+                              "'; allowed: " + allowed);
 }
 
 std::vector<std::string> validate(const FrictionLaw& law) {

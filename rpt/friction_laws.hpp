@@ -16,14 +16,15 @@ namespace creepdem::rpt {
 
 // What a contact kernel relies on; checked for every alternative below.
 template <class L>
-concept FrictionLawType =
-    std::default_initializable<L> && std::copyable<L> &&
+concept FrictionLawType = std::default_initializable<L> && std::copyable<L> &&
     requires(const L& l, double x) {
-      { L::kName } -> std::convertible_to<const char*>;
-      { l.validate() } -> std::same_as<std::vector<std::string>>;
-      { l.max_mu() } noexcept -> std::same_as<double>;
-      { l.update(x, x, x, x, x) } noexcept -> std::same_as<ShearUpdate>;
-    };
+  { L::kName } -> std::convertible_to<const char*>;
+  { l.validate() } -> std::same_as<std::vector<std::string>>;
+  { l.max_mu() }
+  noexcept->std::same_as<double>;
+  { l.update(x, x, x, x, x) }
+  noexcept->std::same_as<ShearUpdate>;
+};
 
 using FrictionLaw = std::variant<ConstantFriction, RptVelocityFriction, RptCreepSlipFriction>;
 

@@ -11,8 +11,8 @@ std::vector<std::string> RptVelocityParams::validate(std::string_view prefix) co
                                   "must be sinh or exp"));
   }
   if (!(std::isfinite(mu_min) && mu_min >= 0.0)) {
-    e.push_back(detail::violation(detail::join_key(prefix, "mu_min"), mu_min,
-                                  "must be finite and >= 0"));
+    e.push_back(
+        detail::violation(detail::join_key(prefix, "mu_min"), mu_min, "must be finite and >= 0"));
   }
   if (!(std::isfinite(mu_max) && mu_max > 0.0 && mu_max >= mu_min)) {
     e.push_back(detail::violation(detail::join_key(prefix, "mu_max"), mu_max,

@@ -48,8 +48,8 @@ class RptVelocityFriction {
 
   // The clamped coefficient at sliding speed v = |ds/dt| [m/s].
   [[nodiscard]] double mu(double slip_speed) const noexcept {
-    const double m = p_.form == EyringForm::kSinh ? law_.mu_sinh(slip_speed)
-                                                  : law_.mu_exp(slip_speed);
+    const double m =
+        p_.form == EyringForm::kSinh ? law_.mu_sinh(slip_speed) : law_.mu_exp(slip_speed);
     // Written out rather than std::clamp so a NaN speed stays visible as NaN.
     return m < p_.mu_min ? p_.mu_min : (m > p_.mu_max ? p_.mu_max : m);
   }

@@ -10,7 +10,7 @@ pkgs=(build-essential cmake pkg-config
       libeigen3-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libsundials-dev
       libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
       libcli11-dev libfmt-dev libspdlog-dev libopenmpi-dev openmpi-bin gnuplot-nox
-      python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib)
+      python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib clang-format)
 for arg in "$@"; do
   case "$arg" in
     --no-build) build=0 ;;

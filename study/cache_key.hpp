@@ -50,7 +50,9 @@ class KeyText {
 // to the list changes the key, so no cached object is reused with a stale value.
 template <class P, class Fields>
 void add_fields(KeyText& k, const std::string& prefix, const P& p, const Fields& fields) {
-  dem::for_each_field(fields, [&](const auto& f) { k.add(prefix + "." + f.name, static_cast<double>(p.*f.member)); });
+  dem::for_each_field(fields, [&](const auto& f) {
+    k.add(prefix + "." + f.name, static_cast<double>(p.*f.member));
+  });
 }
 
 }  // namespace detail

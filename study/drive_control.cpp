@@ -23,7 +23,8 @@ double RecentRate::remaining_seconds(double work_left) const {
   return r > 0.0 ? work_left / r : -1.0;
 }
 
-ThreadGovernor::ThreadGovernor(int max_threads, double reprobe_interval_s, double probe_s, double hysteresis)
+ThreadGovernor::ThreadGovernor(int max_threads, double reprobe_interval_s, double probe_s,
+                               double hysteresis)
     : reprobe_(reprobe_interval_s), probe_(probe_s), hysteresis_(hysteresis) {
   for (int t = std::max(1, max_threads);; t /= 2) {
     candidates_.push_back(t);
@@ -62,7 +63,8 @@ void ThreadGovernor::record(int threads, double wall_s, std::int64_t cycles, dou
       int best = chosen_;
       for (int c : candidates_) {
         if (c == chosen_ || of(c).rate < 0.0) continue;
-        if (of(c).rate > (1.0 + hysteresis_) * of(chosen_).rate && of(c).rate > of(best).rate) best = c;
+        if (of(c).rate > (1.0 + hysteresis_) * of(chosen_).rate && of(c).rate > of(best).rate)
+          best = c;
       }
       if (best != chosen_) {
         chosen_ = best;
@@ -85,7 +87,8 @@ void ThreadGovernor::record(int threads, double wall_s, std::int64_t cycles, dou
 void ThreadGovernor::plan(double now_s) {
   if (probing_.empty())
     for (std::size_t k = 0; k < candidates_.size(); ++k)
-      if (candidates_[k] != chosen_ && now_s - measured_[k].at >= reprobe_) probing_.push_back(candidates_[k]);
+      if (candidates_[k] != chosen_ && now_s - measured_[k].at >= reprobe_)
+        probing_.push_back(candidates_[k]);
   current_ = probing_.empty() ? chosen_ : probing_.front();
 }
 

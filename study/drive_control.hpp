@@ -68,9 +68,9 @@ class ThreadGovernor {
   std::vector<int> candidates_;
   std::vector<Measured> measured_;
   double reprobe_, probe_, hysteresis_;
-  int chosen_;                 // the count that runs between probes
-  int current_;                // the count of the next stretch (chosen_ or a probe)
-  std::vector<int> probing_;   // counts still to probe in this round
+  int chosen_;                // the count that runs between probes
+  int current_;               // the count of the next stretch (chosen_ or a probe)
+  std::vector<int> probing_;  // counts still to probe in this round
   double last_chosen_rate_ = -1.0;
   int switches_ = 0;
 };

@@ -47,11 +47,16 @@ std::string packing_text(const Study& s) {
   k.add("algorithm", static_cast<double>(kGenesisAlgorithmVersion)).add("version", kVersion);
   k.add("checkpoint", dem::kCheckpointFormat);
   k.add("seed", static_cast<double>(s.seed));
-  k.add("damping", s.engine.local_damping).add("safety", s.engine.timestep_safety)
+  k.add("damping", s.engine.local_damping)
+      .add("safety", s.engine.timestep_safety)
       .add("skin", s.engine.skin);
   const auto& sm = s.sample;
-  k.add("W", sm.width).add("H", sm.height).add("rmin", sm.radius_min).add("ratio", sm.radius_ratio)
-      .add("n", static_cast<double>(genesis_particle_count(sm))).add("rho", sm.density);
+  k.add("W", sm.width)
+      .add("H", sm.height)
+      .add("rmin", sm.radius_min)
+      .add("ratio", sm.radius_ratio)
+      .add("n", static_cast<double>(genesis_particle_count(sm)))
+      .add("rho", sm.density);
   add_linear(k, "lm", packing_linear(s));
   add_linear(k, "wall", s.contacts.wall);
   k.add("wall_mu", s.contacts.wall_friction);
@@ -59,10 +64,14 @@ std::string packing_text(const Study& s) {
   // used before bonding.
   k.add("law", s.contacts.friction.law);
   const auto& g = s.genesis;
-  k.add("sigma0", g.isotropic_stress).add("tol", g.stress_tolerance)
-      .add("nf", g.floater_min_contacts).add("fill", g.fill_fraction)
-      .add("inc", g.growth_increments).add("cyc", g.cycles_per_increment)
-      .add("fgrow", g.floater_growth).add("fit", g.max_floater_iterations);
+  k.add("sigma0", g.isotropic_stress)
+      .add("tol", g.stress_tolerance)
+      .add("nf", g.floater_min_contacts)
+      .add("fill", g.fill_fraction)
+      .add("inc", g.growth_increments)
+      .add("cyc", g.cycles_per_increment)
+      .add("fgrow", g.floater_growth)
+      .add("fit", g.max_floater_iterations);
   return k.str();
 }
 
@@ -84,12 +93,16 @@ std::string sample_text(const Study& s) {
   if (s.contacts.tensile_strength_sd > 0.0 || s.contacts.cohesion_sd > 0.0)
     k.add("st_sd", s.contacts.tensile_strength_sd).add("c_sd", s.contacts.cohesion_sd);
   const auto& fr = s.contacts.friction;
-  k.add("mu", fr.mu).add("form", rpt::to_string(fr.form))
-      .add("mumin", fr.mu_min).add("mumax", fr.mu_max);
+  k.add("mu", fr.mu)
+      .add("form", rpt::to_string(fr.form))
+      .add("mumin", fr.mu_min)
+      .add("mumax", fr.mu_max);
   add_fields(k, "eyring", fr.eyring, kEyringFields);
   const auto& g = s.genesis;
-  k.add("gc", g.control_gap ? *g.control_gap : NAN).add("ratio", g.target_lm_to_fj ? *g.target_lm_to_fj : NAN)
-      .add("go", g.installation_gap).add("lm_rgap", g.stress_free_linear_contacts ? "stress_free" : "absolute")
+  k.add("gc", g.control_gap ? *g.control_gap : NAN)
+      .add("ratio", g.target_lm_to_fj ? *g.target_lm_to_fj : NAN)
+      .add("go", g.installation_gap)
+      .add("lm_rgap", g.stress_free_linear_contacts ? "stress_free" : "absolute")
       .add("eq", g.equilibrium_ratio)
       .add("eqmax", g.max_equilibrium_cycles);
   k.add("index_order", "rows");  // balls renumbered in space before bonding (index_in_space)
@@ -99,7 +112,8 @@ std::string sample_text(const Study& s) {
 // Mean of the two principal wall stresses of the box (compression positive) [Pa].
 double mean_wall_stress(const dem::Simulation& sim, double W, double H) {
   const auto& w = sim.walls();
-  const double syy = 0.5 * (std::fabs(w[kBottomPlaten].force_y) + std::fabs(w[kTopPlaten].force_y)) / W;
+  const double syy =
+      0.5 * (std::fabs(w[kBottomPlaten].force_y) + std::fabs(w[kTopPlaten].force_y)) / W;
   const double sxx = 0.5 * (std::fabs(w[kLeftWall].force_x) + std::fabs(w[kRightWall].force_x)) / H;
   return 0.5 * (sxx + syy);
 }
@@ -113,7 +127,10 @@ double equilibrium_ratio(const dem::Simulation& sim) {
   double fc = 0.0;
   std::size_t nc = 0;
   sim.for_each_contact([&](const dem::Simulation::ContactView& v) {
-    if (v.fn != 0.0) { fc += std::fabs(v.fn); ++nc; }
+    if (v.fn != 0.0) {
+      fc += std::fabs(v.fn);
+      ++nc;
+    }
   });
   if (nc == 0 || fc <= 0.0) return 1.0;
   return fu / (fc / static_cast<double>(nc));
@@ -121,7 +138,8 @@ double equilibrium_ratio(const dem::Simulation& sim) {
 
 class Genesis {
  public:
-  Genesis(const Study& s, const GenesisOptions& o) : s_(s), o_(o), sim_(make_packing_simulation(s)) {}
+  Genesis(const Study& s, const GenesisOptions& o)
+      : s_(s), o_(o), sim_(make_packing_simulation(s)) {}
 
   void log(const std::string& m) const {
     if (o_.log) o_.log(m);
@@ -140,7 +158,8 @@ class Genesis {
     // Largest first: random sequential addition then reaches higher fill fractions.
     std::vector<std::size_t> order(drawn.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return drawn[a] > drawn[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return drawn[a] > drawn[b]; });
     r_nom_.clear();
     for (std::size_t k : order) r_nom_.push_back(drawn[k]);
     factor_.assign(r_nom_.size(), 1.0);
@@ -148,13 +167,14 @@ class Genesis {
     for (double r : r_nom_) area += dem::kPi * r * r;
     scale_ = std::sqrt(s_.genesis.fill_fraction * W * H / area);
     fill(W, H);
-    log("genesis: " + std::to_string(n) + " balls placed at radius scale " + std::to_string(scale_));
+    log("genesis: " + std::to_string(n) + " balls placed at radius scale " +
+        std::to_string(scale_));
 
     const double e_star = packing_linear(s_).effective_modulus;
-    stiffness_ = e_star;  // sigma ~ E* dln(s) for Z ~ 4 in 2D (see reach_stress)
+    stiffness_ = e_star;          // sigma ~ E* dln(s) for Z ~ 4 in 2D (see reach_stress)
     const double phi_jam = 0.84;  // random 2D jamming solid fraction, for the step size only
-    const double dmax = std::log(std::sqrt(phi_jam / s_.genesis.fill_fraction)) /
-                        s_.genesis.growth_increments;
+    const double dmax =
+        std::log(std::sqrt(phi_jam / s_.genesis.fill_fraction)) / s_.genesis.growth_increments;
     reach_stress(W, H, std::max(dmax, 1e-6), 4 * s_.genesis.growth_increments + 200);
     eliminate_floaters(W, H);
     reach_stress(W, H, 2e-4, 200);
@@ -191,7 +211,8 @@ class Genesis {
     report_.summary.linear_contacts = c.linear;
     report_.summary.lm_to_fj_ratio = c.lm_to_fj_ratio();
     log("genesis: bonded, " + std::to_string(c.flat_joint) + " FJ, " + std::to_string(c.linear) +
-        " LM (ratio " + std::to_string(c.lm_to_fj_ratio()) + "), g_c = " + std::to_string(gc * 1e3) + " mm");
+        " LM (ratio " + std::to_string(c.lm_to_fj_ratio()) +
+        "), g_c = " + std::to_string(gc * 1e3) + " mm");
     sim_.remove_wall(kRightWall);
     sim_.remove_wall(kLeftWall);
     std::int64_t cycles = 0;
@@ -204,17 +225,20 @@ class Genesis {
       if (ratio < g.equilibrium_ratio) break;
     }
     report_.equilibrium_ratio = ratio;
-    log("genesis: released, equilibrium ratio " + std::to_string(ratio) + " after " + std::to_string(cycles) + " cycles");
+    log("genesis: released, equilibrium ratio " + std::to_string(ratio) + " after " +
+        std::to_string(cycles) + " cycles");
     // Above the target the specimen is only slow to settle; at a mean unbalanced force of a
     // tenth of the mean contact force (or a non-finite one) it is moving, not released, and a
     // test on it measures that motion (it once reached 3.4e14 and then sat at 99 %).
     if (!(ratio < kMaxReleasedEquilibriumRatio))
-      throw dem::InputError("genesis: the released specimen is not in equilibrium: equilibrium ratio " +
-                            dem::format_value(ratio) + " after " + std::to_string(cycles) +
-                            " cycles (genesis.max_equilibrium_cycles), must be < " +
-                            dem::format_value(kMaxReleasedEquilibriumRatio) + " (target genesis.equilibrium_ratio = " +
-                            dem::format_value(g.equilibrium_ratio) + "); the packing is unstable: check the time step "
-                            "(engine.timestep_safety), the stiffnesses, the density and the gaps");
+      throw dem::InputError(
+          "genesis: the released specimen is not in equilibrium: equilibrium ratio " +
+          dem::format_value(ratio) + " after " + std::to_string(cycles) +
+          " cycles (genesis.max_equilibrium_cycles), must be < " +
+          dem::format_value(kMaxReleasedEquilibriumRatio) +
+          " (target genesis.equilibrium_ratio = " + dem::format_value(g.equilibrium_ratio) +
+          "); the packing is unstable: check the time step "
+          "(engine.timestep_safety), the stiffnesses, the density and the gaps");
     // Mean coordination of ball-ball contacts: bonds that carry force or are bonded (even
     // when open), and touching linear pairs, whether or not they carry force (a stress-free LM
     // pair is a contact at zero force).
@@ -223,8 +247,8 @@ class Genesis {
       if (v.bond && (v.fn != 0.0 || v.bonded > 0)) ++contacts;
     });
     for (double gap : sim_.pair_gaps()) contacts += (gap < 0.0);
-    report_.summary.mean_coordination = 2.0 * static_cast<double>(contacts) /
-                                        static_cast<double>(sim_.particles().size());
+    report_.summary.mean_coordination =
+        2.0 * static_cast<double>(contacts) / static_cast<double>(sim_.particles().size());
   }
 
   dem::Simulation& sim() { return sim_; }
@@ -243,8 +267,9 @@ class Genesis {
         const double v = mean + sd * rs.normal();
         if (v > 0.0) return v;
       }
-      throw std::runtime_error("genesis: strength sd " + std::to_string(sd) + " Pa draws no positive value around " +
-                               std::to_string(mean) + " Pa");
+      throw std::runtime_error("genesis: strength sd " + std::to_string(sd) +
+                               " Pa draws no positive value around " + std::to_string(mean) +
+                               " Pa");
     };
     // Each bond's installed strength is the mean of its draw (flat joint or parallel bond).
     sim_.for_each_bond_strength([&](double& tensile, double& cohesion) {
@@ -259,13 +284,19 @@ class Genesis {
     // Platens (bottom, top) extend a quarter width beyond each side so that the specimen
     // cannot slide off them after release; the lateral walls span the box height.
     dem::Wall b;
-    b.x0 = -0.25 * W; b.y0 = 0.0; b.x1 = 1.25 * W; b.y1 = 0.0;
+    b.x0 = -0.25 * W;
+    b.y0 = 0.0;
+    b.x1 = 1.25 * W;
+    b.y1 = 0.0;
     sim_.add_wall(b);
     dem::Wall t = b;
     t.y0 = t.y1 = H;
     sim_.add_wall(t);
     dem::Wall l;
-    l.x0 = 0.0; l.y0 = 0.0; l.x1 = 0.0; l.y1 = H;
+    l.x0 = 0.0;
+    l.y0 = 0.0;
+    l.x1 = 0.0;
+    l.y1 = H;
     sim_.add_wall(l);
     dem::Wall r = l;
     r.x0 = r.x1 = W;
@@ -298,20 +329,28 @@ class Genesis {
             if (xx < 0 || yy < 0 || xx >= nx || yy >= ny) continue;
             for (std::int32_t j : cells[static_cast<std::size_t>(yy * nx + xx)]) {
               const double ddx = px[j] - x, ddy = py[j] - y, rs = pr[j] + r;
-              if (ddx * ddx + ddy * ddy < rs * rs) { ok = false; break; }
+              if (ddx * ddx + ddy * ddy < rs * rs) {
+                ok = false;
+                break;
+              }
             }
           }
         if (!ok) continue;
-        cells[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<std::int32_t>(px.size()));
-        px.push_back(x); py.push_back(y); pr.push_back(r);
+        cells[static_cast<std::size_t>(cy * nx + cx)].push_back(
+            static_cast<std::int32_t>(px.size()));
+        px.push_back(x);
+        py.push_back(y);
+        pr.push_back(r);
         placed = true;
       }
       if (!placed)
         throw std::runtime_error("genesis: could not place ball " + std::to_string(i) + " of " +
                                  std::to_string(r_nom_.size()) + " at fill fraction " +
-                                 std::to_string(s_.genesis.fill_fraction) + " (lower genesis.fill_fraction)");
+                                 std::to_string(s_.genesis.fill_fraction) +
+                                 " (lower genesis.fill_fraction)");
     }
-    for (std::size_t i = 0; i < px.size(); ++i) sim_.add_particle(px[i], py[i], pr[i], s_.sample.density);
+    for (std::size_t i = 0; i < px.size(); ++i)
+      sim_.add_particle(px[i], py[i], pr[i], s_.sample.density);
   }
 
   // Renumbers the balls in rows (height 2 R_max, alternate rows reversed) before bonding, when
@@ -323,11 +362,16 @@ class Genesis {
     const auto& p = sim_.particles();
     const std::size_t n = p.size();
     double rmax = 0.0, ymin = std::numeric_limits<double>::max();
-    for (std::size_t i = 0; i < n; ++i) { rmax = std::max(rmax, p.r[i]); ymin = std::min(ymin, p.y[i]); }
+    for (std::size_t i = 0; i < n; ++i) {
+      rmax = std::max(rmax, p.r[i]);
+      ymin = std::min(ymin, p.y[i]);
+    }
     const double h = 2.0 * rmax;
     std::vector<std::int32_t> order(n);
     std::iota(order.begin(), order.end(), 0);
-    auto row = [&](std::int32_t k) { return static_cast<std::int64_t>((p.y[static_cast<std::size_t>(k)] - ymin) / h); };
+    auto row = [&](std::int32_t k) {
+      return static_cast<std::int64_t>((p.y[static_cast<std::size_t>(k)] - ymin) / h);
+    };
     std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
       const auto ra = row(a), rb = row(b);
       if (ra != rb) return ra < rb;
@@ -344,7 +388,8 @@ class Genesis {
 
   void apply_radii() {
     for (std::size_t i = 0; i < r_nom_.size(); ++i)
-      sim_.set_radius(static_cast<std::int32_t>(i), scale_ * factor_[i] * r_nom_[i], s_.sample.density);
+      sim_.set_radius(static_cast<std::int32_t>(i), scale_ * factor_[i] * r_nom_[i],
+                      s_.sample.density);
   }
 
   // Cycles at least n steps and returns the wall stress averaged over the last 50 cycles.
@@ -360,7 +405,8 @@ class Genesis {
       done += chunk;
       last.push_back(mean_wall_stress(sim_, s_.sample.width, s_.sample.height));
       if (last.size() > avg) last.erase(last.begin());
-      if (done >= n && (!equilibrate || done >= n_max || (done % 50 == 0 && equilibrium_ratio(sim_) < 1e-2)))
+      if (done >= n &&
+          (!equilibrate || done >= n_max || (done % 50 == 0 && equilibrium_ratio(sim_) < 1e-2)))
         break;
     }
     double acc = 0.0;
@@ -372,7 +418,8 @@ class Genesis {
   // (P&C 2004 step 2). Steps of at most `dmax` in ln(scale) until the target is bracketed,
   // then regula falsi on ln(scale) with bisection whenever the low side is still loose.
   void reach_stress(double W, double H, double dmax, int max_iter) {
-    (void)W; (void)H;
+    (void)W;
+    (void)H;
     const double s0 = s_.genesis.isotropic_stress, tol = s_.genesis.stress_tolerance;
     const int cyc = s_.genesis.cycles_per_increment;
     double sigma = settle(cyc, true);
@@ -395,8 +442,15 @@ class Genesis {
         continue;
       }
       const double ls = std::log(scale_);
-      if (sigma < s0) { have_lo = true; lo = ls; sig_lo = sigma; }
-      else { have_hi = true; hi = ls; sig_hi = sigma; }
+      if (sigma < s0) {
+        have_lo = true;
+        lo = ls;
+        sig_lo = sigma;
+      } else {
+        have_hi = true;
+        hi = ls;
+        sig_hi = sigma;
+      }
       double next;
       if (have_lo && have_hi) {
         if (sig_lo > 0.05 * s0) {
@@ -427,9 +481,9 @@ class Genesis {
     sigma_ = sigma;
     if (!(std::fabs(sigma - s0) <= tol * s0))
       throw std::runtime_error("genesis: isotropic stress " + std::to_string(sigma / 1e6) +
-                               " MPa not within " + std::to_string(tol * 100) + " % of the target " +
-                               std::to_string(s0 / 1e6) + " MPa after " + std::to_string(max_iter) +
-                               " radius increments");
+                               " MPa not within " + std::to_string(tol * 100) +
+                               " % of the target " + std::to_string(s0 / 1e6) + " MPa after " +
+                               std::to_string(max_iter) + " radius increments");
     log("genesis: isotropic stress " + std::to_string(sigma / 1e6) + " MPa at radius scale " +
         std::to_string(scale_) + ", floaters " + std::to_string(floaters().size()));
   }
@@ -449,7 +503,8 @@ class Genesis {
 
   // P&C 2004 step 3: enlarge balls with fewer than n_f contacts until they are held.
   void eliminate_floaters(double W, double H) {
-    (void)W; (void)H;
+    (void)W;
+    (void)H;
     auto f = floaters();
     const std::size_t first = f.size();
     for (int it = 0; it < s_.genesis.max_floater_iterations && !f.empty(); ++it) {
@@ -471,17 +526,27 @@ class Genesis {
 };
 
 // Outermost balls (by their outer edge) within two maximum radii of mid-height.
-void pick_gages(const dem::Simulation& sim, const Study& s, std::int32_t& left, std::int32_t& right) {
+void pick_gages(const dem::Simulation& sim, const Study& s, std::int32_t& left,
+                std::int32_t& right) {
   const auto& p = sim.particles();
   double ymin = p.y[0], ymax = p.y[0];
-  for (double y : p.y) { ymin = std::min(ymin, y); ymax = std::max(ymax, y); }
+  for (double y : p.y) {
+    ymin = std::min(ymin, y);
+    ymax = std::max(ymax, y);
+  }
   const double ym = 0.5 * (ymin + ymax), band = 2.0 * s.sample.radius_max();
   double lo = INFINITY, hi = -INFINITY;
   left = right = -1;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (std::fabs(p.y[i] - ym) > band) continue;
-    if (p.x[i] - p.r[i] < lo) { lo = p.x[i] - p.r[i]; left = static_cast<std::int32_t>(i); }
-    if (p.x[i] + p.r[i] > hi) { hi = p.x[i] + p.r[i]; right = static_cast<std::int32_t>(i); }
+    if (p.x[i] - p.r[i] < lo) {
+      lo = p.x[i] - p.r[i];
+      left = static_cast<std::int32_t>(i);
+    }
+    if (p.x[i] + p.r[i] > hi) {
+      hi = p.x[i] + p.r[i];
+      right = static_cast<std::int32_t>(i);
+    }
   }
   if (left < 0 || right < 0 || left == right)
     throw std::runtime_error("genesis: no gage particles at mid-height");
@@ -492,15 +557,21 @@ dem::Archive report_archive(const GenesisReport& r, std::int32_t gl, std::int32_
   const auto& s = r.summary;
   a.texts["format"] = "creepdem-genesis-1";
   a.texts["cache_key"] = s.cache_key;
-  a.ints["counts"] = {static_cast<std::int64_t>(s.particles), static_cast<std::int64_t>(s.flat_joints),
-                      static_cast<std::int64_t>(s.linear_contacts), r.floaters_left, r.steps, gl, gr};
-  a.reals["values"] = {s.porosity, s.mean_coordination, s.lm_to_fj_ratio, s.control_gap,
-                       s.isotropic_stress, r.radius_scale, r.equilibrium_ratio, r.seconds};
+  a.ints["counts"] = {static_cast<std::int64_t>(s.particles),
+                      static_cast<std::int64_t>(s.flat_joints),
+                      static_cast<std::int64_t>(s.linear_contacts),
+                      r.floaters_left,
+                      r.steps,
+                      gl,
+                      gr};
+  a.reals["values"] = {s.porosity,         s.mean_coordination, s.lm_to_fj_ratio,    s.control_gap,
+                       s.isotropic_stress, r.radius_scale,      r.equilibrium_ratio, r.seconds};
   return a;
 }
 
 void read_report(const dem::Archive& a, GenesisReport& r, std::int32_t& gl, std::int32_t& gr) {
-  if (a.text("format") != "creepdem-genesis-1") throw std::runtime_error("genesis cache: unknown format");
+  if (a.text("format") != "creepdem-genesis-1")
+    throw std::runtime_error("genesis cache: unknown format");
   auto& s = r.summary;
   s.cache_key = a.text("cache_key");
   const auto& c = a.integer("counts");
@@ -512,9 +583,14 @@ void read_report(const dem::Archive& a, GenesisReport& r, std::int32_t& gl, std:
   r.steps = c.at(4);
   gl = static_cast<std::int32_t>(c.at(5));
   gr = static_cast<std::int32_t>(c.at(6));
-  s.porosity = v.at(0); s.mean_coordination = v.at(1); s.lm_to_fj_ratio = v.at(2);
-  s.control_gap = v.at(3); s.isotropic_stress = v.at(4); r.radius_scale = v.at(5);
-  r.equilibrium_ratio = v.at(6); r.seconds = v.at(7);
+  s.porosity = v.at(0);
+  s.mean_coordination = v.at(1);
+  s.lm_to_fj_ratio = v.at(2);
+  s.control_gap = v.at(3);
+  s.isotropic_stress = v.at(4);
+  r.radius_scale = v.at(5);
+  r.equilibrium_ratio = v.at(6);
+  r.seconds = v.at(7);
 }
 
 bool try_read(const std::string& file, dem::Archive& sim, dem::Archive& meta) {

@@ -40,13 +40,13 @@ struct GenesisReport {
 };
 
 struct Sample {
-  dem::Archive checkpoint;         // bonded, released specimen; walls kBottomPlaten, kTopPlaten
+  dem::Archive checkpoint;  // bonded, released specimen; walls kBottomPlaten, kTopPlaten
   GenesisReport report;
   std::int32_t gage_left = 0, gage_right = 0;  // outermost balls at mid-height
 };
 
 struct GenesisOptions {
-  std::string cache_dir;           // empty: no cache
+  std::string cache_dir;                        // empty: no cache
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
 };
 

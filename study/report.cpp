@@ -52,9 +52,12 @@ class Csv {
 std::string md_cell(std::string s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n' || c == '\r')
+      out += ' ';
+    else
+      out += c;
   }
   return out.empty() ? "—" : out;
 }
@@ -125,15 +128,14 @@ std::string fence_for(const std::string& text) {
 }
 
 struct Figure {
-  std::string file;       // PNG name in figures/
+  std::string file;  // PNG name in figures/
   std::string caption;
   std::vector<std::string> csvs;
 };
 
 class ScriptBuilder {
  public:
-  ScriptBuilder(std::string terminal, int w, int h)
-      : terminal_(std::move(terminal)), w_(w), h_(h) {
+  ScriptBuilder(std::string terminal, int w, int h) : terminal_(std::move(terminal)), w_(w), h_(h) {
     text_ += std::string(io::kGnuplotTmpDefault) + "\n";
     text_ += "set encoding utf8\n";
   }
@@ -183,8 +185,10 @@ std::vector<std::string> ReportOptions::validate() const {
   if (!terminal.empty() && terminal != "pngcairo" && terminal != "png") {
     e.push_back(fmt::format("terminal = '{}': must be '', 'pngcairo' or 'png'", terminal));
   }
-  if (width_px < 100 || width_px > 10000) e.push_back(fmt::format("width_px = {}: must be in [100, 10000]", width_px));
-  if (height_px < 100 || height_px > 10000) e.push_back(fmt::format("height_px = {}: must be in [100, 10000]", height_px));
+  if (width_px < 100 || width_px > 10000)
+    e.push_back(fmt::format("width_px = {}: must be in [100, 10000]", width_px));
+  if (height_px < 100 || height_px > 10000)
+    e.push_back(fmt::format("height_px = {}: must be in [100, 10000]", height_px));
   return e;
 }
 
@@ -200,8 +204,8 @@ std::vector<double> local_rate(std::span<const double> t, std::span<const double
   const std::size_t n = t.size();
   for (std::size_t i = 1; i < n; ++i) {
     if (t[i] < t[i - 1]) {
-      throw std::invalid_argument(fmt::format("local_rate: time decreases at sample {} ({} < {})",
-                                              i, t[i], t[i - 1]));
+      throw std::invalid_argument(
+          fmt::format("local_rate: time decreases at sample {} ({} < {})", i, t[i], t[i - 1]));
     }
   }
   std::vector<double> rate(n, kNaN);
@@ -220,8 +224,10 @@ std::vector<double> local_rate(std::span<const double> t, std::span<const double
   const std::size_t want = std::min(opt.min_points, n);
   for (std::size_t i = 0; i < n; ++i) {
     const double h = std::max(opt.relative_window * (t[i] - t0), opt.min_window);
-    std::size_t lo = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t[i] - h) - t.begin());
-    std::size_t hi = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t[i] + h) - t.begin());
+    std::size_t lo =
+        static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t[i] - h) - t.begin());
+    std::size_t hi =
+        static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t[i] + h) - t.begin());
     // Widen to the nearest samples on either side until the window holds `want` of them.
     while (hi - lo < want) {
       const bool left = lo > 0, right = hi < n;
@@ -265,9 +271,14 @@ std::vector<StageSummary> summarize_stages(const RunRecord& rec, const RateOptio
       double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
       for (std::size_t q = 0; q < r.rows.size(); ++q) {
         const double dt = rec.series[r.rows[q]].t_dem - s.t_dem_start;
-        if (!(dt >= from * row.dem_duration) || !(dt <= to * row.dem_duration) || !(r.rate[q] > 0)) continue;
+        if (!(dt >= from * row.dem_duration) || !(dt <= to * row.dem_duration) || !(r.rate[q] > 0))
+          continue;
         const double x = std::log(dt), y = std::log(r.rate[q]);
-        n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
+        n += 1;
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
       }
       const double den = n * sxx - sx * sx;
       return n >= 5 && den > 0 ? (n * sxy - sx * sy) / den : kNaN;
@@ -307,9 +318,11 @@ void specimen_figures(const RunRecord& rec, const ReportOptions& opt, ScriptBuil
     gp.begin(png, w, h);
     gp.line("set size ratio -1\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'");
     gp.line("set key outside top center horizontal");
-    gp.line(gp.cairo() ? "set style fill transparent solid 0.25 noborder" : "set style fill solid 0.25 noborder");
+    gp.line(gp.cairo() ? "set style fill transparent solid 0.25 noborder"
+                       : "set style fill solid 0.25 noborder");
   };
-  const std::string grey_particles = " skip 1 using ($1*1e3):($2*1e3):($3*1e3) with circles lc rgb '#b0b0b0' notitle";
+  const std::string grey_particles =
+      " skip 1 using ($1*1e3):($2*1e3):($3*1e3) with circles lc rgb '#b0b0b0' notitle";
 
   // Fig. 6: the bonded network of the first snapshot (the specimen at sigma_i, as after genesis).
   {
@@ -317,27 +330,32 @@ void specimen_figures(const RunRecord& rec, const ReportOptions& opt, ScriptBuil
     Csv cc({"x_m", "y_m", "dx_m", "dy_m", "is_fj", "bonded_elements"});
     std::size_t fj = 0, lm = 0;
     for (std::size_t c = 0; c < s.contact_i.size(); ++c) {
-      const auto i = static_cast<std::size_t>(s.contact_i[c]), j = static_cast<std::size_t>(s.contact_j[c]);
-      cc.row({s.x[i], s.y[i], s.x[j] - s.x[i], s.y[j] - s.y[i], static_cast<double>(s.contact_is_fj[c]),
+      const auto i = static_cast<std::size_t>(s.contact_i[c]),
+                 j = static_cast<std::size_t>(s.contact_j[c]);
+      cc.row({s.x[i], s.y[i], s.x[j] - s.x[i], s.y[j] - s.y[i],
+              static_cast<double>(s.contact_is_fj[c]),
               static_cast<double>(s.contact_bonded_elements[c])});
       (s.contact_is_fj[c] ? fj : lm) += 1;
     }
     particles_csv(s, "fig6_particles.csv");
     cc.write(fig_path("fig6_network.csv"));
     frame("fig6_bonded_network.png", h * 2 / 3);
-    gp.line(fmt::format(
-        "plot 'fig6_particles.csv'{}, \\\n"
-        "     'fig6_network.csv' skip 1 using ($1*1e3):($2*1e3):($5==1 ? $3*1e3 : NaN):($4*1e3) with vectors "
-        "nohead lw 1.2 lc rgb '#2ca02c' title 'flat joints ({})', \\\n"
-        "     'fig6_network.csv' skip 1 using ($1*1e3):($2*1e3):($5==0 ? $3*1e3 : NaN):($4*1e3) with vectors "
-        "nohead lw 2.0 lc rgb '#ff7f0e' title 'linear contacts ({})'",
-        grey_particles, fj, lm));
+    gp.line(
+        fmt::format("plot 'fig6_particles.csv'{}, \\\n"
+                    "     'fig6_network.csv' skip 1 using ($1*1e3):($2*1e3):($5==1 ? $3*1e3 : "
+                    "NaN):($4*1e3) with vectors "
+                    "nohead lw 1.2 lc rgb '#2ca02c' title 'flat joints ({})', \\\n"
+                    "     'fig6_network.csv' skip 1 using ($1*1e3):($2*1e3):($5==0 ? $3*1e3 : "
+                    "NaN):($4*1e3) with vectors "
+                    "nohead lw 2.0 lc rgb '#ff7f0e' title 'linear contacts ({})'",
+                    grey_particles, fj, lm));
     gp.end();
-    figures.push_back({"fig6_bonded_network.png",
-                       fmt::format("Bonded network at the end of stage {} (t = {} s; seed Fig. 5): {} flat "
-                                   "joints (green) and {} linear contacts (orange) between particle centres.",
-                                   s.stage, g4(s.t_dem), fj, lm),
-                       {"fig6_particles.csv", "fig6_network.csv"}});
+    figures.push_back(
+        {"fig6_bonded_network.png",
+         fmt::format("Bonded network at the end of stage {} (t = {} s; seed Fig. 5): {} flat "
+                     "joints (green) and {} linear contacts (orange) between particle centres.",
+                     s.stage, g4(s.t_dem), fj, lm),
+         {"fig6_particles.csv", "fig6_network.csv"}});
   }
 
   // Fig. 7: force chains at the stage end with the largest total compressive contact force
@@ -349,17 +367,22 @@ void specimen_figures(const RunRecord& rec, const ReportOptions& opt, ScriptBuil
     for (const Snapshot* s : snaps) {
       double sum = 0;
       for (double f : s->contact_fn) sum += std::max(f, 0.0);
-      if (sum > best_sum) { best_sum = sum; best = s; }
+      if (sum > best_sum) {
+        best_sum = sum;
+        best = s;
+      }
     }
     const Snapshot& s = *best;
     double fmax = 0;
     for (double f : s.contact_fn) fmax = std::max(fmax, std::fabs(f));
     Csv cc({"x_m", "y_m", "dx_m", "dy_m", "fn_N", "class"});
     for (std::size_t c = 0; c < s.contact_i.size(); ++c) {
-      const auto i = static_cast<std::size_t>(s.contact_i[c]), j = static_cast<std::size_t>(s.contact_j[c]);
+      const auto i = static_cast<std::size_t>(s.contact_i[c]),
+                 j = static_cast<std::size_t>(s.contact_j[c]);
       const double f = s.contact_fn[c];
       const double rel = fmax > 0 ? std::fabs(f) / fmax : 0.0;
-      const double cls = rel < 0.05 ? 0 : std::min(4.0, std::ceil(rel * 4.0));  // 0: below 5 %, not drawn
+      const double cls =
+          rel < 0.05 ? 0 : std::min(4.0, std::ceil(rel * 4.0));  // 0: below 5 %, not drawn
       cc.row({s.x[i], s.y[i], s.x[j] - s.x[i], s.y[j] - s.y[i], f, cls});
     }
     particles_csv(s, "fig7_particles.csv");
@@ -368,23 +391,26 @@ void specimen_figures(const RunRecord& rec, const ReportOptions& opt, ScriptBuil
     std::vector<std::string> parts{"'fig7_particles.csv'" + grey_particles};
     const double widths[] = {0.6, 1.5, 2.8, 4.5};
     for (int k = 1; k <= 4; ++k) {
-      parts.push_back(fmt::format(
-          "'fig7_forces.csv' skip 1 using ($1*1e3):($2*1e3):($6=={0} && $5>0 ? $3*1e3 : NaN):($4*1e3) with vectors "
-          "nohead lw {1} lc rgb '#202060' {2}",
-          k, widths[k - 1], k == 4 ? "title 'compression'" : "notitle"));
-      parts.push_back(fmt::format(
-          "'fig7_forces.csv' skip 1 using ($1*1e3):($2*1e3):($6=={0} && $5<0 ? $3*1e3 : NaN):($4*1e3) with vectors "
-          "nohead lw {1} lc rgb '#d62728' {2}",
-          k, widths[k - 1], k == 4 ? "title 'tension'" : "notitle"));
+      parts.push_back(
+          fmt::format("'fig7_forces.csv' skip 1 using ($1*1e3):($2*1e3):($6=={0} && $5>0 ? $3*1e3 "
+                      ": NaN):($4*1e3) with vectors "
+                      "nohead lw {1} lc rgb '#202060' {2}",
+                      k, widths[k - 1], k == 4 ? "title 'compression'" : "notitle"));
+      parts.push_back(
+          fmt::format("'fig7_forces.csv' skip 1 using ($1*1e3):($2*1e3):($6=={0} && $5<0 ? $3*1e3 "
+                      ": NaN):($4*1e3) with vectors "
+                      "nohead lw {1} lc rgb '#d62728' {2}",
+                      k, widths[k - 1], k == 4 ? "title 'tension'" : "notitle"));
     }
     gp.line("plot " + join(parts, ", \\\n     "));
     gp.end();
-    figures.push_back({"fig7_force_chains.png",
-                       fmt::format("Force chains at the end of stage {} (t = {} s; seed Fig. 14): contact "
-                                   "normal force, line width in quarters of max |F_n| = {} N (below 5 % not "
-                                   "drawn); compression dark blue, tension red.",
-                                   s.stage, g4(s.t_dem), g4(fmax)),
-                       {"fig7_particles.csv", "fig7_forces.csv"}});
+    figures.push_back(
+        {"fig7_force_chains.png",
+         fmt::format("Force chains at the end of stage {} (t = {} s; seed Fig. 14): contact "
+                     "normal force, line width in quarters of max |F_n| = {} N (below 5 % not "
+                     "drawn); compression dark blue, tension red.",
+                     s.stage, g4(s.t_dem), g4(fmax)),
+         {"fig7_particles.csv", "fig7_forces.csv"}});
   }
 
   // Fig. 8: crack map (seed Fig. 15), one panel per stage that formed cracks (at most 8, the
@@ -393,7 +419,8 @@ void specimen_figures(const RunRecord& rec, const ReportOptions& opt, ScriptBuil
   if (!rec.cracks.empty()) {
     std::vector<std::int32_t> stages;
     for (const dem::Crack& k : rec.cracks)
-      if (std::find(stages.begin(), stages.end(), k.stage) == stages.end()) stages.push_back(k.stage);
+      if (std::find(stages.begin(), stages.end(), k.stage) == stages.end())
+        stages.push_back(k.stage);
     std::sort(stages.begin(), stages.end());
     if (stages.size() > 8) stages.erase(stages.begin(), stages.end() - 8);
     Csv ck({"x_m", "y_m", "dx_m", "dy_m", "mode", "stage", "time_s"});
@@ -403,7 +430,8 @@ void specimen_figures(const RunRecord& rec, const ReportOptions& opt, ScriptBuil
       // lengths long so that single cracks stay visible at the panel size.
       const double len = 1.5 * k.length;
       const double dx = -std::sin(k.normal_angle) * len, dy = std::cos(k.normal_angle) * len;
-      ck.row({k.x - dx / 2, k.y - dy / 2, dx, dy, static_cast<double>(k.mode), static_cast<double>(k.stage), k.time});
+      ck.row({k.x - dx / 2, k.y - dy / 2, dx, dy, static_cast<double>(k.mode),
+              static_cast<double>(k.stage), k.time});
       (k.mode == dem::CrackMode::tension ? tension : shear) += 1;
     }
     particles_csv(*snaps.back(), "fig8_particles.csv");
@@ -413,32 +441,39 @@ void specimen_figures(const RunRecord& rec, const ReportOptions& opt, ScriptBuil
     const int w = std::max(opt.width_px / 2, panels * h * 3 / 8);
     gp.begin("fig8_crack_map.png", w, h * 3 / 4);
     gp.line("unset grid");
-    gp.line(gp.cairo() ? "set style fill transparent solid 0.15 noborder" : "set style fill solid 0.15 noborder");
-    gp.line(fmt::format("set multiplot layout 1,{} title 'Cracks by stage: tension {} (red), shear {} (blue)'",
-                        panels, tension, shear));
+    gp.line(gp.cairo() ? "set style fill transparent solid 0.15 noborder"
+                       : "set style fill solid 0.15 noborder");
+    gp.line(fmt::format(
+        "set multiplot layout 1,{} title 'Cracks by stage: tension {} (red), shear {} (blue)'",
+        panels, tension, shear));
     gp.line("set size ratio -1\nunset key\nset format x ''\nset format y ''\nset tics scale 0");
     for (const std::int32_t st : stages) {
       gp.line(fmt::format("set title 'stage {}'", st));
-      gp.line(fmt::format(
-          "plot 'fig8_particles.csv'{0}, \\\n"
-          "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6<{1} && $5==0 ? $3*1e3 : NaN):($4*1e3) with "
-          "vectors nohead lw 1 lc rgb '#f4a0a0', \\\n"
-          "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6<{1} && $5==1 ? $3*1e3 : NaN):($4*1e3) with "
-          "vectors nohead lw 1 lc rgb '#a0c0f0', \\\n"
-          "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6=={1} && $5==0 ? $3*1e3 : NaN):($4*1e3) with "
-          "vectors nohead lw 2.5 lc rgb '#d62728', \\\n"
-          "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6=={1} && $5==1 ? $3*1e3 : NaN):($4*1e3) with "
-          "vectors nohead lw 2.5 lc rgb '#1f77b4'",
-          grey_particles, st));
+      gp.line(
+          fmt::format("plot 'fig8_particles.csv'{0}, \\\n"
+                      "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6<{1} && $5==0 ? "
+                      "$3*1e3 : NaN):($4*1e3) with "
+                      "vectors nohead lw 1 lc rgb '#f4a0a0', \\\n"
+                      "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6<{1} && $5==1 ? "
+                      "$3*1e3 : NaN):($4*1e3) with "
+                      "vectors nohead lw 1 lc rgb '#a0c0f0', \\\n"
+                      "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6=={1} && $5==0 ? "
+                      "$3*1e3 : NaN):($4*1e3) with "
+                      "vectors nohead lw 2.5 lc rgb '#d62728', \\\n"
+                      "     'fig8_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($6=={1} && $5==1 ? "
+                      "$3*1e3 : NaN):($4*1e3) with "
+                      "vectors nohead lw 2.5 lc rgb '#1f77b4'",
+                      grey_particles, st));
     }
     gp.line("unset multiplot");
     gp.end();
-    figures.push_back({"fig8_crack_map.png",
-                       fmt::format("Crack map by stage (seed Fig. 15): every crack up to the end of the stage "
-                                   "named above each panel, those formed in that stage bold; tension red, "
-                                   "shear blue; {} tension and {} shear cracks in all.",
-                                   tension, shear),
-                       {"fig8_particles.csv", "fig8_cracks.csv"}});
+    figures.push_back(
+        {"fig8_crack_map.png",
+         fmt::format("Crack map by stage (seed Fig. 15): every crack up to the end of the stage "
+                     "named above each panel, those formed in that stage bold; tension red, "
+                     "shear blue; {} tension and {} shear cracks in all.",
+                     tension, shear),
+         {"fig8_particles.csv", "fig8_cracks.csv"}});
   }
 }
 
@@ -487,9 +522,10 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
         "title 'ε_1'",
         t_div));
     gp.end();
-    figures.push_back({"fig1_stress_strain_vs_time.png",
-                       "Axial stress σ1 and axial strain ε1 against lab time (cf. seed Figs. 9-10).",
-                       {"fig1_stress_strain_vs_time.csv"}});
+    figures.push_back(
+        {"fig1_stress_strain_vs_time.png",
+         "Axial stress σ1 and axial strain ε1 against lab time (cf. seed Figs. 9-10).",
+         {"fig1_stress_strain_vs_time.csv"}});
 
     gp.begin("fig2_stress_strain.png");
     gp.line("set xlabel 'ε_1 [%]'\nset ylabel 'σ_1 [MPa]'\nset key bottom right");
@@ -555,10 +591,11 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
       gp.begin("fig3a_rate_vs_time.png");
       gp.line("set xlabel 'DEM time t [s]'\nset ylabel 'dε_1/dt [1/s]'\nset logscale y");
       gp.line("set format y '10^{%L}'\nset key top right");
-      gp.line("plot 'fig3a_rate_vs_time.csv' skip 1 using 1:($3==0 && $4>0 ? $4 : NaN) with "
-              "points pt 7 ps 0.4 lc rgb '#7f7f7f' title 'loading', \\\n"
-              "     '' skip 1 using 1:($3==1 && $4>0 ? $4 : NaN) with points pt 7 ps 0.4 "
-              "lc rgb '#1f77b4' title 'creep'");
+      gp.line(
+          "plot 'fig3a_rate_vs_time.csv' skip 1 using 1:($3==0 && $4>0 ? $4 : NaN) with "
+          "points pt 7 ps 0.4 lc rgb '#7f7f7f' title 'loading', \\\n"
+          "     '' skip 1 using 1:($3==1 && $4>0 ? $4 : NaN) with points pt 7 ps 0.4 "
+          "lc rgb '#1f77b4' title 'creep'");
       gp.end();
       figures.push_back({"fig3a_rate_vs_time.png",
                          "Axial strain rate (log scale) against DEM time, loading and creep "
@@ -575,11 +612,13 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
       gp.end();
       figures.push_back({"fig3b_rate_loglog.png",
                          "Strain rate against time since the start of each creep stage, log-log: "
-                         "primary creep falls, a secondary stage would be flat (late exponent n in the stage table; cf. seed Figs. 13-14).",
+                         "primary creep falls, a secondary stage would be flat (late exponent n in "
+                         "the stage table; cf. seed Figs. 13-14).",
                          {"fig3b_rate_loglog.csv"}});
     } else {
-      limitations.push_back("No creep stage has positive rates to plot: the log-log rate figure "
-                            "is left out.");
+      limitations.push_back(
+          "No creep stage has positive rates to plot: the log-log rate figure "
+          "is left out.");
     }
   }
 
@@ -590,9 +629,10 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
     c4.write(fig_path("fig4_cracks_vs_time.csv"));
     gp.begin("fig4_cracks_vs_time.png");
     gp.line("set xlabel 'DEM time t [s]'\nset ylabel 'number of cracks'\nset key top left");
-    gp.line("plot 'fig4_cracks_vs_time.csv' skip 1 using 1:3 with steps lw 2 lc rgb '#d62728' "
-            "title 'tension', \\\n     '' skip 1 using 1:4 with steps lw 2 lc rgb '#1f77b4' "
-            "title 'shear'");
+    gp.line(
+        "plot 'fig4_cracks_vs_time.csv' skip 1 using 1:3 with steps lw 2 lc rgb '#d62728' "
+        "title 'tension', \\\n     '' skip 1 using 1:4 with steps lw 2 lc rgb '#1f77b4' "
+        "title 'shear'");
     gp.end();
     figures.push_back({"fig4_cracks_vs_time.png",
                        "Cumulative tension and shear crack counts against DEM time (cf. seed "
@@ -643,16 +683,20 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
         "'fig5_particles.csv' skip 1 using ($1*1e3):($2*1e3):($3*1e3) with circles "
         "lc rgb '#a0a0a0' title 'particles'"};
     if (cc.rows() > 0) {
-      parts.push_back("'fig5_contacts.csv' skip 1 using ($1*1e3):($2*1e3):($5==1 ? $3*1e3 : NaN)"
-                      ":($4*1e3) with vectors nohead lw 0.6 lc rgb '#2ca02c' title 'flat joints'");
-      parts.push_back("'fig5_contacts.csv' skip 1 using ($1*1e3):($2*1e3):($5==0 ? $3*1e3 : NaN)"
-                      ":($4*1e3) with vectors nohead lw 0.8 lc rgb '#ff7f0e' title 'linear contacts'");
+      parts.push_back(
+          "'fig5_contacts.csv' skip 1 using ($1*1e3):($2*1e3):($5==1 ? $3*1e3 : NaN)"
+          ":($4*1e3) with vectors nohead lw 0.6 lc rgb '#2ca02c' title 'flat joints'");
+      parts.push_back(
+          "'fig5_contacts.csv' skip 1 using ($1*1e3):($2*1e3):($5==0 ? $3*1e3 : NaN)"
+          ":($4*1e3) with vectors nohead lw 0.8 lc rgb '#ff7f0e' title 'linear contacts'");
     }
     if (ck.rows() > 0) {
-      parts.push_back("'fig5_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($5==0 ? $3*1e3 : NaN)"
-                      ":($4*1e3) with vectors nohead lw 2.5 lc rgb '#d62728' title 'tension cracks'");
-      parts.push_back("'fig5_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($5==1 ? $3*1e3 : NaN)"
-                      ":($4*1e3) with vectors nohead lw 2.5 lc rgb '#1f77b4' title 'shear cracks'");
+      parts.push_back(
+          "'fig5_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($5==0 ? $3*1e3 : NaN)"
+          ":($4*1e3) with vectors nohead lw 2.5 lc rgb '#d62728' title 'tension cracks'");
+      parts.push_back(
+          "'fig5_cracks.csv' skip 1 using ($1*1e3):($2*1e3):($5==1 ? $3*1e3 : NaN)"
+          ":($4*1e3) with vectors nohead lw 2.5 lc rgb '#1f77b4' title 'shear cracks'");
     }
     gp.line("plot " + join(parts, ", \\\n     "));
     gp.end();
@@ -681,10 +725,11 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
     }
   }
   if (!(rec.time_scale > 0) || !std::isfinite(rec.time_scale)) {
-    limitations.push_back(fmt::format("The time scale is {}: lab times are not meaningful.",
-                                      g4(rec.time_scale)));
+    limitations.push_back(
+        fmt::format("The time scale is {}: lab times are not meaningful.", g4(rec.time_scale)));
   }
-  if (rec.time_scale_source.empty()) limitations.push_back("The source of the time scale is not recorded.");
+  if (rec.time_scale_source.empty())
+    limitations.push_back("The source of the time scale is not recorded.");
   if (!(rec.youngs_modulus > 0)) limitations.push_back("Young's modulus was not measured.");
   if (!sparse_stages.empty()) {
     limitations.push_back(fmt::format(
@@ -709,11 +754,13 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
   if (outside > 0) {
     limitations.push_back(fmt::format(
         "{} cracks happened outside every recorded stage (genesis or between stages) and are "
-        "not in the stage table.", outside));
+        "not in the stage table.",
+        outside));
   }
   if (opt.lab_youngs_modulus <= 0) {
-    limitations.push_back("No lab Young's modulus was given: the stress-strain figure has no "
-                          "lab line to compare with.");
+    limitations.push_back(
+        "No lab Young's modulus was given: the stress-strain figure has no "
+        "lab line to compare with.");
   }
 
   // --- report.md --------------------------------------------------------------------------
@@ -724,32 +771,38 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
     md += "Data: ";
     if (!opt.results_file.empty()) md += fmt::format("[results (HDF5)]({})", opt.results_file);
     if (!opt.results_file.empty() && !opt.xdmf_file.empty()) md += ", ";
-    if (!opt.xdmf_file.empty()) md += fmt::format("[snapshots (XDMF, ParaView)]({})", opt.xdmf_file);
+    if (!opt.xdmf_file.empty())
+      md += fmt::format("[snapshots (XDMF, ParaView)]({})", opt.xdmf_file);
     md += ". Layout: docs/results.md.\n\n";
   }
 
   md += "## Summary\n\n| quantity | value |\n| --- | --- |\n";
-  md += fmt::format("| Young's modulus E (first loading ramp) | {} GPa |\n", g4(rec.youngs_modulus / 1e9));
+  md += fmt::format("| Young's modulus E (first loading ramp) | {} GPa |\n",
+                    g4(rec.youngs_modulus / 1e9));
   md += fmt::format("| peak stress | {} MPa |\n", mpa(rec.peak_stress));
   md += fmt::format("| time scale t_DEM/t_lab | {} |\n", g4(rec.time_scale));
   if (rec.hold_acceleration != 1.0)
-    md += fmt::format("| hold acceleration K (holds at t_DEM/t_lab = {}; their rates given at the time scale above) | {} |\n",
-                      g4(rec.time_scale / rec.hold_acceleration), g4(rec.hold_acceleration));
+    md += fmt::format(
+        "| hold acceleration K (holds at t_DEM/t_lab = {}; their rates given at the time scale "
+        "above) | {} |\n",
+        g4(rec.time_scale / rec.hold_acceleration), g4(rec.hold_acceleration));
   md += fmt::format("| time scale source | {} |\n", md_cell(rec.time_scale_source));
   md += fmt::format("| steps | {} |\n", rec.steps);
   md += fmt::format("| wall time | {} s |\n", g4(rec.wall_seconds));
-  md += fmt::format("| steps per second | {} |\n",
-                    rec.wall_seconds > 0 ? g4(static_cast<double>(rec.steps) / rec.wall_seconds) : "n/a");
+  md += fmt::format(
+      "| steps per second | {} |\n",
+      rec.wall_seconds > 0 ? g4(static_cast<double>(rec.steps) / rec.wall_seconds) : "n/a");
   md += fmt::format("| time-series rows | {} |\n| cracks | {} |\n| snapshots | {} |\n\n",
                     series.size(), rec.cracks.size(), rec.snapshots.size());
 
   md += "## Failure\n\n";
   if (rec.failure.failed) {
     const auto& f = rec.failure;
-    md += fmt::format("The specimen failed in stage {} during {} at t_DEM = {} s (t_lab = {} s), "
-                      "peak stress {} MPa. {}\n\n",
-                      f.stage, f.during == StageKind::creep ? "creep (tertiary)" : "a load increment",
-                      g4(f.t_dem), g4(f.t_lab), mpa(f.peak_stress), f.description);
+    md += fmt::format(
+        "The specimen failed in stage {} during {} at t_DEM = {} s (t_lab = {} s), "
+        "peak stress {} MPa. {}\n\n",
+        f.stage, f.during == StageKind::creep ? "creep (tertiary)" : "a load increment",
+        g4(f.t_dem), g4(f.t_lab), mpa(f.peak_stress), f.description);
   } else {
     md += "No failure was detected" +
           (rec.failure.description.empty() ? std::string(".") : ": " + rec.failure.description) +
@@ -757,26 +810,30 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
   }
 
   md += "## Stages\n\n";
-  md += "Rows belong to a stage by DEM time; Δε1 is ε1 at the stage end minus at its start (the "
-        "creep strain of a creep stage); the minimum rate is the smallest positive local rate "
-        "in DEM time. The late exponent n of a creep stage is the log-log slope of the rate over "
-        "its second half (rate ∝ t^n): about 0 is a steady, secondary rate; about -1 is "
-        "logarithmic primary creep that has not reached a secondary stage; n > 0 accelerates. "
-        "The mid exponent is the same slope over the second quarter: a late exponent well above "
-        "it (a Burgers stage: by about 1) means the rate is levelling off toward a secondary "
-        "rate; one near or below it means it is not (docs/results.md).\n\n";
-  md += "| stage | kind | σ target [MPa] | lab duration [s] | DEM duration [s] | Δε1 [-] | "
-        "min dε1/dt [1/s] | mid exponent | late exponent n | tension cracks | shear cracks | samples | completed |\n";
+  md +=
+      "Rows belong to a stage by DEM time; Δε1 is ε1 at the stage end minus at its start (the "
+      "creep strain of a creep stage); the minimum rate is the smallest positive local rate "
+      "in DEM time. The late exponent n of a creep stage is the log-log slope of the rate over "
+      "its second half (rate ∝ t^n): about 0 is a steady, secondary rate; about -1 is "
+      "logarithmic primary creep that has not reached a secondary stage; n > 0 accelerates. "
+      "The mid exponent is the same slope over the second quarter: a late exponent well above "
+      "it (a Burgers stage: by about 1) means the rate is levelling off toward a secondary "
+      "rate; one near or below it means it is not (docs/results.md).\n\n";
+  md +=
+      "| stage | kind | σ target [MPa] | lab duration [s] | DEM duration [s] | Δε1 [-] | "
+      "min dε1/dt [1/s] | mid exponent | late exponent n | tension cracks | shear cracks | samples "
+      "| completed |\n";
   md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  auto exponent = [](double n) { return std::isnan(n) ? std::string("—") : fmt::format("{:.2f}", n); };
+  auto exponent = [](double n) {
+    return std::isnan(n) ? std::string("—") : fmt::format("{:.2f}", n);
+  };
   for (const StageSummary& s : summarize_stages(rec, opt.rate)) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s.index,
-                      kind_name(s.kind), mpa(s.target_stress),
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                      s.index, kind_name(s.kind), mpa(s.target_stress),
                       s.kind == StageKind::creep ? g4(s.lab_duration) : "—", g4(s.dem_duration),
-                      g4(s.strain_increment), g4(s.min_rate),
-                      exponent(s.mid_rate_exponent), exponent(s.late_rate_exponent),
-                      s.tension_cracks, s.shear_cracks,
-                      s.samples, s.completed ? "yes" : "no");
+                      g4(s.strain_increment), g4(s.min_rate), exponent(s.mid_rate_exponent),
+                      exponent(s.late_rate_exponent), s.tension_cracks, s.shear_cracks, s.samples,
+                      s.completed ? "yes" : "no");
   }
   md += "\n## Figures\n\n";
   for (const Figure& f : figures) {
@@ -786,8 +843,9 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
     md += fmt::format("![Figure {0}](figures/{1})\n\n**Figure {0}.** {2} Data: {3}.\n\n", number,
                       f.file, f.caption, join(links, ", "));
   }
-  md += "Figures are drawn by [figures/figures.gp](figures/figures.gp) (run `gnuplot figures.gp` "
-        "in figures/ to redraw).\n\n";
+  md +=
+      "Figures are drawn by [figures/figures.gp](figures/figures.gp) (run `gnuplot figures.gp` "
+      "in figures/ to redraw).\n\n";
   md += fmt::format(
       "**Strain rate.** dε1/dt at each sample is the slope of the least-squares line through the "
       "samples of the same stage within ±h of it, h = max({} × time since stage start, {} s), "
@@ -811,8 +869,8 @@ void write_report(const std::string& dir_name, const RunRecord& rec, const Repor
   md += fmt::format("| cache key | {} |\n", md_cell(g.cache_key));
 
   md += "\n## Provenance\n\n| quantity | value |\n| --- | --- |\n";
-  md += fmt::format("| study | {} |\n| version | {} |\n| build type | {} |\n", md_cell(p.study_path),
-                    md_cell(p.version), md_cell(p.build_type));
+  md += fmt::format("| study | {} |\n| version | {} |\n| build type | {} |\n",
+                    md_cell(p.study_path), md_cell(p.version), md_cell(p.build_type));
   md += fmt::format("| seed | {} |\n| started (UTC) | {} |\n| host | {} |\n\n", p.seed,
                     md_cell(p.started_utc), md_cell(p.host));
   const std::string fence = fence_for(p.study_text);

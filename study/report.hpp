@@ -47,11 +47,11 @@ struct ReportOptions {
 struct StageSummary {
   std::int32_t index = 0;
   StageKind kind = StageKind::loading;
-  double target_stress = 0;  // [Pa]
-  double lab_duration = 0;   // [s]
-  double dem_duration = 0;   // [s]
+  double target_stress = 0;     // [Pa]
+  double lab_duration = 0;      // [s]
+  double dem_duration = 0;      // [s]
   double strain_increment = 0;  // eps1_end - eps1_start (the creep strain of a creep stage)
-  double min_rate = 0;       // [1/s] smallest positive local rate; NaN if none
+  double min_rate = 0;          // [1/s] smallest positive local rate; NaN if none
   // Creep stages: least-squares slope of ln(rate) against ln(t - t_start) over the second half
   // of the stage (positive rates only). About 0 is a steady (secondary) rate, about -1
   // logarithmic primary creep, > 0 acceleration. NaN for loading stages or < 5 usable rows.

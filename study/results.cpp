@@ -78,17 +78,15 @@ class Reader {
   [[nodiscard]] const std::string& text(const std::string& key) const { return a_.text(key); }
   [[nodiscard]] double real(const std::string& key) const { return one(key, reals(key)); }
   [[nodiscard]] bool has_real(const std::string& key) const { return a_.reals.count(key) != 0; }
-  [[nodiscard]] std::int64_t integer(const std::string& key) const {
-    return one(key, ints(key));
-  }
+  [[nodiscard]] std::int64_t integer(const std::string& key) const { return one(key, ints(key)); }
 
   template <class T>
   [[nodiscard]] static T narrow(const std::string& key, std::int64_t v) {
     const auto lo = static_cast<std::int64_t>(std::numeric_limits<T>::min());
     const auto hi = static_cast<std::uint64_t>(std::numeric_limits<T>::max());
     if (v < lo || (v > 0 && static_cast<std::uint64_t>(v) > hi)) {
-      throw std::runtime_error(fmt::format(
-          "run record archive: '{}' holds {}, outside [{}, {}]", key, v, lo, hi));
+      throw std::runtime_error(
+          fmt::format("run record archive: '{}' holds {}, outside [{}, {}]", key, v, lo, hi));
     }
     return static_cast<T>(v);
   }
@@ -102,8 +100,8 @@ class Reader {
   template <class E>
   [[nodiscard]] static E enumerator(const std::string& key, std::int64_t v, std::int64_t max) {
     if (v < 0 || v > max) {
-      throw std::runtime_error(
-          fmt::format("run record archive: '{}' holds {}, not an enumerator in [0, {}]", key, v, max));
+      throw std::runtime_error(fmt::format(
+          "run record archive: '{}' holds {}, not an enumerator in [0, {}]", key, v, max));
     }
     return static_cast<E>(v);
   }
@@ -113,9 +111,9 @@ class Reader {
     const std::size_t n = length(keys.front());
     for (const std::string& k : keys) {
       if (length(k) != n) {
-        throw std::runtime_error(fmt::format(
-            "run record archive: column '{}' has {} rows, '{}' has {}", k, length(k),
-            keys.front(), n));
+        throw std::runtime_error(
+            fmt::format("run record archive: column '{}' has {} rows, '{}' has {}", k, length(k),
+                        keys.front(), n));
       }
     }
   }
@@ -137,7 +135,7 @@ class Reader {
 };
 
 const std::vector<std::string> kStageReals{"target_stress", "lab_duration", "t_dem_start",
-                                           "t_dem_end", "eps1_start", "eps1_end"};
+                                           "t_dem_end",     "eps1_start",   "eps1_end"};
 
 std::vector<std::string> prefixed(const std::string& group, const std::vector<std::string>& names) {
   std::vector<std::string> out;
@@ -149,12 +147,23 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -217,11 +226,16 @@ dem::Archive record_to_archive(const RunRecord& rec) {
   w.ints("stages/index", int_column(st, [](const StageRecord& s) { return s.index; }), "1");
   w.ints("stages/kind", int_column(st, [](const StageRecord& s) { return s.kind; }));
   w.text("stages/kind_legend", "0 loading, 1 creep");
-  w.reals("stages/target_stress", real_column(st, [](const StageRecord& s) { return s.target_stress; }), "Pa");
-  w.reals("stages/lab_duration", real_column(st, [](const StageRecord& s) { return s.lab_duration; }), "s");
-  w.reals("stages/t_dem_start", real_column(st, [](const StageRecord& s) { return s.t_dem_start; }), "s");
-  w.reals("stages/t_dem_end", real_column(st, [](const StageRecord& s) { return s.t_dem_end; }), "s");
-  w.reals("stages/eps1_start", real_column(st, [](const StageRecord& s) { return s.eps1_start; }), "1");
+  w.reals("stages/target_stress",
+          real_column(st, [](const StageRecord& s) { return s.target_stress; }), "Pa");
+  w.reals("stages/lab_duration",
+          real_column(st, [](const StageRecord& s) { return s.lab_duration; }), "s");
+  w.reals("stages/t_dem_start", real_column(st, [](const StageRecord& s) { return s.t_dem_start; }),
+          "s");
+  w.reals("stages/t_dem_end", real_column(st, [](const StageRecord& s) { return s.t_dem_end; }),
+          "s");
+  w.reals("stages/eps1_start", real_column(st, [](const StageRecord& s) { return s.eps1_start; }),
+          "1");
   w.reals("stages/eps1_end", real_column(st, [](const StageRecord& s) { return s.eps1_end; }), "1");
   w.ints("stages/completed", int_column(st, [](const StageRecord& s) { return s.completed; }));
 
@@ -230,7 +244,8 @@ dem::Archive record_to_archive(const RunRecord& rec) {
   w.reals("cracks/x", real_column(cr, [](const dem::Crack& c) { return c.x; }), "m");
   w.reals("cracks/y", real_column(cr, [](const dem::Crack& c) { return c.y; }), "m");
   w.reals("cracks/length", real_column(cr, [](const dem::Crack& c) { return c.length; }), "m");
-  w.reals("cracks/normal_angle", real_column(cr, [](const dem::Crack& c) { return c.normal_angle; }), "rad");
+  w.reals("cracks/normal_angle",
+          real_column(cr, [](const dem::Crack& c) { return c.normal_angle; }), "rad");
   w.ints("cracks/ball1", int_column(cr, [](const dem::Crack& c) { return c.ball1; }));
   w.ints("cracks/ball2", int_column(cr, [](const dem::Crack& c) { return c.ball2; }));
   w.ints("cracks/element", int_column(cr, [](const dem::Crack& c) { return c.element; }));
@@ -295,7 +310,8 @@ RunRecord record_from_archive(const dem::Archive& a) {
 
   GenesisSummary& g = rec.genesis;
   g.particles = Reader::narrow<std::size_t>("genesis/particles", r.integer("genesis/particles"));
-  g.flat_joints = Reader::narrow<std::size_t>("genesis/flat_joints", r.integer("genesis/flat_joints"));
+  g.flat_joints =
+      Reader::narrow<std::size_t>("genesis/flat_joints", r.integer("genesis/flat_joints"));
   g.linear_contacts =
       Reader::narrow<std::size_t>("genesis/linear_contacts", r.integer("genesis/linear_contacts"));
   g.porosity = r.real("genesis/porosity");
@@ -345,8 +361,8 @@ RunRecord record_from_archive(const dem::Archive& a) {
   }
 
   {
-    r.same_length(prefixed("cracks", {"time", "x", "y", "length", "normal_angle", "ball1",
-                                      "ball2", "element", "mode", "stage"}));
+    r.same_length(prefixed("cracks", {"time", "x", "y", "length", "normal_angle", "ball1", "ball2",
+                                      "element", "mode", "stage"}));
     const auto b1 = r.ints_as<std::int32_t>("cracks/ball1");
     const auto b2 = r.ints_as<std::int32_t>("cracks/ball2");
     const auto el = r.ints_as<std::int32_t>("cracks/element");
@@ -386,9 +402,9 @@ RunRecord record_from_archive(const dem::Archive& a) {
     const std::int64_t order = r.integer(gname + "/order");
     if (order < 0 || order >= static_cast<std::int64_t>(groups.size()) ||
         !by_order.emplace(order, gname).second) {
-      throw std::runtime_error(fmt::format(
-          "run record archive: '{}/order' is {}, not a free position in [0, {})", gname, order,
-          groups.size()));
+      throw std::runtime_error(
+          fmt::format("run record archive: '{}/order' is {}, not a free position in [0, {})", gname,
+                      order, groups.size()));
     }
   }
   for (const auto& [order, gname] : by_order) {
@@ -413,8 +429,10 @@ RunRecord record_from_archive(const dem::Archive& a) {
   }
 
   FailureRecord& f = rec.failure;
-  f.failed = Reader::enumerator<int>("summary/failure/failed", r.integer("summary/failure/failed"), 1) != 0;
-  f.stage = Reader::narrow<std::int32_t>("summary/failure/stage", r.integer("summary/failure/stage"));
+  f.failed = Reader::enumerator<int>("summary/failure/failed", r.integer("summary/failure/failed"),
+                                     1) != 0;
+  f.stage =
+      Reader::narrow<std::int32_t>("summary/failure/stage", r.integer("summary/failure/stage"));
   f.during = Reader::enumerator<StageKind>("summary/failure/during",
                                            r.integer("summary/failure/during"), 1);
   f.t_dem = r.real("summary/failure/t_dem");
@@ -426,7 +444,8 @@ RunRecord record_from_archive(const dem::Archive& a) {
   rec.time_scale = r.real("summary/time_scale");
   rec.time_scale_source = r.text("summary/time_scale_source");
   // Absent in files written before test.hold_acceleration existed: those holds ran at 1.
-  rec.hold_acceleration = r.has_real("summary/hold_acceleration") ? r.real("summary/hold_acceleration") : 1.0;
+  rec.hold_acceleration =
+      r.has_real("summary/hold_acceleration") ? r.real("summary/hold_acceleration") : 1.0;
   rec.wall_seconds = r.real("summary/wall_seconds");
   rec.steps = r.integer("summary/steps");
   return rec;
@@ -438,9 +457,11 @@ std::vector<std::string> validate_record(const RunRecord& rec) {
     const Snapshot& s = rec.snapshots[k];
     const std::string name = snapshot_group(rec, k);
     const std::size_t n = s.x.size();
-    const std::pair<const char*, std::size_t> particle_sizes[] = {
-        {"y", s.y.size()}, {"r", s.r.size()}, {"vx", s.vx.size()}, {"vy", s.vy.size()},
-        {"omega", s.omega.size()}};
+    const std::pair<const char*, std::size_t> particle_sizes[] = {{"y", s.y.size()},
+                                                                  {"r", s.r.size()},
+                                                                  {"vx", s.vx.size()},
+                                                                  {"vy", s.vy.size()},
+                                                                  {"omega", s.omega.size()}};
     for (const auto& [field, size] : particle_sizes) {
       if (size != n) {
         errors.push_back(fmt::format("{}: particles/{} has {} values, particles/x has {}", name,
@@ -449,16 +470,13 @@ std::vector<std::string> validate_record(const RunRecord& rec) {
     }
     const std::size_t m = s.contact_i.size();
     const std::pair<const char*, std::size_t> contact_sizes[] = {
-        {"j", s.contact_j.size()},
-        {"fn", s.contact_fn.size()},
-        {"fs", s.contact_fs.size()},
-        {"moment", s.contact_moment.size()},
-        {"is_fj", s.contact_is_fj.size()},
-        {"bonded_elements", s.contact_bonded_elements.size()}};
+        {"j", s.contact_j.size()},         {"fn", s.contact_fn.size()},
+        {"fs", s.contact_fs.size()},       {"moment", s.contact_moment.size()},
+        {"is_fj", s.contact_is_fj.size()}, {"bonded_elements", s.contact_bonded_elements.size()}};
     for (const auto& [field, size] : contact_sizes) {
       if (size != m) {
-        errors.push_back(fmt::format("{}: contacts/{} has {} values, contacts/i has {}", name,
-                                     field, size, m));
+        errors.push_back(
+            fmt::format("{}: contacts/{} has {} values, contacts/i has {}", name, field, size, m));
       }
     }
     const auto check_index = [&](const char* field, const std::vector<std::int32_t>& v) {
@@ -568,20 +586,26 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
     x += fmt::format("      <Time Value=\"{}\"/>\n", time);
 
     // Opens a uniform grid: its time, the topology over `connectivity` and the XYZ geometry.
-    const auto grid = [&](const char* kind, const char* topology, std::size_t elements, int per_element,
-                          const std::string& connectivity, std::size_t points, const std::string& xyz) {
+    const auto grid = [&](const char* kind, const char* topology, std::size_t elements,
+                          int per_element, const std::string& connectivity, std::size_t points,
+                          const std::string& xyz) {
       x += fmt::format("      <Grid Name=\"{}_{}\" GridType=\"Uniform\">\n", name, kind);
       x += fmt::format("        <Time Value=\"{}\"/>\n", time);
-      x += fmt::format("        <Topology TopologyType=\"{}\" NumberOfElements=\"{}\" "
-                       "NodesPerElement=\"{}\">\n", topology, elements, per_element);
-      item("          ", per_element == 1 ? std::to_string(elements) : fmt::format("{} {}", elements, per_element),
-           true, connectivity);
+      x += fmt::format(
+          "        <Topology TopologyType=\"{}\" NumberOfElements=\"{}\" "
+          "NodesPerElement=\"{}\">\n",
+          topology, elements, per_element);
+      item(
+          "          ",
+          per_element == 1 ? std::to_string(elements) : fmt::format("{} {}", elements, per_element),
+          true, connectivity);
       x += "        </Topology>\n";
       x += "        <Geometry GeometryType=\"XYZ\">\n";
       item("          ", fmt::format("{} 3", points), false, xyz);
       x += "        </Geometry>\n";
     };
-    grid("particles", "Polyvertex", n, 1, gname + "/particles/vertices", n, gname + "/particles/xyz");
+    grid("particles", "Polyvertex", n, 1, gname + "/particles/vertices", n,
+         gname + "/particles/xyz");
     attribute("radius", "Scalar", "Node", std::to_string(n), false, gname + "/particles/r");
     attribute("velocity", "Vector", "Node", fmt::format("{} 3", n), false,
               gname + "/particles/velocity");
@@ -589,7 +613,8 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const 
     x += "      </Grid>\n";
 
     if (m > 0) {
-      grid("contacts", "Polyline", m, 2, gname + "/contacts/connectivity", n, gname + "/particles/xyz");
+      grid("contacts", "Polyline", m, 2, gname + "/contacts/connectivity", n,
+           gname + "/particles/xyz");
       attribute("is_fj", "Scalar", "Cell", std::to_string(m), true, gname + "/contacts/is_fj");
       attribute("fn", "Scalar", "Cell", std::to_string(m), false, gname + "/contacts/fn");
       attribute("fs", "Scalar", "Cell", std::to_string(m), false, gname + "/contacts/fs");

@@ -38,8 +38,7 @@ void write_results(const std::string& h5_path, const RunRecord& record);
 // collection with, per snapshot, a Polyvertex grid of particles and a Polyline grid of
 // contacts. The HDF5 file is referenced relative to the XDMF file's directory, so the two
 // can be moved together. Written to a temporary and renamed.
-void write_xdmf(const std::string& xdmf_path, const std::string& h5_path,
-                const RunRecord& record);
+void write_xdmf(const std::string& xdmf_path, const std::string& h5_path, const RunRecord& record);
 
 // Group of snapshot `position` in the archive and the results file ("snapshots/stage_<k>",
 // "snapshots/stage_<k>_<n>" for the n-th repeat of stage k, n >= 2).

@@ -32,26 +32,39 @@ std::string run_text(const Study& s, const std::string& specimen_key) {
   k.add("study_sample", sample_cache_key(s));
   const auto& sc = s.contacts.stress_corrosion;
   k.add("sc.on", sc.enabled ? 1.0 : 0.0);
-  if (sc.enabled) k.add("sc.rate", sc.rate).add("sc.exp", sc.exponent).add("sc.ratio", sc.activation_ratio);
+  if (sc.enabled)
+    k.add("sc.rate", sc.rate).add("sc.exp", sc.exponent).add("sc.ratio", sc.activation_ratio);
   const auto& t = s.test;
-  k.add("si", t.initial_stress).add("s3", t.confining_stress).add("rate", t.loading_strain_rate)
-      .add("to_failure", t.continue_to_failure ? 1.0 : 0.0).add("r_meas", t.measurement_radius);
+  k.add("si", t.initial_stress)
+      .add("s3", t.confining_stress)
+      .add("rate", t.loading_strain_rate)
+      .add("to_failure", t.continue_to_failure ? 1.0 : 0.0)
+      .add("r_meas", t.measurement_radius);
   k.add("stages", static_cast<double>(t.stages.size()));
   for (std::size_t i = 0; i < t.stages.size(); ++i) {
     const std::string p = "stage" + std::to_string(i + 1);
     k.add(p + ".s", t.stages[i].stress).add(p + ".d", t.stages[i].lab_duration);
   }
   const auto& ts = t.time_scale;
-  k.add("ts.mode", to_string(ts.mode)).add("ts.ratio", ts.t_dem_per_t_lab)
-      .add("ts.eps1", ts.lab_stage1_creep_strain).add("ts.max", ts.max_stage1_dem_time);
+  k.add("ts.mode", to_string(ts.mode))
+      .add("ts.ratio", ts.t_dem_per_t_lab)
+      .add("ts.eps1", ts.lab_stage1_creep_strain)
+      .add("ts.max", ts.max_stage1_dem_time);
   const auto& f = t.failure;
-  k.add("f.peak", f.peak_drop).add("f.post", f.post_peak_drop).add("f.rate", f.creep_rate_factor)
-      .add("f.min", f.creep_min_strain).add("f.loss", f.stress_loss).add("f.limit", f.strain_limit)
+  k.add("f.peak", f.peak_drop)
+      .add("f.post", f.post_peak_drop)
+      .add("f.rate", f.creep_rate_factor)
+      .add("f.min", f.creep_min_strain)
+      .add("f.loss", f.stress_loss)
+      .add("f.limit", f.strain_limit)
       .add("f.margin", f.post_failure_strain);
-  k.add("servo", t.servo_gain).add("servo_max", t.servo_max_speed_factor)
+  k.add("servo", t.servo_gain)
+      .add("servo_max", t.servo_max_speed_factor)
       .add("chunk", static_cast<double>(t.chunk_steps));
-  k.add("f.window", f.creep_rate_window).add("f.loss_delay", f.stress_loss_delay)
-      .add("dt_factor", t.timestep_factor).add("damping", t.local_damping)
+  k.add("f.window", f.creep_rate_window)
+      .add("f.loss_delay", f.stress_loss_delay)
+      .add("dt_factor", t.timestep_factor)
+      .add("damping", t.local_damping)
       .add("hold_acc", t.hold_acceleration);
   k.add("dt_sample", s.output.sample_interval)
       .add("log_rows", static_cast<double>(s.output.log_samples_per_decade))
@@ -101,7 +114,8 @@ CachedRun lookup_or_run(const Study& s, const std::string& specimen_key, const S
   write_results(c.file, c.record);
   c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   log(fmt::format("creep run {}: {:.1f} s{}, stored in {}", c.key, c.seconds,
-                  c.record.failure.failed ? ", failed: " + c.record.failure.description : "", c.file));
+                  c.record.failure.failed ? ", failed: " + c.record.failure.description : "",
+                  c.file));
   return c;
 }
 

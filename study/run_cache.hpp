@@ -25,7 +25,7 @@ struct RunCacheOptions {
 
 struct CachedRun {
   RunRecord record;
-  std::string file;         // the cached results file
+  std::string file;  // the cached results file
   std::string key;
   bool from_cache = false;  // true: read from `file`, no DEM run
   double seconds = 0;       // wall time of this call (genesis and run included on a miss)

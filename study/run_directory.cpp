@@ -15,20 +15,25 @@ namespace creepdem::study {
 
 namespace fs = std::filesystem;
 
-RunDirectoryResult run_to_directory(const Study& s, const std::string& out, const RunDirectoryOptions& o) {
+RunDirectoryResult run_to_directory(const Study& s, const std::string& out,
+                                    const RunDirectoryOptions& o) {
   using Clock = std::chrono::steady_clock;
   // Every refusal of the output comes before genesis: a wrong OUT costs no simulation.
   const fs::path out_dir = io::normalize_output_path(out);
   io::check_replaceable(out_dir, o.force);
   const fs::path work = out_dir.string() + ".partial";
   const fs::path ckpt = work / "checkpoint.h5";
-  if (o.resume && !fs::exists(ckpt)) throw io::OutputError("--resume: no checkpoint at " + ckpt.string());
+  if (o.resume && !fs::exists(ckpt))
+    throw io::OutputError("--resume: no checkpoint at " + ckpt.string());
   if (!o.resume) io::check_replaceable(work, o.force, "--out's work directory");
   const io::OutputLock lock(out_dir);
-  const std::string cache = o.cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : o.cache_dir;
+  const std::string cache =
+      o.cache_dir.empty() ? (out_dir.parent_path() / ".creepdem-cache").string() : o.cache_dir;
   if (!o.resume && !o.force && fs::exists(ckpt))
-    throw io::OutputError(ckpt.string() + " holds the checkpoint of an unfinished run on this --out; use --resume to "
-                          "continue it or --force to discard it and start again");
+    throw io::OutputError(
+        ckpt.string() +
+        " holds the checkpoint of an unfinished run on this --out; use --resume to "
+        "continue it or --force to discard it and start again");
   const auto log = [&](const std::string& m) {
     if (o.log) o.log(m);
   };
@@ -36,7 +41,8 @@ RunDirectoryResult run_to_directory(const Study& s, const std::string& out, cons
   std::unique_ptr<UcmctRun> run;
   if (o.resume) {
     run = read_run_checkpoint(s, ckpt.string());
-    log(fmt::format("creep: resumed from {} at t_DEM = {:.6e} s", ckpt.string(), run->progress().t_dem));
+    log(fmt::format("creep: resumed from {} at t_DEM = {:.6e} s", ckpt.string(),
+                    run->progress().t_dem));
   } else {
     const Sample sample = make_sample(s, {cache, o.log});
     fs::remove_all(work);
@@ -44,13 +50,15 @@ RunDirectoryResult run_to_directory(const Study& s, const std::string& out, cons
     io::write_result_marker(work, "creep run (work directory)");
     run = std::make_unique<UcmctRun>(s, sample);
     const auto& g = sample.report;
-    log(fmt::format("creep: genesis {:.1f} s ({} balls, {} FJ, {} LM, ratio {:.4f}, g_c {:.4e} mm)", g.seconds,
-                    g.summary.particles, g.summary.flat_joints, g.summary.linear_contacts,
-                    g.summary.lm_to_fj_ratio, g.summary.control_gap * 1e3));
+    log(fmt::format("creep: genesis {:.1f} s ({} balls, {} FJ, {} LM, ratio {:.4f}, g_c {:.4e} mm)",
+                    g.seconds, g.summary.particles, g.summary.flat_joints,
+                    g.summary.linear_contacts, g.summary.lm_to_fj_ratio,
+                    g.summary.control_gap * 1e3));
   }
   DriveOptions d;
   d.checkpoint_file = ckpt.string();
-  d.checkpoint_interval = o.checkpoint_interval > 0.0 ? o.checkpoint_interval : s.output.checkpoint_interval;
+  d.checkpoint_interval =
+      o.checkpoint_interval > 0.0 ? o.checkpoint_interval : s.output.checkpoint_interval;
   d.print_every = o.progress_interval;
   d.adapt_threads = o.adapt_threads;
   d.progress = o.progress;

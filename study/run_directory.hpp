@@ -14,14 +14,14 @@
 namespace creepdem::study {
 
 struct RunDirectoryOptions {
-  bool resume = false;              // continue from OUT.partial/checkpoint.h5
+  bool resume = false;  // continue from OUT.partial/checkpoint.h5
   // Replace OUT even if it is not a creepdem result, and discard an unfinished run's
   // checkpoint (io/output_dir.hpp: without it both are refused before any work).
   bool force = false;
-  bool adapt_threads = true;        // DriveOptions::adapt_threads
-  std::string cache_dir;            // genesis cache; empty = OUT/../.creepdem-cache
-  double checkpoint_interval = 0;   // [s] wall; 0 = the study's output.checkpoint_interval
-  double progress_interval = 5;     // [s] wall between progress callbacks
+  bool adapt_threads = true;       // DriveOptions::adapt_threads
+  std::string cache_dir;           // genesis cache; empty = OUT/../.creepdem-cache
+  double checkpoint_interval = 0;  // [s] wall; 0 = the study's output.checkpoint_interval
+  double progress_interval = 5;    // [s] wall between progress callbacks
   std::function<void(const std::string&)> log;  // genesis and run messages (may be empty)
   // As DriveOptions::progress and DriveOptions::stop_requested (RunInterrupted keeps the
   // checkpoint in OUT.partial/).

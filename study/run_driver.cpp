@@ -37,10 +37,13 @@ std::unique_ptr<UcmctRun> read_run_checkpoint(const Study& study, const std::str
 DriveReport drive_run(UcmctRun& run, const DriveOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  auto since = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  auto since = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
   const std::int64_t start_steps = run.simulation().step_count();
   const int max_threads = omp_get_max_threads();
-  ThreadGovernor governor(o.adapt_threads ? max_threads : 1, o.thread_reprobe_interval, o.thread_probe_seconds);
+  ThreadGovernor governor(o.adapt_threads ? max_threads : 1, o.thread_reprobe_interval,
+                          o.thread_probe_seconds);
   RecentRate recent(o.rate_window);
   recent.add(0.0, 0.0);
   auto last_ckpt = t0, last_print = t0;
@@ -53,7 +56,8 @@ DriveReport drive_run(UcmctRun& run, const DriveOptions& o) {
     const auto s0 = Clock::now();
     const std::int64_t c0 = run.simulation().step_count();
     const double budget = std::min(o.print_every, interval - since(last_ckpt, s0));
-    const auto r = run.advance(std::max(0.1, o.adapt_threads ? governor.stretch_seconds(budget) : budget));
+    const auto r =
+        run.advance(std::max(0.1, o.adapt_threads ? governor.stretch_seconds(budget) : budget));
     const auto now = Clock::now();
     const std::int64_t cycles = run.simulation().step_count();
     const double el = since(t0, now);
@@ -65,12 +69,15 @@ DriveReport drive_run(UcmctRun& run, const DriveOptions& o) {
     rep.threads = nt;
     if (o.progress && (since(last_print, now) >= o.print_every || r != AdvanceResult::budget)) {
       const Progress p = run.progress();
-      rep.eta_s = p.phase == "done" ? 0.0 : (p.steps_left > 0.0 ? recent.remaining_seconds(p.steps_left) : -1.0);
+      rep.eta_s = p.phase == "done"
+                      ? 0.0
+                      : (p.steps_left > 0.0 ? recent.remaining_seconds(p.steps_left) : -1.0);
       rep.eta_upper_bound = p.steps_left_upper_bound;
       o.progress(p, rep);
       last_print = now;
     }
-    if (!o.checkpoint_file.empty() && (r == AdvanceResult::stage_end || since(last_ckpt, now) >= interval)) {
+    if (!o.checkpoint_file.empty() &&
+        (r == AdvanceResult::stage_end || since(last_ckpt, now) >= interval)) {
       write_run_checkpoint(o.checkpoint_file, run);
       last_ckpt = Clock::now();
     }

@@ -18,16 +18,17 @@ namespace creepdem::study {
 void write_run_checkpoint(const std::string& file, const UcmctRun& run);
 // The run restored from such a file; throws (io or InputError) if it does not belong to the
 // study (engine and contact settings are checked by the engine's restore).
-[[nodiscard]] std::unique_ptr<UcmctRun> read_run_checkpoint(const Study& study, const std::string& file);
+[[nodiscard]] std::unique_ptr<UcmctRun> read_run_checkpoint(const Study& study,
+                                                            const std::string& file);
 
 // What the driver reports with each progress line.
 struct DriveReport {
-  double elapsed_s = 0;        // wall time since driving started
-  std::int64_t cycles = 0;     // cycles run since then
-  double recent_rate = 0;      // cycles/s over the last RecentRate window (0 unknown)
-  double eta_s = -1;           // steps_left / recent_rate; 0 finished, < 0 unknown
+  double elapsed_s = 0;          // wall time since driving started
+  std::int64_t cycles = 0;       // cycles run since then
+  double recent_rate = 0;        // cycles/s over the last RecentRate window (0 unknown)
+  double eta_s = -1;             // steps_left / recent_rate; 0 finished, < 0 unknown
   bool eta_upper_bound = false;  // Progress::steps_left_upper_bound
-  int threads = 1;             // OpenMP threads of the last stretch
+  int threads = 1;               // OpenMP threads of the last stretch
 };
 
 struct DriveOptions {
@@ -52,8 +53,9 @@ struct DriveOptions {
 class RunInterrupted : public std::runtime_error {
  public:
   explicit RunInterrupted(const std::string& checkpoint_file)
-      : std::runtime_error(checkpoint_file.empty() ? "run interrupted (no checkpoint file)"
-                                                   : "run interrupted; checkpoint kept in " + checkpoint_file),
+      : std::runtime_error(checkpoint_file.empty()
+                               ? "run interrupted (no checkpoint file)"
+                               : "run interrupted; checkpoint kept in " + checkpoint_file),
         checkpoint_file_(checkpoint_file) {}
   [[nodiscard]] const std::string& checkpoint_file() const noexcept { return checkpoint_file_; }
 

@@ -17,8 +17,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kGripFraction = 0.1;        // grip depth / specimen height (tension)
-constexpr double kLateralWallExtent = 1.2;   // lateral wall length / specimen height (biaxial)
+constexpr double kGripFraction = 0.1;       // grip depth / specimen height (tension)
+constexpr double kLateralWallExtent = 1.2;  // lateral wall length / specimen height (biaxial)
 
 // The study's specimen, restored into an engine ready for a test (clock and work at zero).
 struct Prepared {
@@ -53,7 +53,8 @@ void load_to_failure(dem::Simulation& sim, const LoadingControl& c, double sign,
                      Measure measure, Before before, StandardTestResult& r) {
   const auto t_wall = Clock::now();
   const double t0 = sim.time();
-  const std::int64_t ct0 = cracks(sim, dem::CrackMode::tension), cs0 = cracks(sim, dem::CrackMode::shear);
+  const std::int64_t ct0 = cracks(sim, dem::CrackMode::tension),
+                     cs0 = cracks(sim, dem::CrackMode::shear);
   const std::int64_t steps0 = sim.step_count();
   double peak = -kInf, peak_strain = 0.0, next_sample = 0.0;
   StandardRow peak_at;
@@ -125,9 +126,13 @@ void settle(dem::Simulation& sim, double ratio, std::int64_t max_cycles) {
     double fc = 0.0;
     std::size_t nc = 0;
     sim.for_each_contact([&](const dem::Simulation::ContactView& v) {
-      if (v.fn != 0.0) { fc += std::fabs(v.fn); ++nc; }
+      if (v.fn != 0.0) {
+        fc += std::fabs(v.fn);
+        ++nc;
+      }
     });
-    if (nb == 0 || nc == 0 || fu / static_cast<double>(nb) < ratio * fc / static_cast<double>(nc)) return;
+    if (nb == 0 || nc == 0 || fu / static_cast<double>(nb) < ratio * fc / static_cast<double>(nc))
+      return;
   }
 }
 
@@ -139,10 +144,15 @@ void least_squares(const std::vector<double>& x, const std::vector<double>& y, d
   const double n = static_cast<double>(x.size());
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
   for (std::size_t k = 0; k < x.size(); ++k) {
-    sx += x[k]; sy += y[k]; sxx += x[k] * x[k]; sxy += x[k] * y[k]; syy += y[k] * y[k];
+    sx += x[k];
+    sy += y[k];
+    sxx += x[k] * x[k];
+    sxy += x[k] * y[k];
+    syy += y[k] * y[k];
   }
   const double vx = sxx - sx * sx / n, vy = syy - sy * sy / n, cxy = sxy - sx * sy / n;
-  if (!(vx > 0.0)) throw dem::InputError(std::string(what) + ": the confining stresses are all equal");
+  if (!(vx > 0.0))
+    throw dem::InputError(std::string(what) + ": the confining stresses are all equal");
   slope = cxy / vx;
   intercept = (sy - slope * sx) / n;
   r2 = vy > 0.0 ? cxy * cxy / (vx * vy) : 1.0;
@@ -164,10 +174,11 @@ LoadingControl loading_control(const Study& s) {
 }
 
 StandardTestResult run_tension(dem::Simulation& sim, const std::vector<std::int32_t>& bottom,
-                               const std::vector<std::int32_t>& top, double width, const LoadingControl& c,
-                               int circle) {
+                               const std::vector<std::int32_t>& top, double width,
+                               const LoadingControl& c, int circle) {
   if (bottom.empty() || top.empty()) throw dem::InputError("tension: empty grip");
-  if (!(width > 0.0)) throw dem::InputError("tension: width = " + std::to_string(width) + ": must be > 0");
+  if (!(width > 0.0))
+    throw dem::InputError("tension: width = " + std::to_string(width) + ": must be > 0");
   const auto& p = sim.particles();
   auto mean_y = [&](const std::vector<std::int32_t>& g) {
     double s = 0.0;
@@ -181,8 +192,14 @@ StandardTestResult run_tension(dem::Simulation& sim, const std::vector<std::int3
   if (!(gauge > 0.0)) throw dem::InputError("tension: the grips overlap");
   const double sep0 = mean_y(top) - mean_y(bottom);
   const double v = 0.5 * c.strain_rate * gauge;
-  for (std::int32_t i : bottom) { sim.set_fixity(i, true, true); sim.set_velocity(i, 0.0, -v, 0.0); }
-  for (std::int32_t i : top) { sim.set_fixity(i, true, true); sim.set_velocity(i, 0.0, v, 0.0); }
+  for (std::int32_t i : bottom) {
+    sim.set_fixity(i, true, true);
+    sim.set_velocity(i, 0.0, -v, 0.0);
+  }
+  for (std::int32_t i : top) {
+    sim.set_fixity(i, true, true);
+    sim.set_velocity(i, 0.0, v, 0.0);
+  }
   StandardTestResult r;
   r.kind = "tension";
   r.balls = p.size();
@@ -197,25 +214,31 @@ StandardTestResult run_tension(dem::Simulation& sim, const std::vector<std::int3
     row.strain_circle = circle >= 0 ? sim.circle(static_cast<std::size_t>(circle)).strain[1] : 0.0;
     return row;
   };
-  load_to_failure(sim, c, -1.0, 0.0, measure, [] {}, r);
+  load_to_failure(
+      sim, c, -1.0, 0.0, measure, [] {}, r);
   return r;
 }
 
-StandardTestResult run_tension_test(const Study& study, const ParameterOverrides& o, const RunOptions& opt) {
+StandardTestResult run_tension_test(const Study& study, const ParameterOverrides& o,
+                                    const RunOptions& opt) {
   Prepared pr = prepare(study, o, opt);
   auto& sim = pr.sim;
   const double width = specimen_width(sim, pr.sample);
   const auto& w = sim.walls();
   const double yb = w[kBottomPlaten].y0, yt = w[kTopPlaten].y0, h = yt - yb;
-  const double cx = 0.5 * ((sim.particles().x[pr.sample.gage_left]) + sim.particles().x[pr.sample.gage_right]);
-  const auto circle = static_cast<int>(sim.add_measurement_circle(cx, 0.5 * (yb + yt), pr.study.test.measurement_radius));
+  const double cx =
+      0.5 * ((sim.particles().x[pr.sample.gage_left]) + sim.particles().x[pr.sample.gage_right]);
+  const auto circle = static_cast<int>(
+      sim.add_measurement_circle(cx, 0.5 * (yb + yt), pr.study.test.measurement_radius));
   sim.remove_wall(kTopPlaten);
   sim.remove_wall(kBottomPlaten);
   std::vector<std::int32_t> bottom, top;
   const auto& p = sim.particles();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.y[i] - p.r[i] < yb + kGripFraction * h) bottom.push_back(static_cast<std::int32_t>(i));
-    else if (p.y[i] + p.r[i] > yt - kGripFraction * h) top.push_back(static_cast<std::int32_t>(i));
+    if (p.y[i] - p.r[i] < yb + kGripFraction * h)
+      bottom.push_back(static_cast<std::int32_t>(i));
+    else if (p.y[i] + p.r[i] > yt - kGripFraction * h)
+      top.push_back(static_cast<std::int32_t>(i));
   }
   LoadingControl c = loading_control(pr.study);
   c.peak_floor = 0.05 * pr.study.contacts.flat_joint.tensile_strength;
@@ -224,7 +247,8 @@ StandardTestResult run_tension_test(const Study& study, const ParameterOverrides
   return r;
 }
 
-StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrides& o, const RunOptions& opt) {
+StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrides& o,
+                                      const RunOptions& opt) {
   Prepared pr = prepare(study, o, opt);
   auto& sim = pr.sim;
   auto& walls = sim.walls();
@@ -249,19 +273,23 @@ StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrid
     std::vector<std::int32_t> root(p0.size());
     for (std::size_t i = 0; i < root.size(); ++i) root[i] = static_cast<std::int32_t>(i);
     auto find = [&root](std::int32_t i) {
-      while (root[static_cast<std::size_t>(i)] != i) i = root[static_cast<std::size_t>(i)] = root[static_cast<std::size_t>(root[static_cast<std::size_t>(i)])];
+      while (root[static_cast<std::size_t>(i)] != i)
+        i = root[static_cast<std::size_t>(i)] =
+            root[static_cast<std::size_t>(root[static_cast<std::size_t>(i)])];
       return i;
     };
     const auto& fj0 = sim.flat_joints();
     for (std::size_t k = 0; k < fj0.size(); ++k) {
       const std::int32_t i = sim.fj_first()[k], j = sim.fj_second()[k];
-      if (keep[static_cast<std::size_t>(i)] && keep[static_cast<std::size_t>(j)] && dem::count_bonded_elements(fj0[k]) > 0)
+      if (keep[static_cast<std::size_t>(i)] && keep[static_cast<std::size_t>(j)] &&
+          dem::count_bonded_elements(fj0[k]) > 0)
         root[static_cast<std::size_t>(find(i))] = find(j);
     }
     std::vector<std::size_t> size(p0.size(), 0);
     for (std::size_t i = 0; i < p0.size(); ++i)
       if (keep[i]) ++size[static_cast<std::size_t>(find(static_cast<std::int32_t>(i)))];
-    const auto biggest = static_cast<std::int32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+    const auto biggest =
+        static_cast<std::int32_t>(std::max_element(size.begin(), size.end()) - size.begin());
     kept = 0;
     for (std::size_t i = 0; i < p0.size(); ++i) {
       keep[i] = keep[i] && find(static_cast<std::int32_t>(i)) == biggest;
@@ -336,7 +364,8 @@ StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrid
     row.strain = (gap0 - (w[kTopPlaten].y0 - w[kBottomPlaten].y0)) / diameter;
     return row;
   };
-  load_to_failure(sim, c, 1.0, 0.0, measure, [] {}, r);
+  load_to_failure(
+      sim, c, 1.0, 0.0, measure, [] {}, r);
   r.peak_force = r.peak_stress * std::numbers::pi * diameter * dem::kFlatJointThickness / 2.0;
   r.genesis = pr.sample.report.summary;
   return r;
@@ -345,7 +374,8 @@ StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrid
 StandardTestResult run_biaxial_test(const Study& study, double sigma3, const ParameterOverrides& o,
                                     const RunOptions& opt) {
   if (!(sigma3 >= 0.0) || !std::isfinite(sigma3))
-    throw dem::InputError("biaxial: confining stress = " + std::to_string(sigma3) + " Pa: must be finite and >= 0");
+    throw dem::InputError("biaxial: confining stress = " + std::to_string(sigma3) +
+                          " Pa: must be finite and >= 0");
   Prepared pr = prepare(study, o, opt);
   auto& sim = pr.sim;
   const LoadingControl c0 = loading_control(pr.study);
@@ -376,16 +406,28 @@ StandardTestResult run_biaxial_test(const Study& study, double sigma3, const Par
       (side == 0 ? left : right) = sim.add_wall(w);
     }
   }
-  auto gap = [&] { const auto& w = sim.walls(); return w[kTopPlaten].y0 - w[kBottomPlaten].y0; };
+  auto gap = [&] {
+    const auto& w = sim.walls();
+    return w[kTopPlaten].y0 - w[kBottomPlaten].y0;
+  };
   auto width = [&] {
-    if (confined) { const auto& w = sim.walls(); return w[static_cast<std::size_t>(right)].x0 - w[static_cast<std::size_t>(left)].x0; }
+    if (confined) {
+      const auto& w = sim.walls();
+      return w[static_cast<std::size_t>(right)].x0 - w[static_cast<std::size_t>(left)].x0;
+    }
     return specimen_width(sim, pr.sample);
   };
-  auto axial = [&] { const auto& w = sim.walls(); return 0.5 * (w[kTopPlaten].force_y - w[kBottomPlaten].force_y) / width(); };
+  auto axial = [&] {
+    const auto& w = sim.walls();
+    return 0.5 * (w[kTopPlaten].force_y - w[kBottomPlaten].force_y) / width();
+  };
   auto lateral = [&] {
     if (!confined) return 0.0;
     const auto& w = sim.walls();
-    return 0.5 * (w[static_cast<std::size_t>(right)].force_x - w[static_cast<std::size_t>(left)].force_x) / gap();
+    return 0.5 *
+           (w[static_cast<std::size_t>(right)].force_x -
+            w[static_cast<std::size_t>(left)].force_x) /
+           gap();
   };
   // The engine's wall stress is force over the wall length; the targets are over the specimen.
   auto hold_lateral = [&] {
@@ -419,9 +461,10 @@ StandardTestResult run_biaxial_test(const Study& study, double sigma3, const Par
         break;
     }
     if (cycles >= c0.max_consolidation_cycles)
-      throw std::runtime_error(fmt::format("biaxial: consolidation to sigma3 = {:.4g} MPa not reached in {} cycles "
-                                           "(axial {:.4g} MPa, lateral {:.4g} MPa)",
-                                           sigma3 / 1e6, cycles, axial() / 1e6, lateral() / 1e6));
+      throw std::runtime_error(
+          fmt::format("biaxial: consolidation to sigma3 = {:.4g} MPa not reached in {} cycles "
+                      "(axial {:.4g} MPa, lateral {:.4g} MPa)",
+                      sigma3 / 1e6, cycles, axial() / 1e6, lateral() / 1e6));
   }
   const double h0 = gap();
   const double v = 0.5 * c0.strain_rate * h0;
@@ -453,7 +496,8 @@ StandardTestResult run_biaxial_test(const Study& study, double sigma3, const Par
       r.mean_lateral_error += e;
       ++n;
       r.max_lateral_error = std::max(r.max_lateral_error, e);
-      if (row.tension_cracks + row.shear_cracks == 0) r.max_lateral_error_uncracked = std::max(r.max_lateral_error_uncracked, e);
+      if (row.tension_cracks + row.shear_cracks == 0)
+        r.max_lateral_error_uncracked = std::max(r.max_lateral_error_uncracked, e);
       if (row.stress >= r.peak_stress) break;
     }
     r.mean_lateral_error /= static_cast<double>(std::max<std::size_t>(1, n));
@@ -462,12 +506,13 @@ StandardTestResult run_biaxial_test(const Study& study, double sigma3, const Par
   return r;
 }
 
-MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3, const std::vector<double>& sigma1) {
+MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3,
+                                const std::vector<double>& sigma1) {
   MohrCoulombFit f;
   least_squares(sigma3, sigma1, f.slope, f.intercept, f.r2, "Mohr-Coulomb fit");
   if (!(f.slope > 1.0))
-    throw dem::InputError("Mohr-Coulomb fit: slope d sigma1 / d sigma3 = " + std::to_string(f.slope) +
-                          ": must be > 1 (a positive friction angle)");
+    throw dem::InputError("Mohr-Coulomb fit: slope d sigma1 / d sigma3 = " +
+                          std::to_string(f.slope) + ": must be > 1 (a positive friction angle)");
   // q = (1 + sin phi) / (1 - sin phi)  =>  sin phi = (q - 1) / (q + 1).
   const double s = (f.slope - 1.0) / (f.slope + 1.0);
   f.friction_angle = std::asin(s);
@@ -477,12 +522,14 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3, const std::ve
 
 HoekBrownFit fit_hoek_brown(const std::vector<double>& sigma3, const std::vector<double>& sigma1) {
   std::vector<double> y(sigma1.size());
-  for (std::size_t k = 0; k < sigma1.size() && k < sigma3.size(); ++k) y[k] = std::pow(sigma1[k] - sigma3[k], 2);
+  for (std::size_t k = 0; k < sigma1.size() && k < sigma3.size(); ++k)
+    y[k] = std::pow(sigma1[k] - sigma3[k], 2);
   double slope = 0, intercept = 0;
   HoekBrownFit f;
   least_squares(sigma3, y, slope, intercept, f.r2, "Hoek-Brown fit");
   if (!(intercept > 0.0))
-    throw dem::InputError("Hoek-Brown fit: intercept sigma_c^2 = " + std::to_string(intercept) + " Pa^2: must be > 0");
+    throw dem::InputError("Hoek-Brown fit: intercept sigma_c^2 = " + std::to_string(intercept) +
+                          " Pa^2: must be > 0");
   f.sigma_c = std::sqrt(intercept);
   f.m_i = slope / f.sigma_c;
   return f;
@@ -490,12 +537,14 @@ HoekBrownFit fit_hoek_brown(const std::vector<double>& sigma3, const std::vector
 
 std::string standard_series_csv(const std::vector<StandardTestResult>& results) {
   std::ostringstream o;
-  o << "test,sigma3_MPa,t_dem_s,stress_MPa,strain,strain_circle,lateral_stress_MPa,tension_cracks,shear_cracks\n";
+  o << "test,sigma3_MPa,t_dem_s,stress_MPa,strain,strain_circle,lateral_stress_MPa,tension_cracks,"
+       "shear_cracks\n";
   for (const auto& r : results)
     for (const auto& row : r.series)
-      o << fmt::format("{},{:.6g},{:.9e},{:.9g},{:.9e},{:.9e},{:.9g},{},{}\n", r.kind, r.confining_stress / 1e6,
-                       row.t_dem, row.stress / 1e6, row.strain, row.strain_circle, row.lateral_stress / 1e6,
-                       row.tension_cracks, row.shear_cracks);
+      o << fmt::format("{},{:.6g},{:.9e},{:.9g},{:.9e},{:.9e},{:.9g},{},{}\n", r.kind,
+                       r.confining_stress / 1e6, row.t_dem, row.stress / 1e6, row.strain,
+                       row.strain_circle, row.lateral_stress / 1e6, row.tension_cracks,
+                       row.shear_cracks);
   return o.str();
 }
 

@@ -31,30 +31,30 @@
 namespace creepdem::study {
 
 struct StandardRow {
-  double t_dem = 0;          // [s] since the start of loading
-  double stress = 0;         // loading stress [Pa]: sigma_yy (tension, biaxial sigma1), or 2F/(pi D t)
-  double strain = 0;         // boundary strain: grip separation / L, platen closure / H or D
-  double strain_circle = 0;  // eps_yy of the measurement circle (0 for the Brazilian disc)
-  double lateral_stress = 0; // biaxial: mean wall force / platen gap [Pa]; else 0
+  double t_dem = 0;   // [s] since the start of loading
+  double stress = 0;  // loading stress [Pa]: sigma_yy (tension, biaxial sigma1), or 2F/(pi D t)
+  double strain = 0;  // boundary strain: grip separation / L, platen closure / H or D
+  double strain_circle = 0;   // eps_yy of the measurement circle (0 for the Brazilian disc)
+  double lateral_stress = 0;  // biaxial: mean wall force / platen gap [Pa]; else 0
   std::int64_t tension_cracks = 0, shear_cracks = 0;  // since the start of loading
 };
 
 struct StandardTestResult {
-  std::string kind;                 // tension | brazilian | biaxial
-  double confining_stress = 0;      // sigma3 [Pa] (biaxial)
-  double peak_stress = 0;           // |stress| at the peak [Pa]: sigma_t, sigma_t,BR or sigma1
-  double strain_at_peak = 0;        // boundary strain at the peak (magnitude)
-  double modulus = 0;               // slope of |stress - sigma3| against the boundary strain over
-                                    // [0.1, 0.5] of its peak [Pa]
-  double modulus_circle = 0;        // the same against the circle strain (0: Brazilian)
-  double peak_force = 0;            // Brazilian: F_max per metre thickness [N]
-  double diameter = 0;              // Brazilian: D [m]
+  std::string kind;             // tension | brazilian | biaxial
+  double confining_stress = 0;  // sigma3 [Pa] (biaxial)
+  double peak_stress = 0;       // |stress| at the peak [Pa]: sigma_t, sigma_t,BR or sigma1
+  double strain_at_peak = 0;    // boundary strain at the peak (magnitude)
+  double modulus = 0;           // slope of |stress - sigma3| against the boundary strain over
+                                // [0.1, 0.5] of its peak [Pa]
+  double modulus_circle = 0;    // the same against the circle strain (0: Brazilian)
+  double peak_force = 0;        // Brazilian: F_max per metre thickness [N]
+  double diameter = 0;          // Brazilian: D [m]
   // Biaxial, |sigma_lat - sigma3| / sigma3 over the sampled rows up to the peak: the mean, the
   // maximum, and the maximum before the first crack (cracks send stress waves to the walls,
   // which the servo then removes within a few chunks).
   double mean_lateral_error = 0, max_lateral_error = 0, max_lateral_error_uncracked = 0;
   std::int64_t tension_cracks = 0, shear_cracks = 0;  // during the test
-  std::size_t balls = 0;            // balls taking part (the disc for the Brazilian)
+  std::size_t balls = 0;  // balls taking part (the disc for the Brazilian)
   GenesisSummary genesis;
   std::vector<StandardRow> series;
   std::int64_t steps = 0;
@@ -64,14 +64,14 @@ struct StandardTestResult {
 // Loading controls taken from the study (test.loading_strain_rate, servo and failure keys,
 // output.sample_interval).
 struct LoadingControl {
-  double strain_rate = 0;          // [1/s]
+  double strain_rate = 0;  // [1/s]
   int chunk_steps = 50;
   double servo_gain = 0.5;
   double servo_max_speed_factor = 4;
   double peak_drop = 0.05, post_peak_drop = 0.3, strain_limit = 0.03;
-  double peak_floor = 0;           // a peak counts only above this stress magnitude [Pa]
-  double sample_interval = 1e-4;   // [s] DEM time between rows
-  double consolidation_tolerance = 0.005;   // biaxial: relative wall-stress error accepted
+  double peak_floor = 0;                   // a peak counts only above this stress magnitude [Pa]
+  double sample_interval = 1e-4;           // [s] DEM time between rows
+  double consolidation_tolerance = 0.005;  // biaxial: relative wall-stress error accepted
   std::int64_t max_consolidation_cycles = 200000;
 };
 [[nodiscard]] LoadingControl loading_control(const Study& s);
@@ -80,17 +80,21 @@ struct LoadingControl {
 // engine-level driver, used on genesis specimens and on the test lattice. `width` is the
 // cross-section that the grip force is divided by [m]; `circle` is the index of a measurement
 // circle for strain_circle (-1: none).
-[[nodiscard]] StandardTestResult run_tension(dem::Simulation& sim, const std::vector<std::int32_t>& bottom,
+[[nodiscard]] StandardTestResult run_tension(dem::Simulation& sim,
+                                             const std::vector<std::int32_t>& bottom,
                                              const std::vector<std::int32_t>& top, double width,
                                              const LoadingControl& c, int circle = -1);
 
-[[nodiscard]] StandardTestResult run_tension_test(const Study& study, const ParameterOverrides& o = {},
+[[nodiscard]] StandardTestResult run_tension_test(const Study& study,
+                                                  const ParameterOverrides& o = {},
                                                   const RunOptions& opt = {});
-[[nodiscard]] StandardTestResult run_brazilian_test(const Study& study, const ParameterOverrides& o = {},
+[[nodiscard]] StandardTestResult run_brazilian_test(const Study& study,
+                                                    const ParameterOverrides& o = {},
                                                     const RunOptions& opt = {});
 // sigma3 = 0 is the unconfined test (no lateral walls).
 [[nodiscard]] StandardTestResult run_biaxial_test(const Study& study, double sigma3,
-                                                  const ParameterOverrides& o = {}, const RunOptions& opt = {});
+                                                  const ParameterOverrides& o = {},
+                                                  const RunOptions& opt = {});
 
 // Strength envelopes from peak stresses (sigma3_k, sigma1_k), least squares.
 struct MohrCoulombFit {
@@ -101,19 +105,22 @@ struct MohrCoulombFit {
   double r2 = 0;
 };
 // sigma1 = intercept + q sigma3, c = intercept (1 - sin phi) / (2 cos phi) (Jaeger, Cook &
-// Zimmerman 2007, section 4.5). Throws dem::InputError with fewer than two distinct sigma3 or q <= 1.
-[[nodiscard]] MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3, const std::vector<double>& sigma1);
+// Zimmerman 2007, section 4.5). Throws dem::InputError with fewer than two distinct sigma3 or q
+// <= 1.
+[[nodiscard]] MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3,
+                                              const std::vector<double>& sigma1);
 
 struct HoekBrownFit {
   double sigma_c = 0;  // [Pa]
   double m_i = 0;
-  double r2 = 0;       // of the linearised regression
+  double r2 = 0;  // of the linearised regression
 };
 // Intact rock, sigma1 = sigma3 + sigma_c sqrt(m_i sigma3 / sigma_c + 1) (Hoek & Brown 1980):
 // (sigma1 - sigma3)^2 = m_i sigma_c sigma3 + sigma_c^2 is linear in sigma3; slope and intercept
 // by least squares (Hoek & Brown 1997, Appendix). Throws dem::InputError when the intercept is
 // not positive or fewer than two distinct sigma3.
-[[nodiscard]] HoekBrownFit fit_hoek_brown(const std::vector<double>& sigma3, const std::vector<double>& sigma1);
+[[nodiscard]] HoekBrownFit fit_hoek_brown(const std::vector<double>& sigma3,
+                                          const std::vector<double>& sigma1);
 
 // The curve as CSV (t_dem_s, stress_MPa, strain, strain_circle, lateral_stress_MPa,
 // tension_cracks, shear_cracks), one block per result with its sigma3 in the first column.

@@ -41,19 +41,21 @@ void validate_fatigue_options(const FatigueOptions& o, const std::string& what);
 // The fractions from text tokens (a comma-separated option split by the CLI): each must be a
 // whole number literal; throws dem::InputError naming `what` and the token otherwise, or when
 // there is no token.
-[[nodiscard]] std::vector<double> parse_fractions(const std::vector<std::string>& tokens, const std::string& what);
+[[nodiscard]] std::vector<double> parse_fractions(const std::vector<std::string>& tokens,
+                                                  const std::string& what);
 
 enum class FatigueOutcome { failed, censored, failed_on_loading };
 [[nodiscard]] const char* to_string(FatigueOutcome o);
 
 struct FatigueHold {
-  double fraction = 0;        // sigma / UCS
-  double stress = 0;          // [Pa]
+  double fraction = 0;  // sigma / UCS
+  double stress = 0;    // [Pa]
   FatigueOutcome outcome = FatigueOutcome::censored;
-  double t_failure = 0;       // [s] DEM from the hold start to failure; the cap when censored; 0 on loading
-  double t_failure_lab = 0;   // [s] lab time by the study's time scale; NaN when it is not known
-  double creep_strain = 0;    // eps1 at failure (or the cap) minus eps1 at the hold start
-  std::string criterion;      // the failure description of the UCMCT; empty when censored
+  double t_failure =
+      0;  // [s] DEM from the hold start to failure; the cap when censored; 0 on loading
+  double t_failure_lab = 0;  // [s] lab time by the study's time scale; NaN when it is not known
+  double creep_strain = 0;   // eps1 at failure (or the cap) minus eps1 at the hold start
+  std::string criterion;     // the failure description of the UCMCT; empty when censored
   std::int64_t tension_cracks = 0, shear_cracks = 0;  // in the whole run (ramp and hold)
   std::int64_t steps = 0;
   double wall_seconds = 0;
@@ -73,10 +75,10 @@ struct LogTimeFit {
 [[nodiscard]] LogTimeFit fit_log_time(const std::vector<double>& x, const std::vector<double>& t);
 
 struct FatigueResult {
-  double ucs = 0;               // [Pa]
-  bool ucs_measured = false;    // false: given by the caller
+  double ucs = 0;                        // [Pa]
+  bool ucs_measured = false;             // false: given by the caller
   double max_hold = 0, rate_window = 0;  // [s] DEM
-  double time_scale = 0;        // t_DEM / t_lab of the study, 0 when not known before a run
+  double time_scale = 0;  // t_DEM / t_lab of the study, 0 when not known before a run
   std::string time_scale_source;
   bool stress_corrosion = false;
   std::vector<FatigueHold> holds;
@@ -94,6 +96,7 @@ struct FatigueResult {
 [[nodiscard]] std::string fatigue_csv(const FatigueResult& r);
 // fatigue.gp, its data and fatigue.png in `dir` (io/gnuplot.hpp; io::GnuplotError on failure):
 // ln t_f against sigma / UCS, censored holds drawn at the cap, and the fitted line.
-void write_fatigue_figure(const std::string& dir, const FatigueResult& r, const std::string& gnuplot = "gnuplot");
+void write_fatigue_figure(const std::string& dir, const FatigueResult& r,
+                          const std::string& gnuplot = "gnuplot");
 
 }  // namespace creepdem::study

@@ -65,8 +65,8 @@ std::string input_file_problem(const std::string& path) {
   if (!std::filesystem::is_regular_file(st)) return "is not a regular file";
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > kMaxInputBytes)
-    return "is " + std::to_string(size) + " bytes, more than the " + std::to_string(kMaxInputBytes) +
-           " a study or schedule file may have";
+    return "is " + std::to_string(size) + " bytes, more than the " +
+           std::to_string(kMaxInputBytes) + " a study or schedule file may have";
   return "";
 }
 
@@ -88,8 +88,7 @@ class Reader {
   [[nodiscard]] bool has(std::string_view key) const { return t_.contains(key); }
 
   // A number (integer or float) scaled by `factor` to SI; missing -> error if required.
-  std::optional<double> number(std::string_view key, double factor, const Range& r,
-                               bool required) {
+  std::optional<double> number(std::string_view key, double factor, const Range& r, bool required) {
     used_.insert(std::string(key));
     const toml::node* n = t_.get(key);
     if (n == nullptr) {
@@ -255,8 +254,8 @@ toml::table parse_toml(const std::string& text, const std::string& source) {
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw StudyError(source, {where(source, e.source()) + ": TOML syntax: " +
-                              std::string(e.description())});
+    throw StudyError(
+        source, {where(source, e.source()) + ": TOML syntax: " + std::string(e.description())});
   }
 }
 
@@ -285,7 +284,8 @@ void read_sample(Reader& top, SampleSpec& s) {
     r.error_here(hc ? "porosity" : "particle_count",
                  "give exactly one of particle_count and porosity");
   }
-  s.particle_count = static_cast<int>(r.integer("particle_count", 2, 10'000'000, false).value_or(0));
+  s.particle_count =
+      static_cast<int>(r.integer("particle_count", 2, 10'000'000, false).value_or(0));
   s.porosity = r.number("porosity", 1.0, open(0.0, 0.9), false).value_or(0.0);
   r.finish();
 }
@@ -326,10 +326,12 @@ void read_contacts(Reader& top, ContactsSpec& c) {
   }
   // One bond model for the bonded pairs: [contacts.flat_joint], [contacts.parallel_bond] or
   // [contacts.viscous_bond].
-  const int bond_sections = int(r.has("flat_joint")) + int(r.has("parallel_bond")) + int(r.has("viscous_bond"));
+  const int bond_sections =
+      int(r.has("flat_joint")) + int(r.has("parallel_bond")) + int(r.has("viscous_bond"));
   if (bond_sections > 1)
-    r.error_here(r.has("viscous_bond") ? "viscous_bond" : "parallel_bond",
-                 "give one of contacts.flat_joint, contacts.parallel_bond and contacts.viscous_bond");
+    r.error_here(
+        r.has("viscous_bond") ? "viscous_bond" : "parallel_bond",
+        "give one of contacts.flat_joint, contacts.parallel_bond and contacts.viscous_bond");
   if (const toml::table* pt = r.table("parallel_bond", false)) {
     Reader pr(*pt, "contacts.parallel_bond", top.file(), top.errors());
     dem::ParallelBondParams p;
@@ -361,8 +363,8 @@ void read_contacts(Reader& top, ContactsSpec& c) {
     f.cohesion = fr.required("cohesion_MPa", 1e6, kNonNegative);
     f.friction_angle = fr.required("friction_angle_deg", kDeg, closed(0.0, 89.0));
     f.radius_multiplier = fr.required("radius_multiplier", 1.0, open_closed(0.0, 1.0));
-    f.num_elements = static_cast<int>(
-        fr.integer("elements", 1, dem::kMaxFlatJointElements, true).value_or(1));
+    f.num_elements =
+        static_cast<int>(fr.integer("elements", 1, dem::kMaxFlatJointElements, true).value_or(1));
     f.bonded_fraction = fr.required("bonded_fraction", 1.0, closed(0.0, 1.0));
     f.gapped_fraction = fr.required("gapped_fraction", 1.0, closed(0.0, 1.0));
     f.initial_gap = fr.required("initial_gap_mm", 1e-3, kNonNegative);
@@ -393,8 +395,7 @@ void read_contacts(Reader& top, ContactsSpec& c) {
     }
     fr.finish();
     if (!f.law.empty()) {
-      for (const auto& m : rpt::validate(f.make_law()))
-        fr.error_here("law", m);
+      for (const auto& m : rpt::validate(f.make_law())) fr.error_here("law", m);
     }
   }
   // Optional: absent = no stress corrosion. When present every key is physics (no defaults).
@@ -416,7 +417,8 @@ void read_genesis(Reader& top, GenesisSpec& g) {
   Reader r(*t, "genesis", top.file(), top.errors());
   g.isotropic_stress = r.required("isotropic_stress_MPa", 1e6, kPositive);
   g.stress_tolerance = r.required("isotropic_stress_tolerance", 1.0, open(0.0, 1.0));
-  g.floater_min_contacts = static_cast<int>(r.integer("floater_min_contacts", 0, 6, true).value_or(3));
+  g.floater_min_contacts =
+      static_cast<int>(r.integer("floater_min_contacts", 0, 6, true).value_or(3));
   const bool hg = r.has("control_gap_mm"), hr = r.has("target_lm_to_fj_ratio");
   if (hg == hr)
     r.error_here(hg ? "target_lm_to_fj_ratio" : "control_gap_mm",
@@ -431,19 +433,24 @@ void read_genesis(Reader& top, GenesisSpec& g) {
                                        " mm must not exceed installation_gap_mm = " +
                                        fmt_num(g.installation_gap * 1e3));
   g.fill_fraction = r.number_or("fill_fraction", 1.0, open(0.0, 0.6), g.fill_fraction);
-  g.growth_increments = static_cast<int>(r.integer("growth_increments", 1, 100000, false).value_or(g.growth_increments));
-  g.cycles_per_increment = static_cast<int>(r.integer("cycles_per_increment", 1, 1000000, false).value_or(g.cycles_per_increment));
+  g.growth_increments = static_cast<int>(
+      r.integer("growth_increments", 1, 100000, false).value_or(g.growth_increments));
+  g.cycles_per_increment = static_cast<int>(
+      r.integer("cycles_per_increment", 1, 1000000, false).value_or(g.cycles_per_increment));
   g.floater_growth = r.number_or("floater_growth", 1.0, open(0.0, 0.5), g.floater_growth);
-  g.max_floater_iterations = static_cast<int>(r.integer("max_floater_iterations", 0, 10000, false).value_or(g.max_floater_iterations));
+  g.max_floater_iterations = static_cast<int>(
+      r.integer("max_floater_iterations", 0, 10000, false).value_or(g.max_floater_iterations));
   g.equilibrium_ratio = r.number_or("equilibrium_ratio", 1.0, open(0.0, 1.0), g.equilibrium_ratio);
-  g.max_equilibrium_cycles = static_cast<int>(r.integer("max_equilibrium_cycles", 0, 100000000, false).value_or(g.max_equilibrium_cycles));
+  g.max_equilibrium_cycles = static_cast<int>(
+      r.integer("max_equilibrium_cycles", 0, 100000000, false).value_or(g.max_equilibrium_cycles));
   r.finish();
 }
 
 // A lab schedule file (studies/lab/*_schedule.toml, written by the lab-data side): the stage
 // stresses and holds; its initial stress is used when the study does not give one.
 void read_schedule(const std::string& path, TestSpec& test, std::vector<std::string>& errors,
-                   std::optional<double>& schedule_initial, std::optional<double>& schedule_sigma3) {
+                   std::optional<double>& schedule_initial,
+                   std::optional<double>& schedule_sigma3) {
   if (const std::string why = input_file_problem(path); !why.empty()) {
     errors.push_back(path + ": the schedule file " + why);
     return;
@@ -511,10 +518,13 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
   test.servo_gain = r.number_or("servo_gain", 1.0, open(0.0, 1.0), test.servo_gain);
   test.servo_max_speed_factor =
       r.number_or("servo_max_speed_factor", 1.0, closed(1.0, 1000.0), test.servo_max_speed_factor);
-  test.chunk_steps = static_cast<int>(r.integer("chunk_steps", 1, 100000, false).value_or(test.chunk_steps));
-  test.timestep_factor = r.number_or("timestep_factor", 1.0, open_closed(0.0, 1.0), test.timestep_factor);
+  test.chunk_steps =
+      static_cast<int>(r.integer("chunk_steps", 1, 100000, false).value_or(test.chunk_steps));
+  test.timestep_factor =
+      r.number_or("timestep_factor", 1.0, open_closed(0.0, 1.0), test.timestep_factor);
   test.local_damping = r.number_or("local_damping", 1.0, closed(0.0, 0.99), test.local_damping);
-  test.hold_acceleration = r.number_or("hold_acceleration", 1.0, closed(1.0, 1e6), test.hold_acceleration);
+  test.hold_acceleration =
+      r.number_or("hold_acceleration", 1.0, closed(1.0, 1e6), test.hold_acceleration);
   const bool hf = r.has("schedule_file"), hs = r.has("stage");
   if (hf == hs) r.error_here("stage", "give exactly one of schedule_file and [[test.stage]]");
   std::optional<double> schedule_initial, schedule_sigma3;
@@ -525,9 +535,11 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
     read_schedule(test.schedule_file, test, top.errors(), schedule_initial, schedule_sigma3);
   }
   // sigma3 from the study or the schedule (a triaxial lab record's); both must agree.
-  if (sigma3 && schedule_sigma3 && std::fabs(*sigma3 - *schedule_sigma3) > 1e-9 * std::max(*sigma3, *schedule_sigma3))
-    r.error_here("confining_stress_MPa", "differs from the schedule file's confining_stress_MPa = " +
-                                             fmt_num(*schedule_sigma3 / 1e6));
+  if (sigma3 && schedule_sigma3 &&
+      std::fabs(*sigma3 - *schedule_sigma3) > 1e-9 * std::max(*sigma3, *schedule_sigma3))
+    r.error_here("confining_stress_MPa",
+                 "differs from the schedule file's confining_stress_MPa = " +
+                     fmt_num(*schedule_sigma3 / 1e6));
   test.confining_stress = sigma3 ? *sigma3 : schedule_sigma3.value_or(0.0);
   if (const toml::array* st = r.array("stage", false)) {
     for (std::size_t k = 0; k < st->size(); ++k) {
@@ -545,9 +557,12 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
       test.stages.push_back(sg);
     }
   }
-  if (sigma_i) test.initial_stress = *sigma_i;
-  else if (schedule_initial) test.initial_stress = *schedule_initial;
-  else r.error_here("initial_stress_MPa", "missing (required unless the schedule file gives it)");
+  if (sigma_i)
+    test.initial_stress = *sigma_i;
+  else if (schedule_initial)
+    test.initial_stress = *schedule_initial;
+  else
+    r.error_here("initial_stress_MPa", "missing (required unless the schedule file gives it)");
   for (std::size_t k = 1; k < test.stages.size(); ++k)
     if (!(test.stages[k].stress > test.stages[k - 1].stress))
       r.error_here("stage", "stage " + std::to_string(k + 1) + " stress " +
@@ -556,13 +571,15 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
   if (!test.stages.empty() && !(test.stages[0].stress > test.initial_stress))
     r.error_here("initial_stress_MPa", "must be below the first stage stress");
   if (!test.stages.empty() && !(test.stages[0].stress > test.confining_stress))
-    r.error_here("confining_stress_MPa", "must be below the first stage stress (stages give sigma1)");
+    r.error_here("confining_stress_MPa",
+                 "must be below the first stage stress (stages give sigma1)");
   if (test.stages.empty() && !test.continue_to_failure)
     r.error_here("stage", "no stages and continue_to_failure = false: nothing to run");
 
   if (const toml::table* ts = r.table("time_scale", true)) {
     Reader tr(*ts, "test.time_scale", top.file(), top.errors());
-    const auto mode = tr.string("mode", true, {"given", "friction_rate_scale", "lab_stage1_creep_strain"});
+    const auto mode =
+        tr.string("mode", true, {"given", "friction_rate_scale", "lab_stage1_creep_strain"});
     auto& s = test.time_scale;
     if (mode == "given") {
       s.mode = TimeScaleMode::given;
@@ -583,13 +600,17 @@ void read_test(Reader& top, TestSpec& test, const std::string& base_dir) {
     auto& f = test.failure;
     f.peak_drop = fr.number_or("peak_drop", 1.0, open(0.0, 1.0), f.peak_drop);
     f.post_peak_drop = fr.number_or("post_peak_drop", 1.0, open(0.0, 1.0), f.post_peak_drop);
-    f.creep_rate_factor = fr.number_or("creep_rate_factor", 1.0, open(1.0, 1e9), f.creep_rate_factor);
+    f.creep_rate_factor =
+        fr.number_or("creep_rate_factor", 1.0, open(1.0, 1e9), f.creep_rate_factor);
     f.creep_min_strain = fr.number_or("creep_min_strain", 1.0, kPositive, f.creep_min_strain);
-    f.creep_rate_window = fr.number_or("creep_rate_window_dem_s", 1.0, kNonNegative, f.creep_rate_window);
+    f.creep_rate_window =
+        fr.number_or("creep_rate_window_dem_s", 1.0, kNonNegative, f.creep_rate_window);
     f.stress_loss = fr.number_or("stress_loss", 1.0, open(0.0, 1.0), f.stress_loss);
-    f.stress_loss_delay = fr.number_or("stress_loss_delay_dem_s", 1.0, kNonNegative, f.stress_loss_delay);
+    f.stress_loss_delay =
+        fr.number_or("stress_loss_delay_dem_s", 1.0, kNonNegative, f.stress_loss_delay);
     f.strain_limit = fr.number_or("strain_limit", 1.0, open(0.0, 1.0), f.strain_limit);
-    f.post_failure_strain = fr.number_or("post_failure_strain", 1.0, kNonNegative, f.post_failure_strain);
+    f.post_failure_strain =
+        fr.number_or("post_failure_strain", 1.0, kNonNegative, f.post_failure_strain);
     if (f.post_peak_drop < f.peak_drop)
       fr.error_here("post_peak_drop", "must be >= peak_drop = " + fmt_num(f.peak_drop));
     fr.finish();
@@ -602,8 +623,10 @@ void read_output(Reader& top, OutputSpec& o) {
   if (!t) return;
   Reader r(*t, "output", top.file(), top.errors());
   o.sample_interval = r.required("sample_interval_dem_s", 1.0, kPositive);
-  o.log_samples_per_decade = static_cast<int>(r.integer("log_samples_per_decade", 0, 1000, false).value_or(o.log_samples_per_decade));
-  o.checkpoint_interval = r.number_or("checkpoint_interval_s", 1.0, kPositive, o.checkpoint_interval);
+  o.log_samples_per_decade = static_cast<int>(
+      r.integer("log_samples_per_decade", 0, 1000, false).value_or(o.log_samples_per_decade));
+  o.checkpoint_interval =
+      r.number_or("checkpoint_interval_s", 1.0, kPositive, o.checkpoint_interval);
   o.snapshots = r.boolean("snapshots", false).value_or(o.snapshots);
   r.finish();
 }
@@ -611,45 +634,54 @@ void read_output(Reader& top, OutputSpec& o) {
 // Scale of the work a study asks for, estimated from its geometry and schedule before any
 // simulation, so that a unit slip (radius 1e-9 mm, width 1e300 mm, t_dem_per_t_lab 1e-300)
 // is an error naming the keys and not a crash, an empty specimen or a run without end.
-constexpr double kMinBalls = 20;       // two gage balls, a measurement circle and contacts
-constexpr double kMaxBalls = 1e7;      // also particle_count's limit
-constexpr double kBytesPerBall = 2048; // particle arrays, ~3 contacts, neighbour lists, snapshots
-constexpr double kMaxSteps = 1e10;     // ~4 days at 30,000 steps/s
-constexpr double kMinSpanRadii = 3;    // specimen width and height in mean ball radii
+constexpr double kMinBalls = 20;        // two gage balls, a measurement circle and contacts
+constexpr double kMaxBalls = 1e7;       // also particle_count's limit
+constexpr double kBytesPerBall = 2048;  // particle arrays, ~3 contacts, neighbour lists, snapshots
+constexpr double kMaxSteps = 1e10;      // ~4 days at 30,000 steps/s
+constexpr double kMinSpanRadii = 3;     // specimen width and height in mean ball radii
 constexpr double kMaxSpanRadii = 1e5;
 
 void check_scale(const Study& s, const std::string& source, std::vector<std::string>& errors) {
   const auto& sm = s.sample;
-  if (!(sm.width > 0 && sm.height > 0 && sm.radius_min > 0 && sm.radius_ratio >= 1 && sm.density > 0)) return;
+  if (!(sm.width > 0 && sm.height > 0 && sm.radius_min > 0 && sm.radius_ratio >= 1 &&
+        sm.density > 0))
+    return;
   const double a = sm.radius_min, b = sm.radius_max();
   const double er2 = (a * a + a * b + b * b) / 3.0;  // E[R^2], R uniform in [a, b]
   double n = 0.0, r_mean = std::sqrt(er2);
-  const std::string geometry = "width_mm = " + fmt_num(sm.width * 1e3) + ", height_mm = " + fmt_num(sm.height * 1e3) +
+  const std::string geometry = "width_mm = " + fmt_num(sm.width * 1e3) +
+                               ", height_mm = " + fmt_num(sm.height * 1e3) +
                                ", radius_min_mm = " + fmt_num(sm.radius_min * 1e3);
   if (sm.particle_count > 0) {
     n = sm.particle_count;
-    r_mean = std::sqrt(0.84 * sm.width * sm.height / (dem::kPi * n));  // genesis scales radii to fill
+    r_mean =
+        std::sqrt(0.84 * sm.width * sm.height / (dem::kPi * n));  // genesis scales radii to fill
   } else if (sm.porosity > 0.0) {
     n = (1.0 - sm.porosity) * sm.width * sm.height / (dem::kPi * er2);  // genesis_particle_count
   } else {
     return;
   }
-  const double span = std::min(sm.width, sm.height) / r_mean, span_max = std::max(sm.width, sm.height) / r_mean;
+  const double span = std::min(sm.width, sm.height) / r_mean,
+               span_max = std::max(sm.width, sm.height) / r_mean;
   if (!(n >= kMinBalls && n <= kMaxBalls)) {
     errors.push_back(source + ": key 'sample' (" + geometry + "): gives about " + fmt_num(n) +
-                     " balls: must be between " + fmt_num(kMinBalls) + " and " + fmt_num(kMaxBalls));
+                     " balls: must be between " + fmt_num(kMinBalls) + " and " +
+                     fmt_num(kMaxBalls));
     return;
   }
   if (!(span >= kMinSpanRadii && span_max <= kMaxSpanRadii)) {
-    errors.push_back(source + ": key 'sample' (" + geometry + "): the specimen spans " + fmt_num(span) + " to " +
-                     fmt_num(span_max) + " mean ball radii: must be between " + fmt_num(kMinSpanRadii) + " and " +
+    errors.push_back(source + ": key 'sample' (" + geometry + "): the specimen spans " +
+                     fmt_num(span) + " to " + fmt_num(span_max) +
+                     " mean ball radii: must be between " + fmt_num(kMinSpanRadii) + " and " +
                      fmt_num(kMaxSpanRadii));
     return;
   }
-  const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES)), page = static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES)),
+               page = static_cast<double>(::sysconf(_SC_PAGE_SIZE));
   if (pages > 0 && page > 0 && n * kBytesPerBall > pages * page)
-    errors.push_back(source + ": key 'sample' (" + geometry + "): about " + fmt_num(n) + " balls need about " +
-                     fmt_num(n * kBytesPerBall / 1e9) + " GB, more than this machine's " + fmt_num(pages * page / 1e9) +
+    errors.push_back(source + ": key 'sample' (" + geometry + "): about " + fmt_num(n) +
+                     " balls need about " + fmt_num(n * kBytesPerBall / 1e9) +
+                     " GB, more than this machine's " + fmt_num(pages * page / 1e9) +
                      " GB of memory");
 
   // Steps: DEM time of the schedule over a time step estimate sqrt(m / kn) of the smallest ball
@@ -661,32 +693,46 @@ void check_scale(const Study& s, const std::string& source, std::vector<std::str
   const double dt = std::sqrt(sm.density * dem::kPi * a * a / e_star);
   double ts = 0.0;  // t_DEM / t_lab
   switch (t.time_scale.mode) {
-    case TimeScaleMode::given: ts = t.time_scale.t_dem_per_t_lab; break;
-    case TimeScaleMode::friction_rate_scale: ts = 1.0 / s.contacts.friction.rate_scale(); break;
+    case TimeScaleMode::given:
+      ts = t.time_scale.t_dem_per_t_lab;
+      break;
+    case TimeScaleMode::friction_rate_scale:
+      ts = 1.0 / s.contacts.friction.rate_scale();
+      break;
     case TimeScaleMode::lab_stage1_creep_strain:
-      if (!t.stages.empty() && t.stages[0].lab_duration > 0.0) ts = t.time_scale.max_stage1_dem_time / t.stages[0].lab_duration;
+      if (!t.stages.empty() && t.stages[0].lab_duration > 0.0)
+        ts = t.time_scale.max_stage1_dem_time / t.stages[0].lab_duration;
       break;
   }
   double t_dem = 0.0, prev = t.initial_stress;
   const double chunk = t.chunk_steps * dt;
   for (std::size_t k = 0; k < t.stages.size(); ++k) {
     const auto& st = t.stages[k];
-    t_dem += std::max(0.0, st.stress - prev) / (e_star * t.loading_strain_rate) + st.lab_duration * ts;
+    t_dem +=
+        std::max(0.0, st.stress - prev) / (e_star * t.loading_strain_rate) + st.lab_duration * ts;
     prev = st.stress;
     // A hold shorter than one control chunk is over before the servo acts: its creep is not
     // measured although the stage is reported complete.
-    if (st.lab_duration > 0.0 && t.time_scale.mode == TimeScaleMode::given && st.lab_duration * ts < chunk)
-      errors.push_back(source + ": key 'test.time_scale.t_dem_per_t_lab' = " + fmt_num(ts) + ": stage " +
-                       std::to_string(k + 1) + "'s hold of " + fmt_num(st.lab_duration / 3600.0) + " h lasts " +
-                       fmt_num(st.lab_duration * ts) + " s of DEM time, less than one control chunk (chunk_steps = " +
+    if (st.lab_duration > 0.0 && t.time_scale.mode == TimeScaleMode::given &&
+        st.lab_duration * ts < chunk)
+      errors.push_back(source + ": key 'test.time_scale.t_dem_per_t_lab' = " + fmt_num(ts) +
+                       ": stage " + std::to_string(k + 1) + "'s hold of " +
+                       fmt_num(st.lab_duration / 3600.0) + " h lasts " +
+                       fmt_num(st.lab_duration * ts) +
+                       " s of DEM time, less than one control chunk (chunk_steps = " +
                        std::to_string(t.chunk_steps) + " steps of about " + fmt_num(dt) + " s)");
   }
   if (t.continue_to_failure) t_dem += t.failure.strain_limit / t.loading_strain_rate;
   const double steps = t_dem / dt;
   if (!(steps <= kMaxSteps))
-    errors.push_back(source + ": key 'test' (time_scale, loading_strain_rate_per_s, stage durations): the schedule "
-                     "needs at least " + fmt_num(steps) + " DEM steps (" + fmt_num(t_dem) + " s of DEM time at a step of "
-                     "about " + fmt_num(dt) + " s): more than " + fmt_num(kMaxSteps));
+    errors.push_back(
+        source +
+        ": key 'test' (time_scale, loading_strain_rate_per_s, stage durations): the schedule "
+        "needs at least " +
+        fmt_num(steps) + " DEM steps (" + fmt_num(t_dem) +
+        " s of DEM time at a step of "
+        "about " +
+        fmt_num(dt) + " s): more than " + fmt_num(kMaxSteps));
 }
 
 }  // namespace
@@ -730,9 +776,12 @@ dem::EngineSettings Study::engine_settings() const {
 
 std::string to_string(TimeScaleMode m) {
   switch (m) {
-    case TimeScaleMode::given: return "given";
-    case TimeScaleMode::friction_rate_scale: return "friction_rate_scale";
-    case TimeScaleMode::lab_stage1_creep_strain: return "lab_stage1_creep_strain";
+    case TimeScaleMode::given:
+      return "given";
+    case TimeScaleMode::friction_rate_scale:
+      return "friction_rate_scale";
+    case TimeScaleMode::lab_stage1_creep_strain:
+      return "lab_stage1_creep_strain";
   }
   return "?";
 }
@@ -775,17 +824,21 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   if (errors.empty()) check_scale(s, source, errors);
   if (s.test.time_scale.mode == TimeScaleMode::friction_rate_scale &&
       s.contacts.friction.law == "constant")
-    errors.push_back(source + ": key 'test.time_scale.mode' = 'friction_rate_scale': needs an RPT "
+    errors.push_back(source +
+                     ": key 'test.time_scale.mode' = 'friction_rate_scale': needs an RPT "
                      "friction law (contacts.friction.law = rpt_creep or rpt_velocity)");
   // An accelerated hold scales the RPT rate and the corrosion rate by K, not the bond creep
   // rates of contacts.viscous_bond: the bond would creep K times too little.
   if (s.test.hold_acceleration != 1.0 && s.contacts.viscous_bond)
-    errors.push_back(source + ": key 'test.hold_acceleration' = " + fmt_num(s.test.hold_acceleration) +
-                     ": must be 1 with contacts.viscous_bond (its creep rates are not accelerated)");
+    errors.push_back(
+        source + ": key 'test.hold_acceleration' = " + fmt_num(s.test.hold_acceleration) +
+        ": must be 1 with contacts.viscous_bond (its creep rates are not accelerated)");
   // The stage-1 search measures the time scale in the first hold: an accelerated hold would
   // measure K times the ramps' scale.
-  if (s.test.hold_acceleration != 1.0 && s.test.time_scale.mode == TimeScaleMode::lab_stage1_creep_strain)
-    errors.push_back(source + ": key 'test.hold_acceleration' = " + fmt_num(s.test.hold_acceleration) +
+  if (s.test.hold_acceleration != 1.0 &&
+      s.test.time_scale.mode == TimeScaleMode::lab_stage1_creep_strain)
+    errors.push_back(source +
+                     ": key 'test.hold_acceleration' = " + fmt_num(s.test.hold_acceleration) +
                      ": needs test.time_scale.mode = 'friction_rate_scale' or 'given' (the stage-1 "
                      "search of 'lab_stage1_creep_strain' would measure the accelerated scale)");
   if (!errors.empty()) throw StudyError(source, std::move(errors));

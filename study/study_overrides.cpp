@@ -20,13 +20,17 @@ std::vector<Component> split_key(const std::string& key, std::vector<std::string
   std::size_t start = 0;
   while (start <= key.size()) {
     const std::size_t dot = key.find('.', start);
-    std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    std::string part =
+        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     Component c;
     if (const auto open = part.find('['); open != std::string::npos) {
       const auto close = part.find(']', open);
-      const std::string digits = part.substr(open + 1, close == std::string::npos ? 0 : close - open - 1);
-      if (close != part.size() - 1 || digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) {
-        errors.push_back("'" + key + "': malformed index in '" + part + "' (expected name[N], N >= 0)");
+      const std::string digits =
+          part.substr(open + 1, close == std::string::npos ? 0 : close - open - 1);
+      if (close != part.size() - 1 || digits.empty() ||
+          digits.find_first_not_of("0123456789") != std::string::npos) {
+        errors.push_back("'" + key + "': malformed index in '" + part +
+                         "' (expected name[N], N >= 0)");
         return {};
       }
       c.index = std::stol(digits);
@@ -58,8 +62,8 @@ void assign(toml::table& root, const StudySetting& s, std::vector<std::string>& 
         return;
       }
       if (static_cast<std::size_t>(c.index) >= a->size()) {
-        errors.push_back("'" + s.key + "': index " + std::to_string(c.index) + " out of range (" + c.name +
-                         " has " + std::to_string(a->size()) + " elements)");
+        errors.push_back("'" + s.key + "': index " + std::to_string(c.index) + " out of range (" +
+                         c.name + " has " + std::to_string(a->size()) + " elements)");
         return;
       }
       t = a->get(static_cast<std::size_t>(c.index))->as_table();

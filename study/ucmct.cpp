@@ -27,7 +27,6 @@ constexpr const char* kRunnerFormat1 = "creepdem-ucmct-runner-1";
 constexpr std::int32_t kLeftConfining = 2, kRightConfining = 3;
 constexpr double kConfiningWallExtent = 1.2;  // wall length / platen gap: covers the corners
 
-
 std::string host_name() {
   char buf[256] = {0};
   if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
@@ -52,8 +51,10 @@ void check_runner_state(const Study& study, const dem::Archive& sim, const std::
                         const std::vector<std::int64_t>& i, const RunRecord& record) {
   std::vector<std::string> e;
   const auto n = static_cast<std::int64_t>(num_stages(study));
-  if (v.size() != 16) e.push_back("runner values has " + std::to_string(v.size()) + " entries, expected 16");
-  if (i.size() != 6) e.push_back("runner ints has " + std::to_string(i.size()) + " entries, expected 6");
+  if (v.size() != 16)
+    e.push_back("runner values has " + std::to_string(v.size()) + " entries, expected 16");
+  if (i.size() != 6)
+    e.push_back("runner ints has " + std::to_string(i.size()) + " entries, expected 6");
   if (!e.empty()) dem::throw_if_invalid("resume: runner state", e);
   const auto balls = static_cast<std::int64_t>(sim.real("particles/x").size());
   const std::int64_t walls = sim.integer("walls/count").at(0);
@@ -61,34 +62,51 @@ void check_runner_state(const Study& study, const dem::Archive& sim, const std::
     e.push_back(what + " = " + std::to_string(q) + " is outside " + range);
   };
   if (i[0] < 0 || i[0] > 3) bad("phase", i[0], "[0, 3] (loading, creep, post-failure, done)");
-  if (i[1] < 0 || i[1] > n + 1) bad("stage", i[1], "[0, " + std::to_string(n + 1) + "] of this study's schedule");
+  if (i[1] < 0 || i[1] > n + 1)
+    bad("stage", i[1], "[0, " + std::to_string(n + 1) + "] of this study's schedule");
   for (int g : {2, 3})
-    if (i[g] < 0 || i[g] >= balls) bad(g == 2 ? "left gage ball" : "right gage ball", i[g], "the " + std::to_string(balls) + " particles");
+    if (i[g] < 0 || i[g] >= balls)
+      bad(g == 2 ? "left gage ball" : "right gage ball", i[g],
+          "the " + std::to_string(balls) + " particles");
   if (i[4] < 0) bad("log-sample index", i[4], "[0, inf)");
   if (i[5] < 0) bad("creep-rate window count", i[5], "[0, inf)");
-  if (walls <= kTopPlaten) e.push_back("the engine has " + std::to_string(walls) + " walls, the platens need " + std::to_string(kTopPlaten + 1));
+  if (walls <= kTopPlaten)
+    e.push_back("the engine has " + std::to_string(walls) + " walls, the platens need " +
+                std::to_string(kTopPlaten + 1));
   const auto& circle_offsets = sim.integer("circles/member_offsets");
   if (circle_offsets.size() < 2) e.push_back("the engine has no measurement circle");
   // h0, time scale: finite and positive (time scale 0 = not yet known); the others finite,
   // except target (infinite on the open final loading) and the minimum creep rate (infinite
   // until the first window).
-  if (!(std::isfinite(v[0]) && v[0] > 0.0)) e.push_back("platen gap h0 = " + dem::format_value(v[0]) + " is not finite and > 0");
-  if (!(std::isfinite(v[14]) && v[14] >= 0.0)) e.push_back("time scale = " + dem::format_value(v[14]) + " is not finite and >= 0");
-  if (!(std::isfinite(v[15]) && v[15] >= 0.0)) e.push_back("accelerated-hold time offset = " + dem::format_value(v[15]) + " is not finite and >= 0");
+  if (!(std::isfinite(v[0]) && v[0] > 0.0))
+    e.push_back("platen gap h0 = " + dem::format_value(v[0]) + " is not finite and > 0");
+  if (!(std::isfinite(v[14]) && v[14] >= 0.0))
+    e.push_back("time scale = " + dem::format_value(v[14]) + " is not finite and >= 0");
+  if (!(std::isfinite(v[15]) && v[15] >= 0.0))
+    e.push_back("accelerated-hold time offset = " + dem::format_value(v[15]) +
+                " is not finite and >= 0");
   for (std::size_t k = 1; k < 14; ++k)
-    if (k != 1 && k != 10 && !std::isfinite(v[k])) e.push_back("runner value " + std::to_string(k) + " = " + dem::format_value(v[k]) + " is not finite");
+    if (k != 1 && k != 10 && !std::isfinite(v[k]))
+      e.push_back("runner value " + std::to_string(k) + " = " + dem::format_value(v[k]) +
+                  " is not finite");
   const std::int64_t stage = sim.integer("clock/stage").at(0);
-  if (i[0] != 3 && stage != i[1]) e.push_back("engine stage " + std::to_string(stage) + " differs from the runner's stage " + std::to_string(i[1]));
+  if (i[0] != 3 && stage != i[1])
+    e.push_back("engine stage " + std::to_string(stage) + " differs from the runner's stage " +
+                std::to_string(i[1]));
   if (record.stages.empty()) {
     e.push_back("the record holds no stage");
   } else {
     for (std::size_t k = 0; k < record.stages.size(); ++k) {
       const auto& st = record.stages[k];
-      if (st.index < 0 || st.index > n + 1) bad("record stage " + std::to_string(k) + " index", st.index, "the schedule");
-      if (k > 0 && st.index < record.stages[k - 1].index) e.push_back("record stages go back from " + std::to_string(record.stages[k - 1].index) + " to " + std::to_string(st.index));
+      if (st.index < 0 || st.index > n + 1)
+        bad("record stage " + std::to_string(k) + " index", st.index, "the schedule");
+      if (k > 0 && st.index < record.stages[k - 1].index)
+        e.push_back("record stages go back from " + std::to_string(record.stages[k - 1].index) +
+                    " to " + std::to_string(st.index));
     }
     if (i[0] != 3 && record.stages.back().index != i[1])
-      e.push_back("the record's last stage " + std::to_string(record.stages.back().index) + " differs from the runner's stage " + std::to_string(i[1]));
+      e.push_back("the record's last stage " + std::to_string(record.stages.back().index) +
+                  " differs from the runner's stage " + std::to_string(i[1]));
   }
   dem::throw_if_invalid("resume: runner state", e);
 }
@@ -100,7 +118,10 @@ double fit_slope(const std::vector<double>& x, const std::vector<double>& y, dou
   std::size_t n = 0;
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     if (!(y[i] >= lo && y[i] <= hi)) continue;
-    sx += x[i]; sy += y[i]; sxx += x[i] * x[i]; sxy += x[i] * y[i];
+    sx += x[i];
+    sy += y[i];
+    sxx += x[i] * x[i];
+    sxy += x[i] * y[i];
     ++n;
   }
   if (n < 3) return 0.0;
@@ -120,7 +141,8 @@ UcmctRun::UcmctRun(const Study& study, const Sample& sample)
   // Genesis runs without stress corrosion; the test applies the study's (off when absent).
   sim_.set_stress_corrosion(study.contacts.stress_corrosion);
   // A fixed step travels in the checkpoint (clock/dt, flags), so a resumed run keeps it.
-  if (study.test.timestep_factor > 0.0) sim_.set_timestep(study.test.timestep_factor * sim_.stable_timestep());
+  if (study.test.timestep_factor > 0.0)
+    sim_.set_timestep(study.test.timestep_factor * sim_.stable_timestep());
   if (study.test.local_damping >= 0.0) sim_.set_local_damping(study.test.local_damping);
   record_.genesis = sample.report.summary;
   auto& p = record_.provenance;
@@ -135,7 +157,8 @@ UcmctRun::UcmctRun(const Study& study, const Sample& sample)
   gage_right_ = sample.gage_right;
   const auto& w = sim_.walls();
   const auto& pt = sim_.particles();
-  const double cx = 0.5 * ((pt.x[gage_left_] - pt.r[gage_left_]) + (pt.x[gage_right_] + pt.r[gage_right_]));
+  const double cx =
+      0.5 * ((pt.x[gage_left_] - pt.r[gage_left_]) + (pt.x[gage_right_] + pt.r[gage_right_]));
   const double cy = 0.5 * (w[kTopPlaten].y0 + w[kBottomPlaten].y0);
   sim_.add_measurement_circle(cx, cy, study.test.measurement_radius);
   h0_ = platen_gap();
@@ -161,11 +184,13 @@ UcmctRun::UcmctRun(const Study& study, const Sample& sample)
   start_loading(0);
 }
 
-UcmctRun::UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archive& r, RunRecord record)
+UcmctRun::UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archive& r,
+                   RunRecord record)
     : study_(study), sim_(make_simulation(study)), record_(std::move(record)) {
   sim_.restore(sim);
   const bool format1 = r.text("format") == kRunnerFormat1;
-  if (!format1 && r.text("format") != kRunnerFormat) throw std::runtime_error("resume: unknown runner state format");
+  if (!format1 && r.text("format") != kRunnerFormat)
+    throw std::runtime_error("resume: unknown runner state format");
   if (r.text("study_hash") != std::to_string(fnv1a64(study.text)))
     throw std::runtime_error("resume: the checkpoint was written for a different study file");
   std::vector<double> v = r.real("values");
@@ -173,9 +198,9 @@ UcmctRun::UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archi
   const auto& i = r.integer("ints");
   check_runner_state(study, sim, v, i, record_);
   std::size_t k = 0;
-  for (double* d : {&h0_, &target_, &hold_dem_, &t_phase_, &eps_phase_, &next_sample_, &peak_, &peak_eps_,
-                    &win_t_, &win_eps_, &min_rate_, &min_rate_eps_, &fail_eps_, &fail_t_, &time_scale_,
-                    &extra_time_})
+  for (double* d : {&h0_, &target_, &hold_dem_, &t_phase_, &eps_phase_, &next_sample_, &peak_,
+                    &peak_eps_, &win_t_, &win_eps_, &min_rate_, &min_rate_eps_, &fail_eps_,
+                    &fail_t_, &time_scale_, &extra_time_})
     *d = v.at(k++);
   phase_ = static_cast<Phase>(i.at(0));
   stage_ = static_cast<std::int32_t>(i.at(1));
@@ -191,9 +216,11 @@ dem::Archive UcmctRun::runner_archive() const {
   dem::Archive a;
   a.texts["format"] = kRunnerFormat;
   a.texts["study_hash"] = std::to_string(fnv1a64(study_.text));
-  a.reals["values"] = {h0_, target_, hold_dem_, t_phase_, eps_phase_, next_sample_, peak_, peak_eps_,
-                       win_t_, win_eps_, min_rate_, min_rate_eps_, fail_eps_, fail_t_, time_scale_, extra_time_};
-  a.ints["ints"] = {static_cast<std::int64_t>(phase_), stage_, gage_left_, gage_right_, log_index_, win_count_};
+  a.reals["values"] = {h0_,       target_,   hold_dem_,   t_phase_,   eps_phase_, next_sample_,
+                       peak_,     peak_eps_, win_t_,      win_eps_,   min_rate_,  min_rate_eps_,
+                       fail_eps_, fail_t_,   time_scale_, extra_time_};
+  a.ints["ints"] = {
+      static_cast<std::int64_t>(phase_), stage_, gage_left_, gage_right_, log_index_, win_count_};
   return a;
 }
 
@@ -205,8 +232,8 @@ double UcmctRun::platen_gap() const {
 bool UcmctRun::confined() const { return study_.test.confining_stress > 0.0; }
 
 double UcmctRun::acceleration() const {
-  const bool accelerated = phase_ == Phase::creep ||
-                           (phase_ == Phase::post_failure && record_.failure.during == StageKind::creep);
+  const bool accelerated = phase_ == Phase::creep || (phase_ == Phase::post_failure &&
+                                                      record_.failure.during == StageKind::creep);
   return accelerated ? study_.test.hold_acceleration : 1.0;
 }
 
@@ -237,7 +264,8 @@ void UcmctRun::add_confining_walls() {
     xmax = std::max(xmax, p.x[i] + p.r[i]);
   }
   const auto& w = sim_.walls();
-  const double yb = w[kBottomPlaten].y0, yt = w[kTopPlaten].y0, ext = 0.5 * (kConfiningWallExtent - 1.0) * (yt - yb);
+  const double yb = w[kBottomPlaten].y0, yt = w[kTopPlaten].y0,
+               ext = 0.5 * (kConfiningWallExtent - 1.0) * (yt - yb);
   for (const std::int32_t k : {kLeftConfining, kRightConfining}) {
     dem::Wall c;
     c.x0 = c.x1 = k == kLeftConfining ? xmin : xmax;
@@ -245,7 +273,8 @@ void UcmctRun::add_confining_walls() {
     c.y1 = yt + ext;
     c.motion = dem::WallMotion::servo;
     c.servo_dir_x = k == kLeftConfining ? 1.0 : -1.0;
-    if (sim_.add_wall(c) != k) throw std::runtime_error("ucmct: the genesis specimen must have exactly two walls");
+    if (sim_.add_wall(c) != k)
+      throw std::runtime_error("ucmct: the genesis specimen must have exactly two walls");
   }
   hold_confinement();
 }
@@ -253,7 +282,8 @@ void UcmctRun::add_confining_walls() {
 void UcmctRun::hold_confinement() {
   if (!confined()) return;
   auto& w = sim_.walls();
-  const double vmax = study_.test.servo_max_speed_factor * 0.5 * study_.test.loading_strain_rate * h0_;
+  const double vmax =
+      study_.test.servo_max_speed_factor * 0.5 * study_.test.loading_strain_rate * h0_;
   for (const std::int32_t k : {kLeftConfining, kRightConfining}) {
     auto& c = w[static_cast<std::size_t>(k)];
     // The engine measures wall stress over the wall length; sigma3 is over the platen gap.
@@ -291,7 +321,8 @@ void UcmctRun::set_platen_velocity() {
 
 void UcmctRun::set_servo(double stress) {
   auto& w = sim_.walls();
-  const double vmax = study_.test.servo_max_speed_factor * 0.5 * study_.test.loading_strain_rate * h0_;
+  const double vmax =
+      study_.test.servo_max_speed_factor * 0.5 * study_.test.loading_strain_rate * h0_;
   for (std::int32_t k : {kBottomPlaten, kTopPlaten}) {
     w[k].motion = dem::WallMotion::servo;
     w[k].servo_dir_x = 0.0;
@@ -341,8 +372,10 @@ void UcmctRun::start_creep() {
   log_index_ = 0;
   const auto& st = study_.test.stages[static_cast<std::size_t>(stage_ - 1)];
   const auto& ts = study_.test.time_scale;
-  if (time_scale_ > 0.0) hold_dem_ = st.lab_duration * time_scale_ / study_.test.hold_acceleration;
-  else hold_dem_ = ts.max_stage1_dem_time;  // stage 1 of lab_stage1_creep_strain: search limit
+  if (time_scale_ > 0.0)
+    hold_dem_ = st.lab_duration * time_scale_ / study_.test.hold_acceleration;
+  else
+    hold_dem_ = ts.max_stage1_dem_time;  // stage 1 of lab_stage1_creep_strain: search limit
   apply_acceleration();
   win_t_ = t_phase_;
   win_eps_ = eps1_;
@@ -415,10 +448,12 @@ void UcmctRun::check_ball_motion() const {
     if (std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && step2 <= p.r[i] * p.r[i]) continue;
     const double speed = std::hypot(p.vx[i], p.vy[i]);
     throw std::runtime_error("the simulation diverged at t_DEM = " + std::to_string(sim_.time()) +
-                             " s in stage " + std::to_string(stage_) + ": ball " + std::to_string(i) +
-                             " at (" + dem::format_value(p.x[i]) + ", " + dem::format_value(p.y[i]) +
-                             ") m moves " + dem::format_value(speed * dt) + " m per step, more than its radius " +
-                             dem::format_value(p.r[i]) + " m (check engine.timestep_safety and the contact stiffnesses)");
+                             " s in stage " + std::to_string(stage_) + ": ball " +
+                             std::to_string(i) + " at (" + dem::format_value(p.x[i]) + ", " +
+                             dem::format_value(p.y[i]) + ") m moves " +
+                             dem::format_value(speed * dt) + " m per step, more than its radius " +
+                             dem::format_value(p.r[i]) +
+                             " m (check engine.timestep_safety and the contact stiffnesses)");
   }
 }
 
@@ -426,24 +461,30 @@ void UcmctRun::control() {
   measure();
   // A diverged engine (non-finite forces or positions) would otherwise run to the strain limit
   // or forever with NaN comparisons all false.
-  if (!std::isfinite(sigma1_) || !std::isfinite(eps1_) || !std::isfinite(eps3_) || !std::isfinite(width_))
-    throw std::runtime_error("the simulation diverged at t_DEM = " + std::to_string(sim_.time()) + " s in stage " +
-                             std::to_string(stage_) + ": sigma1 = " + std::to_string(sigma1_) + " Pa, eps1 = " +
-                             std::to_string(eps1_) + " (check engine.timestep_safety and the contact stiffnesses)");
+  if (!std::isfinite(sigma1_) || !std::isfinite(eps1_) || !std::isfinite(eps3_) ||
+      !std::isfinite(width_))
+    throw std::runtime_error("the simulation diverged at t_DEM = " + std::to_string(sim_.time()) +
+                             " s in stage " + std::to_string(stage_) + ": sigma1 = " +
+                             std::to_string(sigma1_) + " Pa, eps1 = " + std::to_string(eps1_) +
+                             " (check engine.timestep_safety and the contact stiffnesses)");
   check_ball_motion();
   hold_confinement();
   const auto& fs = study_.test.failure;
   const double t = sim_.time();
   if (phase_ == Phase::loading) {
-    if (sigma1_ > peak_) { peak_ = sigma1_; peak_eps_ = eps1_; }
+    if (sigma1_ > peak_) {
+      peak_ = sigma1_;
+      peak_eps_ = eps1_;
+    }
     if (eps1_ > fs.strain_limit) {
       fail(StageKind::loading, "axial strain beyond test.failure.strain_limit during loading");
     } else if (stage_ >= 1 && peak_ > 10.0 * study_.genesis.isotropic_stress &&
                sigma1_ < (1.0 - fs.peak_drop) * peak_) {
       // The floor (10 sigma_0, ~10 % of UCS) keeps the locked-in stress after release and its
       // fluctuation from passing for a peak.
-      fail(StageKind::loading, "peak passed: sigma1 fell by test.failure.peak_drop below the peak "
-                               "under strain control");
+      fail(StageKind::loading,
+           "peak passed: sigma1 fell by test.failure.peak_drop below the peak "
+           "under strain control");
     } else if (sigma1_ >= target_) {
       const auto n = static_cast<std::int32_t>(num_stages(study_));
       const bool hold = stage_ >= 1 && stage_ <= n &&
@@ -463,13 +504,17 @@ void UcmctRun::control() {
     const double tr = t - t_phase_;
     // The study's DEM windows and delays are at its time scale; a hold runs K times faster.
     const double k = study_.test.hold_acceleration;
-    const double window = std::max(fs.creep_rate_window > 0.0 ? fs.creep_rate_window / k : hold_dem_ / 50.0,
-                                   5.0 * study_.test.chunk_steps * sim_.timestep());
+    const double window =
+        std::max(fs.creep_rate_window > 0.0 ? fs.creep_rate_window / k : hold_dem_ / 50.0,
+                 5.0 * study_.test.chunk_steps * sim_.timestep());
     if (t - win_t_ >= window) {
       const double rate = (eps1_ - win_eps_) / (t - win_t_);
       ++win_count_;
       // The first windows hold the loading transient; the minimum is taken after them.
-      if (win_count_ > 2 && rate > 0.0 && rate < min_rate_) { min_rate_ = rate; min_rate_eps_ = eps1_; }
+      if (win_count_ > 2 && rate > 0.0 && rate < min_rate_) {
+        min_rate_ = rate;
+        min_rate_eps_ = eps1_;
+      }
       win_t_ = t;
       win_eps_ = eps1_;
       if (std::isfinite(min_rate_) && rate > fs.creep_rate_factor * min_rate_ &&
@@ -482,27 +527,31 @@ void UcmctRun::control() {
       fail(StageKind::creep, "axial strain beyond test.failure.strain_limit under constant stress");
       return;
     }
-    const double loss_delay = fs.stress_loss_delay > 0.0 ? fs.stress_loss_delay / k : 0.1 * hold_dem_;
+    const double loss_delay =
+        fs.stress_loss_delay > 0.0 ? fs.stress_loss_delay / k : 0.1 * hold_dem_;
     if (tr > loss_delay && sigma1_ < (1.0 - fs.stress_loss) * target_) {
       fail(StageKind::creep, "the servo lost the creep stress (specimen collapsing)");
       return;
     }
     const auto& ts = study_.test.time_scale;
     const double lab1 = study_.test.stages.empty() ? 0.0 : study_.test.stages[0].lab_duration;
-    const bool searching = ts.mode == TimeScaleMode::lab_stage1_creep_strain && stage_ == 1 && time_scale_ == 0.0;
+    const bool searching =
+        ts.mode == TimeScaleMode::lab_stage1_creep_strain && stage_ == 1 && time_scale_ == 0.0;
     if (searching && eps1_ - eps_phase_ >= ts.lab_stage1_creep_strain) {
       time_scale_ = tr / lab1;
       hold_dem_ = tr;
       record_.time_scale_source = "stage-1 creep strain of the circle reached the lab's " +
-                                  std::to_string(ts.lab_stage1_creep_strain) + " at t_DEM = " +
-                                  std::to_string(tr) + " s into the hold";
+                                  std::to_string(ts.lab_stage1_creep_strain) +
+                                  " at t_DEM = " + std::to_string(tr) + " s into the hold";
     }
     if (tr >= hold_dem_) {
       if (searching && time_scale_ == 0.0) {
         time_scale_ = hold_dem_ / lab1;
-        record_.time_scale_source = "LOWER BOUND: the stage-1 creep strain stayed below the lab's " +
-                                    std::to_string(ts.lab_stage1_creep_strain) + " within max_stage1_dem_s = " +
-                                    std::to_string(hold_dem_) + " s (reached " + std::to_string(eps1_ - eps_phase_) + ")";
+        record_.time_scale_source =
+            "LOWER BOUND: the stage-1 creep strain stayed below the lab's " +
+            std::to_string(ts.lab_stage1_creep_strain) +
+            " within max_stage1_dem_s = " + std::to_string(hold_dem_) + " s (reached " +
+            std::to_string(eps1_ - eps_phase_) + ")";
       }
       if (record_.time_scale != time_scale_) {
         record_.time_scale = time_scale_;
@@ -513,8 +562,8 @@ void UcmctRun::control() {
   } else if (phase_ == Phase::post_failure) {
     bool stop;
     if (record_.failure.during == StageKind::loading) {
-      stop = sigma1_ < (1.0 - fs.post_peak_drop) * peak_ || eps1_ > fail_eps_ + fs.post_failure_strain ||
-             eps1_ > fs.strain_limit;
+      stop = sigma1_ < (1.0 - fs.post_peak_drop) * peak_ ||
+             eps1_ > fail_eps_ + fs.post_failure_strain || eps1_ > fs.strain_limit;
     } else {
       set_servo(target_);
       stop = eps1_ - fail_eps_ >= fs.post_failure_strain || t - fail_t_ > hold_dem_ ||
@@ -537,7 +586,9 @@ void UcmctRun::sample_row(bool force) {
   const double tr = t - t_phase_;
   const int per = study_.output.log_samples_per_decade;
   // Log-spaced points after each phase start: dt_out/1000 * 10^(i/per).
-  auto log_point = [&](std::int64_t i) { return dt_out * 1e-3 * std::pow(10.0, static_cast<double>(i) / per); };
+  auto log_point = [&](std::int64_t i) {
+    return dt_out * 1e-3 * std::pow(10.0, static_cast<double>(i) / per);
+  };
   bool due = force || t >= next_sample_;
   if (per > 0 && tr >= log_point(log_index_) && log_point(log_index_) < dt_out) due = true;
   if (!due) return;
@@ -574,7 +625,12 @@ void UcmctRun::snapshot() {
   s.stage = stage_;
   s.t_dem = sim_.time();
   const auto& p = sim_.particles();
-  s.x = p.x; s.y = p.y; s.r = p.r; s.vx = p.vx; s.vy = p.vy; s.omega = p.w;
+  s.x = p.x;
+  s.y = p.y;
+  s.r = p.r;
+  s.vx = p.vx;
+  s.vy = p.vy;
+  s.omega = p.w;
   sim_.for_each_contact([&](const dem::Simulation::ContactView& v) {
     s.contact_i.push_back(v.i);
     s.contact_j.push_back(v.j);
@@ -594,7 +650,10 @@ AdvanceResult UcmctRun::advance(double wall_seconds) {
   while (phase_ != Phase::done) {
     sim_.step(study_.test.chunk_steps);
     control();
-    if (stage_end_flag_) { res = AdvanceResult::stage_end; break; }
+    if (stage_end_flag_) {
+      res = AdvanceResult::stage_end;
+      break;
+    }
     if (std::chrono::duration<double>(Clock::now() - t0).count() >= wall_seconds) {
       res = AdvanceResult::budget;
       break;
@@ -633,13 +692,16 @@ double UcmctRun::planned_remaining() const {
   const double e = study_.contacts.linear.effective_modulus;
   const double ts = planning_time_scale() / test.hold_acceleration;  // of the holds
   const auto n = static_cast<std::int32_t>(num_stages(study_));
-  const double final_ramp = 0.3 * std::max(n > 0 ? test.stages.back().stress : test.initial_stress, 1e6) / (e * rate);
+  const double final_ramp =
+      0.3 * std::max(n > 0 ? test.stages.back().stress : test.initial_stress, 1e6) / (e * rate);
   const double t = sim_.time();
   if (phase_ == Phase::post_failure) {
     // Ends after failure.post_failure_strain more strain (or a drop, or a hold's length).
-    const double by_strain = std::max(0.0, fail_eps_ + test.failure.post_failure_strain - eps1_) / rate;
-    return record_.failure.during == StageKind::loading ? by_strain
-                                                        : std::min(by_strain, std::max(0.0, hold_dem_ - (t - fail_t_)));
+    const double by_strain =
+        std::max(0.0, fail_eps_ + test.failure.post_failure_strain - eps1_) / rate;
+    return record_.failure.during == StageKind::loading
+               ? by_strain
+               : std::min(by_strain, std::max(0.0, hold_dem_ - (t - fail_t_)));
   }
   double left = 0.0;
   double prev = 0.0;  // stress at the end of the current stage
@@ -648,7 +710,8 @@ double UcmctRun::planned_remaining() const {
     prev = target_;
   } else if (std::isfinite(target_)) {  // a ramp to a stage stress, then its hold
     left += std::max(0.0, target_ - sigma1_) / (e * rate);
-    if (stage_ >= 1 && stage_ <= n) left += test.stages[static_cast<std::size_t>(stage_ - 1)].lab_duration * ts;
+    if (stage_ >= 1 && stage_ <= n)
+      left += test.stages[static_cast<std::size_t>(stage_ - 1)].lab_duration * ts;
     prev = target_;
   } else {  // the open final ramp
     return std::max(0.0, final_ramp - (t - t_phase_));
@@ -666,10 +729,18 @@ Progress UcmctRun::progress() const {
   Progress p;
   p.stage = stage_;
   switch (phase_) {
-    case Phase::loading: p.phase = "loading"; break;
-    case Phase::creep: p.phase = "creep"; break;
-    case Phase::post_failure: p.phase = "post-failure"; break;
-    case Phase::done: p.phase = "done"; break;
+    case Phase::loading:
+      p.phase = "loading";
+      break;
+    case Phase::creep:
+      p.phase = "creep";
+      break;
+    case Phase::post_failure:
+      p.phase = "post-failure";
+      break;
+    case Phase::done:
+      p.phase = "done";
+      break;
   }
   p.t_dem = sim_.time();
   p.sigma1 = sigma1_;
@@ -679,7 +750,9 @@ Progress UcmctRun::progress() const {
   p.steps = sim_.step_count();
   const double t_start = record_.stages.empty() ? 0.0 : record_.stages.front().t_dem_start;
   const double total = planned_total();
-  p.fraction = phase_ == Phase::done ? 1.0 : (total > 0.0 ? std::min(0.99, (p.t_dem - t_start) / total) : 0.0);
+  p.fraction = phase_ == Phase::done
+                   ? 1.0
+                   : (total > 0.0 ? std::min(0.99, (p.t_dem - t_start) / total) : 0.0);
   const double dt = sim_.timestep();
   p.steps_left = dt > 0.0 ? planned_remaining() / dt : 0.0;
   p.steps_left_upper_bound = phase_ != Phase::done && !(time_scale_ > 0.0) &&
@@ -700,7 +773,8 @@ RunRecord UcmctRun::finish() {
   std::vector<double> slopes;
   const auto n = static_cast<std::int32_t>(num_stages(study_));
   for (const auto& st : r.stages) {
-    if (st.kind != StageKind::loading || st.index < 1 || st.index > n || !(st.target_stress > 0.0)) continue;
+    if (st.kind != StageKind::loading || st.index < 1 || st.index > n || !(st.target_stress > 0.0))
+      continue;
     if (st.target_stress > 0.5 * r.peak_stress) continue;
     std::vector<double> x, y;
     double s0 = kInf;
@@ -726,7 +800,10 @@ double ucs_modulus(const RunRecord& r, double SeriesRow::*strain) {
     if (row.t_dem > (r.failure.failed ? r.failure.t_dem : kInf)) break;
     x.push_back(row.*strain);
     y.push_back(row.sigma1 - row.sigma3);
-    if (row.sigma1 > best) { best = row.sigma1; s3_peak = row.sigma3; }
+    if (row.sigma1 > best) {
+      best = row.sigma1;
+      s3_peak = row.sigma3;
+    }
   }
   const double q_peak = r.peak_stress - s3_peak;
   return fit_slope(x, y, 0.1 * q_peak, 0.5 * q_peak);
@@ -757,7 +834,8 @@ Study with_overrides(Study s, const ParameterOverrides& o) {
   s.contacts.edit_bonds([&](auto& b) {
     if (o.effective_modulus) {
       b.effective_modulus = *o.effective_modulus;
-      if constexpr (requires { b.bond_effective_modulus; }) b.bond_effective_modulus = *o.effective_modulus;
+      if constexpr (requires { b.bond_effective_modulus; })
+        b.bond_effective_modulus = *o.effective_modulus;
     }
     if (o.cohesion) b.cohesion = *o.cohesion;
     if (o.tensile_strength) b.tensile_strength = *o.tensile_strength;
@@ -785,11 +863,16 @@ UcsResult run_ucs_test(const Study& study, const ParameterOverrides& o, const Ru
   res.youngs_modulus = r.youngs_modulus;
   res.youngs_modulus_platen = ucs_modulus(r, &SeriesRow::eps1_platen);
   res.peak_stress = r.peak_stress;
-  double best = -kInf;  // eps1 at the largest sampled stress (the peak itself may fall between rows)
+  double best =
+      -kInf;  // eps1 at the largest sampled stress (the peak itself may fall between rows)
   for (const auto& row : r.series) {
-    if (row.sigma1 > best) { best = row.sigma1; res.strain_at_peak = row.eps1; }
+    if (row.sigma1 > best) {
+      best = row.sigma1;
+      res.strain_at_peak = row.eps1;
+    }
   }
-  for (const auto& c : r.cracks) (c.mode == dem::CrackMode::tension ? res.tension_cracks : res.shear_cracks) += 1;
+  for (const auto& c : r.cracks)
+    (c.mode == dem::CrackMode::tension ? res.tension_cracks : res.shear_cracks) += 1;
   res.series = r.series;
   res.genesis = r.genesis;
   res.steps = r.steps;

@@ -5,10 +5,10 @@
 // Platens are the genesis walls kBottomPlaten/kTopPlaten. Stage 0 loads to sigma_i; every
 // stage k then loads at the constant strain rate (both platens at v = rate * H / 2, H the
 // current platen gap) until sigma_1 reaches the stage stress, and holds it by the wall servo
-// (Potyondy & Cundall 2004; docs/physics.md eq. 3.4-1) for lab_duration * time_scale of DEM time. sigma_1 is the mean platen force
-// over the current width between the outer edges of the two gage particles; eps1 and eps3 come
-// from the measurement circle at the centre (Itasca PFC "Measured Quantities"; docs/physics.md
-// eq. 3.5-2), compression positive.
+// (Potyondy & Cundall 2004; docs/physics.md eq. 3.4-1) for lab_duration * time_scale of DEM time.
+// sigma_1 is the mean platen force over the current width between the outer edges of the two gage
+// particles; eps1 and eps3 come from the measurement circle at the centre (Itasca PFC "Measured
+// Quantities"; docs/physics.md eq. 3.5-2), compression positive.
 //
 // Time scale t_DEM / t_lab (RunRecord::time_scale), by TimeScaleMode:
 //  - given: the study's value;
@@ -47,10 +47,10 @@ namespace creepdem::study {
 
 struct Progress {
   std::int32_t stage = 0;
-  std::string phase;            // loading | creep | post-failure | done
+  std::string phase;  // loading | creep | post-failure | done
   double t_dem = 0, sigma1 = 0, eps1 = 0;
   std::int64_t tension_cracks = 0, shear_cracks = 0, steps = 0;
-  double fraction = 0;          // of the planned DEM time (estimate)
+  double fraction = 0;  // of the planned DEM time (estimate)
   // Cycles left in the remaining schedule at the current time step: the rest of the current
   // ramp or hold, then every later stage's ramp (stress rise / (E* * strain rate)) and hold,
   // and the final loading; an estimate, since a specimen that fails early ends sooner.
@@ -67,7 +67,8 @@ class UcmctRun {
   // A fresh run on the specimen.
   UcmctRun(const Study& study, const Sample& sample);
   // A run resumed from archives written by save().
-  UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archive& runner, RunRecord record);
+  UcmctRun(const Study& study, const dem::Archive& sim, const dem::Archive& runner,
+           RunRecord record);
 
   // Steps whole chunks until `wall_seconds` of wall time are used, a stage ends or the test is
   // over.
@@ -97,7 +98,7 @@ class UcmctRun {
   void set_platen_velocity();
   [[nodiscard]] bool confined() const;
   void add_confining_walls();
-  void hold_confinement();   // lateral servo targets for the current platen gap
+  void hold_confinement();  // lateral servo targets for the current platen gap
   void set_servo(double stress);
   void end_stage_record();
   [[nodiscard]] double planned_total() const;
@@ -120,19 +121,19 @@ class UcmctRun {
   RunRecord record_;
   // Runner state (all of it goes into runner_archive()).
   Phase phase_ = Phase::loading;
-  std::int32_t stage_ = 0;          // 0 = to sigma_i, 1..n the study stages, n+1 final loading
+  std::int32_t stage_ = 0;  // 0 = to sigma_i, 1..n the study stages, n+1 final loading
   std::int32_t gage_left_ = 0, gage_right_ = 0;
-  double h0_ = 0;                   // platen gap at the start of the test
+  double h0_ = 0;  // platen gap at the start of the test
   double target_ = 0, hold_dem_ = 0;
   double t_phase_ = 0, eps_phase_ = 0;
   double next_sample_ = 0;
   std::int64_t log_index_ = 0;
   double peak_ = 0, peak_eps_ = 0;
   double win_t_ = 0, win_eps_ = 0, min_rate_ = 0, min_rate_eps_ = 0;
-  std::int64_t win_count_ = 0;      // creep-rate windows completed in this hold
+  std::int64_t win_count_ = 0;  // creep-rate windows completed in this hold
   double fail_eps_ = 0, fail_t_ = 0;
-  double time_scale_ = 0;           // 0 = not yet known
-  double extra_time_ = 0;           // (K - 1) x DEM time of the finished accelerated phases
+  double time_scale_ = 0;  // 0 = not yet known
+  double extra_time_ = 0;  // (K - 1) x DEM time of the finished accelerated phases
   bool stage_end_flag_ = false;
   // Measured at the last chunk end (not state: recomputed from the engine).
   double sigma1_ = 0, eps1_ = 0, eps3_ = 0, width_ = 0, sigma3_ = 0;
@@ -162,7 +163,7 @@ struct ParameterOverrides {
   // the friction law), so run_study re-makes the specimen at a new T; DemBase instead runs
   // every temperature on one specimen (UcmctRun on its Sample).
   std::optional<dem::StressCorrosionParams> stress_corrosion;  // replaces the study's table
-  std::optional<double> temperature;        // [K] of the RPT friction law
+  std::optional<double> temperature;                           // [K] of the RPT friction law
 };
 [[nodiscard]] Study with_overrides(Study s, const ParameterOverrides& o);
 
@@ -170,13 +171,13 @@ struct ParameterOverrides {
 [[nodiscard]] std::string utc_now();
 
 struct UcsResult {
-  double youngs_modulus = 0;   // [Pa] least-squares slope of sigma1 - sigma3 vs eps1 over
-                               // [0.1, 0.5] of its peak (ISRM "average" modulus; sigma3 = 0
-                               // unless the study is confined)
+  double youngs_modulus = 0;         // [Pa] least-squares slope of sigma1 - sigma3 vs eps1 over
+                                     // [0.1, 0.5] of its peak (ISRM "average" modulus; sigma3 = 0
+                                     // unless the study is confined)
   double youngs_modulus_platen = 0;  // [Pa] the same fit against the platen strain (whole
                                      // specimen, its ends and platen contacts included)
-  double peak_stress = 0;      // [Pa]
-  double strain_at_peak = 0;   // eps1 (circle) at the peak
+  double peak_stress = 0;            // [Pa]
+  double strain_at_peak = 0;         // eps1 (circle) at the peak
   std::int64_t tension_cracks = 0, shear_cracks = 0;
   GenesisSummary genesis;
   std::vector<SeriesRow> series;  // the sampled run, up to its end (failure plus margin)
@@ -193,7 +194,7 @@ struct UcsResult {
 [[nodiscard]] double ucs_modulus(const RunRecord& r, double SeriesRow::*strain);
 
 // Slope of y(x) by least squares over the points with y in [lo, hi]; 0 if fewer than 3.
-[[nodiscard]] double fit_slope(const std::vector<double>& x, const std::vector<double>& y, double lo,
-                               double hi);
+[[nodiscard]] double fit_slope(const std::vector<double>& x, const std::vector<double>& y,
+                               double lo, double hi);
 
 }  // namespace creepdem::study

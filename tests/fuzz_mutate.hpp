@@ -29,9 +29,25 @@ inline std::string join_lines(const std::vector<std::string>& lines) {
 }
 
 inline std::string mutate(const std::string& seed, std::mt19937_64& rng) {
-  static const char* const kTokens[] = {"nan", "inf", "-inf", "1e308", "-1e308", "1e-308", "0", "-0", "-1",
-                                        "9223372036854775807", "-9223372036854775808", "1e300", "\"x\"", "[]",
-                                        "{}", "true", "2.5", "0x7fffffff", "1e999"};
+  static const char* const kTokens[] = {"nan",
+                                        "inf",
+                                        "-inf",
+                                        "1e308",
+                                        "-1e308",
+                                        "1e-308",
+                                        "0",
+                                        "-0",
+                                        "-1",
+                                        "9223372036854775807",
+                                        "-9223372036854775808",
+                                        "1e300",
+                                        "\"x\"",
+                                        "[]",
+                                        "{}",
+                                        "true",
+                                        "2.5",
+                                        "0x7fffffff",
+                                        "1e999"};
   std::string t = seed;
   if (t.empty()) return t;
   switch (rng() % 7) {
@@ -78,7 +94,8 @@ inline std::string mutate(const std::string& seed, std::mt19937_64& rng) {
       break;
     case 6: {  // a run of random bytes
       const std::size_t at = rng() % t.size();
-      for (std::size_t k = at; k < std::min(t.size(), at + 1 + rng() % 8); ++k) t[k] = static_cast<char>(rng());
+      for (std::size_t k = at; k < std::min(t.size(), at + 1 + rng() % 8); ++k)
+        t[k] = static_cast<char>(rng());
       break;
     }
   }

@@ -77,8 +77,9 @@ std::string calibration_markdown(const study::Study& st, const CalibrationFile& 
   if (std::holds_alternative<::creepdem::dem::FlatJointParams>(st.contacts.bonds())) {
     const auto& fjp = st.contacts.flat_joint;
     md << "\nFixed by the study: κ* = " << fjp.stiffness_ratio
-       << ", φ = " << fjp.friction_angle * 180.0 / 3.14159265358979 << "°, Nr = " << fjp.num_elements
-       << ", φ_B = " << fjp.bonded_fraction << ", φ_G = " << fjp.gapped_fraction
+       << ", φ = " << fjp.friction_angle * 180.0 / 3.14159265358979
+       << "°, Nr = " << fjp.num_elements << ", φ_B = " << fjp.bonded_fraction
+       << ", φ_G = " << fjp.gapped_fraction
        << ", g_o (gapped initial gap) = " << fjp.initial_gap * 1e3 << " mm";
   } else {
     // Another bond model: its own parameters, from its field list (SI, as stored).
@@ -89,7 +90,8 @@ std::string calibration_markdown(const study::Study& st, const CalibrationFile& 
             if constexpr (std::is_same_v<std::decay_t<decltype(bp)>, typename M::Params>) {
               md << "[contacts." << M::kName << "]";
               ::creepdem::dem::for_each_field(M::kParamFields, [&](const auto& f) {
-                md << " " << f.name << " = " << static_cast<double>(bp.*f.member) << (f.unit[0] ? " " : "") << f.unit << ";";
+                md << " " << f.name << " = " << static_cast<double>(bp.*f.member)
+                   << (f.unit[0] ? " " : "") << f.unit << ";";
               });
             }
           });

@@ -16,7 +16,10 @@
 namespace creepdem::calibrate::dem {
 
 DemUcsModel::DemUcsModel(study::Study study, std::string cache_dir, int omp_threads)
-    : study_(std::move(study)), cache_dir_(std::move(cache_dir)), omp_threads_(omp_threads), cores_(omp_get_max_threads()) {}
+    : study_(std::move(study)),
+      cache_dir_(std::move(cache_dir)),
+      omp_threads_(omp_threads),
+      cores_(omp_get_max_threads()) {}
 
 int DemUcsModel::threads_per_evaluation() const {
   if (omp_threads_ > 0) return omp_threads_;
@@ -37,7 +40,9 @@ Evaluation DemUcsModel::evaluate(const std::map<std::string, double>& params, st
   try {
     const study::UcsResult r = study::run_ucs_test(s, {}, ro);
     e.responses["youngs_modulus"] = r.youngs_modulus;
-    e.responses["youngs_modulus_platen"] = r.youngs_modulus_platen;  // the same fit on the platen strain (smooth; a target if the study says so)
+    e.responses["youngs_modulus_platen"] =
+        r.youngs_modulus_platen;  // the same fit on the platen strain (smooth; a target if the
+                                  // study says so)
     e.responses["peak_stress"] = r.peak_stress;
     e.responses["lm_to_fj_ratio"] = r.genesis.lm_to_fj_ratio;
     e.responses["tension_cracks"] = static_cast<double>(r.tension_cracks);
@@ -66,7 +71,8 @@ std::string infeasible_point_note() {
 
 std::string DemUcsModel::cache_identity() const {
   // The code version and the whole study text: any change to either invalidates old results.
-  return std::string("dem-ucs/") + creepdem::kGitDescribe + "/" + std::to_string(study::fnv1a64(study_.text));
+  return std::string("dem-ucs/") + creepdem::kGitDescribe + "/" +
+         std::to_string(study::fnv1a64(study_.text));
 }
 
 std::vector<ParameterInfo> DemUcsModel::parameters() const {
@@ -74,8 +80,9 @@ std::vector<ParameterInfo> DemUcsModel::parameters() const {
 }
 
 std::vector<ResponseInfo> DemUcsModel::responses() const {
-  return {{"youngs_modulus", "Pa"}, {"youngs_modulus_platen", "Pa"}, {"peak_stress", "Pa"}, {"lm_to_fj_ratio", ""},
-          {"tension_cracks", ""}, {"shear_cracks", ""}, {"wall_seconds", "s"}};
+  return {{"youngs_modulus", "Pa"}, {"youngs_modulus_platen", "Pa"}, {"peak_stress", "Pa"},
+          {"lm_to_fj_ratio", ""},   {"tension_cracks", ""},          {"shear_cracks", ""},
+          {"wall_seconds", "s"}};
 }
 
 }  // namespace creepdem::calibrate::dem

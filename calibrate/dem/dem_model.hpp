@@ -25,7 +25,8 @@ class DemUcsModel final : public Model {
   // (OMP_NUM_THREADS, else all cores) shared out among the evaluations that run at once
   // (set_concurrent_evaluations; 1 thread until an executor says).
   DemUcsModel(study::Study study, std::string cache_dir, int omp_threads);
-  Evaluation evaluate(const std::map<std::string, double>& params, std::uint64_t specimen_seed) override;
+  Evaluation evaluate(const std::map<std::string, double>& params,
+                      std::uint64_t specimen_seed) override;
   [[nodiscard]] std::string cache_identity() const override;
   [[nodiscard]] std::vector<ParameterInfo> parameters() const override;
   [[nodiscard]] std::vector<ResponseInfo> responses() const override;

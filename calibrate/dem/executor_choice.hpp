@@ -68,8 +68,10 @@ class ExecutorChoice {
 
  private:
   void local(std::size_t workers) {
-    if (workers <= 1) local_ = std::make_unique<SerialExecutor>();
-    else local_ = std::make_unique<ThreadPoolExecutor>(workers);
+    if (workers <= 1)
+      local_ = std::make_unique<SerialExecutor>();
+    else
+      local_ = std::make_unique<ThreadPoolExecutor>(workers);
   }
   std::unique_ptr<BatchExecutor> local_;
 #ifdef CREEPDEM_HAVE_MPI

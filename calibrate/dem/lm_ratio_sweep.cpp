@@ -17,8 +17,8 @@
 #include "calibrate/errors.hpp"
 #include "calibrate/problem.hpp"
 #include "creepdem/version.hpp"
-#include "study/genesis.hpp"
 #include "io/gnuplot.hpp"
+#include "study/genesis.hpp"
 #include "study/ucmct.hpp"
 
 namespace fs = std::filesystem;
@@ -55,7 +55,6 @@ std::vector<std::string> split_items(const std::string& text) {
   return items;
 }
 
-
 std::string json_number(double v) { return std::isfinite(v) ? csv_number(v) : "null"; }
 
 const SweepParameter& parameter_of(const SweepPlan& plan) {
@@ -71,7 +70,8 @@ std::string curve_label(const SweepPlan& plan, const SweepRow& row, bool with_se
   if (p.key == kRatioKey) {
     os << "LM/FJ " << format_number(100.0 * row.value) << " %";
     const auto it = row.evaluation.responses.find("lm_to_fj_ratio_reached");
-    if (it != row.evaluation.responses.end()) os << " (reached " << format_number(std::round(1e3 * it->second) / 10.0) << " %)";
+    if (it != row.evaluation.responses.end())
+      os << " (reached " << format_number(std::round(1e3 * it->second) / 10.0) << " %)";
   } else {
     os << p.key << " = " << format_number(row.value / p.to_si);
   }
@@ -150,15 +150,19 @@ std::vector<std::string> SweepPlan::validate(const study::Study& study) const {
   std::vector<std::string> e;
   const SweepParameter* p = find_sweep_parameter(parameter);
   if (p == nullptr)
-    e.push_back("--parameter = '" + parameter + "': not a sweepable parameter (one of " + parameter_keys() + ")");
+    e.push_back("--parameter = '" + parameter + "': not a sweepable parameter (one of " +
+                parameter_keys() + ")");
   if (values.empty()) e.push_back("--values: empty value list (at least one value is required)");
   for (std::size_t k = 0; k < values.size(); ++k) {
     const std::string key = "--values[" + std::to_string(k) + "] = " + format_number(values[k]);
     const std::string name = p ? p->key : parameter;
     if (std::isnan(values[k])) continue;  // not a number: reported by the reader (parse_value_list)
-    if (!std::isfinite(values[k])) e.push_back(key + ": must be finite");
-    else if (p && p->strictly_positive && !(values[k] > 0.0)) e.push_back(key + ": " + name + " must be > 0");
-    else if (p && p->non_negative && values[k] < 0.0) e.push_back(key + ": " + name + " must be >= 0");
+    if (!std::isfinite(values[k]))
+      e.push_back(key + ": must be finite");
+    else if (p && p->strictly_positive && !(values[k] > 0.0))
+      e.push_back(key + ": " + name + " must be > 0");
+    else if (p && p->non_negative && values[k] < 0.0)
+      e.push_back(key + ": " + name + " must be >= 0");
     for (std::size_t j = 0; j < k; ++j)
       if (values[j] == values[k]) {
         e.push_back(key + ": duplicate of --values[" + std::to_string(j) + "]");
@@ -168,23 +172,25 @@ std::vector<std::string> SweepPlan::validate(const study::Study& study) const {
   for (std::size_t k = 0; k < seeds.size(); ++k)
     for (std::size_t j = 0; j < k; ++j)
       if (seeds[j] == seeds[k]) {
-        e.push_back("--seeds[" + std::to_string(k) + "] = " + std::to_string(seeds[k]) + ": duplicate of --seeds[" +
-                    std::to_string(j) + "]");
+        e.push_back("--seeds[" + std::to_string(k) + "] = " + std::to_string(seeds[k]) +
+                    ": duplicate of --seeds[" + std::to_string(j) + "]");
         break;
       }
   if (test == SweepTest::ucs) {
     if (p && !find_parameter_by_key(p->key)->ucs)
-      e.push_back("--parameter = " + p->key + ": not available with --test ucs (the UCS model takes " +
+      e.push_back("--parameter = " + p->key +
+                  ": not available with --test ucs (the UCS model takes " +
                   parameter_keys(/*ucs_only=*/true) + ")");
     if (through_stage) e.push_back("--through-stage: only with --test creep");
   } else {
     const int n = static_cast<int>(study.test.stages.size());
     if (curve_stage < 1 || curve_stage > n)
-      e.push_back("--stage = " + std::to_string(curve_stage) + ": the study has " + std::to_string(n) +
-                  " stage(s), numbered from 1");
+      e.push_back("--stage = " + std::to_string(curve_stage) + ": the study has " +
+                  std::to_string(n) + " stage(s), numbered from 1");
     else if (!(study.test.stages[static_cast<std::size_t>(curve_stage - 1)].lab_duration > 0.0))
-      e.push_back("--stage = " + std::to_string(curve_stage) + ": stage " + std::to_string(curve_stage) +
-                  " of " + study.path + " has no creep hold (duration 0)");
+      e.push_back("--stage = " + std::to_string(curve_stage) + ": stage " +
+                  std::to_string(curve_stage) + " of " + study.path +
+                  " has no creep hold (duration 0)");
   }
   return e;
 }
@@ -203,7 +209,8 @@ SweepSpec SweepPlan::spec(const study::Study& study) const {
 DemCreepModel::DemCreepModel(study::Study study, CreepModelOptions options)
     : study_(std::move(study)), opt_(std::move(options)) {}
 
-study::Study DemCreepModel::study_for(const std::map<std::string, double>& params, std::uint64_t seed) const {
+study::Study DemCreepModel::study_for(const std::map<std::string, double>& params,
+                                      std::uint64_t seed) const {
   study::Study s = apply_parameters(study_, params);  // unknown name: InputError
   s.seed = seed;
   if (opt_.through_stage && opt_.curve_stage >= 1 &&
@@ -215,13 +222,16 @@ study::Study DemCreepModel::study_for(const std::map<std::string, double>& param
   return s;
 }
 
-Evaluation DemCreepModel::evaluate(const std::map<std::string, double>& params, std::uint64_t seed) {
+Evaluation DemCreepModel::evaluate(const std::map<std::string, double>& params,
+                                   std::uint64_t seed) {
   omp_set_num_threads(opt_.omp_threads);  // per calling thread: workers do not oversubscribe
   Evaluation e;
   const auto t0 = std::chrono::steady_clock::now();
   std::string what;
-  for (const auto& [k, v] : params) what += (what.empty() ? "" : ", ") + k + " = " + format_number(v);
-  const study::Study s = study_for(params, seed);  // outside the try: a bad name is no infeasibility
+  for (const auto& [k, v] : params)
+    what += (what.empty() ? "" : ", ") + k + " = " + format_number(v);
+  const study::Study s =
+      study_for(params, seed);  // outside the try: a bad name is no infeasibility
   try {
     study::RunOptions ro;
     ro.cache_dir = opt_.cache_dir;
@@ -278,9 +288,11 @@ Evaluation DemCreepModel::evaluate(const std::map<std::string, double>& params, 
     if (!e.feasible) {
       os << "infeasible (" << e.note << ")";
     } else {
-      os << "LM " << e.responses["linear_contacts"] << ", ratio " << format_number(e.responses["lm_to_fj_ratio_reached"]);
+      os << "LM " << e.responses["linear_contacts"] << ", ratio "
+         << format_number(e.responses["lm_to_fj_ratio_reached"]);
       const auto it = e.responses.find("creep_strain_stage" + std::to_string(opt_.curve_stage));
-      if (it != e.responses.end()) os << ", creep strain stage " << opt_.curve_stage << " " << format_number(it->second);
+      if (it != e.responses.end())
+        os << ", creep strain stage " << opt_.curve_stage << " " << format_number(it->second);
     }
     os << ", " << format_number(std::round(wall * 10) / 10) << " s";
     opt_.log(os.str());
@@ -290,8 +302,10 @@ Evaluation DemCreepModel::evaluate(const std::map<std::string, double>& params, 
 
 std::string DemCreepModel::cache_identity() const {
   // Code version, whole study text and everything this model adds that changes a result.
-  return std::string("dem-creep/") + creepdem::kGitDescribe + "/" + std::to_string(study::fnv1a64(study_.text)) +
-         "/curve_stage=" + std::to_string(opt_.curve_stage) + (opt_.through_stage ? "/through" : "/all");
+  return std::string("dem-creep/") + creepdem::kGitDescribe + "/" +
+         std::to_string(study::fnv1a64(study_.text)) +
+         "/curve_stage=" + std::to_string(opt_.curve_stage) +
+         (opt_.through_stage ? "/through" : "/all");
 }
 
 std::vector<ParameterInfo> DemCreepModel::parameters() const {
@@ -299,10 +313,17 @@ std::vector<ParameterInfo> DemCreepModel::parameters() const {
 }
 
 std::vector<ResponseInfo> DemCreepModel::responses() const {
-  std::vector<ResponseInfo> r{{"lm_to_fj_ratio_reached", ""}, {"linear_contacts", ""}, {"flat_joints", ""},
-                              {"control_gap", "m"},           {"youngs_modulus", "Pa"}, {"peak_stress", "Pa"},
-                              {"failed", ""},                 {"steps", ""},            {"wall_seconds", "s"}};
-  for (std::size_t k = 1; k <= study_.test.stages.size(); ++k) r.push_back({"creep_strain_stage" + std::to_string(k), ""});
+  std::vector<ResponseInfo> r{{"lm_to_fj_ratio_reached", ""},
+                              {"linear_contacts", ""},
+                              {"flat_joints", ""},
+                              {"control_gap", "m"},
+                              {"youngs_modulus", "Pa"},
+                              {"peak_stress", "Pa"},
+                              {"failed", ""},
+                              {"steps", ""},
+                              {"wall_seconds", "s"}};
+  for (std::size_t k = 1; k <= study_.test.stages.size(); ++k)
+    r.push_back({"creep_strain_stage" + std::to_string(k), ""});
   return r;
 }
 
@@ -323,7 +344,8 @@ SweepResult without_curves(const SweepResult& r) {
   for (auto& row : o.rows) {
     auto& m = row.evaluation.responses;
     for (auto it = m.begin(); it != m.end();)
-      it = (starts_with(it->first, "curve.") || it->first == "wall_seconds") ? m.erase(it) : std::next(it);
+      it = (starts_with(it->first, "curve.") || it->first == "wall_seconds") ? m.erase(it)
+                                                                             : std::next(it);
   }
   return o;
 }
@@ -332,12 +354,13 @@ SweepResult without_curves(const SweepResult& r) {
 
 void write_curves_csv(const std::string& path, const SweepPlan& plan, const SweepResult& r) {
   const SweepParameter& p = parameter_of(plan);
-  std::string s = csv_field(header_with_unit(p.name, p.unit)) + ",specimen_seed,t_over_stage_duration,creep_strain\n";
+  std::string s = csv_field(header_with_unit(p.name, p.unit)) +
+                  ",specimen_seed,t_over_stage_duration,creep_strain\n";
   for (const auto& row : r.rows) {
     const CreepCurve c = curve_of(row.evaluation);
     for (std::size_t i = 0; i < c.t_norm.size(); ++i)
-      s += csv_number(row.value) + "," + std::to_string(row.specimen_seed) + "," + csv_number(c.t_norm[i]) + "," +
-           csv_number(c.creep_strain[i]) + "\n";
+      s += csv_number(row.value) + "," + std::to_string(row.specimen_seed) + "," +
+           csv_number(c.t_norm[i]) + "," + csv_number(c.creep_strain[i]) + "\n";
   }
   write_text_atomically(path, s);
 }
@@ -346,29 +369,36 @@ void write_provenance(const std::string& path, const study::Study& study, const 
                       const SweepResult& r, const SweepRunInfo& info) {
   const SweepParameter& p = parameter_of(plan);
   char hash[24];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(study::fnv1a64(study.text)));
+  std::snprintf(hash, sizeof hash, "%016llx",
+                static_cast<unsigned long long>(study::fnv1a64(study.text)));
   std::ostringstream js;
-  js << "{\n  \"tool\": \"sweep\",\n  \"study\": \"" << json_escape(study.path) << "\",\n  \"study_name\": \""
-     << json_escape(study.name) << "\",\n  \"study_text_fnv1a64\": \"" << hash << "\",\n  \"study_seed\": " << study.seed
-     << ",\n  \"version\": \"" << json_escape(kVersion) << "\",\n  \"git_describe\": \"" << json_escape(kGitDescribe)
-     << "\",\n  \"build_type\": \"" << json_escape(kBuildType) << "\",\n  \"started_utc\": \""
-     << json_escape(info.started_utc) << "\",\n  \"wall_seconds\": " << json_number(info.wall_seconds)
-     << ",\n  \"test\": \"" << (plan.test == SweepTest::creep ? "creep" : "ucs") << "\",\n  \"parameter\": \"" << p.key
+  js << "{\n  \"tool\": \"sweep\",\n  \"study\": \"" << json_escape(study.path)
+     << "\",\n  \"study_name\": \"" << json_escape(study.name)
+     << "\",\n  \"study_text_fnv1a64\": \"" << hash << "\",\n  \"study_seed\": " << study.seed
+     << ",\n  \"version\": \"" << json_escape(kVersion) << "\",\n  \"git_describe\": \""
+     << json_escape(kGitDescribe) << "\",\n  \"build_type\": \"" << json_escape(kBuildType)
+     << "\",\n  \"started_utc\": \"" << json_escape(info.started_utc)
+     << "\",\n  \"wall_seconds\": " << json_number(info.wall_seconds) << ",\n  \"test\": \""
+     << (plan.test == SweepTest::creep ? "creep" : "ucs") << "\",\n  \"parameter\": \"" << p.key
      << "\",\n  \"model_parameter\": \"" << p.name << "\",\n  \"values\": [";
-  for (std::size_t i = 0; i < plan.values.size(); ++i) js << (i ? ", " : "") << json_number(plan.values[i]);
+  for (std::size_t i = 0; i < plan.values.size(); ++i)
+    js << (i ? ", " : "") << json_number(plan.values[i]);
   js << "],\n  \"specimen_seeds\": [";
-  for (std::size_t i = 0; i < r.spec.specimen_seeds.size(); ++i) js << (i ? ", " : "") << r.spec.specimen_seeds[i];
-  js << "],\n  \"curve_stage\": " << plan.curve_stage << ",\n  \"through_stage\": " << (plan.through_stage ? "true" : "false")
+  for (std::size_t i = 0; i < r.spec.specimen_seeds.size(); ++i)
+    js << (i ? ", " : "") << r.spec.specimen_seeds[i];
+  js << "],\n  \"curve_stage\": " << plan.curve_stage
+     << ",\n  \"through_stage\": " << (plan.through_stage ? "true" : "false")
      << ",\n  \"workers\": " << info.workers << ",\n  \"mpi_ranks\": " << info.ranks
-     << ",\n  \"omp_threads_per_evaluation\": " << info.omp_threads << ",\n  \"model_runs\": " << r.model_runs
-     << ",\n  \"rows\": [";
+     << ",\n  \"omp_threads_per_evaluation\": " << info.omp_threads
+     << ",\n  \"model_runs\": " << r.model_runs << ",\n  \"rows\": [";
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const auto& row = r.rows[i];
     const auto w = row.evaluation.responses.find("wall_seconds");
-    js << (i ? "," : "") << "\n    {\"value_si\": " << json_number(row.value) << ", \"specimen_seed\": " << row.specimen_seed
+    js << (i ? "," : "") << "\n    {\"value_si\": " << json_number(row.value)
+       << ", \"specimen_seed\": " << row.specimen_seed
        << ", \"feasible\": " << (row.evaluation.feasible ? "true" : "false")
-       << ", \"from_cache\": " << (row.from_cache ? "true" : "false")
-       << ", \"wall_seconds\": " << (w == row.evaluation.responses.end() ? "null" : json_number(w->second))
+       << ", \"from_cache\": " << (row.from_cache ? "true" : "false") << ", \"wall_seconds\": "
+       << (w == row.evaluation.responses.end() ? "null" : json_number(w->second))
        << ", \"note\": \"" << json_escape(row.evaluation.note) << "\"}";
   }
   js << "\n  ]\n}\n";
@@ -383,24 +413,31 @@ void write_curve_figure(const std::string& dir, const SweepPlan& plan, const Swe
   const std::string term = io::png_terminal(gnuplot);
   std::ostringstream gp;
   gp << io::kGnuplotTmpDefault << "\n";
-  gp << "set terminal " << term << " size 900,600" << (term == "pngcairo" ? " noenhanced font ',11'" : "") << "\n";
+  gp << "set terminal " << term << " size 900,600"
+     << (term == "pngcairo" ? " noenhanced font ',11'" : "") << "\n";
   gp << "set output 'creep_curves.png'." << io::kGnuplotTmpVariable << "\n";
   gp << "set datafile separator comma\nset grid\nset key left top noenhanced\n";
   gp << "set xrange [0:1]\n";  // t is normalised by the planned hold
   gp << "set xlabel 't / stage duration'\nset ylabel 'creep strain (eps1 - eps1 at hold start)'\n";
-  gp << "set title " << io::gnuplot_quote("creep strain in the stage " + std::to_string(plan.curve_stage) + " hold (seed Fig. 8 analogue)") << " noenhanced\n";
+  gp << "set title "
+     << io::gnuplot_quote("creep strain in the stage " + std::to_string(plan.curve_stage) +
+                          " hold (seed Fig. 8 analogue)")
+     << " noenhanced\n";
   std::string plot;
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const CreepCurve c = curve_of(r.rows[i].evaluation);
     if (c.t_norm.empty()) continue;
     const std::string data = "curve_" + std::to_string(i) + ".csv";
     std::string text = "t_over_stage_duration,creep_strain\n";
-    for (std::size_t k = 0; k < c.t_norm.size(); ++k) text += csv_number(c.t_norm[k]) + "," + csv_number(c.creep_strain[k]) + "\n";
+    for (std::size_t k = 0; k < c.t_norm.size(); ++k)
+      text += csv_number(c.t_norm[k]) + "," + csv_number(c.creep_strain[k]) + "\n";
     write_text_atomically((d / data).string(), text);
     plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + io::gnuplot_quote(data) +
-            " using 1:2 skip 1 with lines lw 2 title " + io::gnuplot_quote(curve_label(plan, r.rows[i], with_seed));
+            " using 1:2 skip 1 with lines lw 2 title " +
+            io::gnuplot_quote(curve_label(plan, r.rows[i], with_seed));
   }
-  if (plot.empty()) throw io::GnuplotError("", "", "sweep: no creep curve to plot (no hold was reached)");
+  if (plot.empty())
+    throw io::GnuplotError("", "", "sweep: no creep curve to plot (no hold was reached)");
   gp << plot << "\nunset output\n";
   io::run_gnuplot({d.string(), "creep_curves.gp", gp.str(), {"creep_curves.png"}}, gnuplot);
 }

@@ -25,10 +25,10 @@ namespace creepdem::calibrate::dem {
 // One sweepable study parameter: the user-facing key (unit-suffixed) and the model's name,
 // derived from the entries of calibrate/dem/parameters.hpp.
 struct SweepParameter {
-  std::string key;       // "cohesion_MPa"
-  std::string name;      // "cohesion" (Model parameter, SI)
-  std::string unit;      // "Pa"
-  double to_si = 1.0;    // user value * to_si = SI value
+  std::string key;                 // "cohesion_MPa"
+  std::string name;                // "cohesion" (Model parameter, SI)
+  std::string unit;                // "Pa"
+  double to_si = 1.0;              // user value * to_si = SI value
   bool strictly_positive = false;  // moduli: 0 is not a material
   bool non_negative = false;       // strengths, ratio
 };
@@ -46,18 +46,19 @@ enum class SweepTest { creep, ucs };
 // values (SweepPlan::validate leaves NaN to this message); "" gives an empty list.
 [[nodiscard]] std::vector<double> parse_value_list(const std::string& flag, const std::string& text,
                                                    std::vector<std::string>& errors);
-[[nodiscard]] std::vector<std::uint64_t> parse_seed_list(const std::string& flag, const std::string& text,
+[[nodiscard]] std::vector<std::uint64_t> parse_seed_list(const std::string& flag,
+                                                         const std::string& text,
                                                          std::vector<std::string>& errors);
 
 // What the user asked for, in user units. validate() returns every violation, each naming the
 // key, the value and the constraint, before anything runs or touches the disk.
 struct SweepPlan {
   std::string parameter = kRatioKey;
-  std::vector<double> values;               // user units
-  std::vector<std::uint64_t> seeds;         // specimen seeds; empty = the study's seed
+  std::vector<double> values;        // user units
+  std::vector<std::uint64_t> seeds;  // specimen seeds; empty = the study's seed
   SweepTest test = SweepTest::creep;
-  int curve_stage = 1;                      // study stage (1-based) whose hold is plotted
-  bool through_stage = false;               // run the schedule only up to curve_stage
+  int curve_stage = 1;         // study stage (1-based) whose hold is plotted
+  bool through_stage = false;  // run the schedule only up to curve_stage
 
   [[nodiscard]] std::vector<std::string> validate(const study::Study& study) const;
   // The engine's spec (SI values, seeds filled). Call after validate() found nothing.
@@ -74,20 +75,22 @@ struct SweepPlan {
 struct CreepModelOptions {
   int curve_stage = 1;
   bool through_stage = false;
-  std::string cache_dir;   // genesis specimens
-  int omp_threads = 1;     // per evaluation (1 when evaluations run side by side)
+  std::string cache_dir;  // genesis specimens
+  int omp_threads = 1;    // per evaluation (1 when evaluations run side by side)
   std::function<void(const std::string&)> log;  // one line per finished evaluation (may be empty)
 };
 
 class DemCreepModel final : public Model {
  public:
   DemCreepModel(study::Study study, CreepModelOptions options);
-  Evaluation evaluate(const std::map<std::string, double>& params, std::uint64_t specimen_seed) override;
+  Evaluation evaluate(const std::map<std::string, double>& params,
+                      std::uint64_t specimen_seed) override;
   [[nodiscard]] std::string cache_identity() const override;
   [[nodiscard]] std::vector<ParameterInfo> parameters() const override;
   [[nodiscard]] std::vector<ResponseInfo> responses() const override;
   // The study one evaluation runs (parameters applied, schedule cut if through_stage).
-  [[nodiscard]] study::Study study_for(const std::map<std::string, double>& params, std::uint64_t seed) const;
+  [[nodiscard]] study::Study study_for(const std::map<std::string, double>& params,
+                                       std::uint64_t seed) const;
 
  private:
   study::Study study_;

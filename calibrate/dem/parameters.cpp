@@ -47,25 +47,33 @@ double bond_value(const study::Study& s, Get get) {
 
 const StudyParameter kParameters[] = {
     {"effective_modulus_GPa", "effective_modulus", "Pa", "GPa", 1e9, Range::positive, true,
-     "contacts.linear.effective_modulus and the bond model's (contacts.flat_joint.effective_modulus, "
-     "or contacts.parallel_bond.effective_modulus and bond_effective_modulus, the same in contacts.viscous_bond)",
+     "contacts.linear.effective_modulus and the bond model's "
+     "(contacts.flat_joint.effective_modulus, "
+     "or contacts.parallel_bond.effective_modulus and bond_effective_modulus, the same in "
+     "contacts.viscous_bond)",
      override_field<&study::ParameterOverrides::effective_modulus>,
-     [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.effective_modulus; }); }},
+     [](const study::Study& s) {
+       return bond_value(s, [](const auto& b) { return b.effective_modulus; });
+     }},
     {"cohesion_MPa", "cohesion", "Pa", "MPa", 1e6, Range::non_negative, true,
-     "contacts.flat_joint.cohesion (contacts.parallel_bond.cohesion, contacts.viscous_bond.cohesion)",
+     "contacts.flat_joint.cohesion (contacts.parallel_bond.cohesion, "
+     "contacts.viscous_bond.cohesion)",
      override_field<&study::ParameterOverrides::cohesion>,
      [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.cohesion; }); }},
     {"tensile_strength_MPa", "tensile_strength", "Pa", "MPa", 1e6, Range::non_negative, true,
-     "contacts.flat_joint.tensile_strength (contacts.parallel_bond.tensile_strength, contacts.viscous_bond.tensile_strength)",
+     "contacts.flat_joint.tensile_strength (contacts.parallel_bond.tensile_strength, "
+     "contacts.viscous_bond.tensile_strength)",
      override_field<&study::ParameterOverrides::tensile_strength>,
-     [](const study::Study& s) { return bond_value(s, [](const auto& b) { return b.tensile_strength; }); }},
+     [](const study::Study& s) {
+       return bond_value(s, [](const auto& b) { return b.tensile_strength; });
+     }},
     {"control_gap_mm", "control_gap", "m", "mm", 1e-3, Range::any, true,
      "genesis.control_gap (replaces genesis.target_lm_to_fj_ratio)",
      override_field<&study::ParameterOverrides::control_gap>,
      [](const study::Study& s) { return s.genesis.control_gap.value_or(kNaN); }},
     {"target_lm_to_fj_ratio", "target_lm_to_fj_ratio", "", "", 1.0, Range::non_negative, false,
-     "genesis.target_lm_to_fj_ratio (replaces genesis.control_gap; 0 sets g_c = g_i)",
-     apply_ratio, ratio_of},
+     "genesis.target_lm_to_fj_ratio (replaces genesis.control_gap; 0 sets g_c = g_i)", apply_ratio,
+     ratio_of},
     {"temperature_K", "temperature", "K", "K", 1.0, Range::positive, false,
      "contacts.friction.eyring.temperature",
      override_field<&study::ParameterOverrides::temperature>,
@@ -74,11 +82,17 @@ const StudyParameter kParameters[] = {
     // constant law's coefficient. It also acts in genesis, so each value is a new specimen.
     {"mu_max", "mu_max", "", "", 1.0, Range::positive, true,
      "contacts.friction.mu_max (contacts.friction.mu for law = \"constant\")",
-     [](study::Study& s, double v) { (s.contacts.friction.law == "constant" ? s.contacts.friction.mu : s.contacts.friction.mu_max) = v; },
-     [](const study::Study& s) { return s.contacts.friction.law == "constant" ? s.contacts.friction.mu : s.contacts.friction.mu_max; }},
+     [](study::Study& s, double v) {
+       (s.contacts.friction.law == "constant" ? s.contacts.friction.mu
+                                              : s.contacts.friction.mu_max) = v;
+     },
+     [](const study::Study& s) {
+       return s.contacts.friction.law == "constant" ? s.contacts.friction.mu
+                                                    : s.contacts.friction.mu_max;
+     }},
     // dF of the Eyring law (rpt/eyring.hpp): the creep rate scales with exp(-dF / RT).
-    {"activation_energy_kJ_per_mol", "activation_energy", "J/mol", "kJ_per_mol", 1e3, Range::positive, false,
-     "contacts.friction.eyring.activation_energy",
+    {"activation_energy_kJ_per_mol", "activation_energy", "J/mol", "kJ_per_mol", 1e3,
+     Range::positive, false, "contacts.friction.eyring.activation_energy",
      [](study::Study& s, double v) { s.contacts.friction.eyring.activation_energy = v; },
      [](const study::Study& s) { return s.contacts.friction.eyring.activation_energy; }},
 };
@@ -121,7 +135,8 @@ std::string parameter_keys(bool ucs_only) {
   return s;
 }
 
-study::Study apply_parameters(study::Study s, const std::map<std::string, double>& si, bool ucs_only) {
+study::Study apply_parameters(study::Study s, const std::map<std::string, double>& si,
+                              bool ucs_only) {
   for (const auto& [name, v] : si) {
     const StudyParameter* p = find_parameter_by_name(name);
     if (p == nullptr || (ucs_only && !p->ucs))
@@ -136,7 +151,8 @@ std::vector<ParameterInfo> parameter_infos(bool ucs_only) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<ParameterInfo> out;
   for (const auto& p : kParameters)
-    if (p.ucs || !ucs_only) out.push_back({p.name, p.si_unit, p.range == Range::any ? -inf : 0.0, inf});
+    if (p.ucs || !ucs_only)
+      out.push_back({p.name, p.si_unit, p.range == Range::any ? -inf : 0.0, inf});
   return out;
 }
 

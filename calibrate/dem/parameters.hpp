@@ -31,8 +31,8 @@ struct StudyParameter {
   const char* user_unit;  // "MPa": the unit of `key`, used in reports ("" dimensionless)
   double to_si;           // user value * to_si = SI value
   Range range;
-  bool ucs;               // the UCS model (calibrate's DemUcsModel, sweep --test ucs) takes it
-  const char* field;      // what it sets in a study, for messages and docs
+  bool ucs;           // the UCS model (calibrate's DemUcsModel, sweep --test ucs) takes it
+  const char* field;  // what it sets in a study, for messages and docs
   void (*apply)(study::Study& s, double si);
   double (*value)(const study::Study& s);  // the SI value the study runs with
 };
@@ -55,12 +55,12 @@ struct StudyParameter {
 
 // A DEM response a calibration may target (a response of DemUcsModel).
 struct StudyResponse {
-  const char* key;        // "peak_stress_MPa": TOML key under [calibration.targets]
-  const char* name;       // "peak_stress": SI name inside
+  const char* key;   // "peak_stress_MPa": TOML key under [calibration.targets]
+  const char* name;  // "peak_stress": SI name inside
   const char* si_unit;
   const char* user_unit;
   double to_si;
-  bool percent_band;      // has a [calibration.tolerances] <name>_percent key
+  bool percent_band;  // has a [calibration.tolerances] <name>_percent key
 };
 [[nodiscard]] std::span<const StudyResponse> study_responses();
 [[nodiscard]] const StudyResponse* find_response_by_key(std::string_view key);

@@ -56,18 +56,18 @@ struct PairMotion {
 
 // Per-cycle values shared by all contacts.
 struct ContactStepContext {
-  double dt;                          // time the histories advance by [s]; 0 in a refresh
-  bool track_energy;                  // accumulate slip and dashpot work
-  StressCorrosionParams corrosion;    // bond degradation (models that support it)
+  double dt;                        // time the histories advance by [s]; 0 in a refresh
+  bool track_energy;                // accumulate slip and dashpot work
+  StressCorrosionParams corrosion;  // bond degradation (models that support it)
 };
 
 // Resultant of one update at x_c, acting on ball 2 (ball 1 gets the opposite force and moment).
 struct PairResult {
-  double normal_force;   // [N], compression positive
-  double shear_force;    // [N], along t
-  double moment;         // [N m], ccw, on ball 2 (zero for models without kHasMoment)
-  double dashpot_work;   // [J] dissipated by dashpots in this update (kHasDashpots models)
-  std::uint8_t breaks;   // bit e: part e broke in tension; bit 4 + e: in shear
+  double normal_force;  // [N], compression positive
+  double shear_force;   // [N], along t
+  double moment;        // [N m], ccw, on ball 2 (zero for models without kHasMoment)
+  double dashpot_work;  // [J] dissipated by dashpots in this update (kHasDashpots models)
+  std::uint8_t breaks;  // bit e: part e broke in tension; bit 4 + e: in shear
 };
 
 // Stiffness a contact adds to each of its balls (the single-body oscillator bound of the
@@ -108,9 +108,13 @@ template <class T, std::size_t N>
 struct ArrayExtent<std::array<T, N>> : std::integral_constant<std::size_t, N> {};
 
 template <class T>
-struct ArrayElement { using type = T; };
+struct ArrayElement {
+  using type = T;
+};
 template <class T, std::size_t N>
-struct ArrayElement<std::array<T, N>> { using type = T; };
+struct ArrayElement<std::array<T, N>> {
+  using type = T;
+};
 
 // Values a field holds (1, or N for std::array<T, N>) and whether they are stored as reals.
 template <class T>
@@ -150,44 +154,44 @@ constexpr void for_each_field(const Tuple& fields, F&& f) {
 //   kMaxParts, parts(State), part_geometry(State, e): crack geometry
 // Forming models also: form(Params, R1, R2) -> State, rebuild(State&, Params, R1, R2)
 // (stiffness from the current radii at each neighbour rebuild), release(State&) (the balls
-// separated), has_history(State) (renumbering needs none). Bonds also: install(Params, R1, R2, gap, u01) -> State, keep(State, gap, skin).
+// separated), has_history(State) (renumbering needs none). Bonds also: install(Params, R1, R2, gap,
+// u01) -> State, keep(State, gap, skin).
 template <class M>
-concept ContactModel =
-    std::is_trivially_copyable_v<typename M::State> &&
+concept ContactModel = std::is_trivially_copyable_v<typename M::State> &&
     requires(const typename M::Params& p, typename M::State& s, const typename M::State& cs,
              const PairMotion& m, const ContactStepContext& c, const rpt::ConstantFriction& law,
              double x) {
-      { M::kName } -> std::convertible_to<std::string_view>;
-      { M::kArchiveKey } -> std::convertible_to<std::string_view>;
-      { p.validate() } -> std::same_as<std::vector<std::string>>;
-      { M::update(s, p, law, m, c) } noexcept -> std::same_as<PairResult>;
-      { M::stiffness(cs) } -> std::same_as<BodyStiffness>;
-      { M::strain_energy(cs, x, x) } -> std::same_as<double>;
-      { M::carries_load(cs, x) } -> std::same_as<bool>;
-      { M::bonded_parts(cs) } -> std::same_as<int>;
-      { M::slip_work(cs) } -> std::same_as<double>;
-      M::reset_work(s);
-      { M::parts(cs) } -> std::same_as<int>;
-      { M::part_geometry(cs, 0) } -> std::same_as<PartGeometry>;
-      M::kStateFields;
-    } &&
-    (listed_bytes(M::kStateFields) <= sizeof(typename M::State)) &&
+  { M::kName } -> std::convertible_to<std::string_view>;
+  { M::kArchiveKey } -> std::convertible_to<std::string_view>;
+  { p.validate() } -> std::same_as<std::vector<std::string>>;
+  { M::update(s, p, law, m, c) }
+  noexcept->std::same_as<PairResult>;
+  { M::stiffness(cs) } -> std::same_as<BodyStiffness>;
+  { M::strain_energy(cs, x, x) } -> std::same_as<double>;
+  { M::carries_load(cs, x) } -> std::same_as<bool>;
+  { M::bonded_parts(cs) } -> std::same_as<int>;
+  { M::slip_work(cs) } -> std::same_as<double>;
+  M::reset_work(s);
+  { M::parts(cs) } -> std::same_as<int>;
+  { M::part_geometry(cs, 0) } -> std::same_as<PartGeometry>;
+  M::kStateFields;
+} &&(listed_bytes(M::kStateFields) <= sizeof(typename M::State)) &&
     (sizeof(typename M::State) - listed_bytes(M::kStateFields) < alignof(typename M::State));
 
 template <class M>
 concept FormingModel = ContactModel<M> && M::kFormsOnContact &&
-                       requires(const typename M::Params& p, typename M::State& s, double x) {
-                         { M::form(p, x, x) } -> std::same_as<typename M::State>;
-                         M::rebuild(s, p, x, x);
-                         M::release(s);
-                         { M::has_history(s) } -> std::same_as<bool>;
-                       };
+    requires(const typename M::Params& p, typename M::State& s, double x) {
+  { M::form(p, x, x) } -> std::same_as<typename M::State>;
+  M::rebuild(s, p, x, x);
+  M::release(s);
+  { M::has_history(s) } -> std::same_as<bool>;
+};
 
 template <class M>
 concept BondModel = ContactModel<M> && !M::kFormsOnContact &&
                     requires(const typename M::Params& p, const typename M::State& cs, double x) {
-                      { M::install(p, x, x, x, x) } -> std::same_as<typename M::State>;
-                      { M::keep(cs, x, x) } -> std::same_as<bool>;
-                    };
+  { M::install(p, x, x, x, x) } -> std::same_as<typename M::State>;
+  { M::keep(cs, x, x) } -> std::same_as<bool>;
+};
 
 }  // namespace creepdem::dem

@@ -67,8 +67,8 @@ FlatJointState install_flat_joint(const FlatJointParams& p, double r1, double r2
     throw std::invalid_argument(msg);
   }
   if (!finite_positive(r1) || (!against_wall && !finite_positive(r2)))
-    throw std::invalid_argument(describe("radius", finite_positive(r1) ? r2 : r1,
-                                         "finite and > 0 (install_flat_joint)"));
+    throw std::invalid_argument(
+        describe("radius", finite_positive(r1) ? r2 : r1, "finite and > 0 (install_flat_joint)"));
   if (!std::isfinite(gap)) throw std::invalid_argument(describe("gap", gap, "finite"));
   if (!(uniform01 >= 0.0 && uniform01 < 1.0))
     throw std::invalid_argument(describe("uniform01", uniform01, "in [0, 1)"));

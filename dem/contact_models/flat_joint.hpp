@@ -25,7 +25,7 @@
 
 namespace creepdem::dem {
 
-inline constexpr int kMaxFlatJointElements = 4;  // Nr <= 4 (Potyondy uses 2-4 in 2D)
+inline constexpr int kMaxFlatJointElements = 4;     // Nr <= 4 (Potyondy uses 2-4 in 2D)
 inline constexpr double kFlatJointThickness = 1.0;  // out-of-plane thickness t [m], as PFC2D
 
 enum class CrackMode : std::uint8_t { tension = 0, shear = 1 };
@@ -33,49 +33,49 @@ enum class CrackMode : std::uint8_t { tension = 0, shear = 1 };
 // Initial microstructural type of a contact (PFC fj_mtype, docs/physics.md section 2.6).
 enum class FlatJointType : std::uint8_t { bonded = 0, gapped = 1, slit = 2 };
 
-struct FlatJointParams {            // one material, SI, validated separately from state
-  double effective_modulus = 0;     // E* [Pa]; kn = E*/L, L = R1+R2 (ball-wall: R1)
-  double stiffness_ratio = 1;       // kappa* = kn/ks
-  double tensile_strength = 0;      // sigma_t [Pa]
-  double cohesion = 0;              // c [Pa]
-  double friction_angle = 0;        // phi_b [rad]: tau_c = c + sigma*tan(phi), compression +
-  double radius_multiplier = 1;     // lambda: R_fj = lambda*min(R1,R2)
-  int num_elements = 2;             // Nr
-  double bonded_fraction = 1;       // phi_B (per contact, Potyondy's fj_mtype)
-  double gapped_fraction = 0;       // phi_G
-  double initial_gap = 0;           // element gap of gapped contacts [m]
+struct FlatJointParams {         // one material, SI, validated separately from state
+  double effective_modulus = 0;  // E* [Pa]; kn = E*/L, L = R1+R2 (ball-wall: R1)
+  double stiffness_ratio = 1;    // kappa* = kn/ks
+  double tensile_strength = 0;   // sigma_t [Pa]
+  double cohesion = 0;           // c [Pa]
+  double friction_angle = 0;     // phi_b [rad]: tau_c = c + sigma*tan(phi), compression +
+  double radius_multiplier = 1;  // lambda: R_fj = lambda*min(R1,R2)
+  int num_elements = 2;          // Nr
+  double bonded_fraction = 1;    // phi_B (per contact, Potyondy's fj_mtype)
+  double gapped_fraction = 0;    // phi_G
+  double initial_gap = 0;        // element gap of gapped contacts [m]
   // Every violation, each naming key, value and constraint; empty when valid.
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
-struct FlatJointState {             // per-contact history; small members last (contact_model.hpp)
-  double reference_gap = 0;         // g_r: surface gap at installation (stress-free start) [m]
-  double bend_rotation = 0;         // theta_b since installation [rad], rot(2) - rot(1)
-  double half_length = 0;           // R_fj [m]
-  double kn = 0, ks = 0;            // per-area stiffnesses [Pa/m]
+struct FlatJointState {      // per-contact history; small members last (contact_model.hpp)
+  double reference_gap = 0;  // g_r: surface gap at installation (stress-free start) [m]
+  double bend_rotation = 0;  // theta_b since installation [rad], rot(2) - rot(1)
+  double half_length = 0;    // R_fj [m]
+  double kn = 0, ks = 0;     // per-area stiffnesses [Pa/m]
   double tensile_strength = 0, cohesion = 0, tan_friction_angle = 0;  // per contact
-  std::array<double, kMaxFlatJointElements> element_gap{};   // initial opening per element [m]
-  std::array<double, kMaxFlatJointElements> shear_force{};   // [N]
+  std::array<double, kMaxFlatJointElements> element_gap{};  // initial opening per element [m]
+  std::array<double, kMaxFlatJointElements> shear_force{};  // [N]
   std::uint8_t num_elements = 0;
   FlatJointType type = FlatJointType::bonded;  // drawn at installation (statistics, output)
   std::array<std::uint8_t, kMaxFlatJointElements> bonded{};
 };
 
-struct FlatJointKinematics {        // from the engine, sign conventions of docs/physics.md section 0
-  double gap;                       // g_c = |x2-x1| - R1 - R2 [m] (negative = overlap)
-  double d_shear;                   // ds_dot*dt along t [m]
-  double d_bend;                    // (w2 - w1)*dt [rad]
-  double slip_speed;                // |ds_dot| [m/s]
-  double dt;                        // [s]
+struct FlatJointKinematics {  // from the engine, sign conventions of docs/physics.md section 0
+  double gap;                 // g_c = |x2-x1| - R1 - R2 [m] (negative = overlap)
+  double d_shear;             // ds_dot*dt along t [m]
+  double d_bend;              // (w2 - w1)*dt [rad]
+  double slip_speed;          // |ds_dot| [m/s]
+  double dt;                  // [s]
 };
 
-struct FlatJointResult {            // resultant at x_c, acting on ball 2 (ball 1: opposite)
-  double normal_force;              // [N], compression positive, along n
-  double shear_force;               // [N], along t
-  double moment;                    // [N m], ccw, on ball 2
-  std::uint8_t tension_breaks;      // bit e set if element e broke in tension during this call
-  std::uint8_t shear_breaks;        // bit e set if element e broke in shear during this call
-  std::uint8_t slipping;            // bit e set if unbonded element e is sliding (law says so)
+struct FlatJointResult {        // resultant at x_c, acting on ball 2 (ball 1: opposite)
+  double normal_force;          // [N], compression positive, along n
+  double shear_force;           // [N], along t
+  double moment;                // [N m], ccw, on ball 2
+  std::uint8_t tension_breaks;  // bit e set if element e broke in tension during this call
+  std::uint8_t shear_breaks;    // bit e set if element e broke in shear during this call
+  std::uint8_t slipping;        // bit e set if unbonded element e is sliding (law says so)
 };
 
 // Normal force and moment (about x_c, on ball 2) of one element.
@@ -113,8 +113,8 @@ namespace detail {
 // p is linear, so its integral is l*p(c) and its first moment is c*l*p(c) + kn*theta*l^3/12
 // (docs/flat_joint.md, eqs. FJ-1/FJ-2). The moment on ball 2 is minus the first moment
 // because t x n = -1.
-[[nodiscard]] inline FlatJointElementLoad segment_load(double kn, double theta, double g0,
-                                                       double c, double l) noexcept {
+[[nodiscard]] inline FlatJointElementLoad segment_load(double kn, double theta, double g0, double c,
+                                                       double l) noexcept {
   const double f = kn * l * kFlatJointThickness * (theta * c - g0);
   const double own = kn * kFlatJointThickness * l * l * l / 12.0 * theta;  // kn*I_seg*theta
   return {f, -(c * f + own)};
@@ -237,26 +237,31 @@ struct FlatJointContact {
   static constexpr bool kFormsOnContact = false, kActiveAtAnyGap = true;
   static constexpr bool kHasMoment = true, kHasDashpots = false;
   static constexpr int kMaxParts = kMaxFlatJointElements;
-  static constexpr auto kStateFields = std::tuple{
-      field("reference_gap", &State::reference_gap, "m"),
-      field("bend_rotation", &State::bend_rotation, "rad"),
-      field("half_length", &State::half_length, "m"), field("kn", &State::kn, "Pa/m"),
-      field("ks", &State::ks, "Pa/m"), field("tensile_strength", &State::tensile_strength, "Pa"),
-      field("cohesion", &State::cohesion, "Pa"), field("tan_friction_angle", &State::tan_friction_angle),
-      field("element_gap", &State::element_gap, "m"), field("shear_force", &State::shear_force, "N"),
-      field("num_elements", &State::num_elements), field("type", &State::type),
-      field("bonded", &State::bonded)};
-  static constexpr auto kParamFields = std::tuple{
-      field("effective_modulus", &Params::effective_modulus, "Pa"),
-      field("stiffness_ratio", &Params::stiffness_ratio),
-      field("tensile_strength", &Params::tensile_strength, "Pa"),
-      field("cohesion", &Params::cohesion, "Pa"),
-      field("friction_angle", &Params::friction_angle, "rad"),
-      field("radius_multiplier", &Params::radius_multiplier),
-      field("num_elements", &Params::num_elements),
-      field("bonded_fraction", &Params::bonded_fraction),
-      field("gapped_fraction", &Params::gapped_fraction),
-      field("initial_gap", &Params::initial_gap, "m")};
+  static constexpr auto kStateFields =
+      std::tuple{field("reference_gap", &State::reference_gap, "m"),
+                 field("bend_rotation", &State::bend_rotation, "rad"),
+                 field("half_length", &State::half_length, "m"),
+                 field("kn", &State::kn, "Pa/m"),
+                 field("ks", &State::ks, "Pa/m"),
+                 field("tensile_strength", &State::tensile_strength, "Pa"),
+                 field("cohesion", &State::cohesion, "Pa"),
+                 field("tan_friction_angle", &State::tan_friction_angle),
+                 field("element_gap", &State::element_gap, "m"),
+                 field("shear_force", &State::shear_force, "N"),
+                 field("num_elements", &State::num_elements),
+                 field("type", &State::type),
+                 field("bonded", &State::bonded)};
+  static constexpr auto kParamFields =
+      std::tuple{field("effective_modulus", &Params::effective_modulus, "Pa"),
+                 field("stiffness_ratio", &Params::stiffness_ratio),
+                 field("tensile_strength", &Params::tensile_strength, "Pa"),
+                 field("cohesion", &Params::cohesion, "Pa"),
+                 field("friction_angle", &Params::friction_angle, "rad"),
+                 field("radius_multiplier", &Params::radius_multiplier),
+                 field("num_elements", &Params::num_elements),
+                 field("bonded_fraction", &Params::bonded_fraction),
+                 field("gapped_fraction", &Params::gapped_fraction),
+                 field("initial_gap", &Params::initial_gap, "m")};
 
   [[nodiscard]] static State install(const Params& p, double r1, double r2, double gap,
                                      double uniform01) {
@@ -268,15 +273,18 @@ struct FlatJointContact {
 
   template <class Law>
   [[nodiscard]] static PairResult update(State& s, const Params&, const Law& law,
-                                         const PairMotion& m, const ContactStepContext& c) noexcept {
+                                         const PairMotion& m,
+                                         const ContactStepContext& c) noexcept {
     const double dt = c.dt;
     const PairFrame& f = m.frame;
-    const FlatJointKinematics kin{f.gap, f.ds_dot * dt, (m.w2 - m.w1) * dt, std::fabs(f.ds_dot), dt};
+    const FlatJointKinematics kin{f.gap, f.ds_dot * dt, (m.w2 - m.w1) * dt, std::fabs(f.ds_dot),
+                                  dt};
     const FlatJointResult res = update_flat_joint(s, law, kin);
     if (c.corrosion.enabled && count_bonded_elements(s) > 0) {
       double sigma = 0.0;  // largest tensile stress over the bonded elements
       for (int e = 0; e < s.num_elements; ++e)
-        if (s.bonded[e]) sigma = std::max(sigma, -element_load(s, e, f.gap).normal_force / element_area(s));
+        if (s.bonded[e])
+          sigma = std::max(sigma, -element_load(s, e, f.gap).normal_force / element_area(s));
       const double s_new = corroded_strength(c.corrosion, s.tensile_strength, sigma, dt);
       if (s_new != s.tensile_strength) {
         s.cohesion *= s.tensile_strength > 0.0 ? s_new / s.tensile_strength : 0.0;
@@ -297,7 +305,9 @@ struct FlatJointContact {
   [[nodiscard]] static bool carries_load(const State& s, double fn) noexcept {
     return fn != 0.0 || count_bonded_elements(s) > 0;
   }
-  [[nodiscard]] static int bonded_parts(const State& s) noexcept { return count_bonded_elements(s); }
+  [[nodiscard]] static int bonded_parts(const State& s) noexcept {
+    return count_bonded_elements(s);
+  }
   // Element sliding work is not tracked (docs/results.md, energy columns).
   [[nodiscard]] static double slip_work(const State&) noexcept { return 0.0; }
   static void reset_work(State&) noexcept {}

@@ -38,10 +38,13 @@ namespace creepdem::dem {
 std::vector<std::string> StressCorrosionParams::validate() const {
   std::vector<std::string> e;
   if (!enabled) return e;
-  if (!(rate >= 0.0) || !std::isfinite(rate)) e.push_back("stress_corrosion.rate = " + num(rate) + ": must be finite and >= 0");
-  if (!(exponent >= 0.0) || !std::isfinite(exponent)) e.push_back("stress_corrosion.exponent = " + num(exponent) + ": must be finite and >= 0");
+  if (!(rate >= 0.0) || !std::isfinite(rate))
+    e.push_back("stress_corrosion.rate = " + num(rate) + ": must be finite and >= 0");
+  if (!(exponent >= 0.0) || !std::isfinite(exponent))
+    e.push_back("stress_corrosion.exponent = " + num(exponent) + ": must be finite and >= 0");
   if (!(activation_ratio >= 0.0 && activation_ratio < 1.0))
-    e.push_back("stress_corrosion.activation_ratio = " + num(activation_ratio) + ": must be in [0, 1)");
+    e.push_back("stress_corrosion.activation_ratio = " + num(activation_ratio) +
+                ": must be in [0, 1)");
   return e;
 }
 

@@ -14,10 +14,10 @@
 namespace creepdem::dem {
 
 struct LinearParams {
-  double effective_modulus = 0.0;  // E* [Pa]; used when normal_stiffness == 0
-  double stiffness_ratio = 1.0;    // kappa* = kn/ks
-  double normal_stiffness = 0.0;   // explicit kn [N/m]; 0 = deformability method
-  double shear_stiffness = 0.0;    // explicit ks [N/m]; with explicit kn only
+  double effective_modulus = 0.0;     // E* [Pa]; used when normal_stiffness == 0
+  double stiffness_ratio = 1.0;       // kappa* = kn/ks
+  double normal_stiffness = 0.0;      // explicit kn [N/m]; 0 = deformability method
+  double shear_stiffness = 0.0;       // explicit ks [N/m]; with explicit kn only
   double normal_damping_ratio = 0.0;  // beta_n, fraction of critical
   double shear_damping_ratio = 0.0;   // beta_s
   // PFC dp_mode 1: the normal dashpot may not make the total normal force tensile.
@@ -44,18 +44,18 @@ struct LinearParams {
 
 // Inputs of one LM update: the geometry and relative motion at the contact point.
 struct LinearKinematics {
-  double gap;       // [m], negative = overlap
-  double dn_dot;    // relative normal velocity, positive opening [m/s]
-  double ds_dot;    // relative shear velocity along t [m/s]
-  double dt;        // [s]
+  double gap;     // [m], negative = overlap
+  double dn_dot;  // relative normal velocity, positive opening [m/s]
+  double ds_dot;  // relative shear velocity along t [m/s]
+  double dt;      // [s]
 };
 
 struct LinearResult {
-  double normal_force;   // total (spring + dashpot), compression positive [N]
-  double shear_force;    // total along t [N]
-  double spring_shear;   // new shear spring force (the history) [N]
-  double slip_work;      // energy dissipated by sliding in this step [J]
-  double dashpot_work;   // energy dissipated by the dashpots in this step [J]
+  double normal_force;  // total (spring + dashpot), compression positive [N]
+  double shear_force;   // total along t [N]
+  double spring_shear;  // new shear spring force (the history) [N]
+  double slip_work;     // energy dissipated by sliding in this step [J]
+  double dashpot_work;  // energy dissipated by the dashpots in this step [J]
   bool slipping;
 };
 
@@ -78,7 +78,8 @@ template <class Law>
   r.shear_force = upd.shear_force;
   // Work of the slider: force times the part of the shear increment the spring did not store.
   if (want_work)
-    r.slip_work = std::fabs(0.5 * (upd.shear_force + fs_spring) * (fs_trial - upd.shear_force) / ks);
+    r.slip_work =
+        std::fabs(0.5 * (upd.shear_force + fs_spring) * (fs_trial - upd.shear_force) / ks);
   if (p.normal_damping_ratio <= 0.0 && p.shear_damping_ratio <= 0.0) return r;
   double fn_d = 0.0, fs_d = 0.0;
   if (p.normal_damping_ratio > 0.0) {
@@ -87,7 +88,8 @@ template <class Law>
   }
   if (p.shear_damping_ratio > 0.0 && !upd.slipping)
     fs_d = -2.0 * p.shear_damping_ratio * std::sqrt(mass * ks) * k.ds_dot;
-  r.dashpot_work = -(fn_d * k.dn_dot + fs_d * k.ds_dot) * k.dt;  // power of F_d on the relative motion
+  r.dashpot_work =
+      -(fn_d * k.dn_dot + fs_d * k.ds_dot) * k.dt;  // power of F_d on the relative motion
   r.normal_force = fn + fn_d;
   r.shear_force = upd.shear_force + fs_d;
   return r;
@@ -95,10 +97,10 @@ template <class Law>
 
 // Per-contact history of a ball-ball linear contact (small members last: contact_model.hpp).
 struct LinearState {
-  double kn = 0, ks = 0;    // [N/m], from the radii at the last neighbour rebuild
-  double fs = 0;            // shear spring force (the history) [N]
-  double slip_work = 0;     // accumulated sliding work [J]
-  double rgap = 0;          // reference gap g_r <= 0 [m] (PFC rgap); 0 unless made stress-free
+  double kn = 0, ks = 0;  // [N/m], from the radii at the last neighbour rebuild
+  double fs = 0;          // shear spring force (the history) [N]
+  double slip_work = 0;   // accumulated sliding work [J]
+  double rgap = 0;        // reference gap g_r <= 0 [m] (PFC rgap); 0 unless made stress-free
 };
 
 // The linear model through the contact-model interface: contacts form when balls come within
@@ -111,18 +113,17 @@ struct LinearContact {
   static constexpr bool kFormsOnContact = true, kActiveAtAnyGap = false;
   static constexpr bool kHasMoment = false, kHasDashpots = true;
   static constexpr int kMaxParts = 0;
-  static constexpr auto kStateFields =
-      std::tuple{field("kn", &State::kn, "N/m"), field("ks", &State::ks, "N/m"),
-                 field("fs", &State::fs, "N"), field("slip_work", &State::slip_work, "J"),
-                 field("rgap", &State::rgap, "m")};
-  static constexpr auto kParamFields = std::tuple{
-      field("effective_modulus", &Params::effective_modulus, "Pa"),
-      field("stiffness_ratio", &Params::stiffness_ratio),
-      field("normal_stiffness", &Params::normal_stiffness, "N/m"),
-      field("shear_stiffness", &Params::shear_stiffness, "N/m"),
-      field("normal_damping_ratio", &Params::normal_damping_ratio),
-      field("shear_damping_ratio", &Params::shear_damping_ratio),
-      field("dashpot_no_tension", &Params::dashpot_no_tension)};
+  static constexpr auto kStateFields = std::tuple{
+      field("kn", &State::kn, "N/m"), field("ks", &State::ks, "N/m"), field("fs", &State::fs, "N"),
+      field("slip_work", &State::slip_work, "J"), field("rgap", &State::rgap, "m")};
+  static constexpr auto kParamFields =
+      std::tuple{field("effective_modulus", &Params::effective_modulus, "Pa"),
+                 field("stiffness_ratio", &Params::stiffness_ratio),
+                 field("normal_stiffness", &Params::normal_stiffness, "N/m"),
+                 field("shear_stiffness", &Params::shear_stiffness, "N/m"),
+                 field("normal_damping_ratio", &Params::normal_damping_ratio),
+                 field("shear_damping_ratio", &Params::shear_damping_ratio),
+                 field("dashpot_no_tension", &Params::dashpot_no_tension)};
 
   [[nodiscard]] static State form(const Params& p, double r1, double r2) noexcept {
     State s;
@@ -133,7 +134,9 @@ struct LinearContact {
     s.kn = p.kn_ball_ball(r1, r2);
     s.ks = p.ks_from_kn(s.kn);
   }
-  [[nodiscard]] static bool has_history(const State& s) noexcept { return s.fs != 0.0 || s.rgap != 0.0; }
+  [[nodiscard]] static bool has_history(const State& s) noexcept {
+    return s.fs != 0.0 || s.rgap != 0.0;
+  }
   static void release(State& s) noexcept {  // separated: shear history and reference gap go
     s.fs = 0.0;
     s.rgap = 0.0;
@@ -141,7 +144,8 @@ struct LinearContact {
 
   template <class Law>
   [[nodiscard]] static PairResult update(State& s, const Params& p, const Law& law,
-                                         const PairMotion& m, const ContactStepContext& c) noexcept {
+                                         const PairMotion& m,
+                                         const ContactStepContext& c) noexcept {
     const LinearKinematics kin{m.frame.gap - s.rgap, m.frame.dn_dot, m.frame.ds_dot, c.dt};
     const double mc = p.has_dashpots() ? m.m1 * m.m2 / (m.m1 + m.m2) : 0.0;
     const LinearResult res = update_linear(s.fs, s.kn, s.ks, p, law, kin, mc, c.track_energy);

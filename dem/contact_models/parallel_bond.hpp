@@ -29,15 +29,15 @@
 
 namespace creepdem::dem {
 
-struct ParallelBondParams {         // [contacts.parallel_bond]
-  double effective_modulus = 0;     // E* of the linear part [Pa]
-  double stiffness_ratio = 1;       // kappa* = kn/ks of the linear part
+struct ParallelBondParams {           // [contacts.parallel_bond]
+  double effective_modulus = 0;       // E* of the linear part [Pa]
+  double stiffness_ratio = 1;         // kappa* = kn/ks of the linear part
   double bond_effective_modulus = 0;  // E_bar [Pa]: kn_bar = E_bar/(R1+R2)
-  double bond_stiffness_ratio = 1;  // kappa_bar = kn_bar/ks_bar
-  double tensile_strength = 0;      // sigma_c_bar [Pa]
-  double cohesion = 0;              // c_bar [Pa]
-  double friction_angle = 0;        // phi_bar [rad]; 0 = P&C 2004's constant shear strength
-  double radius_multiplier = 1;     // lambda_bar: R_bar = lambda_bar min(R1,R2)
+  double bond_stiffness_ratio = 1;    // kappa_bar = kn_bar/ks_bar
+  double tensile_strength = 0;        // sigma_c_bar [Pa]
+  double cohesion = 0;                // c_bar [Pa]
+  double friction_angle = 0;          // phi_bar [rad]; 0 = P&C 2004's constant shear strength
+  double radius_multiplier = 1;       // lambda_bar: R_bar = lambda_bar min(R1,R2)
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
@@ -48,9 +48,9 @@ struct ParallelBondState {          // per contact; small members last (contact_
   double kn = 0, ks = 0;            // linear part [N/m]
   double bond_kn = 0, bond_ks = 0;  // kn_bar, ks_bar [Pa/m]
   double tensile_strength = 0, cohesion = 0, tan_friction_angle = 0;
-  double shear_force = 0;           // linear part's shear spring [N]
-  double bond_shear_force = 0;      // F_s_bar [N]
-  double slip_work = 0;             // sliding work of the linear part [J]
+  double shear_force = 0;       // linear part's shear spring [N]
+  double bond_shear_force = 0;  // F_s_bar [N]
+  double slip_work = 0;         // sliding work of the linear part [J]
   std::uint8_t bonded = 0;
 };
 
@@ -67,7 +67,8 @@ template <class S>
 
 // The parallel-bond parameter checks, with messages naming `<model>.<key>` (the viscous bond
 // shares these parameters).
-[[nodiscard]] std::vector<std::string> validate_parallel_bond(const ParallelBondParams& p, const char* model);
+[[nodiscard]] std::vector<std::string> validate_parallel_bond(const ParallelBondParams& p,
+                                                              const char* model);
 
 // The linear part of a bonded contact (parallel and viscous bond): a no-tension normal spring
 // and a shear spring that slides through the friction law. Writes the normal and shear force.
@@ -80,7 +81,8 @@ inline void bond_linear_part(S& s, const Law& law, const PairFrame& f, double gs
     const double trial = s.shear_force - s.ks * d_shear;
     const auto u = law.update(trial, fn, std::fabs(f.ds_dot), s.ks, dt);
     if (c.track_energy && s.ks > 0.0)
-      s.slip_work += std::fabs(0.5 * (u.shear_force + s.shear_force) * (trial - u.shear_force) / s.ks);
+      s.slip_work +=
+          std::fabs(0.5 * (u.shear_force + s.shear_force) * (trial - u.shear_force) / s.ks);
     s.shear_force = u.shear_force;
     r.normal_force = fn;
     r.shear_force = u.shear_force;
@@ -93,8 +95,8 @@ inline void bond_linear_part(S& s, const Law& law, const PairFrame& f, double gs
 // (compression positive), fs_b and m_b: the break bits of PairResult (0 = intact). sigma gets
 // sigma_max, the largest tensile stress on the section.
 template <class S>
-[[nodiscard]] inline std::uint8_t bond_failure(const S& s, double fn_b, double fs_b, double m_b, double a, double i,
-                                               double& sigma) noexcept {
+[[nodiscard]] inline std::uint8_t bond_failure(const S& s, double fn_b, double fs_b, double m_b,
+                                               double a, double i, double& sigma) noexcept {
   sigma = -fn_b / a + std::fabs(m_b) * s.radius / i;  // tension positive
   if (sigma > s.tensile_strength) return 1;
   if (std::fabs(fs_b) / a > s.cohesion + fn_b / a * s.tan_friction_angle) return 1 << 4;
@@ -116,7 +118,8 @@ inline void bond_corrosion(S& s, const ContactStepContext& c, double sigma) noex
 // Strain energy of a bonded contact: the linear part, and the bond springs at elastic opening
 // en, rotation th (the parallel bond: en = g_s, th = theta_b).
 template <class S>
-[[nodiscard]] inline double bond_strain_energy(const S& s, double gs, double en, double th) noexcept {
+[[nodiscard]] inline double bond_strain_energy(const S& s, double gs, double en,
+                                               double th) noexcept {
   double w = gs < 0.0 ? 0.5 * s.kn * gs * gs : 0.0;
   if (s.ks > 0.0) w += 0.5 * s.shear_force * s.shear_force / s.ks;
   if (s.bonded != 0) {
@@ -132,7 +135,8 @@ template <class S>
 [[nodiscard]] inline BodyStiffness bond_stiffness(const S& s) noexcept {
   if (s.bonded == 0) return {s.kn + s.ks, 0.0, s.ks};
   const double a = bond_area(s);
-  return {s.kn + s.ks + (s.bond_kn + s.bond_ks) * a, s.bond_kn * bond_inertia(s), s.ks + s.bond_ks * a};
+  return {s.kn + s.ks + (s.bond_kn + s.bond_ks) * a, s.bond_kn * bond_inertia(s),
+          s.ks + s.bond_ks * a};
 }
 
 struct ParallelBondContact {
@@ -143,34 +147,41 @@ struct ParallelBondContact {
   static constexpr bool kFormsOnContact = false, kActiveAtAnyGap = true;
   static constexpr bool kHasMoment = true, kHasDashpots = false;
   static constexpr int kMaxParts = 1;
-  static constexpr auto kStateFields = std::tuple{
-      field("reference_gap", &State::reference_gap, "m"),
-      field("bend_rotation", &State::bend_rotation, "rad"), field("radius", &State::radius, "m"),
-      field("kn", &State::kn, "N/m"), field("ks", &State::ks, "N/m"),
-      field("bond_kn", &State::bond_kn, "Pa/m"), field("bond_ks", &State::bond_ks, "Pa/m"),
-      field("tensile_strength", &State::tensile_strength, "Pa"),
-      field("cohesion", &State::cohesion, "Pa"), field("tan_friction_angle", &State::tan_friction_angle),
-      field("shear_force", &State::shear_force, "N"),
-      field("bond_shear_force", &State::bond_shear_force, "N"),
-      field("slip_work", &State::slip_work, "J"), field("bonded", &State::bonded)};
-  static constexpr auto kParamFields = std::tuple{
-      field("effective_modulus", &Params::effective_modulus, "Pa"),
-      field("stiffness_ratio", &Params::stiffness_ratio),
-      field("bond_effective_modulus", &Params::bond_effective_modulus, "Pa"),
-      field("bond_stiffness_ratio", &Params::bond_stiffness_ratio),
-      field("tensile_strength", &Params::tensile_strength, "Pa"),
-      field("cohesion", &Params::cohesion, "Pa"),
-      field("friction_angle", &Params::friction_angle, "rad"),
-      field("radius_multiplier", &Params::radius_multiplier)};
+  static constexpr auto kStateFields =
+      std::tuple{field("reference_gap", &State::reference_gap, "m"),
+                 field("bend_rotation", &State::bend_rotation, "rad"),
+                 field("radius", &State::radius, "m"),
+                 field("kn", &State::kn, "N/m"),
+                 field("ks", &State::ks, "N/m"),
+                 field("bond_kn", &State::bond_kn, "Pa/m"),
+                 field("bond_ks", &State::bond_ks, "Pa/m"),
+                 field("tensile_strength", &State::tensile_strength, "Pa"),
+                 field("cohesion", &State::cohesion, "Pa"),
+                 field("tan_friction_angle", &State::tan_friction_angle),
+                 field("shear_force", &State::shear_force, "N"),
+                 field("bond_shear_force", &State::bond_shear_force, "N"),
+                 field("slip_work", &State::slip_work, "J"),
+                 field("bonded", &State::bonded)};
+  static constexpr auto kParamFields =
+      std::tuple{field("effective_modulus", &Params::effective_modulus, "Pa"),
+                 field("stiffness_ratio", &Params::stiffness_ratio),
+                 field("bond_effective_modulus", &Params::bond_effective_modulus, "Pa"),
+                 field("bond_stiffness_ratio", &Params::bond_stiffness_ratio),
+                 field("tensile_strength", &Params::tensile_strength, "Pa"),
+                 field("cohesion", &Params::cohesion, "Pa"),
+                 field("friction_angle", &Params::friction_angle, "rad"),
+                 field("radius_multiplier", &Params::radius_multiplier)};
 
   // Every pair the hybrid assignment gives a bond is bonded (uniform01 is not needed).
-  [[nodiscard]] static State install(const Params& p, double r1, double r2, double gap, double uniform01);
+  [[nodiscard]] static State install(const Params& p, double r1, double r2, double gap,
+                                     double uniform01);
   [[nodiscard]] static bool keep(const State& s, double gap, double skin) noexcept {
     return s.bonded != 0 || !(gap - s.reference_gap > skin);
   }
 
   template <class Law>
-  [[nodiscard]] static PairResult update(State& s, const Params&, const Law& law, const PairMotion& m,
+  [[nodiscard]] static PairResult update(State& s, const Params&, const Law& law,
+                                         const PairMotion& m,
                                          const ContactStepContext& c) noexcept {
     const PairFrame& f = m.frame;
     const double dt = c.dt;
@@ -199,7 +210,9 @@ struct ParallelBondContact {
     return r;
   }
 
-  [[nodiscard]] static BodyStiffness stiffness(const State& s) noexcept { return bond_stiffness(s); }
+  [[nodiscard]] static BodyStiffness stiffness(const State& s) noexcept {
+    return bond_stiffness(s);
+  }
   [[nodiscard]] static double strain_energy(const State& s, double gap, double) noexcept {
     const double gs = gap - s.reference_gap;
     return bond_strain_energy(s, gs, gs, s.bend_rotation);

@@ -23,18 +23,17 @@ struct ModelList {
   static constexpr std::size_t kCount = 1 + sizeof...(Bonds);
 };
 
-using ContactModels = ModelList<LinearContact,
-                                FlatJointContact,
-                                ParallelBondContact,
-                                ViscousBondContact>;
+using ContactModels =
+    ModelList<LinearContact, FlatJointContact, ParallelBondContact, ViscousBondContact>;
 
 using ContactSets = ContactModels::Sets;
 
 // Calls f.template operator()<M>() for every model of the registry, in order.
 template <class F>
 void each_model(F&& f) {
-  [&]<class... S>(std::tuple<S...>*) { (f.template operator()<typename S::Model>(), ...); }(
-      static_cast<ContactSets*>(nullptr));
+  [&]<class... S>(std::tuple<S...>*) {
+    (f.template operator()<typename S::Model>(), ...);
+  }(static_cast<ContactSets*>(nullptr));
 }
 using BondParams = ContactModels::BondParams;
 

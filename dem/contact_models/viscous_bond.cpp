@@ -7,7 +7,8 @@ namespace creepdem::dem {
 std::vector<std::string> ViscousBondParams::validate() const {
   std::vector<std::string> v = validate_parallel_bond(*this, "viscous_bond");
   auto bad = [&](const char* key, double value, const char* rule) {
-    v.push_back(std::string("viscous_bond.") + key + " = " + format_value(value) + ": must be " + rule);
+    v.push_back(std::string("viscous_bond.") + key + " = " + format_value(value) + ": must be " +
+                rule);
   };
   auto rate = [&](const char* key, double value) {
     if (!(std::isfinite(value) && value >= 0.0)) bad(key, value, "finite and >= 0");
@@ -34,7 +35,8 @@ double norton_maxwell_step(double b, double c, double n) noexcept {
   if (n == 1.0) return b / (1.0 + c);
   const double ab = std::fabs(b);
   const double q = c * std::pow(ab, n - 1.0);
-  if (!(q <= 1e300)) return std::copysign(ab * std::pow(q, -1.0 / n), b);  // y = q^(-1/n) to < 1e-100
+  if (!(q <= 1e300))
+    return std::copysign(ab * std::pow(q, -1.0 / n), b);  // y = q^(-1/n) to < 1e-100
   double y = q > 1.0 ? std::pow(q, -1.0 / n) : 1.0;
   for (int k = 0; k < 200; ++k) {
     const double yn1 = std::pow(y, n - 1.0);
@@ -46,7 +48,8 @@ double norton_maxwell_step(double b, double c, double n) noexcept {
   return std::copysign(ab * y, b);
 }
 
-ViscousBondState ViscousBondContact::install(const Params& p, double r1, double r2, double gap, double u01) {
+ViscousBondState ViscousBondContact::install(const Params& p, double r1, double r2, double gap,
+                                             double u01) {
   throw_if_invalid("viscous-bond parameters", p.validate());
   const ParallelBondState e = ParallelBondContact::install(p, r1, r2, gap, u01);
   State s;

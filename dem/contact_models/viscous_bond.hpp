@@ -36,12 +36,12 @@
 namespace creepdem::dem {
 
 struct ViscousBondParams : ParallelBondParams {  // [contacts.viscous_bond]
-  double normal_creep_rate = 0;          // A_n [m/s]: du_cn/dt at sigma = sigma_ref_n (DEM time)
-  double normal_reference_stress = 1;    // sigma_ref_n [Pa]
-  double normal_creep_exponent = 1;      // n_n (Norton exponent), >= 1
-  double shear_creep_rate = 0;           // A_s [m/s]
-  double shear_reference_stress = 1;     // tau_ref_s [Pa]
-  double shear_creep_exponent = 1;       // n_s, >= 1
+  double normal_creep_rate = 0;        // A_n [m/s]: du_cn/dt at sigma = sigma_ref_n (DEM time)
+  double normal_reference_stress = 1;  // sigma_ref_n [Pa]
+  double normal_creep_exponent = 1;    // n_n (Norton exponent), >= 1
+  double shear_creep_rate = 0;         // A_s [m/s]
+  double shear_reference_stress = 1;   // tau_ref_s [Pa]
+  double shear_creep_exponent = 1;     // n_s, >= 1
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
@@ -52,12 +52,12 @@ struct ViscousBondState {           // per contact; small members last (contact_
   double kn = 0, ks = 0;            // linear part [N/m]
   double bond_kn = 0, bond_ks = 0;  // kn_bar, ks_bar [Pa/m]
   double tensile_strength = 0, cohesion = 0, tan_friction_angle = 0;
-  double shear_force = 0;           // linear part's shear spring [N]
-  double bond_shear_force = 0;      // F_s_bar, elastic [N]
-  double slip_work = 0;             // sliding work of the linear part [J]
-  double creep_normal = 0;          // u_cn: creep opening of the bond [m]
-  double creep_rotation = 0;        // theta_c [rad]
-  double creep_shear = 0;           // u_cs: creep shear displacement [m]
+  double shear_force = 0;       // linear part's shear spring [N]
+  double bond_shear_force = 0;  // F_s_bar, elastic [N]
+  double slip_work = 0;         // sliding work of the linear part [J]
+  double creep_normal = 0;      // u_cn: creep opening of the bond [m]
+  double creep_rotation = 0;    // theta_c [rad]
+  double creep_shear = 0;       // u_cs: creep shear displacement [m]
   double normal_creep_rate = 0, normal_reference_stress = 1, normal_creep_exponent = 1;
   double shear_creep_rate = 0, shear_reference_stress = 1, shear_creep_exponent = 1;
   std::uint8_t bonded = 0;
@@ -80,23 +80,30 @@ struct ViscousBondContact {
   static constexpr bool kFormsOnContact = false, kActiveAtAnyGap = true;
   static constexpr bool kHasMoment = true, kHasDashpots = true;  // dashpot work = creep dissipation
   static constexpr int kMaxParts = 1;
-  static constexpr auto kStateFields = std::tuple{
-      field("reference_gap", &State::reference_gap, "m"),
-      field("bend_rotation", &State::bend_rotation, "rad"), field("radius", &State::radius, "m"),
-      field("kn", &State::kn, "N/m"), field("ks", &State::ks, "N/m"),
-      field("bond_kn", &State::bond_kn, "Pa/m"), field("bond_ks", &State::bond_ks, "Pa/m"),
-      field("tensile_strength", &State::tensile_strength, "Pa"),
-      field("cohesion", &State::cohesion, "Pa"), field("tan_friction_angle", &State::tan_friction_angle),
-      field("shear_force", &State::shear_force, "N"),
-      field("bond_shear_force", &State::bond_shear_force, "N"),
-      field("slip_work", &State::slip_work, "J"), field("creep_normal", &State::creep_normal, "m"),
-      field("creep_rotation", &State::creep_rotation, "rad"), field("creep_shear", &State::creep_shear, "m"),
-      field("normal_creep_rate", &State::normal_creep_rate, "m/s"),
-      field("normal_reference_stress", &State::normal_reference_stress, "Pa"),
-      field("normal_creep_exponent", &State::normal_creep_exponent),
-      field("shear_creep_rate", &State::shear_creep_rate, "m/s"),
-      field("shear_reference_stress", &State::shear_reference_stress, "Pa"),
-      field("shear_creep_exponent", &State::shear_creep_exponent), field("bonded", &State::bonded)};
+  static constexpr auto kStateFields =
+      std::tuple{field("reference_gap", &State::reference_gap, "m"),
+                 field("bend_rotation", &State::bend_rotation, "rad"),
+                 field("radius", &State::radius, "m"),
+                 field("kn", &State::kn, "N/m"),
+                 field("ks", &State::ks, "N/m"),
+                 field("bond_kn", &State::bond_kn, "Pa/m"),
+                 field("bond_ks", &State::bond_ks, "Pa/m"),
+                 field("tensile_strength", &State::tensile_strength, "Pa"),
+                 field("cohesion", &State::cohesion, "Pa"),
+                 field("tan_friction_angle", &State::tan_friction_angle),
+                 field("shear_force", &State::shear_force, "N"),
+                 field("bond_shear_force", &State::bond_shear_force, "N"),
+                 field("slip_work", &State::slip_work, "J"),
+                 field("creep_normal", &State::creep_normal, "m"),
+                 field("creep_rotation", &State::creep_rotation, "rad"),
+                 field("creep_shear", &State::creep_shear, "m"),
+                 field("normal_creep_rate", &State::normal_creep_rate, "m/s"),
+                 field("normal_reference_stress", &State::normal_reference_stress, "Pa"),
+                 field("normal_creep_exponent", &State::normal_creep_exponent),
+                 field("shear_creep_rate", &State::shear_creep_rate, "m/s"),
+                 field("shear_reference_stress", &State::shear_reference_stress, "Pa"),
+                 field("shear_creep_exponent", &State::shear_creep_exponent),
+                 field("bonded", &State::bonded)};
   static constexpr auto kParamFields = std::tuple_cat(
       ParallelBondContact::kParamFields,
       std::tuple{field("normal_creep_rate", &Params::normal_creep_rate, "m/s"),
@@ -106,13 +113,15 @@ struct ViscousBondContact {
                  field("shear_reference_stress", &Params::shear_reference_stress, "Pa"),
                  field("shear_creep_exponent", &Params::shear_creep_exponent)});
 
-  [[nodiscard]] static State install(const Params& p, double r1, double r2, double gap, double uniform01);
+  [[nodiscard]] static State install(const Params& p, double r1, double r2, double gap,
+                                     double uniform01);
   [[nodiscard]] static bool keep(const State& s, double gap, double skin) noexcept {
     return s.bonded != 0 || !(gap - s.reference_gap > skin);
   }
 
   template <class Law>
-  [[nodiscard]] static PairResult update(State& s, const Params&, const Law& law, const PairMotion& m,
+  [[nodiscard]] static PairResult update(State& s, const Params&, const Law& law,
+                                         const PairMotion& m,
                                          const ContactStepContext& c) noexcept {
     const PairFrame& f = m.frame;
     const double dt = c.dt;
@@ -127,7 +136,8 @@ struct ViscousBondContact {
     if (dt > 0.0) {
       double work = 0.0;
       if (s.normal_creep_rate > 0.0) {
-        const double sr = s.normal_reference_stress, an = s.normal_creep_rate, n = s.normal_creep_exponent;
+        const double sr = s.normal_reference_stress, an = s.normal_creep_rate,
+                     n = s.normal_creep_exponent;
         const double cn = s.bond_kn * dt * an / sr;
         // Normal: trial stress kn_bar (g_s - u_cn) [Pa], tension positive.
         const double xn = norton_maxwell_step(s.bond_kn * (gs - s.creep_normal) / sr, cn, n);
@@ -135,13 +145,15 @@ struct ViscousBondContact {
         s.creep_normal += dun;
         work += xn * sr * a * dun;
         // Bending: trial extreme-fibre stress kn_bar R_bar (theta_b - theta_c); the same C.
-        const double xm = norton_maxwell_step(s.bond_kn * s.radius * (s.bend_rotation - s.creep_rotation) / sr, cn, n);
+        const double xm = norton_maxwell_step(
+            s.bond_kn * s.radius * (s.bend_rotation - s.creep_rotation) / sr, cn, n);
         const double dth = dt * an / s.radius * std::copysign(std::pow(std::fabs(xm), n), xm);
         s.creep_rotation += dth;
         work += xm * sr * i / s.radius * dth;  // M = sigma_M I / R_bar
       }
       if (s.shear_creep_rate > 0.0) {
-        const double sr = s.shear_reference_stress, as = s.shear_creep_rate, n = s.shear_creep_exponent;
+        const double sr = s.shear_reference_stress, as = s.shear_creep_rate,
+                     n = s.shear_creep_exponent;
         const double xs = norton_maxwell_step(fs_b / (a * sr), s.bond_ks * dt * as / sr, n);
         const double dus = -dt * as * std::copysign(std::pow(std::fabs(xs), n), xs);
         s.creep_shear += dus;
@@ -167,7 +179,9 @@ struct ViscousBondContact {
     return r;
   }
 
-  [[nodiscard]] static BodyStiffness stiffness(const State& s) noexcept { return bond_stiffness(s); }
+  [[nodiscard]] static BodyStiffness stiffness(const State& s) noexcept {
+    return bond_stiffness(s);
+  }
   // Elastic energy: the linear part and the bond springs' stretch (creep displacement excluded).
   [[nodiscard]] static double strain_energy(const State& s, double gap, double) noexcept {
     const double gs = gap - s.reference_gap;

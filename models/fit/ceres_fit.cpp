@@ -20,9 +20,12 @@ namespace creepdem::models {
 
 const char* to_string(RobustLoss l) {
   switch (l) {
-    case RobustLoss::none: return "none";
-    case RobustLoss::huber: return "huber";
-    case RobustLoss::cauchy: return "cauchy";
+    case RobustLoss::none:
+      return "none";
+    case RobustLoss::huber:
+      return "huber";
+    case RobustLoss::cauchy:
+      return "cauchy";
   }
   return "?";
 }
@@ -84,9 +87,12 @@ double loss_scale(const FitOptions& o, std::span<const double> strain, double sc
 
 std::unique_ptr<ceres::LossFunction> make_loss(const FitOptions& o, double a) {
   switch (o.loss) {
-    case RobustLoss::none: return nullptr;
-    case RobustLoss::huber: return std::make_unique<ceres::HuberLoss>(a);
-    case RobustLoss::cauchy: return std::make_unique<ceres::CauchyLoss>(a);
+    case RobustLoss::none:
+      return nullptr;
+    case RobustLoss::huber:
+      return std::make_unique<ceres::HuberLoss>(a);
+    case RobustLoss::cauchy:
+      return std::make_unique<ceres::CauchyLoss>(a);
   }
   return nullptr;
 }
@@ -152,8 +158,7 @@ bool covariance_conditioned(ceres::Problem& problem, double min_reciprocal_condi
 
 // Bounds, fixed subset, solve, covariance; fills everything but the model-specific fields.
 FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& space,
-                const FitOptions& o, double scale, std::size_t n_points,
-                const std::string& what) {
+                const FitOptions& o, double scale, std::size_t n_points, const std::string& what) {
   const auto t0 = std::chrono::steady_clock::now();
   double* block = u.data();
   for (std::size_t i = 0; i < u.size(); ++i) {
@@ -163,9 +168,11 @@ FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& sp
   }
   const std::size_t n_free = u.size() - space.fixed_idx.size();
   if (!space.fixed_idx.empty()) {
-    if (n_free == 0) problem.SetParameterBlockConstant(block);
-    else problem.SetManifold(block, new ceres::SubsetManifold(static_cast<int>(u.size()),
-                                                             space.fixed_idx));
+    if (n_free == 0)
+      problem.SetParameterBlockConstant(block);
+    else
+      problem.SetManifold(block,
+                          new ceres::SubsetManifold(static_cast<int>(u.size()), space.fixed_idx));
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -208,8 +215,10 @@ FitResult solve(ceres::Problem& problem, std::vector<double>& u, const Space& sp
     for (double v : res) ss += v * v;
   }
   if (!evaluated || !std::isfinite(ss))
-    throw SolverError(what + " fit failed: the residuals at the solution are not finite or "
-                      "cannot be evaluated (" + summary.BriefReport() + ")");
+    throw SolverError(what +
+                      " fit failed: the residuals at the solution are not finite or "
+                      "cannot be evaluated (" +
+                      summary.BriefReport() + ")");
   r.rmse = std::sqrt(ss / static_cast<double>(std::max<std::size_t>(n_points, 1))) * scale;
   r.std_errors.assign(u.size(), std::numeric_limits<double>::quiet_NaN());
   // The covariance needs a finite Jacobian at the solution; check it first (Ceres' dense SVD
@@ -268,7 +277,14 @@ class CvodeRecordCost final : public ceres::CostFunction {
   CvodeRecordCost(const CreepModel& m, const LoadHistory& h, std::span<const double> t,
                   std::span<const double> y, const Space& space, const SimulationSettings& s,
                   double scale, const ceres::LossFunction* loss, double post_failure_rate)
-      : m_(m), h_(h), t_(t), y_(y), space_(space), s_(s), inv_scale_(1.0 / scale), loss_(loss),
+      : m_(m),
+        h_(h),
+        t_(t),
+        y_(y),
+        space_(space),
+        s_(s),
+        inv_scale_(1.0 / scale),
+        loss_(loss),
         post_failure_rate_(post_failure_rate) {
     set_num_residuals(static_cast<int>(t.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(space.specs.size()));
@@ -401,15 +417,14 @@ void check_data(std::span<const double> t, std::span<const double> y) {
   if (t.size() < 5) throw InputError("fit: need at least 5 data points");
   for (std::size_t i = 0; i < t.size(); ++i)
     if (!std::isfinite(t[i]) || !std::isfinite(y[i]) || (i > 0 && t[i] < t[i - 1]))
-      throw InputError("fit: data point " + std::to_string(i) +
-                       " is not finite or time decreases");
+      throw InputError("fit: data point " + std::to_string(i) + " is not finite or time decreases");
 }
 
 }  // namespace
 
 FitResult fit_burgers_closed_form(const PiecewiseLinear& stress, std::span<const double> times,
-                                  std::span<const double> strain,
-                                  const std::vector<double>& start, const FitOptions& o) {
+                                  std::span<const double> strain, const std::vector<double>& start,
+                                  const FitOptions& o) {
   require(o.validate(), "fit options");
   check_data(times, strain);
   const BurgersModel model;
@@ -444,10 +459,9 @@ FitResult fit_model(const CreepModel& model, const LoadHistory& history,
   // Invalid settings or start values are input errors, raised before the optimiser runs.
   (void)simulate(model, start, history, times.subspan(0, 1), simulation);
   ceres::Problem problem;
-  problem.AddResidualBlock(
-      new CvodeRecordCost(model, history, times, strain, space, simulation, scale, loss.get(),
-                           o.post_failure_rate),
-      nullptr, u.data());
+  problem.AddResidualBlock(new CvodeRecordCost(model, history, times, strain, space, simulation,
+                                               scale, loss.get(), o.post_failure_rate),
+                           nullptr, u.data());
   FitResult r = solve(problem, u, space, o, scale, times.size(), model.name());
   if (o.loss != RobustLoss::none) {
     // solve() measured the transformed residuals; report the plain RMSE instead.
@@ -467,14 +481,13 @@ FitResult fit_model(const CreepModel& model, const LoadHistory& history,
   return r;
 }
 
-const char* to_string(HoldForm f) {
-  return f == HoldForm::burgers ? "burgers" : "damage_burgers";
-}
+const char* to_string(HoldForm f) { return f == HoldForm::burgers ? "burgers" : "damage_burgers"; }
 
 double hold_strain(HoldForm form, double sigma, std::span<const double> values, double tau) {
   const auto v = hold_values_without_offset(values);
-  return values[0] + (form == HoldForm::burgers ? hold_creep<HoldForm::burgers>(sigma, v.data(), tau)
-                                                : hold_creep<HoldForm::damage_burgers>(sigma, v.data(), tau));
+  return values[0] + (form == HoldForm::burgers
+                          ? hold_creep<HoldForm::burgers>(sigma, v.data(), tau)
+                          : hold_creep<HoldForm::damage_burgers>(sigma, v.data(), tau));
 }
 
 double hold_strain_rate(HoldForm form, double sigma, std::span<const double> values, double tau) {
@@ -498,7 +511,8 @@ HoldFit fit_hold_from(HoldForm form, double sigma, std::span<const double> tau,
   const auto specs = hold_specs(form, duration, scale);
   std::vector<double> p0 = start;
   p0[0] = (p0[0] - y0) / scale;
-  for (std::size_t i = 0; i < p0.size(); ++i) p0[i] = std::clamp(p0[i], specs[i].lower, specs[i].upper);
+  for (std::size_t i = 0; i < p0.size(); ++i)
+    p0[i] = std::clamp(p0[i], specs[i].lower, specs[i].upper);
   FitOptions oo = o;
   oo.fixed.clear();
   const Space space = make_space(specs, p0, oo, std::string("hold_") + to_string(form));
@@ -515,9 +529,12 @@ HoldFit fit_hold_from(HoldForm form, double sigma, std::span<const double> tau,
                                    new R{sigma, tau[i], rel[i] / scale, scale}),
                                make_loss(o, a).release(), u.data());
   };
-  if (form == HoldForm::burgers) add.template operator()<HoldForm::burgers>();
-  else add.template operator()<HoldForm::damage_burgers>();
-  const FitResult r = solve(problem, u, space, oo, scale, tau.size(), std::string("hold_") + to_string(form));
+  if (form == HoldForm::burgers)
+    add.template operator()<HoldForm::burgers>();
+  else
+    add.template operator()<HoldForm::damage_burgers>();
+  const FitResult r =
+      solve(problem, u, space, oo, scale, tau.size(), std::string("hold_") + to_string(form));
   HoldFit h;
   h.model = to_string(form);
   h.method = "closed_form";

@@ -50,7 +50,7 @@ struct FitResult {
   bool covariance_ok = false;
   std::string message;  // Ceres' brief report
   double seconds = 0.0;
-  std::string method;   // "closed_form_autodiff" or "cvode_numeric"
+  std::string method;  // "closed_form_autodiff" or "cvode_numeric"
 };
 
 // Burgers by the closed-form superposition (burgers_closed_form.hpp), automatic derivatives.
@@ -77,7 +77,8 @@ struct FitResult {
 //   damage_burgers: eps = eps_0 + A (1 - exp(-tau / tau_K))
 //                         + sigma t_r (r+1) / (eta' r) [1 - (1 - tau / t_r)^(r/(r+1))],
 //                   eta' = eta_M (1 - D_0), t_r = (1 - D_0)^(r+1) / ((r+1) A_D (sigma/s_u)^r)
-//                   the remaining life (integral of the Kachanov law from D_0, docs/physics.md 6.4-1).
+//                   the remaining life (integral of the Kachanov law from D_0,
+//                   docs/physics.md 6.4-1).
 // The Burgers rate sigma/eta_M + (A/tau_K) exp(-tau/tau_K) never rises: that form cannot follow
 // tertiary creep, the damage form can (its rate diverges at t_r).
 enum class HoldForm { burgers, damage_burgers };
@@ -107,8 +108,8 @@ struct HoldFit {
 // Strain and strain rate of a hold form at tau for the parameter values of a HoldFit.
 [[nodiscard]] double hold_strain(HoldForm form, double sigma, std::span<const double> values,
                                  double tau);
-[[nodiscard]] double hold_strain_rate(HoldForm form, double sigma,
-                                      std::span<const double> values, double tau);
+[[nodiscard]] double hold_strain_rate(HoldForm form, double sigma, std::span<const double> values,
+                                      double tau);
 
 // Fits one hold (tau increasing from 0, at least 6 points, sigma > 0). Starts from the data
 // (steady rate of the last quarter, a tenth of the hold for tau_K); the damage form starts from
@@ -149,9 +150,8 @@ struct HoldFit {
                                                   const SimulationSettings& simulation);
 
 // Strain of a fit_hold_from_rest result at the times tau (NaN after a model failure).
-[[nodiscard]] std::vector<double> hold_from_rest_strain(const CreepModel& model,
-                                                        const HoldFit& fit, double sigma,
-                                                        std::span<const double> tau,
+[[nodiscard]] std::vector<double> hold_from_rest_strain(const CreepModel& model, const HoldFit& fit,
+                                                        double sigma, std::span<const double> tau,
                                                         const SimulationSettings& simulation);
 
 // Robust noise estimate of a sampled signal: 1.4826 MAD(first differences)/sqrt(2).

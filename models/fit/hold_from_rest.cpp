@@ -28,7 +28,8 @@ void check_hold(const CreepModel& model, double sigma, std::span<const double> t
   const std::string where = "fit_hold_from_rest (" + model.name() + "): ";
   const auto specs = model.parameters();
   if (specs.empty() || specs[0].name != "maxwell_modulus")
-    throw InputError(where + "the first parameter must be maxwell_modulus, the instantaneous "
+    throw InputError(where +
+                     "the first parameter must be maxwell_modulus, the instantaneous "
                      "strain sigma/E_M that stands for the hold's starting strain");
   if (start.size() != specs.size())
     throw InputError(where + "start has " + std::to_string(start.size()) + " values, the model " +
@@ -49,14 +50,17 @@ HoldFit fit_hold_from_rest(const CreepModel& model, double sigma, std::span<cons
   check_hold(model, sigma, tau, strain, start);
   const auto specs = model.parameters();
   std::vector<double> p0 = start;
-  for (std::size_t i = 0; i < p0.size(); ++i) p0[i] = std::clamp(p0[i], specs[i].lower, specs[i].upper);
+  for (std::size_t i = 0; i < p0.size(); ++i)
+    p0[i] = std::clamp(p0[i], specs[i].lower, specs[i].upper);
   // E_M carries the offset: sigma/E_M = first sample, unless that modulus is out of bounds
   // (a non-positive or tiny starting strain); then the data are shifted to E_M's start value.
   const double y0 = strain.front();
   double shift = 0.0;
   const double e_data = y0 > 0.0 ? sigma / y0 : -1.0;
-  if (e_data >= specs[0].lower && e_data <= specs[0].upper) p0[0] = e_data;
-  else shift = sigma / p0[0] - y0;
+  if (e_data >= specs[0].lower && e_data <= specs[0].upper)
+    p0[0] = e_data;
+  else
+    shift = sigma / p0[0] - y0;
   std::vector<double> y(strain.begin(), strain.end());
   for (double& v : y) v += shift;
   FitOptions fo = o;
@@ -92,20 +96,21 @@ HoldFit fit_hold_from_rest(const CreepModel& model, double sigma, std::span<cons
   h.rate_min = std::numeric_limits<double>::infinity();
   for (const double v : s.strain_rate) h.rate_min = std::min(h.rate_min, v);
   // A model that fails inside the hold: its rate runs away there.
-  h.rate_end = s.failed ? std::numeric_limits<double>::infinity()
+  h.rate_end = s.failed                ? std::numeric_limits<double>::infinity()
                : s.strain_rate.empty() ? std::numeric_limits<double>::quiet_NaN()
                                        : s.strain_rate.back();
   return h;
 }
 
-std::vector<double> hold_from_rest_strain(const CreepModel& model, const HoldFit& fit,
-                                          double sigma, std::span<const double> tau,
+std::vector<double> hold_from_rest_strain(const CreepModel& model, const HoldFit& fit, double sigma,
+                                          std::span<const double> tau,
                                           const SimulationSettings& simulation) {
   if (fit.method != "cvode_from_rest" || fit.model != model.name())
-    throw InputError("hold_from_rest_strain: the fit is not a fit_hold_from_rest of " + model.name());
+    throw InputError("hold_from_rest_strain: the fit is not a fit_hold_from_rest of " +
+                     model.name());
   const SimulationResult s =
-      simulate(model, fit.model_values, hold_step(sigma, tau.empty() ? 1.0 : std::max(tau.back(), 1e-12)),
-               tau, simulation);
+      simulate(model, fit.model_values,
+               hold_step(sigma, tau.empty() ? 1.0 : std::max(tau.back(), 1e-12)), tau, simulation);
   std::vector<double> out(tau.size(), std::numeric_limits<double>::quiet_NaN());
   for (std::size_t i = 0; i < s.strain.size(); ++i) out[i] = s.strain[i] - fit.shift;
   return out;

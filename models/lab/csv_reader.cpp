@@ -52,22 +52,23 @@ struct Text {
 Text read_text(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": file not found");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path + ": not a regular file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
   if (std::filesystem::file_size(path, ec) > kMaxFileBytes)
     throw InputError(path + ": larger than 1 GiB (not a lab record)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   Text t;
-  if (all.size() >= 2 && ((all[0] == '\xFF' && all[1] == '\xFE') || (all[0] == '\xFE' && all[1] == '\xFF')))
+  if (all.size() >= 2 &&
+      ((all[0] == '\xFF' && all[1] == '\xFE') || (all[0] == '\xFE' && all[1] == '\xFF')))
     throw InputError(path + ":1: the file is UTF-16 (save it as UTF-8 or CSV UTF-8)");
   if (all.rfind("\xEF\xBB\xBF", 0) == 0) {
     t.bom = true;
     all.erase(0, 3);
   }
   // Old Mac line ends (CR only): treat CR as the line end.
-  const char eol = all.find('\n') == std::string::npos && all.find('\r') != std::string::npos ? '\r' : '\n';
+  const char eol =
+      all.find('\n') == std::string::npos && all.find('\r') != std::string::npos ? '\r' : '\n';
   std::size_t start = 0, number = 0;
   while (start <= all.size()) {
     std::size_t end = all.find(eol, start);
@@ -279,8 +280,7 @@ std::size_t find_column(const Layout& l, const ColumnMapping& c, const std::stri
     if (!c.column.empty() && l.names[i] != c.column)
       throw InputError(at + role + ": column " + std::to_string(c.index) + " is named '" +
                        l.names[i] + "', not '" + c.column + "'");
-    if (c.occurrence > 0)
-      throw InputError(at + role + ": give index or occurrence, not both");
+    if (c.occurrence > 0) throw InputError(at + role + ": give index or occurrence, not both");
     return i;
   }
   std::vector<std::size_t> hits;
@@ -395,8 +395,8 @@ bool parse_date(const std::string& s, const std::string& fmt, double& seconds) {
   static const int mdays[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
   const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
   if (d > mdays[mo - 1] + (mo == 2 && leap ? 1 : 0)) return false;
-  seconds = 86400.0 * static_cast<double>(days_from_civil(y, static_cast<unsigned>(mo),
-                                                          static_cast<unsigned>(d)));
+  seconds = 86400.0 * static_cast<double>(
+                          days_from_civil(y, static_cast<unsigned>(mo), static_cast<unsigned>(d)));
   return true;
 }
 
@@ -447,10 +447,14 @@ bool parse_clock(const std::string& raw, double& seconds) {
 
 double plausible_limit(Quantity q) {
   switch (q) {
-    case Quantity::time: return kPlausible.time;
-    case Quantity::stress: return kPlausible.stress;
-    case Quantity::strain: return kPlausible.strain;
-    case Quantity::temperature: return kPlausible.temperature;
+    case Quantity::time:
+      return kPlausible.time;
+    case Quantity::stress:
+      return kPlausible.stress;
+    case Quantity::strain:
+      return kPlausible.strain;
+    case Quantity::temperature:
+      return kPlausible.temperature;
   }
   return 0.0;
 }
@@ -503,10 +507,12 @@ LabRecord read_lab_csv(const std::string& path, const LabMapping& mapping) {
   const bool by_date = mapping.date.has_value() || mapping.clock.has_value();
   if (by_date) {
     if (!mapping.date || !mapping.clock)
-      throw InputError((mf.empty() ? path : mf) + ": a date column needs a clock column and "
+      throw InputError((mf.empty() ? path : mf) +
+                       ": a date column needs a clock column and "
                        "vice versa ([columns.date] and [columns.clock])");
     if (mapping.date->format.empty())
-      throw InputError((mf.empty() ? path : mf) + ": [columns.date] needs format (e.g. "
+      throw InputError((mf.empty() ? path : mf) +
+                       ": [columns.date] needs format (e.g. "
                        "\"DD.MM.YYYY\", \"MM/DD/YYYY\", \"YYYY-MM-DD\")");
     Mapped d;
     d.role = "date";
@@ -591,12 +597,19 @@ LabRecord read_lab_csv(const std::string& path, const LabMapping& mapping) {
       for (const auto& c : cols) {
         if (c.kind != Mapped::Kind::number) continue;
         const std::string& v = r.fields[c.index];
-        const bool has_c = v.find(',') != std::string::npos, has_p = v.find('.') != std::string::npos;
+        const bool has_c = v.find(',') != std::string::npos,
+                   has_p = v.find('.') != std::string::npos;
         if (has_c && has_p)
           throw InputError(where(path, r.line) + c.desc() + ": '" + v +
                            "' has both '.' and ',' (thousands separators are not supported)");
-        if (has_c && comma_line == 0) { comma_line = r.line; comma_cell = v; }
-        if (has_p && point_line == 0) { point_line = r.line; point_cell = v; }
+        if (has_c && comma_line == 0) {
+          comma_line = r.line;
+          comma_cell = v;
+        }
+        if (has_p && point_line == 0) {
+          point_line = r.line;
+          point_cell = v;
+        }
       }
     if (decimal == 0) {
       if (comma_line && point_line)
@@ -660,16 +673,18 @@ LabRecord read_lab_csv(const std::string& path, const LabMapping& mapping) {
         throw InputError(at + "value '" + f + "' is out of the double range");
       const double si = x * c.factor + c.offset;
       const double lim = plausible_limit(c.quantity);
-      const bool bad = c.quantity == Quantity::temperature ? !(si > 0.0 && si <= lim)
-                                                           : !(std::abs(si) <= lim);
+      const bool bad =
+          c.quantity == Quantity::temperature ? !(si > 0.0 && si <= lim) : !(std::abs(si) <= lim);
       if (bad) {
         std::ostringstream m;
         m << at << "value '" << f << "' [" << c.unit << "] = " << si << " (SI) is outside the "
           << "plausible " << to_string(c.quantity) << " range "
           << (c.quantity == Quantity::temperature ? "(0, " : "[-" + num_text(lim) + ", ")
           << num_text(lim) << "] "
-          << (c.quantity == Quantity::time ? "s" : c.quantity == Quantity::stress ? "Pa"
-              : c.quantity == Quantity::strain ? "(absolute)" : "K")
+          << (c.quantity == Quantity::time     ? "s"
+              : c.quantity == Quantity::stress ? "Pa"
+              : c.quantity == Quantity::strain ? "(absolute)"
+                                               : "K")
           << " (check the unit"
           << (c.quantity == Quantity::time ? ", or subtract a time offset" : "") << ")";
         throw InputError(m.str());
@@ -678,8 +693,8 @@ LabRecord read_lab_csv(const std::string& path, const LabMapping& mapping) {
     }
     if (!rows.empty() && row[0] < rows.back()[0]) {
       std::ostringstream m;
-      m << where(path, r.line) << cols[0].desc() << ": time decreases (" << row[0]
-        << " s after " << rows.back()[0] << " s on line " << row_lines.back() << ")";
+      m << where(path, r.line) << cols[0].desc() << ": time decreases (" << row[0] << " s after "
+        << rows.back()[0] << " s on line " << row_lines.back() << ")";
       throw InputError(m.str());
     }
     rows.push_back(std::move(row));
@@ -703,7 +718,9 @@ LabRecord read_lab_csv(const std::string& path, const LabMapping& mapping) {
     rec.line.push_back(ln);
   };
   // Column (in cols) of value k of a row, for the messages.
-  const auto col_of = [&](std::size_t k) -> const Mapped& { return cols[k == 0 ? n_time - 1 : k + n_time - 1]; };
+  const auto col_of = [&](std::size_t k) -> const Mapped& {
+    return cols[k == 0 ? n_time - 1 : k + n_time - 1];
+  };
   for (std::size_t a = 0; a < rows.size();) {
     std::size_t b = a + 1;
     while (b < rows.size() && rows[b][0] == rows[a][0]) ++b;
@@ -740,7 +757,8 @@ void require_plausible(const LabRecord& r) {
   const std::size_t n = r.size();
   const auto bad_size = [&](const std::vector<double>& v) { return !v.empty() && v.size() != n; };
   if (r.axial_stress.size() != n || r.axial_strain.size() != n || bad_size(r.lateral_strain) ||
-      bad_size(r.confining_stress) || bad_size(r.temperature) || (!r.line.empty() && r.line.size() != n))
+      bad_size(r.confining_stress) || bad_size(r.temperature) ||
+      (!r.line.empty() && r.line.size() != n))
     throw InputError(r.source + ": record columns have different lengths");
   const auto check = [&](const std::vector<double>& v, Quantity q, const char* name) {
     const double lim = plausible_limit(q);
@@ -749,8 +767,8 @@ void require_plausible(const LabRecord& r) {
       const bool ok = q == Quantity::temperature ? (x > 0.0 && x <= lim) : std::abs(x) <= lim;
       if (ok) continue;
       std::ostringstream m;
-      m << r.source << ":" << (i < r.line.size() ? r.line[i] : i + 1) << ": " << name << " = "
-        << x << " (SI) is not finite or outside the plausible " << to_string(q) << " range "
+      m << r.source << ":" << (i < r.line.size() ? r.line[i] : i + 1) << ": " << name << " = " << x
+        << " (SI) is not finite or outside the plausible " << to_string(q) << " range "
         << (q == Quantity::temperature ? "(0, " : "[-" + num_text(lim) + ", ") << num_text(lim)
         << "]";
       throw InputError(m.str());
@@ -791,16 +809,26 @@ LabMapping mapping_from_header(const std::string& csv_path) {
     c.unit = unit;
     bool* seen = nullptr;
     std::optional<ColumnMapping>* opt = nullptr;
-    if (base == "time") { m.time = c; seen = &has_time; }
-    else if (base == "axial_stress") { m.axial_stress = c; seen = &has_stress; }
-    else if (base == "axial_strain") { m.axial_strain = c; seen = &has_strain; }
-    else if (base == "lateral_strain") opt = &m.lateral_strain;
-    else if (base == "confining_stress") opt = &m.confining_stress;
-    else if (base == "temperature") opt = &m.temperature;
-    else continue;
+    if (base == "time") {
+      m.time = c;
+      seen = &has_time;
+    } else if (base == "axial_stress") {
+      m.axial_stress = c;
+      seen = &has_stress;
+    } else if (base == "axial_strain") {
+      m.axial_strain = c;
+      seen = &has_strain;
+    } else if (base == "lateral_strain")
+      opt = &m.lateral_strain;
+    else if (base == "confining_stress")
+      opt = &m.confining_stress;
+    else if (base == "temperature")
+      opt = &m.temperature;
+    else
+      continue;
     if ((seen && *seen) || (opt && opt->has_value()))
-      throw InputError(csv_path + ":" + std::to_string(h.header_line) +
-                       ": two columns for '" + base + "' (give a mapping TOML instead)");
+      throw InputError(csv_path + ":" + std::to_string(h.header_line) + ": two columns for '" +
+                       base + "' (give a mapping TOML instead)");
     if (seen) *seen = true;
     if (opt) *opt = c;
   }

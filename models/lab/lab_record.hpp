@@ -17,12 +17,12 @@ enum class DuplicatePolicy {
 };
 
 struct ColumnMapping {
-  std::string column;  // header name in the CSV ("" when picked by index alone)
-  std::string unit;    // see units.hpp; "" = read it from the unit row
-  bool negate = false; // flip sign (e.g. a logger reporting extension positive)
-  int occurrence = 0;  // 1-based among columns of the same name; 0 = the name must be unique
-  int index = 0;       // 1-based column number; 0 = find the column by name
-  std::string format;  // date columns only: e.g. "DD.MM.YYYY", "MM/DD/YYYY", "YYYY-MM-DD"
+  std::string column;   // header name in the CSV ("" when picked by index alone)
+  std::string unit;     // see units.hpp; "" = read it from the unit row
+  bool negate = false;  // flip sign (e.g. a logger reporting extension positive)
+  int occurrence = 0;   // 1-based among columns of the same name; 0 = the name must be unique
+  int index = 0;        // 1-based column number; 0 = find the column by name
+  std::string format;   // date columns only: e.g. "DD.MM.YYYY", "MM/DD/YYYY", "YYYY-MM-DD"
 };
 
 // How the text is laid out. Rows are file line numbers (1-based, as in every error message).
@@ -35,17 +35,17 @@ struct CsvFormat {
 };
 
 struct SegmentationSettings {
-  double window = 0.0;               // [s] local-regression window for dsigma/dt; 0 = auto
-  double hold_rate_threshold = 0.0;  // [Pa/s] |dsigma/dt| below this = hold; 0 = auto
-  double min_hold_duration = 0.0;    // [s] shorter holds are pauses inside ramps; 0 = auto
-  double rate_window_fraction = 0.1; // strain-rate regression window / hold duration
-  double creep_level_fraction = 0.08; // creep hold if level - baseline > this * range
+  double window = 0.0;                 // [s] local-regression window for dsigma/dt; 0 = auto
+  double hold_rate_threshold = 0.0;    // [Pa/s] |dsigma/dt| below this = hold; 0 = auto
+  double min_hold_duration = 0.0;      // [s] shorter holds are pauses inside ramps; 0 = auto
+  double rate_window_fraction = 0.1;   // strain-rate regression window / hold duration
+  double creep_level_fraction = 0.08;  // creep hold if level - baseline > this * range
 
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
 struct LabMapping {
-  std::string csv_file;      // resolved path (relative paths are relative to the TOML file)
+  std::string csv_file;  // resolved path (relative paths are relative to the TOML file)
   std::string description;
   std::string mapping_file;  // the TOML it came from, or "" for header conventions
   ColumnMapping time, axial_stress, axial_strain;
@@ -72,7 +72,7 @@ struct LabRecord {
   std::size_t merged_conflicts = 0;      // conflicting groups averaged (policy mean)
   // Specimen block above the table (key, value), e.g. ("Height", "100 mm"), in file order.
   std::vector<std::pair<std::string, std::string>> metadata;
-  std::string dialect;                   // how the file was read, e.g. "';'-separated, ..."
+  std::string dialect;  // how the file was read, e.g. "';'-separated, ..."
 
   [[nodiscard]] std::size_t size() const noexcept { return time.size(); }
   [[nodiscard]] bool has_confining() const noexcept { return !confining_stress.empty(); }

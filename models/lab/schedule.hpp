@@ -9,8 +9,8 @@
 namespace creepdem::models {
 
 struct ScheduleStep {
-  double stress = 0.0;  // [Pa] hold level reached by a ramp at ramp_rate
-  double hold = 0.0;    // [s] hold duration after the ramp (0 = no hold)
+  double stress = 0.0;           // [Pa] hold level reached by a ramp at ramp_rate
+  double hold = 0.0;             // [s] hold duration after the ramp (0 = no hold)
   bool ends_in_failure = false;  // the source reports failure in this step
 };
 

@@ -11,11 +11,16 @@ namespace creepdem::models {
 
 const char* to_string(StageKind k) {
   switch (k) {
-    case StageKind::loading: return "loading";
-    case StageKind::unloading: return "unloading";
-    case StageKind::creep_hold: return "creep_hold";
-    case StageKind::recovery_hold: return "recovery_hold";
-    case StageKind::other_hold: return "hold";
+    case StageKind::loading:
+      return "loading";
+    case StageKind::unloading:
+      return "unloading";
+    case StageKind::creep_hold:
+      return "creep_hold";
+    case StageKind::recovery_hold:
+      return "recovery_hold";
+    case StageKind::other_hold:
+      return "hold";
   }
   return "?";
 }
@@ -86,15 +91,17 @@ double median(std::vector<double> v) {
 std::vector<Run> merge_equal(const std::vector<Run>& in) {
   std::vector<Run> out;
   for (const auto& r : in) {
-    if (!out.empty() && out.back().label == r.label) out.back().e = r.e;
-    else out.push_back(r);
+    if (!out.empty() && out.back().label == r.label)
+      out.back().e = r.e;
+    else
+      out.push_back(r);
   }
   return out;
 }
 
 double hold_level(const std::vector<double>& s, const Run& r) {
-  return median(std::vector<double>(s.begin() + static_cast<long>(r.b),
-                                    s.begin() + static_cast<long>(r.e)));
+  return median(
+      std::vector<double>(s.begin() + static_cast<long>(r.b), s.begin() + static_cast<long>(r.e)));
 }
 
 }  // namespace
@@ -141,8 +148,10 @@ SegmentationResult segment_with(const std::vector<double>& t, const std::vector<
   std::vector<Run> runs;
   for (std::size_t i = 0; i < n; ++i) {
     const int lab = std::abs(slope[i]) < res.rate_threshold ? 0 : (slope[i] > 0 ? 1 : -1);
-    if (!runs.empty() && runs.back().label == lab) runs.back().e = i + 1;
-    else runs.push_back({lab, i, i + 1});
+    if (!runs.empty() && runs.back().label == lab)
+      runs.back().e = i + 1;
+    else
+      runs.push_back({lab, i, i + 1});
   }
   const auto t_of = [&](std::size_t idx) { return idx < n ? t[idx] : t[n - 1]; };
 
@@ -217,12 +226,10 @@ SegmentationResult segment_with(const std::vector<double>& t, const std::vector<
     st.t_end = t_of(r.e);
     if (r.label == 0) {
       st.level = hold_level(s, r);
-      const int prev = res.stages.empty() ? 0 : (res.stages.back().kind == StageKind::loading
-                                                     ? 1
-                                                     : res.stages.back().kind ==
-                                                               StageKind::unloading
-                                                           ? -1
-                                                           : 0);
+      const int prev = res.stages.empty() ? 0
+                                          : (res.stages.back().kind == StageKind::loading     ? 1
+                                             : res.stages.back().kind == StageKind::unloading ? -1
+                                                                                              : 0);
       if (prev > 0 && st.level - baseline > settings.creep_level_fraction * range)
         st.kind = StageKind::creep_hold;
       else if (prev < 0)
@@ -284,8 +291,12 @@ std::vector<StageSummary> analyse_stages(const LabRecord& rec, const Segmentatio
       std::size_t c = 0;
       for (std::size_t i = b; i < st.end; ++i) {
         if (s[i] < lo || s[i] > hi) continue;
-        sx += eps[i]; sy += s[i]; sxx += eps[i] * eps[i]; sxy += eps[i] * s[i];
-        syy += s[i] * s[i]; ++c;
+        sx += eps[i];
+        sy += s[i];
+        sxx += eps[i] * eps[i];
+        sxy += eps[i] * s[i];
+        syy += s[i] * s[i];
+        ++c;
       }
       if (c >= 3) {
         const double nn = static_cast<double>(c);
@@ -309,8 +320,8 @@ std::vector<StageSummary> analyse_stages(const LabRecord& rec, const Segmentatio
       const LocalFit g1 = local_linear_fit(t, eps, t_last, hw, st.begin, st.end);
       if (f0.count >= 3) m.rate_initial = f0.slope;
       if (f1.count >= 3) m.rate_final = f1.slope;
-      m.creep_strain = (g0.count >= 3 && g1.count >= 3) ? g1.value - g0.value
-                                                        : eps[st.end - 1] - eps[st.begin];
+      m.creep_strain =
+          (g0.count >= 3 && g1.count >= 3) ? g1.value - g0.value : eps[st.end - 1] - eps[st.begin];
       if (!rec.lateral_strain.empty())
         m.lateral_creep_strain = rec.lateral_strain[st.end - 1] - rec.lateral_strain[st.begin];
       double rmin = std::numeric_limits<double>::infinity();
@@ -332,9 +343,8 @@ std::vector<StageSummary> analyse_stages(const LabRecord& rec, const Segmentatio
         // initial (primary) rate, so a run-away after a noisy hold counts and noise does not.
         const bool noisy = m.rate_min <= 0.0;
         const double floor = std::abs(m.rate_min);
-        m.accelerating = std::isfinite(m.rate_final) && std::isfinite(m.rate_min) &&
-                         floor > 0.0 && m.rate_final > 3.0 * floor &&
-                         (!noisy || m.rate_final > m.rate_initial) &&
+        m.accelerating = std::isfinite(m.rate_final) && std::isfinite(m.rate_min) && floor > 0.0 &&
+                         m.rate_final > 3.0 * floor && (!noisy || m.rate_final > m.rate_initial) &&
                          t_at_min < t_last - 2.0 * hw;
       }
     }
@@ -364,9 +374,9 @@ std::string stage_table_csv(const std::vector<StageSummary>& st) {
       << num(m.stress_begin / 1e6) << "," << num(m.stress_end / 1e6) << "," << num(m.level / 1e6)
       << "," << num(m.peak_stress / 1e6) << "," << num(m.modulus / 1e9) << ","
       << num(m.modulus_r2, 4) << "," << (is_hold(m.kind) ? num(m.creep_strain * 100) : "") << ","
-      << (is_hold(m.kind) ? num(m.lateral_creep_strain * 100) : "") << ","
-      << num(m.rate_initial, 4) << "," << num(m.rate_final, 4) << "," << num(m.rate_min, 4)
-      << "," << (m.accelerating ? "yes" : "no") << "\n";
+      << (is_hold(m.kind) ? num(m.lateral_creep_strain * 100) : "") << "," << num(m.rate_initial, 4)
+      << "," << num(m.rate_final, 4) << "," << num(m.rate_min, 4) << ","
+      << (m.accelerating ? "yes" : "no") << "\n";
   }
   return o.str();
 }
@@ -377,12 +387,11 @@ std::string stage_table_markdown(const std::vector<StageSummary>& st) {
        "final rate [1/s] | min rate [1/s] | accelerating |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& m : st) {
-    o << "| " << m.index << " | " << to_string(m.kind) << " | " << num(m.t_begin / 3600, 4)
-      << " | " << num(m.t_end / 3600, 4) << " | " << num(m.level / 1e6, 4) << " | "
+    o << "| " << m.index << " | " << to_string(m.kind) << " | " << num(m.t_begin / 3600, 4) << " | "
+      << num(m.t_end / 3600, 4) << " | " << num(m.level / 1e6, 4) << " | "
       << num(m.peak_stress / 1e6, 4) << " | " << num(m.modulus / 1e9, 3) << " | "
-      << (is_hold(m.kind) ? num(m.creep_strain * 100, 4) : "") << " | "
-      << num(m.rate_final, 3) << " | " << num(m.rate_min, 3) << " | "
-      << (m.accelerating ? "yes" : "no") << " |\n";
+      << (is_hold(m.kind) ? num(m.creep_strain * 100, 4) : "") << " | " << num(m.rate_final, 3)
+      << " | " << num(m.rate_min, 3) << " | " << (m.accelerating ? "yes" : "no") << " |\n";
   }
   return o.str();
 }

@@ -26,15 +26,14 @@ namespace creepdem::models {
 enum class StageKind { loading, unloading, creep_hold, recovery_hold, other_hold };
 [[nodiscard]] const char* to_string(StageKind k);
 [[nodiscard]] inline bool is_hold(StageKind k) {
-  return k == StageKind::creep_hold || k == StageKind::recovery_hold ||
-         k == StageKind::other_hold;
+  return k == StageKind::creep_hold || k == StageKind::recovery_hold || k == StageKind::other_hold;
 }
 
 struct Stage {
   StageKind kind = StageKind::other_hold;
-  std::size_t begin = 0, end = 0;  // sample indices [begin, end)
+  std::size_t begin = 0, end = 0;     // sample indices [begin, end)
   double t_begin = 0.0, t_end = 0.0;  // [s] time of first sample and of the next stage start
-  double level = 0.0;  // [Pa] hold: median stress; ramp: stress at its end
+  double level = 0.0;                 // [Pa] hold: median stress; ramp: stress at its end
 };
 
 struct SegmentationResult {
@@ -62,14 +61,14 @@ struct LocalFit {
 struct StageSummary {
   std::size_t index = 0;
   StageKind kind = StageKind::other_hold;
-  double t_begin = 0.0, t_end = 0.0;  // [s]
+  double t_begin = 0.0, t_end = 0.0;                                            // [s]
   double stress_begin = 0.0, stress_end = 0.0, level = 0.0, peak_stress = 0.0;  // [Pa]
   // Ramps: secant-free regression modulus of stress vs axial strain over the 10-90 % stress band.
-  double modulus = 0.0;     // [Pa]; for creep holds: modulus of the preceding loading ramp
+  double modulus = 0.0;  // [Pa]; for creep holds: modulus of the preceding loading ramp
   double modulus_r2 = 0.0;
   // Holds: strain gained during the hold and local-regression strain rates.
-  double creep_strain = 0.0;          // [-]
-  double lateral_creep_strain = 0.0;  // [-], 0 without lateral strain
+  double creep_strain = 0.0;                                    // [-]
+  double lateral_creep_strain = 0.0;                            // [-], 0 without lateral strain
   double rate_initial = 0.0, rate_final = 0.0, rate_min = 0.0;  // [1/s]
   // Tertiary creep: the final rate exceeds 3x the minimum rate reached earlier in the hold.
   // Smaller rises are lab fluctuations (Z3 Leine hold 3 rises by 1.9x without tertiary creep).

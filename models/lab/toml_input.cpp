@@ -37,8 +37,8 @@ std::string at(const toml::node& n) {
   return s;
 }
 
-void check_keys(const toml::table& t, const std::set<std::string>& allowed,
-                const std::string& path, const std::string& where) {
+void check_keys(const toml::table& t, const std::set<std::string>& allowed, const std::string& path,
+                const std::string& where) {
   for (const auto& [k, v] : t) {
     (void)v;
     const std::string key(k.str());
@@ -56,8 +56,7 @@ std::optional<double> number(const toml::table& t, const std::string& key,
   const auto* n = t.get(key);
   if (n == nullptr) return std::nullopt;
   if (const auto v = n->value<double>(); v && (n->is_integer() || n->is_floating_point())) {
-    if (!std::isfinite(*v))
-      throw InputError(path + at(*n) + "key '" + key + "' must be finite");
+    if (!std::isfinite(*v)) throw InputError(path + at(*n) + "key '" + key + "' must be finite");
     return *v;
   }
   throw InputError(path + ":" + std::to_string(n->source().begin.line) + ": key '" + key +
@@ -84,8 +83,7 @@ bool boolean(const toml::table& t, const std::string& key, const std::string& pa
                    "' must be true or false");
 }
 
-const toml::table* subtable(const toml::table& t, const std::string& key,
-                            const std::string& path) {
+const toml::table* subtable(const toml::table& t, const std::string& key, const std::string& path) {
   const auto* n = t.get(key);
   if (n == nullptr) return nullptr;
   if (const auto* tt = n->as_table()) return tt;
@@ -138,9 +136,12 @@ ColumnMapping column(const toml::table& cols, const std::string& role, const std
   }
   const bool is_date = role == "date", is_clock = role == "clock";
   const std::string where = "[columns." + role + "]";
-  if (is_date) check_keys(*c, {"name", "occurrence", "index", "format"}, path, where);
-  else if (is_clock) check_keys(*c, {"name", "occurrence", "index"}, path, where);
-  else check_keys(*c, {"name", "unit", "negate", "occurrence", "index"}, path, where);
+  if (is_date)
+    check_keys(*c, {"name", "occurrence", "index", "format"}, path, where);
+  else if (is_clock)
+    check_keys(*c, {"name", "occurrence", "index"}, path, where);
+  else
+    check_keys(*c, {"name", "unit", "negate", "occurrence", "index"}, path, where);
   ColumnMapping m;
   m.column = text(*c, "name", path, false);
   m.occurrence = position(*c, "occurrence", path);
@@ -175,9 +176,10 @@ char separator(const toml::table& t, const std::string& key, const std::string& 
 
 LabMapping read_lab_mapping(const std::string& toml_path) {
   const toml::table t = parse(toml_path);
-  check_keys(t, {"schema_version", "source", "table", "columns", "conventions", "duplicates",
-                 "segmentation"},
-             toml_path, "the top level");
+  check_keys(
+      t,
+      {"schema_version", "source", "table", "columns", "conventions", "duplicates", "segmentation"},
+      toml_path, "the top level");
   check_schema(t, toml_path);
   LabMapping m;
   m.mapping_file = toml_path;
@@ -186,9 +188,10 @@ LabMapping read_lab_mapping(const std::string& toml_path) {
     const std::string csv = text(*s, "csv", toml_path, false);
     if (!csv.empty()) {
       const std::filesystem::path p(csv);
-      m.csv_file = p.is_absolute()
-                       ? csv
-                       : (std::filesystem::path(toml_path).parent_path() / p).lexically_normal().string();
+      m.csv_file =
+          p.is_absolute()
+              ? csv
+              : (std::filesystem::path(toml_path).parent_path() / p).lexically_normal().string();
     }
     m.description = text(*s, "description", toml_path, false);
   }
@@ -211,8 +214,9 @@ LabMapping read_lab_mapping(const std::string& toml_path) {
   }
   const toml::table* cols = subtable(t, "columns", toml_path);
   if (!cols) throw InputError(toml_path + ":1: missing table [columns]");
-  check_keys(*cols, {"time", "date", "clock", "axial_stress", "axial_strain", "lateral_strain",
-                     "confining_stress", "temperature"},
+  check_keys(*cols,
+             {"time", "date", "clock", "axial_stress", "axial_strain", "lateral_strain",
+              "confining_stress", "temperature"},
              toml_path, "[columns]");
   bool present = false;
   if (auto c = column(*cols, "date", toml_path, false, present); present) m.date = c;
@@ -231,8 +235,7 @@ LabMapping read_lab_mapping(const std::string& toml_path) {
     m.lateral_strain = c;
   if (auto c = column(*cols, "confining_stress", toml_path, false, present); present)
     m.confining_stress = c;
-  if (auto c = column(*cols, "temperature", toml_path, false, present); present)
-    m.temperature = c;
+  if (auto c = column(*cols, "temperature", toml_path, false, present); present) m.temperature = c;
   if (const auto* c = subtable(t, "conventions", toml_path)) {
     check_keys(*c, {"compression_positive"}, toml_path, "[conventions]");
     m.compression_positive = boolean(*c, "compression_positive", toml_path, true);
@@ -240,16 +243,20 @@ LabMapping read_lab_mapping(const std::string& toml_path) {
   if (const auto* d = subtable(t, "duplicates", toml_path)) {
     check_keys(*d, {"conflicting"}, toml_path, "[duplicates]");
     const std::string p = text(*d, "conflicting", toml_path, false);
-    if (p == "error" || p.empty()) m.duplicates = DuplicatePolicy::error;
-    else if (p == "mean") m.duplicates = DuplicatePolicy::mean;
-    else throw InputError(toml_path + at(*d) + "[duplicates] conflicting = '" + p +
-                          "' must be \"error\" or \"mean\"");
+    if (p == "error" || p.empty())
+      m.duplicates = DuplicatePolicy::error;
+    else if (p == "mean")
+      m.duplicates = DuplicatePolicy::mean;
+    else
+      throw InputError(toml_path + at(*d) + "[duplicates] conflicting = '" + p +
+                       "' must be \"error\" or \"mean\"");
   }
   if (const auto* s = subtable(t, "segmentation", toml_path)) {
-    check_keys(*s, {"window_s", "window_h", "hold_rate_threshold_MPa_per_s",
-                    "hold_rate_threshold_MPa_per_h", "min_hold_s", "min_hold_h",
-                    "rate_window_fraction", "creep_level_fraction"},
-               toml_path, "[segmentation]");
+    check_keys(
+        *s,
+        {"window_s", "window_h", "hold_rate_threshold_MPa_per_s", "hold_rate_threshold_MPa_per_h",
+         "min_hold_s", "min_hold_h", "rate_window_fraction", "creep_level_fraction"},
+        toml_path, "[segmentation]");
     auto& g = m.segmentation;
     g.window = either(*s, "window_s", 1.0, "window_h", 3600.0, toml_path);
     g.hold_rate_threshold = either(*s, "hold_rate_threshold_MPa_per_s", 1e6,
@@ -273,8 +280,9 @@ StressSchedule read_schedule(const std::string& toml_path) {
   check_schema(t, toml_path);
   const toml::table* s = subtable(t, "schedule", toml_path);
   if (!s) throw InputError(toml_path + ": missing table [schedule]");
-  check_keys(*s, {"name", "description", "source", "ramp_rate_MPa_per_s", "initial_stress_MPa",
-                  "total_duration_h", "stage"},
+  check_keys(*s,
+             {"name", "description", "source", "ramp_rate_MPa_per_s", "initial_stress_MPa",
+              "total_duration_h", "stage"},
              toml_path, "[schedule]");
   StressSchedule sch;
   sch.source_file = toml_path;
@@ -293,8 +301,9 @@ StressSchedule read_schedule(const std::string& toml_path) {
                "[[schedule.stage]]");
     ScheduleStep step;
     const auto sv = number(*st, "stress_MPa", toml_path);
-    if (!sv) throw InputError(toml_path + ":" + std::to_string(st->source().begin.line) +
-                              ": stage lacks 'stress_MPa'");
+    if (!sv)
+      throw InputError(toml_path + ":" + std::to_string(st->source().begin.line) +
+                       ": stage lacks 'stress_MPa'");
     step.stress = *sv * 1e6;
     step.hold = either(*st, "hold_s", 1.0, "hold_h", 3600.0, toml_path);
     step.ends_in_failure = boolean(*st, "ends_in_failure", toml_path, false);

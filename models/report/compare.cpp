@@ -35,7 +35,8 @@ std::vector<std::string> CompareOptions::validate() const {
 }
 
 const HoldFit* HoldComparison::fit(const std::string& model) const {
-  const auto it = std::find_if(fits.begin(), fits.end(), [&](const HoldFit& f) { return f.model == model; });
+  const auto it =
+      std::find_if(fits.begin(), fits.end(), [&](const HoldFit& f) { return f.model == model; });
   return it == fits.end() ? nullptr : &*it;
 }
 
@@ -65,7 +66,8 @@ PiecewiseLinear idealised_history(const std::vector<double>& t, const std::vecto
     // gap between two samples, not across the whole segmented ramp stage.
     std::size_t first = st.begin, last = st.end - 1;
     if (k > 0 && !is_hold(seg.stages[k - 1].kind)) {
-      const double step = std::abs(st.level - s[seg.stages[k - 1].begin > 0 ? seg.stages[k - 1].begin - 1 : 0]);
+      const double step =
+          std::abs(st.level - s[seg.stages[k - 1].begin > 0 ? seg.stages[k - 1].begin - 1 : 0]);
       const double b = std::max(4.0 * seg.noise, 0.05 * step);
       while (first > seg.stages[k - 1].begin && std::abs(s[first - 1] - st.level) < b) --first;
     }
@@ -79,10 +81,13 @@ PiecewiseLinear idealised_history(const std::vector<double>& t, const std::vecto
     add(t[last], st.level);
   }
   // A record ending on a ramp follows it to its last sample.
-  if (!seg.stages.empty() && !is_hold(seg.stages.back().kind)) add(t.back(), s.back());
-  else add(t.back(), bv.back());
+  if (!seg.stages.empty() && !is_hold(seg.stages.back().kind))
+    add(t.back(), s.back());
+  else
+    add(t.back(), bv.back());
   // The first hold starts at the first sample: its level replaces the first sample's stress.
-  if (!seg.stages.empty() && is_hold(seg.stages.front().kind)) bv.front() = seg.stages.front().level;
+  if (!seg.stages.empty() && is_hold(seg.stages.front().kind))
+    bv.front() = seg.stages.front().level;
   return {bt, bv};
 }
 
@@ -101,11 +106,13 @@ std::vector<double> burgers_start_values(const LabRecord& rec,
     const auto k = static_cast<std::size_t>(
         std::lower_bound(rec.time.begin(), rec.time.end(), it->t_begin) - rec.time.begin());
     const double eps0 = rec.axial_strain[std::min(k, rec.size() - 1)];
-    if (std::isfinite(it->modulus) && it->modulus > 0) p[0] = it->modulus;
-    else if (eps0 > 0) p[0] = sigma / eps0;
+    if (std::isfinite(it->modulus) && it->modulus > 0)
+      p[0] = it->modulus;
+    else if (eps0 > 0)
+      p[0] = sigma / eps0;
     const double steady = (std::isfinite(it->rate_final) && it->rate_final > 0) ? it->rate_final
                           : (std::isfinite(it->rate_min) && it->rate_min > 0)   ? it->rate_min
-                                                                                 : 0.0;
+                                                                                : 0.0;
     if (steady > 0) p[1] = sigma / steady;
     // Back-extrapolated steady line: intercept eps_B at the hold start.
     const double eps_end = eps0 + it->creep_strain;
@@ -113,7 +120,8 @@ std::vector<double> burgers_start_values(const LabRecord& rec,
     if (eps_b > eps0) p[2] = sigma / (eps_b - eps0);
     p[3] = p[2] * dur / 10.0;  // tau_K ~ a tenth of the hold
   }
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = std::clamp(p[i], specs[i].lower, specs[i].upper);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p[i] = std::clamp(p[i], specs[i].lower, specs[i].upper);
   return p;
 }
 
@@ -167,11 +175,12 @@ std::vector<double> start_for(const std::string& name, const FitResult* burgers,
   } else {
     // Damage slow enough that t_f at the peak stress is 100 record durations (r = 3).
     const double r = 3.0;
-    const double a = 1.0 / ((r + 1.0) * std::pow(peak_stress / kReferenceStress, r) * 100.0 *
-                            duration);
+    const double a =
+        1.0 / ((r + 1.0) * std::pow(peak_stress / kReferenceStress, r) * 100.0 * duration);
     p = {b[0], b[1], b[2], b[3], a, r};
   }
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = std::clamp(p[i], specs[i].lower, specs[i].upper);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p[i] = std::clamp(p[i], specs[i].lower, specs[i].upper);
   return p;
 }
 
@@ -188,7 +197,6 @@ bool accelerates_in(const SimulationResult& sim, const Stage& st) {
   }
   return false;
 }
-
 
 // Uniform subsample of the sample indices [begin, end) to about max_points, always keeping the
 // last one (the fits' data).
@@ -233,7 +241,8 @@ std::vector<HoldComparison> fit_holds(const std::string& signal, const PreparedR
     h.creep_strain = e.back() - e.front();
     h.data_accelerates = k < summaries.size() && summaries[k].accelerating;
     for (const auto& m : models)
-      h.fits.push_back(fit_hold_model(m.fit.model, st.level, tau, e, m.fit.values, p.fit, p.simulation));
+      h.fits.push_back(
+          fit_hold_model(m.fit.model, st.level, tau, e, m.fit.values, p.fit, p.simulation));
     out.push_back(std::move(h));
   }
   return out;
@@ -246,7 +255,11 @@ double norton_exponent(const std::vector<HoldComparison>& holds) {
     const HoldFit* b = h.fit("burgers");
     if (h.signal != "axial" || !b) continue;
     const double x = std::log(h.stress), yv = std::log(h.stress / b->values[1]);
-    sx += x; sy += yv; sxx += x * x; sxy += x * yv; n += 1;
+    sx += x;
+    sy += yv;
+    sxx += x * x;
+    sxy += x * yv;
+    n += 1;
   }
   const double den = n * sxx - sx * sx;
   if (n < 2 || !(den > 0.0)) return std::numeric_limits<double>::quiet_NaN();
@@ -262,9 +275,8 @@ PreparedRecord prepare_record(const ReferenceReader& reader, const CompareOption
   const LabRecord& rec = p.reference.record;
   p.deviator = rec.deviator();
   const std::vector<double>& q = p.deviator;
-  p.segmentation = p.reference.known_stages
-                       ? *p.reference.known_stages
-                       : segment_stress(rec.time, q, p.reference.segmentation);
+  p.segmentation = p.reference.known_stages ? *p.reference.known_stages
+                                            : segment_stress(rec.time, q, p.reference.segmentation);
   p.stages = analyse_stages(rec, p.segmentation, p.reference.segmentation);
 
   p.history = LoadHistory{idealised_history(rec.time, q, p.segmentation), {}};
@@ -312,15 +324,18 @@ RecordFits fit_record_models(const PreparedRecord& p, const CompareOptions& o) {
   out.models.reserve(o.models.size());  // burgers_fit points into it
   std::vector<std::string> order = o.models;
   // Burgers first: its fit seeds the others.
-  std::stable_partition(order.begin(), order.end(), [](const std::string& m) { return m == "burgers"; });
+  std::stable_partition(order.begin(), order.end(),
+                        [](const std::string& m) { return m == "burgers"; });
   for (const auto& name : order) {
     const auto model = make_model(name);
     ModelComparison mc;
     for (int v = 0; v < start_variants(name); ++v) {
-      const auto start = start_for(name, burgers_fit, p.burgers_start, p.peak_stress, p.duration, v);
-      FitResult f = name == "burgers"
-                        ? fit_burgers_closed_form(history.stress, p.fit_times, p.fit_strain, start, p.fit)
-                        : fit_model(*model, history, p.fit_times, p.fit_strain, start, p.fit, sim);
+      const auto start =
+          start_for(name, burgers_fit, p.burgers_start, p.peak_stress, p.duration, v);
+      FitResult f =
+          name == "burgers"
+              ? fit_burgers_closed_form(history.stress, p.fit_times, p.fit_strain, start, p.fit)
+              : fit_model(*model, history, p.fit_times, p.fit_strain, start, p.fit, sim);
       if (v == 0 || f.rmse < mc.fit.rmse) {
         const double seconds = mc.fit.seconds;
         mc.fit = std::move(f);
@@ -335,20 +350,23 @@ RecordFits fit_record_models(const PreparedRecord& p, const CompareOptions& o) {
     mc.stages = stage_errors(stages, rec.axial_strain, pr);
     mc.overall = overall_error(rec.axial_strain, pr);
     if (!std::isfinite(mc.overall.rmse) && !pred.failed)
-      throw SolverError(name + ": the fitted model gives a non-finite RMSE over the record "
+      throw SolverError(name +
+                        ": the fitted model gives a non-finite RMSE over the record "
                         "(predictions or data overflow)");
     mc.failed = pred.failed;
     mc.failure_time = pred.failure_time;
     for (const auto& st : stages) mc.stage_accelerates.push_back(accelerates_in(pred, st));
-    mc.accelerates = pred.failed || std::find(mc.stage_accelerates.begin(), mc.stage_accelerates.end(),
-                                              true) != mc.stage_accelerates.end();
+    mc.accelerates =
+        pred.failed || std::find(mc.stage_accelerates.begin(), mc.stage_accelerates.end(), true) !=
+                           mc.stage_accelerates.end();
     for (std::size_t i = 0; i < mc.fit.values.size(); ++i)
       mc.free_parameters += i < mc.fit.fixed.size() && mc.fit.fixed[i] ? 0 : 1;
     {
       const double n = static_cast<double>(mc.overall.points);
       const double sse = mc.overall.rmse * mc.overall.rmse * n;
-      mc.bic = n > 0 && sse > 0 ? n * std::log(sse / n) + static_cast<double>(mc.free_parameters) * std::log(n)
-                                : std::numeric_limits<double>::quiet_NaN();
+      mc.bic = n > 0 && sse > 0
+                   ? n * std::log(sse / n) + static_cast<double>(mc.free_parameters) * std::log(n)
+                   : std::numeric_limits<double>::quiet_NaN();
     }
     if (name == "burgers") {
       for (std::size_t i = 0; i < pred.strain.size(); ++i) {
@@ -454,13 +472,17 @@ HoldJudgement judge_holds(const PreparedRecord& p, std::vector<ModelComparison>&
       e.data_accelerates = k < p.stages.size() && p.stages[k].accelerating;
       // A model that fails (stops) before or inside the hold has no rate there: counted as
       // following a tertiary hold only if it failed inside it.
-      e.model_accelerates = (k < m.stage_accelerates.size() && m.stage_accelerates[k]) ||
-                            (m.failed && m.failure_time >= stages[k].t_begin && m.failure_time <= stages[k].t_end);
+      e.model_accelerates =
+          (k < m.stage_accelerates.size() && m.stage_accelerates[k]) ||
+          (m.failed && m.failure_time >= stages[k].t_begin && m.failure_time <= stages[k].t_end);
       const bool rate_bad = !(e.rms_log10 <= kHoldRateFailure);
       const bool tertiary_bad = e.data_accelerates && !e.model_accelerates;
       e.fails = rate_bad || tertiary_bad;
-      e.why = !e.fails ? "" : !e.points ? "no data rate" : rate_bad && tertiary_bad ? "rate+tertiary"
-                                                       : rate_bad ? "rate" : "tertiary";
+      e.why = !e.fails                   ? ""
+              : !e.points                ? "no data rate"
+              : rate_bad && tertiary_bad ? "rate+tertiary"
+              : rate_bad                 ? "rate"
+                                         : "tertiary";
       all += ss;
       all_n += e.points;
       m.hold_rates.push_back(e);
@@ -473,9 +495,12 @@ HoldJudgement judge_holds(const PreparedRecord& p, std::vector<ModelComparison>&
   {
     // Fewest holds failed (a tertiary hold missed counts like a rate miss), then the rate
     // error, then BIC; NaN sorts last.
-    const auto key = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::infinity(); };
+    const auto key = [](double v) {
+      return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+    };
     const auto failed = [](const ModelComparison& m) {
-      return std::count_if(m.hold_rates.begin(), m.hold_rates.end(), [](const HoldRateError& e) { return e.fails; });
+      return std::count_if(m.hold_rates.begin(), m.hold_rates.end(),
+                           [](const HoldRateError& e) { return e.fails; });
     };
     std::stable_sort(out.ranking.begin(), out.ranking.end(), [&](std::size_t a, std::size_t b) {
       const auto& x = models[a];

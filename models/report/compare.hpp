@@ -35,10 +35,10 @@ struct CompareOptions {
 // the grid of log10(model rate / data rate). Grid times where the data rate (local linear
 // regression over +-0.3 tau) is not positive, or has fewer than 5 samples, are left out.
 struct HoldRateError {
-  std::size_t stage = 0;  // 1-based stage number
-  double stress = 0.0;    // [Pa]
-  std::size_t points = 0; // grid times used
-  double rms_log10 = 0.0; // [-]; NaN when no grid time is usable
+  std::size_t stage = 0;           // 1-based stage number
+  double stress = 0.0;             // [Pa]
+  std::size_t points = 0;          // grid times used
+  double rms_log10 = 0.0;          // [-]; NaN when no grid time is usable
   bool data_accelerates = false;   // the reference's strain rate rises in the hold (tertiary)
   bool model_accelerates = false;  // the fitted model's rate rises in it (or the model fails)
   // The model does not represent this hold: rate error above kHoldRateFailure (or no usable
@@ -58,8 +58,8 @@ struct ModelComparison {
   std::vector<StageFitError> stages;
   StageFitError overall;
   bool failed = false;
-  double failure_time = 0.0;  // [s]
-  bool accelerates = false;   // strain rate rises inside a creep hold (tertiary creep)
+  double failure_time = 0.0;            // [s]
+  bool accelerates = false;             // strain rate rises inside a creep hold (tertiary creep)
   std::vector<bool> stage_accelerates;  // per segmentation stage (creep holds only true)
   // Whole-record information criterion on the axial strain, Gaussian independent residuals:
   // BIC = N ln(SSE/N) + k ln N (Schwarz 1978), N = overall.points, k = free parameters.
@@ -72,10 +72,10 @@ struct ModelComparison {
 // One creep hold fitted on its own (fit_hold), for one signal: axial strain, or the lateral
 // extension -eps_3 (positive when the specimen bulges, so the same positive parameters apply).
 struct HoldComparison {
-  std::string signal;  // "axial" or "lateral"
-  std::size_t stage = 0;   // 1-based index into the segmentation's stages
-  double stress = 0.0;     // [Pa] hold level
-  double step = 0.0;       // [Pa] stress change from the previous hold level (or the start)
+  std::string signal;     // "axial" or "lateral"
+  std::size_t stage = 0;  // 1-based index into the segmentation's stages
+  double stress = 0.0;    // [Pa] hold level
+  double step = 0.0;      // [Pa] stress change from the previous hold level (or the start)
   double t_begin = 0.0, duration = 0.0;  // [s]
   double creep_strain = 0.0;             // [-] data, last minus first sample of the hold
   bool data_accelerates = false;         // segmentation's tertiary flag (axial signal)
@@ -89,8 +89,8 @@ struct HoldComparison {
 // Data and model strain rates of one creep hold on its log-time grid (the figure's data).
 struct HoldRateCurve {
   std::size_t stage = 0;
-  double stress = 0.0, t_begin = 0.0;  // [Pa], [s]
-  std::vector<double> tau, data;       // [s] since the hold start, [1/s] (NaN = unusable)
+  double stress = 0.0, t_begin = 0.0;       // [Pa], [s]
+  std::vector<double> tau, data;            // [s] since the hold start, [1/s] (NaN = unusable)
   std::vector<std::vector<double>> models;  // [1/s], in the order of CompareSummary::models
 };
 
@@ -102,20 +102,20 @@ struct CompareSummary {
   SegmentationResult segmentation;
   std::vector<StageSummary> stages;
   std::vector<ModelComparison> models;
-  std::vector<HoldComparison> holds;             // axial holds, then lateral ones
-  std::vector<HoldRateCurve> hold_rate_curves;   // axial, one per creep hold
-  std::vector<ModelComparison> lateral_models;   // whole-record Burgers on -eps_3
+  std::vector<HoldComparison> holds;            // axial holds, then lateral ones
+  std::vector<HoldRateCurve> hold_rate_curves;  // axial, one per creep hold
+  std::vector<ModelComparison> lateral_models;  // whole-record Burgers on -eps_3
   // Norton exponent implied by the per-hold Burgers fits: slope of log(sigma/eta_M) against
   // log(sigma) over the axial creep holds (1 for a linear material); NaN with < 2 holds or
   // without burgers among the models.
   double hold_norton_exponent = 0.0;
-  double history_rms_error = 0.0;   // [Pa] idealised vs measured stress
+  double history_rms_error = 0.0;     // [Pa] idealised vs measured stress
   double closed_form_vs_cvode = 0.0;  // max |closed form - CVODE| for fitted Burgers [-]
   // Indices into models, best first: by the number of holds the model fails in, then the
   // per-hold rate error over all holds (how well it follows the transients), then BIC
   // (model_ranking.csv).
   std::vector<std::size_t> ranking;
-  std::vector<std::string> files;   // written, relative to out_dir
+  std::vector<std::string> files;  // written, relative to out_dir
   double seconds = 0.0;
 };
 

@@ -23,15 +23,15 @@ struct PreparedRecord {
   ReferenceRecord reference;
   SegmentationResult segmentation;
   std::vector<StageSummary> stages;
-  std::vector<double> deviator;         // [Pa] the stress the models are compared against
-  LoadHistory history;                  // idealised_history of the segmented stages
-  double history_rms_error = 0.0;       // [Pa] idealised vs measured stress
-  std::vector<std::size_t> fit_index;   // uniform subsample used by the whole-record fits
+  std::vector<double> deviator;               // [Pa] the stress the models are compared against
+  LoadHistory history;                        // idealised_history of the segmented stages
+  double history_rms_error = 0.0;             // [Pa] idealised vs measured stress
+  std::vector<std::size_t> fit_index;         // uniform subsample used by the whole-record fits
   std::vector<double> fit_times, fit_strain;  // [s], [-] axial strain at fit_index
-  std::vector<double> lateral;          // -eps_3 on every sample; empty when not fitted
-  double peak_stress = 0.0;             // [Pa] highest creep-hold level
-  double duration = 0.0;                // [s] record length
-  std::vector<double> burgers_start;    // burgers_start_values of the record
+  std::vector<double> lateral;                // -eps_3 on every sample; empty when not fitted
+  double peak_stress = 0.0;                   // [Pa] highest creep-hold level
+  double duration = 0.0;                      // [s] record length
+  std::vector<double> burgers_start;          // burgers_start_values of the record
   SimulationSettings simulation;
   FitOptions fit;
 

@@ -35,7 +35,8 @@ std::string plot_script(const std::string& terminal, const std::vector<ModelComp
   std::ostringstream g;
   g << io::kGnuplotTmpDefault << "\nset terminal " << terminal << " size 1200,800 noenhanced\n";
   if (!rates) {
-    g << "set output 'strain_vs_time.png'.tmp\nset xlabel 'time [h]'\nset ylabel 'axial strain [%]'\n"
+    g << "set output 'strain_vs_time.png'.tmp\nset xlabel 'time [h]'\nset ylabel 'axial strain "
+         "[%]'\n"
          "set key left top\nset grid\n"
          "plot 'plots/data.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'reference'";
     for (std::size_t m = 0; m < models.size(); ++m)
@@ -55,7 +56,6 @@ std::string plot_script(const std::string& terminal, const std::vector<ModelComp
   return g.str();
 }
 
-
 // The specimen block of a lab export (LabRecord::metadata) as a Markdown list.
 std::string specimen_markdown(const LabRecord& rec) {
   if (rec.metadata.empty()) return {};
@@ -74,10 +74,10 @@ std::string holds_table_csv(const std::vector<HoldComparison>& holds) {
       for (std::size_t i = 0; i < f.names.size(); ++i)
         c << h.signal << "," << h.stage << "," << h.stress / 1e6 << "," << h.step / 1e6 << ","
           << h.t_begin / 3600 << "," << h.duration / 3600 << "," << h.creep_strain << ","
-          << (h.data_accelerates ? "yes" : "no") << "," << f.model << ","
-          << f.names[i] << "," << f.values[i] << "," << fmt(f.std_errors[i], 10) << ","
-          << f.units[i] << "," << f.rmse << "," << fmt(f.r2, 10) << "," << f.rate_end << ","
-          << f.rate_min << "," << (f.converged ? "yes" : "no") << "\n";
+          << (h.data_accelerates ? "yes" : "no") << "," << f.model << "," << f.names[i] << ","
+          << f.values[i] << "," << fmt(f.std_errors[i], 10) << "," << f.units[i] << "," << f.rmse
+          << "," << fmt(f.r2, 10) << "," << f.rate_end << "," << f.rate_min << ","
+          << (f.converged ? "yes" : "no") << "\n";
   return c.str();
 }
 
@@ -95,7 +95,8 @@ double worst_hold_fit(const std::vector<HoldComparison>& holds, const std::strin
   return worst;
 }
 
-std::string holds_table_markdown(const std::vector<HoldComparison>& holds, const std::string& signal) {
+std::string holds_table_markdown(const std::vector<HoldComparison>& holds,
+                                 const std::string& signal) {
   const auto first = std::find_if(holds.begin(), holds.end(),
                                   [&](const HoldComparison& h) { return h.signal == signal; });
   if (first == holds.end()) return {};
@@ -171,13 +172,13 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
           << fmt(e.rmse * 100) << "," << fmt(e.r2) << "," << fmt(e.bias * 100) << "\n";
         md_err << "| " << m.fit.model << " | " << e.stage << " | " << to_string(e.kind) << " | "
                << fmt(st.t_begin / 3600, 4) << " | " << fmt(st.t_end / 3600, 4) << " | "
-               << fmt(e.rmse * 100, 3) << " | " << fmt(e.r2, 3) << " | "
-               << fmt(e.bias * 100, 3) << " |\n";
+               << fmt(e.rmse * 100, 3) << " | " << fmt(e.r2, 3) << " | " << fmt(e.bias * 100, 3)
+               << " |\n";
       }
-      c << m.fit.model << ",all,all,"
-        << fmt(rec.time.front() / 3600) << "," << fmt(rec.time.back() / 3600) << ","
-        << m.overall.points << "," << fmt(m.overall.rmse * 100) << "," << fmt(m.overall.r2)
-        << "," << fmt(m.overall.bias * 100) << "\n";
+      c << m.fit.model << ",all,all," << fmt(rec.time.front() / 3600) << ","
+        << fmt(rec.time.back() / 3600) << "," << m.overall.points << ","
+        << fmt(m.overall.rmse * 100) << "," << fmt(m.overall.r2) << "," << fmt(m.overall.bias * 100)
+        << "\n";
     }
     t.files.emplace_back("stage_errors.csv", c.str());
     t.files.emplace_back("stage_errors.md", md_err.str());
@@ -187,9 +188,10 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
     c << "model,stage,stress_MPa,points,rms_log10_rate_error\n";
     for (const auto& m : s.models) {
       for (const auto& e : m.hold_rates)
-        c << m.fit.model << "," << e.stage << "," << fmt(e.stress / 1e6) << "," << e.points
-          << "," << fmt(e.rms_log10) << "\n";
-      c << m.fit.model << ",all,," << "," << fmt(m.rate_error) << "\n";
+        c << m.fit.model << "," << e.stage << "," << fmt(e.stress / 1e6) << "," << e.points << ","
+          << fmt(e.rms_log10) << "\n";
+      c << m.fit.model << ",all,,"
+        << "," << fmt(m.rate_error) << "\n";
     }
     t.files.emplace_back("hold_rate_errors.csv", c.str());
     std::ostringstream h;
@@ -199,8 +201,8 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
       for (const auto& e : m.hold_rates)
         h << m.fit.model << "," << e.stage << "," << fmt(e.stress / 1e6) << "," << e.points << ","
           << fmt(e.rms_log10) << "," << (e.data_accelerates ? "yes" : "no") << ","
-          << (e.model_accelerates ? "yes" : "no") << "," << (e.fails ? "yes" : "no") << ","
-          << e.why << "\n";
+          << (e.model_accelerates ? "yes" : "no") << "," << (e.fails ? "yes" : "no") << "," << e.why
+          << "\n";
     t.files.emplace_back("model_holds.csv", h.str());
   }
   {
@@ -222,9 +224,9 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
           missed += (missed.empty() ? "" : ";") + std::to_string(e.stage);
       }
       c << r + 1 << "," << m.fit.model << "," << m.free_parameters << "," << m.overall.points << ","
-        << fmt(m.overall.rmse * 100) << "," << fmt(m.bic, 8) << "," << fmt(m.bic - best_bic, 6) << ","
-        << fmt(m.rate_error) << "," << m.hold_rates.size() << "," << failing << "," << missed << ","
-        << fmt(worst_hold_fit(s.holds, m.fit.model)) << "\n";
+        << fmt(m.overall.rmse * 100) << "," << fmt(m.bic, 8) << "," << fmt(m.bic - best_bic, 6)
+        << "," << fmt(m.rate_error) << "," << m.hold_rates.size() << "," << failing << "," << missed
+        << "," << fmt(worst_hold_fit(s.holds, m.fit.model)) << "\n";
     }
     t.files.emplace_back("model_ranking.csv", c.str());
   }
@@ -240,7 +242,8 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
       preds.push_back(simulate(*make_model(m.fit.model), m.fit.values, history, rec.time, sim));
     for (std::size_t i = 0; i < rec.size(); ++i) {
       d << rec.time[i] / 3600 << " " << rec.axial_strain[i] * 100;
-      for (const auto& p : preds) d << " " << (i < p.strain.size() ? fmt(p.strain[i] * 100, 9) : "nan");
+      for (const auto& p : preds)
+        d << " " << (i < p.strain.size() ? fmt(p.strain[i] * 100, 9) : "nan");
       d << "\n";
     }
     t.files.emplace_back("plots/data.dat", d.str());
@@ -285,7 +288,8 @@ CompareTables tabulate_compare(const PreparedRecord& p, const CompareSummary& s)
         const Stage& st = stages[h.stage - 1];
         const auto& y = signal == "axial" ? rec.axial_strain : lateral;
         std::vector<double> tau;
-        for (std::size_t i = st.begin; i < st.end; ++i) tau.push_back(rec.time[i] - rec.time[st.begin]);
+        for (std::size_t i = st.begin; i < st.end; ++i)
+          tau.push_back(rec.time[i] - rec.time[st.begin]);
         std::vector<std::vector<double>> curves;
         for (const auto& f : h.fits) curves.push_back(hold_fit_strain(f, h.stress, tau, sim));
         for (std::size_t i = st.begin; i < st.end; ++i) {
@@ -321,11 +325,13 @@ namespace {
 std::string write_figures(const fs::path& tmp, CompareSummary& s) {
   const std::string term = io::png_terminal();
   // Scripts use paths relative to the output directory so they can be re-run from there.
-  const auto plot = [&](const std::string& script_name, const std::string& script, const std::string& png) {
+  const auto plot = [&](const std::string& script_name, const std::string& script,
+                        const std::string& png) {
     io::run_gnuplot_listed({tmp.string(), script_name, script, {png}}, s.files);
   };
   plot("plots/strain_vs_time.gp", plot_script(term, s.models, false), "strain_vs_time.png");
-  plot("plots/log_rate_vs_log_time.gp", plot_script(term, s.models, true), "log_rate_vs_log_time.png");
+  plot("plots/log_rate_vs_log_time.gp", plot_script(term, s.models, true),
+       "log_rate_vs_log_time.png");
   const auto has = [&](const std::string& f) {
     return std::find(s.files.begin(), s.files.end(), f) != s.files.end();
   };
@@ -335,10 +341,12 @@ std::string write_figures(const fs::path& tmp, CompareSummary& s) {
     const std::size_t cols = n <= 3 ? n : (n <= 8 ? (n + 1) / 2 : 3);
     const std::size_t rows = (n + cols - 1) / cols;
     std::ostringstream g;
-    g << io::kGnuplotTmpDefault << "\nset terminal " << term << " size " << 420 * cols << "," << 340 * rows + 60
+    g << io::kGnuplotTmpDefault << "\nset terminal " << term << " size " << 420 * cols << ","
+      << 340 * rows + 60
       << " noenhanced\nset output 'hold_rates.png'.tmp\nset logscale xy\nset format y '%.0e'\n"
-         "set grid\nset key bottom left font ',7'\nset multiplot layout " << rows << ","
-      << cols << " title 'strain rate per creep hold: data (local regression) and "
+         "set grid\nset key bottom left font ',7'\nset multiplot layout "
+      << rows << "," << cols
+      << " title 'strain rate per creep hold: data (local regression) and "
          "whole-record fits'\n";
     for (std::size_t k = 0; k < n; ++k) {
       const auto& c = s.hold_rate_curves[k];
@@ -359,10 +367,13 @@ std::string write_figures(const fs::path& tmp, CompareSummary& s) {
     if (!has("plots/holds_" + signal + ".dat")) continue;
     std::ostringstream g;
     g << io::kGnuplotTmpDefault << "\nset terminal " << term
-      << " size 1200,800 noenhanced\nset output 'hold_fits_" << signal << ".png'.tmp\nset xlabel 'time [h]'\nset ylabel '"
+      << " size 1200,800 noenhanced\nset output 'hold_fits_" << signal
+      << ".png'.tmp\nset xlabel 'time [h]'\nset ylabel '"
       << (signal == "axial" ? "axial strain" : "lateral extension -eps3")
       << " [%]'\nset key left top\nset grid\n"
-         "plot 'plots/holds_" << signal << ".dat' using 1:2 with lines lw 2 lc rgb 'black' "
+         "plot 'plots/holds_"
+      << signal
+      << ".dat' using 1:2 with lines lw 2 lc rgb 'black' "
          "title 'reference (creep holds)'";
     const auto& fits = s.holds.front().fits;
     for (std::size_t m = 0; m < fits.size(); ++m)
@@ -374,7 +385,8 @@ std::string write_figures(const fs::path& tmp, CompareSummary& s) {
   if (has("plots/lateral.dat")) {
     std::ostringstream g;
     g << io::kGnuplotTmpDefault << "\nset terminal " << term
-      << " size 1200,800 noenhanced\nset output 'lateral_vs_time.png'.tmp\nset xlabel 'time [h]'\nset ylabel 'lateral extension "
+      << " size 1200,800 noenhanced\nset output 'lateral_vs_time.png'.tmp\nset xlabel 'time "
+         "[h]'\nset ylabel 'lateral extension "
          "-eps3 [%]'\nset key left top\nset grid\nplot 'plots/lateral.dat' using 1:2 with "
          "lines lw 2 lc rgb 'black' title 'reference', '' using 1:3 with lines lw 1.5 "
          "title 'burgers (lateral compliances)'\n";
@@ -394,10 +406,10 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
      << "- kind: " << s.reference.kind << "\n- description: " << s.reference.description
      << "\n- data: `" << s.reference.source << "`\n- mapping: "
      << (s.reference.mapping.empty() ? std::string("header conventions")
-                                       : "`" + s.reference.mapping + "`")
-     << "\n- rows used: " << rec.size() << " (exact duplicates dropped: "
-     << rec.dropped_duplicates << ", conflicting timestamps averaged: " << rec.merged_conflicts
-     << ")\n" << (rec.dialect.empty() ? std::string() : "- read as: " + rec.dialect + "\n")
+                                     : "`" + s.reference.mapping + "`")
+     << "\n- rows used: " << rec.size() << " (exact duplicates dropped: " << rec.dropped_duplicates
+     << ", conflicting timestamps averaged: " << rec.merged_conflicts << ")\n"
+     << (rec.dialect.empty() ? std::string() : "- read as: " + rec.dialect + "\n")
      << "- fitted signal: axial strain vs "
      << (rec.has_confining() ? "deviator stress sigma1 - sigma3" : "axial stress") << "\n"
      << specimen_markdown(rec) << "\n"
@@ -456,7 +468,9 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
           "Ranked by the number of holds a model fails in, then by the per-hold rate error "
           "over all holds (how well the whole-record fit follows each hold's transient), then "
           "by BIC. A model fails in a hold when its RMS "
-          "log10 rate error there exceeds " << fmt(kHoldRateFailure, 2) << " (a factor 2) or "
+          "log10 rate error there exceeds "
+       << fmt(kHoldRateFailure, 2)
+       << " (a factor 2) or "
           "the hold is tertiary (the reference's rate rises) and the model's rate does not. "
           "BIC = N ln(SSE/N) + k ln N on the whole record (Schwarz 1978); creep residuals are "
           "serially correlated, so only the differences matter. All of these judge the "
@@ -485,25 +499,28 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
     std::string tertiary;
     for (const auto& e : s.models.front().hold_rates)
       if (e.data_accelerates) tertiary += (tertiary.empty() ? "" : ", ") + std::to_string(e.stage);
-    md << "\nTertiary holds of the reference: " << (tertiary.empty() ? std::string("none") : tertiary)
-       << ".\n\n";
+    md << "\nTertiary holds of the reference: "
+       << (tertiary.empty() ? std::string("none") : tertiary) << ".\n\n";
   }
   md << "## Tertiary creep\n\n";
   int data_tertiary = 0;
   for (const auto& st : s.stages) data_tertiary += st.accelerating;
-  md << "- reference: " << (data_tertiary ? std::to_string(data_tertiary) +
-                                                " creep hold(s) with accelerating strain rate"
-                                          : std::string("no accelerating creep hold"))
+  md << "- reference: "
+     << (data_tertiary
+             ? std::to_string(data_tertiary) + " creep hold(s) with accelerating strain rate"
+             : std::string("no accelerating creep hold"))
      << "\n";
   for (const auto& m : s.models)
     md << "- " << m.fit.model << ": "
-       << (m.failed ? "fails at " + fmt(m.failure_time / 3600, 5) + " h"
+       << (m.failed        ? "fails at " + fmt(m.failure_time / 3600, 5) + " h"
            : m.accelerates ? std::string("strain rate accelerates in a creep hold")
                            : std::string("no tertiary creep over this record"))
        << "\n";
   if (!s.holds.empty()) {
     md << "\n## Per-hold fits\n\nEvery creep hold fitted on its own by every model (time since "
-          "the hold start, at most " << o.max_hold_points << " samples per hold; `hold_fits.csv` "
+          "the hold start, at most "
+       << o.max_hold_points
+       << " samples per hold; `hold_fits.csv` "
           "has every parameter with its standard error). Burgers and damage-Burgers use their "
           "closed hold forms, exact whatever the earlier history: Burgers eps_0 + sigma tau/eta_M "
           "+ A(1 - exp(-tau/tau_K)), whose rate can only fall, and damage-Burgers, whose Maxwell "
@@ -516,8 +533,8 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
           "relative to the hold's creep strain.\n\n### Axial strain\n\n"
        << holds_table_markdown(s.holds, "axial");
     md << "\nNorton exponent implied by the per-hold Burgers viscosities (slope of "
-          "log(sigma/eta_M) on log sigma): " << fmt(s.hold_norton_exponent, 3)
-       << " (1 for a linear dashpot).\n";
+          "log(sigma/eta_M) on log sigma): "
+       << fmt(s.hold_norton_exponent, 3) << " (1 for a linear dashpot).\n";
     int acc = 0, damage_better = 0;
     double worst = 0.0;
     for (const auto& h : s.holds) {
@@ -554,7 +571,8 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
       // A ratio of parameters sitting on a fit bound is the ratio of the bounds, not a result.
       const auto specs = BurgersModel{}.parameters();
       const auto on_bound = [&](const FitResult& f, std::size_t i) {
-        return f.values[i] >= specs[i].upper * (1 - 1e-6) || f.values[i] <= specs[i].lower * (1 + 1e-6);
+        return f.values[i] >= specs[i].upper * (1 - 1e-6) ||
+               f.values[i] <= specs[i].lower * (1 + 1e-6);
       };
       const auto ratio = [&](std::size_t i) {
         return on_bound(ax->fit, i) || on_bound(l.fit, i)
@@ -570,10 +588,12 @@ std::string report_markdown(const PreparedRecord& p, const CompareSummary& s,
   if (o.plots)
     md << "![strain vs time](strain_vs_time.png)\n\n![log rate vs log time]"
           "(log_rate_vs_log_time.png)\n\n";
-  for (const std::string f : {"hold_rates.png", "hold_fits_axial.png", "hold_fits_lateral.png", "lateral_vs_time.png"})
+  for (const std::string f :
+       {"hold_rates.png", "hold_fits_axial.png", "hold_fits_lateral.png", "lateral_vs_time.png"})
     if (o.plots && std::find(s.files.begin(), s.files.end(), f) != s.files.end())
       md << "![" << f << "](" << f << ")\n\n";
-  if (o.plots) md << "(" << plot_note << ")\n";
+  if (o.plots)
+    md << "(" << plot_note << ")\n";
   else
     md << "Plots disabled (--no-plots); data in plots/*.dat.\n";
   md << "\nRun time " << fmt(s.seconds, 3) << " s.\n";
@@ -586,8 +606,8 @@ void write_compare(const fs::path& out, const PreparedRecord& p, const CompareTa
                    CompareSummary& s, const CompareOptions& o,
                    std::chrono::steady_clock::time_point t_start) {
   // Everything goes into a temporary sibling, then one rename.
-  const fs::path tmp = out.parent_path() / (out.filename().string() + ".tmp-" +
-                                            std::to_string(::getpid()));
+  const fs::path tmp =
+      out.parent_path() / (out.filename().string() + ".tmp-" + std::to_string(::getpid()));
   fs::remove_all(tmp);
   fs::create_directories(tmp / "plots");
   try {

@@ -22,7 +22,7 @@ const typename Map::mapped_type& required(const Map& m, const std::string& file,
 }  // namespace
 
 SegmentationResult DemResultReader::read_stages(const std::vector<double>& t_dem,
-                                                 const std::vector<double>& t_lab) const {
+                                                const std::vector<double>& t_lab) const {
   // The run's own stage records (/stages, docs/results.md): loading ramps and creep holds at
   // their target stress, so a short final hold that ends in tertiary failure is not merged
   // into the ramp before it, as stress segmentation would do. Rows after the last stage end
@@ -43,9 +43,11 @@ SegmentationResult DemResultReader::read_stages(const std::vector<double>& t_dem
   for (std::size_t k = 0; k < kind.size(); ++k) {
     const auto begin = static_cast<std::size_t>(
         std::lower_bound(t_dem.begin(), t_dem.end(), t0[k]) - t_dem.begin());
-    const std::size_t end = k + 1 < kind.size()
-                                ? static_cast<std::size_t>(std::lower_bound(t_dem.begin(), t_dem.end(), t0[k + 1]) - t_dem.begin())
-                                : n;
+    const std::size_t end =
+        k + 1 < kind.size()
+            ? static_cast<std::size_t>(std::lower_bound(t_dem.begin(), t_dem.end(), t0[k + 1]) -
+                                       t_dem.begin())
+            : n;
     if (end <= begin + 1) continue;  // a stage with fewer than two samples (e.g. 0 -> sigma_i = 0)
     Stage st;
     st.kind = kind[k] == 1 ? StageKind::creep_hold : StageKind::loading;
@@ -91,14 +93,17 @@ ReferenceRecord DemResultReader::read() const {
   // A confined run (test.confining_stress) records the walls' sigma3; older or uniaxial
   // records have no such column or zeros, and stay uniaxial (compare then uses sigma1).
   const auto s3_it = a.reals.find("sigma3");
-  const bool confined = s3_it != a.reals.end() && s3_it->second.size() == t.size() &&
-                        std::any_of(s3_it->second.begin(), s3_it->second.end(), [](double v) { return v != 0.0; });
+  const bool confined =
+      s3_it != a.reals.end() && s3_it->second.size() == t.size() &&
+      std::any_of(s3_it->second.begin(), s3_it->second.end(), [](double v) { return v != 0.0; });
   std::vector<double> kept_dem;  // DEM time of every kept row, for the stage ranges below
   // Rows sampled at the same lab time (stage switches) keep the last one: time must increase.
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (!std::isfinite(t[k]) || !std::isfinite(s[k]) || !std::isfinite(e1[k])) continue;
     if (!rec.time.empty() && !(t[k] > rec.time.back())) {
-      rec.axial_stress.back() = s[k]; rec.axial_strain.back() = e1[k]; rec.lateral_strain.back() = e3[k];
+      rec.axial_stress.back() = s[k];
+      rec.axial_strain.back() = e1[k];
+      rec.lateral_strain.back() = e3[k];
       if (confined) rec.confining_stress.back() = s3_it->second[k];
       kept_dem.back() = td[k];
       ++rec.dropped_duplicates;
@@ -107,7 +112,8 @@ ReferenceRecord DemResultReader::read() const {
     rec.time.push_back(t[k]);
     rec.axial_stress.push_back(s[k]);
     rec.axial_strain.push_back(e1[k]);
-    rec.lateral_strain.push_back(e3[k]);  // both compression positive: lateral extension is negative
+    rec.lateral_strain.push_back(
+        e3[k]);  // both compression positive: lateral extension is negative
     if (confined) rec.confining_stress.push_back(s3_it->second[k]);
     rec.line.push_back(k + 1);
     kept_dem.push_back(td[k]);

@@ -8,8 +8,8 @@
 
 #include <cmath>
 #include <exception>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "models/errors.hpp"
@@ -19,9 +19,9 @@ namespace creepdem::models {
 namespace {
 
 void check(int flag, const char* what) {
-  if (flag < 0) throw SolverError(std::string("CVODE: ") + what + " failed with flag " +
-                                  std::to_string(flag) + " (" + CVodeGetReturnFlagName(flag) +
-                                  ")");
+  if (flag < 0)
+    throw SolverError(std::string("CVODE: ") + what + " failed with flag " + std::to_string(flag) +
+                      " (" + CVodeGetReturnFlagName(flag) + ")");
 }
 
 template <class T>

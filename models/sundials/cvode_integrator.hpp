@@ -31,8 +31,8 @@ enum class AdvanceStatus { reached, root };
 
 struct AdvanceResult {
   AdvanceStatus status = AdvanceStatus::reached;
-  double time = 0.0;               // time reached (the root time when status == root)
-  std::vector<int> roots_found;    // per root function: 0 or +-1 (direction)
+  double time = 0.0;             // time reached (the root time when status == root)
+  std::vector<int> roots_found;  // per root function: 0 or +-1 (direction)
 };
 
 class CvodeIntegrator {

@@ -1,6 +1,7 @@
 // Disk cache (restart reuse, truncated last line) and worker-count independence.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -8,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
-#include <unistd.h>
 
 #include "calibrate/cache.hpp"
 #include "calibrate/evaluator.hpp"
@@ -20,8 +20,8 @@ namespace {
 using testing::kProblemA;
 
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("creepdem-cal-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("creepdem-cal-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   std::filesystem::remove(p);
@@ -33,7 +33,9 @@ void expect_identical(const CalibrationResult& a, const CalibrationResult& b) {
   for (std::size_t i = 0; i < a.trace.size(); ++i) {
     EXPECT_EQ(a.trace[i].parameters, b.trace[i].parameters) << i;  // exact doubles
     EXPECT_EQ(a.trace[i].evaluation.responses, b.trace[i].evaluation.responses) << i;
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(a.trace[i].misfit), std::bit_cast<std::uint64_t>(b.trace[i].misfit)) << i;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a.trace[i].misfit),
+              std::bit_cast<std::uint64_t>(b.trace[i].misfit))
+        << i;
   }
   EXPECT_EQ(a.parameters, b.parameters);
   EXPECT_EQ(a.responses, b.responses);
@@ -58,20 +60,22 @@ TEST_P(CacheStrategies, RestartReusesEveryEvaluation) {
   for (const auto& t : second.trace) EXPECT_TRUE(t.from_cache);
 }
 
-INSTANTIATE_TEST_SUITE_P(CalibrateCache, CacheStrategies, ::testing::Values("staged", "joint", "nlopt"));
+INSTANTIATE_TEST_SUITE_P(CalibrateCache, CacheStrategies,
+                         ::testing::Values("staged", "joint", "nlopt"));
 
 TEST(CalibrateCache, TruncatedLastLineIsDroppedAndAppendingContinues) {
   const std::string path = temp_path("truncated.jsonl");
   SyntheticRockModel model;
   const std::string id = model.cache_identity();
   EvaluationRequest r1{{{"cohesion", 1e7}, {"effective_modulus", 3e10}}, 3};
-  EvaluationRequest r2{{{"cohesion", std::nextafter(1e7, 2e7)}, {"effective_modulus", 3e10}}, 3};  // next double up
+  EvaluationRequest r2{{{"cohesion", std::nextafter(1e7, 2e7)}, {"effective_modulus", 3e10}},
+                       3};  // next double up
   ASSERT_NE(r1.parameters.at("cohesion"), r2.parameters.at("cohesion"));
   const Evaluation e1 = model.evaluate(r1.parameters, r1.specimen_seed);
   {
     EvaluationCache c(path);
     c.store(id, r1, e1);
-    EXPECT_FALSE(c.find(id, r2).has_value());              // exact bits, not "close"
+    EXPECT_FALSE(c.find(id, r2).has_value());                  // exact bits, not "close"
     EXPECT_FALSE(c.find(id, {r1.parameters, 4}).has_value());  // other specimen
     EXPECT_FALSE(c.find(id + "x", r1).has_value());            // other code version
   }

@@ -2,11 +2,11 @@
 // constraint), all at once, before any DEM run; the sample studies' tables are valid.
 #include <gtest/gtest.h>
 
+#include <omp.h>
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
-#include <omp.h>
 
 #include "calibrate/dem/calibration_file.hpp"
 #include "calibrate/dem/dem_model.hpp"
@@ -48,14 +48,23 @@ upper = 80
 initial = -0.03
 lower = -0.06
 upper = 0.01
-)", "t.toml");
+)",
+                                       "t.toml");
   EXPECT_EQ(f.options.strategy, "joint");
   EXPECT_EQ(f.options.max_evaluations, 40u);
   EXPECT_EQ(f.options.noise_tolerance_factor, 0.0);
   ASSERT_EQ(f.problem.targets.size(), 2u);
   ASSERT_EQ(f.problem.parameters.size(), 2u);
-  auto target = [&](const std::string& n) { for (const auto& t : f.problem.targets) if (t.name == n) return t; return TargetSpec{}; };
-  auto param = [&](const std::string& n) { for (const auto& p : f.problem.parameters) if (p.name == n) return p; return ParameterSpec{}; };
+  auto target = [&](const std::string& n) {
+    for (const auto& t : f.problem.targets)
+      if (t.name == n) return t;
+    return TargetSpec{};
+  };
+  auto param = [&](const std::string& n) {
+    for (const auto& p : f.problem.parameters)
+      if (p.name == n) return p;
+    return ParameterSpec{};
+  };
   EXPECT_DOUBLE_EQ(target("youngs_modulus").value, 37.23e9);
   EXPECT_DOUBLE_EQ(target("peak_stress").value, 36.3e6);
   EXPECT_DOUBLE_EQ(param("effective_modulus").upper, 80e9);
@@ -82,12 +91,22 @@ upper = 60
 [calibration.parameters.friction_deg]
 initial = 30
 )");
-  EXPECT_NE(e.find("t.toml:3: key 'calibration.strategy' must be one of staged, newton, joint, nlopt"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:5: target 'calibration.targets.youngs_modulus_GPa' = -3: must be > 0"), std::string::npos) << e;
+  EXPECT_NE(
+      e.find("t.toml:3: key 'calibration.strategy' must be one of staged, newton, joint, nlopt"),
+      std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:5: target 'calibration.targets.youngs_modulus_GPa' = -3: must be > 0"),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("unknown target 'calibration.targets.porosity'"), std::string::npos) << e;
-  EXPECT_NE(e.find("'calibration.parameters.effective_modulus_GPa.lower' = -5: must be >= 0"), std::string::npos) << e;
-  EXPECT_NE(e.find("'calibration.parameters.cohesion_MPa.lower' = 90 > 'upper' = 60"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown parameter 'calibration.parameters.friction_deg'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'calibration.parameters.effective_modulus_GPa.lower' = -5: must be >= 0"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("'calibration.parameters.cohesion_MPa.lower' = 90 > 'upper' = 60"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("unknown parameter 'calibration.parameters.friction_deg'"), std::string::npos)
+      << e;
 }
 
 // TOML spells nan and inf: every one in bounds, targets, tolerances and ties is named by line.
@@ -109,12 +128,31 @@ upper = 60
 [calibration.ties]
 tensile_strength_per_cohesion = nan
 )");
-  EXPECT_NE(e.find("t.toml:4: key 'calibration.targets.youngs_modulus_GPa' = inf: must be a finite number"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:6: key 'calibration.tolerances.youngs_modulus_percent' = nan: must be a finite number"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:9: key 'calibration.parameters.effective_modulus_GPa.lower' = nan: must be a finite number"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:10: key 'calibration.parameters.effective_modulus_GPa.upper' = inf: must be a finite number"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:12: key 'calibration.parameters.cohesion_MPa.initial' = -inf: must be a finite number"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:16: key 'calibration.ties.tensile_strength_per_cohesion' = nan: must be a finite number"), std::string::npos) << e;
+  EXPECT_NE(
+      e.find(
+          "t.toml:4: key 'calibration.targets.youngs_modulus_GPa' = inf: must be a finite number"),
+      std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:6: key 'calibration.tolerances.youngs_modulus_percent' = nan: must be a "
+                   "finite number"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:9: key 'calibration.parameters.effective_modulus_GPa.lower' = nan: must "
+                   "be a finite number"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:10: key 'calibration.parameters.effective_modulus_GPa.upper' = inf: "
+                   "must be a finite number"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:12: key 'calibration.parameters.cohesion_MPa.initial' = -inf: must be a "
+                   "finite number"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:16: key 'calibration.ties.tensile_strength_per_cohesion' = nan: must be "
+                   "a finite number"),
+            std::string::npos)
+      << e;
 }
 
 TEST(CalibrationFile, MissingTablesAreNamed) {
@@ -122,7 +160,9 @@ TEST(CalibrationFile, MissingTablesAreNamed) {
   const std::string e = errors_of("[calibration]\nworkers = 0\n");
   EXPECT_NE(e.find("[calibration.targets] is required"), std::string::npos) << e;
   EXPECT_NE(e.find("[calibration.parameters.*] is required"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:2: key 'calibration.workers' must be an integer >= 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:2: key 'calibration.workers' must be an integer >= 1"),
+            std::string::npos)
+      << e;
 }
 
 TEST(CalibrationFile, SampleStudiesAreValid) {
@@ -162,7 +202,8 @@ peak_stress_percent = 2
 initial = 45
 lower = 5
 upper = 150
-)", "t.toml");
+)",
+                                       "t.toml");
   for (const auto& t : f.problem.targets) {
     if (t.name == "peak_stress") {
       EXPECT_DOUBLE_EQ(t.tolerance, 0.02 * 31.35e6);
@@ -183,9 +224,17 @@ initial = 45
 lower = 5
 upper = 150
 )");
-  EXPECT_NE(e.find("t.toml:6: key 'calibration.tolerances.peak_stress_percent' = 0: must be in (0, 50]"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:7: key 'calibration.tolerances.youngs_modulus_percent': its target 'youngs_modulus' is not in [calibration.targets]"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:8: unknown key 'calibration.tolerances.lm_to_fj_ratio_percent'"), std::string::npos) << e;
+  EXPECT_NE(
+      e.find("t.toml:6: key 'calibration.tolerances.peak_stress_percent' = 0: must be in (0, 50]"),
+      std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:7: key 'calibration.tolerances.youngs_modulus_percent': its target "
+                   "'youngs_modulus' is not in [calibration.targets]"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:8: unknown key 'calibration.tolerances.lm_to_fj_ratio_percent'"),
+            std::string::npos)
+      << e;
 }
 
 // The platen-strain E is a target of its own (GPa in the file, Pa inside) with its own band.
@@ -201,10 +250,12 @@ youngs_modulus_platen_percent = 0.5
 initial = 44
 lower = 10
 upper = 120
-)", "t.toml");
+)",
+                                       "t.toml");
   ASSERT_EQ(f.problem.targets.size(), 2u);
-  const auto it = std::find_if(f.problem.targets.begin(), f.problem.targets.end(),
-                               [](const TargetSpec& t) { return t.name == "youngs_modulus_platen"; });
+  const auto it =
+      std::find_if(f.problem.targets.begin(), f.problem.targets.end(),
+                   [](const TargetSpec& t) { return t.name == "youngs_modulus_platen"; });
   ASSERT_NE(it, f.problem.targets.end());
   EXPECT_DOUBLE_EQ(it->value, 25.2e9);
   EXPECT_DOUBLE_EQ(it->tolerance, 0.005 * 25.2e9);
@@ -224,7 +275,8 @@ peak_stress_MPa = 31.35
 initial = 45
 lower = 5
 upper = 150
-)", "t.toml");
+)",
+                                       "t.toml");
   EXPECT_EQ(f.options.roughness_probes, 6u);
   EXPECT_DOUBLE_EQ(f.options.roughness_step, 2e-4);
   EXPECT_DOUBLE_EQ(f.options.roughness_tolerance_factor, 1.5);
@@ -240,9 +292,19 @@ initial = 45
 lower = 5
 upper = 150
 )");
-  EXPECT_NE(e.find("t.toml:3: key 'calibration.roughness_probes' must be 0 (no probe) or an integer >= 2"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:4: key 'calibration.roughness_step' = 0.5 must be a number in (0, 0.01]"), std::string::npos) << e;
-  EXPECT_NE(e.find("t.toml:5: key 'calibration.roughness_tolerance_factor' = -2 must be a number >= 0"), std::string::npos) << e;
+  EXPECT_NE(
+      e.find(
+          "t.toml:3: key 'calibration.roughness_probes' must be 0 (no probe) or an integer >= 2"),
+      std::string::npos)
+      << e;
+  EXPECT_NE(
+      e.find("t.toml:4: key 'calibration.roughness_step' = 0.5 must be a number in (0, 0.01]"),
+      std::string::npos)
+      << e;
+  EXPECT_NE(
+      e.find("t.toml:5: key 'calibration.roughness_tolerance_factor' = -2 must be a number >= 0"),
+      std::string::npos)
+      << e;
 }
 
 // Thread share of the DEM model (no DEM run): a lone evaluation gets every core, side-by-side

@@ -14,7 +14,8 @@ using namespace creepdem::calibrate;
 
 TEST(CalibrationFuzz, MutatedTablesReadOrThrowCalibrationFileError) {
   std::vector<std::string> seeds;
-  for (const char* p : {"studies/quick_calibrate.toml", "studies/sample1.toml", "studies/sample2.toml"}) {
+  for (const char* p :
+       {"studies/quick_calibrate.toml", "studies/sample1.toml", "studies/sample2.toml"}) {
     std::ifstream in(p);
     std::stringstream ss;
     ss << in.rdbuf();
@@ -25,15 +26,18 @@ TEST(CalibrationFuzz, MutatedTablesReadOrThrowCalibrationFileError) {
   int read = 0, refused = 0;
   constexpr int kInputs = 400;
   for (int k = 0; k < kInputs; ++k) {
-    const std::string text = creepdem::testing::mutate(seeds[static_cast<std::size_t>(k) % seeds.size()], rng);
+    const std::string text =
+        creepdem::testing::mutate(seeds[static_cast<std::size_t>(k) % seeds.size()], rng);
     try {
       (void)dem::read_calibration(text, "fuzz.toml");
       ++read;
     } catch (const dem::CalibrationFileError& e) {
       ++refused;
-      EXPECT_EQ(std::string(e.what()).rfind("fuzz.toml", 0), 0u) << "input " << k << ": " << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("fuzz.toml", 0), 0u)
+          << "input " << k << ": " << e.what();
     } catch (const std::exception& e) {
-      ADD_FAILURE() << "input " << k << ": " << typeid(e).name() << ": " << e.what() << "\n" << text;
+      ADD_FAILURE() << "input " << k << ": " << typeid(e).name() << ": " << e.what() << "\n"
+                    << text;
     }
   }
   std::printf("{\"inputs\": %d, \"read\": %d, \"refused\": %d}\n", kInputs, read, refused);

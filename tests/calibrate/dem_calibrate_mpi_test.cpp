@@ -46,7 +46,8 @@ std::string drop_column(const std::string& csv, const std::string& name) {
     const std::string line = csv.substr(pos, end - pos);
     std::vector<std::string> f;
     std::size_t a = 0;
-    for (std::size_t b; (b = line.find(',', a)) != std::string::npos; a = b + 1) f.push_back(line.substr(a, b - a));
+    for (std::size_t b; (b = line.find(',', a)) != std::string::npos; a = b + 1)
+      f.push_back(line.substr(a, b - a));
     f.push_back(line.substr(a));
     if (col < 0)
       for (std::size_t i = 0; i < f.size(); ++i)
@@ -67,9 +68,10 @@ TEST(DemCalibrateMpi, TwoRanksGiveTheSameEvaluationsAsOneProcess) {
   const std::string one = std::string(CALIBRATE_EXE) + common + " --workers 2 --cache " +
                           (dir / "cache-one").string() + " --out " + (dir / "one").string() +
                           " 2> " + (dir / "one.log").string();
-  const std::string two = std::string(CALIBRATE_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 2 " +
-                          CALIBRATE_EXE + common + " --cache " + (dir / "cache-two").string() +
-                          " --out " + (dir / "two").string() + " 2> " + (dir / "two.log").string();
+  const std::string two = std::string(CALIBRATE_MPIEXEC) +
+                          " --allow-run-as-root --oversubscribe -n 2 " + CALIBRATE_EXE + common +
+                          " --cache " + (dir / "cache-two").string() + " --out " +
+                          (dir / "two").string() + " 2> " + (dir / "two.log").string();
   // Exit 0 (converged) or 3 (budget spent): both are finished runs.
   for (const auto& cmd : {one, two}) {
     const int rc = std::system(cmd.c_str());
@@ -81,18 +83,22 @@ TEST(DemCalibrateMpi, TwoRanksGiveTheSameEvaluationsAsOneProcess) {
   EXPECT_EQ(a, b) << "trace.csv differs between one process and mpirun -n 2";
   // Every evaluation ran (fresh caches) and at least the noise pair and one more were usable.
   std::size_t rows = 0, cached = 0;
-  for (std::size_t p = a.find('\n'); p != std::string::npos && p + 1 < a.size(); p = a.find('\n', p + 1)) {
+  for (std::size_t p = a.find('\n'); p != std::string::npos && p + 1 < a.size();
+       p = a.find('\n', p + 1)) {
     ++rows;
     const std::size_t c1 = a.find(',', a.find(',', a.find(',', p + 1) + 1) + 1);
     cached += a.compare(c1 + 1, 1, "1") == 0;
   }
   EXPECT_GE(rows, 3u);
   EXPECT_EQ(cached, 0u);
-  EXPECT_EQ(stable_json(dir / "one" / "calibration.json"), stable_json(dir / "two" / "calibration.json"));
+  EXPECT_EQ(stable_json(dir / "one" / "calibration.json"),
+            stable_json(dir / "two" / "calibration.json"));
   // The report says when the roughness was not probed (the study does not ask for it).
   const std::string md = read(dir / "one" / "calibration.md");
-  EXPECT_NE(md.find("## Roughness on the calibration specimen\n\nNot probed (calibration.roughness_probes = 0)."),
-            std::string::npos) << md;
+  EXPECT_NE(md.find("## Roughness on the calibration specimen\n\nNot probed "
+                    "(calibration.roughness_probes = 0)."),
+            std::string::npos)
+      << md;
   // A tied parameter's row names its reference instead of its own fixed bounds.
   EXPECT_NE(md.find("| tied to cohesion | no |"), std::string::npos) << md;
   fs::remove_all(dir);

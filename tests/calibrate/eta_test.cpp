@@ -128,8 +128,9 @@ TEST(CalibrateEta, NewtonEtaFollowsTheStrategyNotTheBudget) {
   const double end = s.reports.back().elapsed_seconds;
   for (const auto& p : s.reports) {
     const double actual_left = total - static_cast<double>(p.evaluations);
-    std::printf("  after %zu (%s): expected %.1f left, actual %.0f; ETA %s, actual %.2f s\n", p.evaluations,
-                p.stage.c_str(), p.evaluations_left, actual_left, p.eta_text.c_str(), end - p.elapsed_seconds);
+    std::printf("  after %zu (%s): expected %.1f left, actual %.0f; ETA %s, actual %.2f s\n",
+                p.evaluations, p.stage.c_str(), p.evaluations_left, actual_left, p.eta_text.c_str(),
+                end - p.elapsed_seconds);
     if (p.evaluations < 3 || p.stage == "identifiability") continue;
     ++checked;
     EXPECT_FALSE(p.eta_budget_bound);
@@ -154,8 +155,8 @@ TEST(CalibrateEta, StagedEtaFollowsTheStrategy) {
   std::printf("staged: %zu evaluations in all\n", s.result.evaluations);
   for (const auto& p : s.reports) {
     const double actual_left = total - static_cast<double>(p.evaluations);
-    std::printf("  after %zu (%s): expected %.1f left, actual %.0f; ETA %s\n", p.evaluations, p.stage.c_str(),
-                p.evaluations_left, actual_left, p.eta_text.c_str());
+    std::printf("  after %zu (%s): expected %.1f left, actual %.0f; ETA %s\n", p.evaluations,
+                p.stage.c_str(), p.evaluations_left, actual_left, p.eta_text.c_str());
     if (p.evaluations < 3 || p.stage == "identifiability") continue;
     EXPECT_FALSE(p.eta_budget_bound);
     EXPECT_LE(std::abs(p.evaluations_left - actual_left), 6.0) << p.stage;

@@ -14,7 +14,8 @@ using testing::kProblemA;
 
 TEST(CalibrateIdentifiability, ClosedFormJacobians) {
   IdentifiabilityOptions o;
-  const auto good = analyse_identifiability({"x", "y"}, {"a", "b"}, {{2.0, 0.0}, {0.0, 1.0}}, 0.0, o);
+  const auto good =
+      analyse_identifiability({"x", "y"}, {"a", "b"}, {{2.0, 0.0}, {0.0, 1.0}}, 0.0, o);
   EXPECT_TRUE(good.identifiable);
   EXPECT_NEAR(good.condition_number, 4.0, 1e-12);  // (2/1)^2
   EXPECT_NEAR(good.correlation[0][1], 0.0, 1e-12);
@@ -27,7 +28,8 @@ TEST(CalibrateIdentifiability, ClosedFormJacobians) {
   ASSERT_EQ(sum.null_directions.size(), 1u);
   EXPECT_NEAR(std::abs(sum.null_directions[0][0]), 1.0 / std::sqrt(2.0), 1e-12);
   // A tiny second singular value below the noise resolution also counts as unresolved.
-  const auto noisy = analyse_identifiability({"x", "y"}, {"a", "b"}, {{1.0, 1.0}, {1.0, 1.01}}, 0.05, o);
+  const auto noisy =
+      analyse_identifiability({"x", "y"}, {"a", "b"}, {{1.0, 1.0}, {1.0, 1.01}}, 0.05, o);
   EXPECT_EQ(noisy.rank, 1u);
   EXPECT_FALSE(noisy.identifiable);
 }
@@ -39,7 +41,8 @@ void print(const IdentifiabilityReport& r, const char* label) {
 
 TEST(CalibrateIdentifiability, DetectsCohesionTensileTradeOff) {
   SyntheticRockModel model;
-  const auto r = run_calibration(testing::untied_problem(kProblemA), model, testing::quiet_options("joint"));
+  const auto r =
+      run_calibration(testing::untied_problem(kProblemA), model, testing::quiet_options("joint"));
   print(r.identifiability, "untied");
   // The targets are still met (sigma_peak only needs the combination) ...
   EXPECT_TRUE(r.converged);
@@ -61,7 +64,8 @@ TEST(CalibrateIdentifiability, DetectsCohesionTensileTradeOff) {
 
 TEST(CalibrateIdentifiability, RatioTieResolvesTheTradeOff) {
   SyntheticRockModel model;
-  const auto r = run_calibration(testing::tied_problem(kProblemA), model, testing::quiet_options("joint"));
+  const auto r =
+      run_calibration(testing::tied_problem(kProblemA), model, testing::quiet_options("joint"));
   print(r.identifiability, "tied");
   EXPECT_TRUE(r.identifiability.identifiable);
   EXPECT_EQ(r.identifiability.rank, 3u);

@@ -12,10 +12,10 @@
 #include <sstream>
 #include <string>
 
-#include "test_files.hpp"
 #include "calibrate/dem/lm_ratio_sweep.hpp"
 #include "calibrate/errors.hpp"
 #include "study/study_file.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 using namespace creepdem;
@@ -26,7 +26,8 @@ namespace {
 study::Study quick() { return study::load_study("studies/quick.toml"); }
 
 bool has(const std::vector<std::string>& e, const std::string& part) {
-  return std::any_of(e.begin(), e.end(), [&](const std::string& m) { return m.find(part) != std::string::npos; });
+  return std::any_of(e.begin(), e.end(),
+                     [&](const std::string& m) { return m.find(part) != std::string::npos; });
 }
 
 std::string dump(const std::vector<std::string>& e) {
@@ -81,7 +82,9 @@ TEST(SweepInput, EveryViolationNamesKeyValueAndConstraint) {
   SweepPlan u;
   u.parameter = "cohesion";  // without its unit
   u.values = {1.0};
-  EXPECT_TRUE(has(u.validate(quick()), "--parameter = 'cohesion': not a sweepable parameter (one of effective_modulus_GPa"));
+  EXPECT_TRUE(
+      has(u.validate(quick()),
+          "--parameter = 'cohesion': not a sweepable parameter (one of effective_modulus_GPa"));
 
   SweepPlan z;
   z.parameter = "effective_modulus_GPa";
@@ -99,7 +102,8 @@ TEST(SweepInput, EveryViolationNamesKeyValueAndConstraint) {
   SweepPlan t;
   t.parameter = "temperature_K";
   t.values = {293.0, -10.0};
-  EXPECT_TRUE(has(t.validate(quick()), "--values[1] = -10: temperature_K must be > 0")) << dump(t.validate(quick()));
+  EXPECT_TRUE(has(t.validate(quick()), "--values[1] = -10: temperature_K must be > 0"))
+      << dump(t.validate(quick()));
 }
 
 TEST(SweepInput, ListReaderNamesTheBadItem) {
@@ -144,7 +148,7 @@ TEST(SweepInput, RatioZeroMeansControlGapEqualsInstallationGap) {
   calibrate::SweepRow row;
   row.evaluation.responses = {{"curve.t_norm.00000", 0.0}, {"curve.creep_strain.00000", 0.0},
                               {"curve.t_norm.00001", 0.5}, {"curve.creep_strain.00001", 2e-6},
-                              {"wall_seconds", 3.0},      {"creep_strain_stage1", 2e-6}};
+                              {"wall_seconds", 3.0},       {"creep_strain_stage1", 2e-6}};
   r.rows.push_back(row);
   const CreepCurve c = curve_of(r.rows[0].evaluation);
   EXPECT_EQ(c.t_norm, (std::vector<double>{0.0, 0.5}));
@@ -177,8 +181,9 @@ TEST(SweepInput, CliRejectsBadInputAndLeavesResultsAlone) {
   };
   for (const auto& c : cases) {
     const fs::path err = dir / "stderr.txt";
-    const std::string cmd = std::string(SWEEP_EXE) + " studies/quick.toml --out " + out.string() + " --cache " +
-                            (dir / "cache").string() + " " + c.args + " 2> " + err.string();
+    const std::string cmd = std::string(SWEEP_EXE) + " studies/quick.toml --out " + out.string() +
+                            " --cache " + (dir / "cache").string() + " " + c.args + " 2> " +
+                            err.string();
     const int rc = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2) << c.args << ": status " << rc;
     const std::string msg = read(err);

@@ -16,10 +16,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "test_files.hpp"
 #include "calibrate/dem/lm_ratio_sweep.hpp"
 #include "calibrate/executor.hpp"
 #include "study/study_file.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 using namespace creepdem;
@@ -58,7 +58,8 @@ TEST(LmRatioSweep, QuickFirstStageCreepGrowsWithTheRatio) {
     ASSERT_TRUE(e.feasible) << e.note;
     creep[i] = get(e, "creep_strain_stage1");
     std::printf("ratio %.3f: reached %.4f, %g LM, g_c %.3e m, creep strain %.4e\n", plan.values[i],
-                get(e, "lm_to_fj_ratio_reached"), get(e, "linear_contacts"), get(e, "control_gap"), creep[i]);
+                get(e, "lm_to_fj_ratio_reached"), get(e, "linear_contacts"), get(e, "control_gap"),
+                creep[i]);
     EXPECT_EQ(e.responses.count("creep_strain_stage2"), 0u);  // the schedule was cut after stage 1
     if (plan.values[i] > 0.0) {
       EXPECT_NEAR(get(e, "lm_to_fj_ratio_reached"), plan.values[i], 0.005);
@@ -77,7 +78,8 @@ TEST(LmRatioSweep, QuickFirstStageCreepGrowsWithTheRatio) {
   }
   EXPECT_EQ(get(r.rows[0].evaluation, "linear_contacts"), 0.0);
   EXPECT_EQ(get(r.rows[0].evaluation, "lm_to_fj_ratio_reached"), 0.0);
-  EXPECT_GT(get(r.rows[2].evaluation, "linear_contacts"), get(r.rows[1].evaluation, "linear_contacts"));
+  EXPECT_GT(get(r.rows[2].evaluation, "linear_contacts"),
+            get(r.rows[1].evaluation, "linear_contacts"));
   EXPECT_GT(creep[2], 1e-6);
   EXPECT_LT(std::fabs(creep[0]), 0.1 * creep[2]);
   EXPECT_GT(creep[1], creep[0] + 1e-6);
@@ -89,10 +91,14 @@ TEST(LmRatioSweep, QuickFirstStageCreepGrowsWithTheRatio) {
 // `mpirun -n 2 sweep ...` must write the same summary.csv and curves.csv as one process.
 TEST(LmRatioSweep, MpiTwoRanksWriteTheSameCsvAsOneProcess) {
   const fs::path dir = temp_dir("lmsweep-mpi");
-  const std::string common = " studies/quick.toml --values 0,0.175 --through-stage --threads 1 --no-cache --no-figure --cache " +
-                             (dir / "cache").string();
-  const std::string one = std::string(SWEEP_EXE) + common + " --out " + (dir / "one").string() + " > /dev/null";
-  const std::string two = std::string(SWEEP_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 2 " + SWEEP_EXE + common +
+  const std::string common =
+      " studies/quick.toml --values 0,0.175 --through-stage --threads 1 --no-cache --no-figure "
+      "--cache " +
+      (dir / "cache").string();
+  const std::string one =
+      std::string(SWEEP_EXE) + common + " --out " + (dir / "one").string() + " > /dev/null";
+  const std::string two = std::string(SWEEP_MPIEXEC) +
+                          " --allow-run-as-root --oversubscribe -n 2 " + SWEEP_EXE + common +
                           " --out " + (dir / "two").string() + " > /dev/null";
   int rc = std::system(one.c_str());
   ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << one;

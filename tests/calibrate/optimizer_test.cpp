@@ -17,7 +17,9 @@ class SmoothModel final : public Model {
     return {{{"a", p + 0.2 * q * q}, {"b", q * (1.0 + 0.1 * p)}}, true, ""};
   }
   std::string cache_identity() const override { return "smooth-1"; }
-  std::vector<ParameterInfo> parameters() const override { return {{"p", "", 0.0}, {"q", "", 0.0}}; }
+  std::vector<ParameterInfo> parameters() const override {
+    return {{"p", "", 0.0}, {"q", "", 0.0}};
+  }
   std::vector<ResponseInfo> responses() const override { return {{"a", ""}, {"b", ""}}; }
 };
 
@@ -27,7 +29,8 @@ CalibrationProblem smooth_problem() {
   CalibrationProblem pr;
   pr.parameters = {{"p", 0.8, 0.05, 1.0, true, false}, {"q", 0.2, 0.05, 1.0, true, true}};
   // Tolerances far below what is checked, so the optimiser's own stopping rules decide.
-  pr.targets = {{"a", kP + 0.2 * kQ * kQ, 1.0, 1e-9, 0.0}, {"b", kQ * (1.0 + 0.1 * kP), 1.0, 1e-9, 0.0}};
+  pr.targets = {{"a", kP + 0.2 * kQ * kQ, 1.0, 1e-9, 0.0},
+                {"b", kQ * (1.0 + 0.1 * kP), 1.0, 1e-9, 0.0}};
   return pr;
 }
 

@@ -31,9 +31,12 @@ study::Study quick() { return study::load_study("studies/quick.toml"); }
 // A value inside the entry's range that no sample study uses.
 double probe_value(const StudyParameter& p) {
   switch (p.range) {
-    case Range::positive: return 3.25;
-    case Range::non_negative: return 0.4375;
-    case Range::any: return -0.0625;
+    case Range::positive:
+      return 3.25;
+    case Range::non_negative:
+      return 0.4375;
+    case Range::any:
+      return -0.0625;
   }
   return 1.0;
 }
@@ -44,7 +47,8 @@ TEST(StudyParameters, KeysAndNamesAreUniqueAndSuffixed) {
     EXPECT_TRUE(keys.insert(p.key).second) << p.key;
     EXPECT_TRUE(names.insert(p.name).second) << p.name;
     // The key is the SI name with the user unit as suffix (dimensionless: no suffix).
-    const std::string want = std::string(p.name) + (p.user_unit[0] ? std::string("_") + p.user_unit : "");
+    const std::string want =
+        std::string(p.name) + (p.user_unit[0] ? std::string("_") + p.user_unit : "");
     EXPECT_EQ(p.key, want);
     EXPECT_GT(p.to_si, 0.0) << p.key;
     EXPECT_NE(std::string(p.field), "") << p.key;
@@ -66,11 +70,14 @@ TEST(StudyParameters, EveryEntryRoundTrips) {
     EXPECT_EQ(p.value(s), si);
     for (const auto& q : study_parameters()) {
       if (&q == &p) continue;
-      const bool coupled = (std::string(p.name) == "control_gap" && std::string(q.name) == "target_lm_to_fj_ratio") ||
-                           (std::string(p.name) == "target_lm_to_fj_ratio" && std::string(q.name) == "control_gap");
+      const bool coupled =
+          (std::string(p.name) == "control_gap" &&
+           std::string(q.name) == "target_lm_to_fj_ratio") ||
+          (std::string(p.name) == "target_lm_to_fj_ratio" && std::string(q.name) == "control_gap");
       if (coupled) continue;  // each replaces the other (documented)
       const double before = q.value(base), after = q.value(s);
-      EXPECT_TRUE(before == after || (std::isnan(before) && std::isnan(after))) << "changed " << q.key;
+      EXPECT_TRUE(before == after || (std::isnan(before) && std::isnan(after)))
+          << "changed " << q.key;
     }
     // The UCS models see the same value (their table subset).
     if (p.ucs) {
@@ -106,7 +113,8 @@ TEST(StudyParameters, BondEntriesActOnTheInstalledBondModel) {
   const study::Study base = study::load_study("studies/quick_parallel_bond.toml");
   ASSERT_TRUE(base.contacts.parallel_bond.has_value());
   const study::Study s = apply_parameters(
-      base, {{"effective_modulus", 41e9}, {"cohesion", 7e6}, {"tensile_strength", 5e6}}, /*ucs_only=*/true);
+      base, {{"effective_modulus", 41e9}, {"cohesion", 7e6}, {"tensile_strength", 5e6}},
+      /*ucs_only=*/true);
   const auto& pb = *s.contacts.parallel_bond;
   EXPECT_EQ(pb.effective_modulus, 41e9);
   EXPECT_EQ(pb.bond_effective_modulus, 41e9);
@@ -191,9 +199,10 @@ initial = 1
     FAIL() << "no error";
   } catch (const CalibrationFileError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("t.toml:4: unknown parameter 'calibration.parameters.porosity_percent' (allowed: " +
-                     parameter_keys(/*ucs_only=*/true) + ")"),
-              std::string::npos)
+    EXPECT_NE(
+        m.find("t.toml:4: unknown parameter 'calibration.parameters.porosity_percent' (allowed: " +
+               parameter_keys(/*ucs_only=*/true) + ")"),
+        std::string::npos)
         << m;
   }
 }
@@ -213,7 +222,9 @@ TEST(StudyParameters, InfeasibilityIsOnlyTheDocumentedErrors) {
             "tensile_strength = -1: must be >= 0");
   EXPECT_THROW((void)note_of([] { throw std::logic_error("bug"); }), std::logic_error);
   EXPECT_THROW((void)note_of([] { throw std::out_of_range("map::at"); }), std::out_of_range);
-  EXPECT_THROW((void)note_of([] { throw fs::filesystem_error("disk", std::make_error_code(std::errc::io_error)); }),
+  EXPECT_THROW((void)note_of([] {
+                 throw fs::filesystem_error("disk", std::make_error_code(std::errc::io_error));
+               }),
                fs::filesystem_error);
   EXPECT_THROW((void)note_of([] { throw 42; }), int);
 }
@@ -228,21 +239,26 @@ TEST(StudyParameters, EachCliRefusesAnUnknownNameListingTheValidOnes) {
   const fs::path dir = calibrate::testing::temp_dir("parameters-cli");
   const fs::path err = dir / "stderr.txt";
   // sweep --parameter
-  EXPECT_EQ(run(std::string(SWEEP_EXE) + " studies/quick.toml --validate --parameter porosity --values 1 2> " +
-                err.string()),
-            2);
+  EXPECT_EQ(
+      run(std::string(SWEEP_EXE) +
+          " studies/quick.toml --validate --parameter porosity --values 1 2> " + err.string()),
+      2);
   std::string m = calibrate::testing::read(err);
-  EXPECT_NE(m.find("--parameter = 'porosity': not a sweepable parameter (one of " + parameter_keys() + ")"),
+  EXPECT_NE(m.find("--parameter = 'porosity': not a sweepable parameter (one of " +
+                   parameter_keys() + ")"),
             std::string::npos)
       << m;
   // sweep --test ucs with a creep-only key
-  EXPECT_EQ(run(std::string(SWEEP_EXE) + " studies/quick.toml --validate --test ucs --parameter temperature_K "
-                                         "--values 300 2> " + err.string()),
+  EXPECT_EQ(run(std::string(SWEEP_EXE) +
+                " studies/quick.toml --validate --test ucs --parameter temperature_K "
+                "--values 300 2> " +
+                err.string()),
             2);
   m = calibrate::testing::read(err);
-  EXPECT_NE(m.find("--parameter = temperature_K: not available with --test ucs (the UCS model takes " +
-                   parameter_keys(true) + ")"),
-            std::string::npos)
+  EXPECT_NE(
+      m.find("--parameter = temperature_K: not available with --test ucs (the UCS model takes " +
+             parameter_keys(true) + ")"),
+      std::string::npos)
       << m;
   // calibrate: [calibration.parameters.<unknown>] in the study
   std::string text = calibrate::testing::read("studies/quick_calibrate.toml");
@@ -251,7 +267,8 @@ TEST(StudyParameters, EachCliRefusesAnUnknownNameListingTheValidOnes) {
   text.replace(text.find(from), from.size(), "[calibration.parameters.porosity_percent]");
   const fs::path study = dir / "bad.toml";
   { std::ofstream(study) << text; }
-  EXPECT_EQ(run(std::string(CALIBRATE_EXE) + " " + study.string() + " --validate 2> " + err.string()), 2);
+  EXPECT_EQ(
+      run(std::string(CALIBRATE_EXE) + " " + study.string() + " --validate 2> " + err.string()), 2);
   m = calibrate::testing::read(err);
   EXPECT_NE(m.find("unknown parameter 'calibration.parameters.porosity_percent' (allowed: " +
                    parameter_keys(true) + ")"),

@@ -1,7 +1,7 @@
-// Acceptance on the noisy synthetic model: staged, newton and joint strategies bring E and sigma_peak
-// within 1 % and the LM ratio within 0.5 points in at most 60 evaluations, on two problems
-// with different targets and the same settings. Responses are checked directly, not through
-// the result's own flags.
+// Acceptance on the noisy synthetic model: staged, newton and joint strategies bring E and
+// sigma_peak within 1 % and the LM ratio within 0.5 points in at most 60 evaluations, on two
+// problems with different targets and the same settings. Responses are checked directly, not
+// through the result's own flags.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,10 +18,12 @@ using testing::kProblemB;
 using testing::TargetValues;
 
 void expect_meets_acceptance(const CalibrationResult& r, const TargetValues& t, const char* label) {
-  std::printf("[%s] converged=%d evaluations_to_converge=%zu (noise %zu) total=%zu E=%.5g sigma=%.5g ratio=%.5f  %s\n",
-              label, r.converged, r.evaluations_to_converge, r.noise_evaluations, r.evaluations,
-              r.responses.at("youngs_modulus"), r.responses.at("peak_stress"),
-              r.responses.at("lm_to_fj_ratio"), r.termination.c_str());
+  std::printf(
+      "[%s] converged=%d evaluations_to_converge=%zu (noise %zu) total=%zu E=%.5g sigma=%.5g "
+      "ratio=%.5f  %s\n",
+      label, r.converged, r.evaluations_to_converge, r.noise_evaluations, r.evaluations,
+      r.responses.at("youngs_modulus"), r.responses.at("peak_stress"),
+      r.responses.at("lm_to_fj_ratio"), r.termination.c_str());
   EXPECT_TRUE(r.converged) << label;
   EXPECT_LE(r.evaluations_to_converge, 60u) << label;
   EXPECT_LE(std::abs(r.responses.at("youngs_modulus") / t.youngs_modulus - 1.0), 0.01) << label;
@@ -33,29 +35,34 @@ class Strategies : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Strategies, ProblemAConverges) {
   SyntheticRockModel model;
-  const auto r = run_calibration(testing::tied_problem(kProblemA), model, testing::quiet_options(GetParam()));
+  const auto r =
+      run_calibration(testing::tied_problem(kProblemA), model, testing::quiet_options(GetParam()));
   expect_meets_acceptance(r, kProblemA, ("A " + GetParam()).c_str());
 }
 
 TEST_P(Strategies, ProblemBConverges) {
   SyntheticRockModel model;
-  const auto r = run_calibration(testing::tied_problem(kProblemB), model, testing::quiet_options(GetParam()));
+  const auto r =
+      run_calibration(testing::tied_problem(kProblemB), model, testing::quiet_options(GetParam()));
   expect_meets_acceptance(r, kProblemB, ("B " + GetParam()).c_str());
 }
 
 TEST_P(Strategies, ExtraTargetFreesBothStrengths) {
   SyntheticRockModel model;
-  // sigma_t = 4 MPa gives this macroscopic tensile strength at the B ratio (closed form of the model).
+  // sigma_t = 4 MPa gives this macroscopic tensile strength at the B ratio (closed form of the
+  // model).
   const double tensile_macro = 0.7 * 4e6 * (1.0 - 0.5 * kProblemB.lm_to_fj_ratio);
   const auto r = run_calibration(testing::extra_target_problem(kProblemB, tensile_macro), model,
                                  testing::quiet_options(GetParam()));
   expect_meets_acceptance(r, kProblemB, ("B+tensile " + GetParam()).c_str());
   EXPECT_LE(std::abs(r.responses.at("tensile_strength_macro") / tensile_macro - 1.0), 0.01);
-  for (const auto& m : r.identifiability.messages) std::printf("  identifiability: %s\n", m.c_str());
+  for (const auto& m : r.identifiability.messages)
+    std::printf("  identifiability: %s\n", m.c_str());
   EXPECT_TRUE(r.identifiability.identifiable);
 }
 
-INSTANTIATE_TEST_SUITE_P(CalibrateStrategy, Strategies, ::testing::Values("staged", "newton", "joint"));
+INSTANTIATE_TEST_SUITE_P(CalibrateStrategy, Strategies,
+                         ::testing::Values("staged", "newton", "joint"));
 
 // Options that spend the budget on an estimate: one evaluation left for a single staged sweep,
 // no identifiability.
@@ -104,7 +111,8 @@ TEST(CalibrateStrategy, RoughnessProbeMeasuresTheRoughPartOfTheResponse) {
   const double rough = 0.01 * 0.4 / std::sqrt(0.88);
   const double exact_e = rough * start.at("youngs_modulus") / kProblemA.youngs_modulus;
   const double exact_s = rough * start.at("peak_stress") / kProblemA.peak_stress;
-  const double e = r.roughness.relative.at("youngs_modulus"), s = r.roughness.relative.at("peak_stress");
+  const double e = r.roughness.relative.at("youngs_modulus"),
+               s = r.roughness.relative.at("peak_stress");
   std::printf("roughness: E %.5f (exact %.5f) sigma %.5f (exact %.5f)\n", e, exact_e, s, exact_s);
   // A 49-point standard deviation is within +-30 % of the truth at 3 sigma.
   EXPECT_GT(e, 0.7 * exact_e);
@@ -128,7 +136,8 @@ TEST(CalibrateStrategy, RoughnessProbeWidensABandTighterThanTheRoughness) {
   EXPECT_FALSE(without.converged);  // the band is below what one packing can resolve
   o.roughness_probes = 8;
   const auto r = run_calibration(problem, model, o);
-  std::printf("with it: converged=%d after %zu evaluations\n", r.converged, r.evaluations_to_converge);
+  std::printf("with it: converged=%d after %zu evaluations\n", r.converged,
+              r.evaluations_to_converge);
   ASSERT_TRUE(r.roughness.estimated);
   for (std::size_t i = 0; i < 2; ++i) {
     const auto& f = r.fits[i];
@@ -137,18 +146,22 @@ TEST(CalibrateStrategy, RoughnessProbeWidensABandTighterThanTheRoughness) {
     EXPECT_GT(f.tolerance, 0.002 * f.target) << f.name;  // wider than the study's band
   }
   std::size_t raised = 0;
-  for (const auto& n : r.notes) raised += n.find("roughness on the calibration specimen") != std::string::npos;
+  for (const auto& n : r.notes)
+    raised += n.find("roughness on the calibration specimen") != std::string::npos;
   EXPECT_EQ(raised, 2u);
   EXPECT_TRUE(r.converged) << r.termination;
-  EXPECT_LE(std::abs(r.responses.at("youngs_modulus") / kProblemA.youngs_modulus - 1.0), r.fits[0].tolerance / r.fits[0].target);
-  EXPECT_LE(std::abs(r.responses.at("peak_stress") / kProblemA.peak_stress - 1.0), r.fits[1].tolerance / r.fits[1].target);
+  EXPECT_LE(std::abs(r.responses.at("youngs_modulus") / kProblemA.youngs_modulus - 1.0),
+            r.fits[0].tolerance / r.fits[0].target);
+  EXPECT_LE(std::abs(r.responses.at("peak_stress") / kProblemA.peak_stress - 1.0),
+            r.fits[1].tolerance / r.fits[1].target);
 }
 
 TEST_P(Strategies, InfeasiblePointsAreSteppedAround) {
   SyntheticRockSettings s;
   s.collapse_above_gap = 2.4e-5;  // just above the start (2e-5): the first probe and stencil hit it
   SyntheticRockModel model(s);
-  const auto r = run_calibration(testing::tied_problem(kProblemB), model, testing::quiet_options(GetParam()));
+  const auto r =
+      run_calibration(testing::tied_problem(kProblemB), model, testing::quiet_options(GetParam()));
   std::size_t infeasible = 0;
   for (const auto& t : r.trace) infeasible += t.evaluation.feasible ? 0 : 1;
   std::printf("infeasible evaluations: %zu\n", infeasible);

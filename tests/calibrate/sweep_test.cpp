@@ -1,10 +1,10 @@
 // Generic parameter sweep: values against the closed form, CSV layout, parallel and cached.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "calibrate/errors.hpp"
 #include "calibrate/sweep.hpp"
@@ -38,7 +38,8 @@ TEST(CalibrateSweep, RatioFollowsTheClosedForm) {
 
 TEST(CalibrateSweep, CsvParallelAndCacheAgree) {
   SyntheticRockModel model;
-  const auto dir = std::filesystem::temp_directory_path() / ("creepdem-sweep-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("creepdem-sweep-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::filesystem::remove(dir / "cache.jsonl");
   SerialExecutor serial;
@@ -58,7 +59,8 @@ TEST(CalibrateSweep, CsvParallelAndCacheAgree) {
   std::string header;
   std::getline(in, header);
   EXPECT_EQ(header,
-            "control_gap_m,specimen_seed,feasible,lm_to_fj_ratio,peak_stress_Pa,tensile_strength_macro_Pa,"
+            "control_gap_m,specimen_seed,feasible,lm_to_fj_ratio,peak_stress_Pa,tensile_strength_"
+            "macro_Pa,"
             "ucs_to_bts_ratio,youngs_modulus_Pa,note");
   std::size_t lines = 0;
   for (std::string l; std::getline(in, l);) ++lines;
@@ -76,7 +78,8 @@ TEST(CalibrateSweep, InvalidSweepIsRejectedBeforeRunning) {
     FAIL() << "no exception";
   } catch (const InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("sweep.parameter = 'porosity' is not a model parameter"), std::string::npos) << m;
+    EXPECT_NE(m.find("sweep.parameter = 'porosity' is not a model parameter"), std::string::npos)
+        << m;
     EXPECT_NE(m.find("sweep.values: empty"), std::string::npos) << m;
   }
 }

@@ -10,7 +10,8 @@
 namespace creepdem::calibrate::testing {
 
 inline std::filesystem::path temp_dir(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("creepdem-" + name + "-" + std::to_string(::getpid()));
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("creepdem-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

@@ -26,8 +26,9 @@ TEST(TraceIo, RoundTripsWriteTraceCsv) {
   CalibrationResult r;
   r.parameter_units = {{"cohesion", "Pa"}, {"control_gap", "m"}};
   r.response_units = {{"peak_stress", "Pa"}, {"lm_to_fj_ratio", ""}};
-  const double values[] = {49.48e6, std::nextafter(1.0, 2.0), 5e-324, -0.0, 1.7976931348623157e308,
-                           std::numeric_limits<double>::infinity()};
+  const double values[] = {
+      49.48e6, std::nextafter(1.0, 2.0), 5e-324,
+      -0.0,    1.7976931348623157e308,   std::numeric_limits<double>::infinity()};
   for (std::size_t i = 0; i < 6; ++i) {
     TraceEntry e;
     e.index = i;
@@ -44,7 +45,8 @@ TEST(TraceIo, RoundTripsWriteTraceCsv) {
     e.misfit = i == 1 ? std::numeric_limits<double>::quiet_NaN() : 0.5 * static_cast<double>(i);
     r.trace.push_back(e);
   }
-  const auto path = (std::filesystem::temp_directory_path() / "creepdem_trace_io_test.csv").string();
+  const auto path =
+      (std::filesystem::temp_directory_path() / "creepdem_trace_io_test.csv").string();
   write_trace_csv(path, r);
   const TraceTable t = read_trace_csv(path);
   std::filesystem::remove(path);
@@ -60,8 +62,10 @@ TEST(TraceIo, RoundTripsWriteTraceCsv) {
     EXPECT_EQ(t.numeric[seed][i], static_cast<double>(e.specimen_seed));
     EXPECT_EQ(std::signbit(t.numeric[coh][i]), std::signbit(values[i]));
     EXPECT_EQ(t.numeric[coh][i], values[i]);
-    if (i == 2) EXPECT_TRUE(std::isnan(t.numeric[gap][i]));
-    else EXPECT_EQ(t.numeric[gap][i], e.parameters.at("control_gap"));
+    if (i == 2)
+      EXPECT_TRUE(std::isnan(t.numeric[gap][i]));
+    else
+      EXPECT_EQ(t.numeric[gap][i], e.parameters.at("control_gap"));
     EXPECT_EQ(t.numeric[peak][i], values[5 - i]);
     if (i == 4) {
       EXPECT_TRUE(std::isnan(t.numeric[ratio][i]));

@@ -22,7 +22,8 @@ std::string error_of(const CalibrationProblem& p, Model& m, const CalibrationOpt
 
 TEST(CalibrateValidation, ValidProblemHasNoErrors) {
   SyntheticRockModel model;
-  EXPECT_TRUE(testing::tied_problem(kProblemA).validate(model.parameters(), model.responses()).empty());
+  EXPECT_TRUE(
+      testing::tied_problem(kProblemA).validate(model.parameters(), model.responses()).empty());
 }
 
 TEST(CalibrateValidation, ReportsEveryViolationBeforeAnyEvaluation) {
@@ -30,11 +31,11 @@ TEST(CalibrateValidation, ReportsEveryViolationBeforeAnyEvaluation) {
   CountingModel model(inner);
   CalibrationProblem p = testing::tied_problem(kProblemA);
   p.parameters.push_back({"friction_angle", 30.0, 0.0, 45.0, true, false});  // unknown
-  p.parameters[1].lower = -5e6;       // cohesion below zero (and then log_scale with lower <= 0)
-  p.parameters[0].lower = 3e11;       // lower > upper (2e11) and initial below lower
-  p.parameters[3].initial = 2e-4;     // outside [0, 1e-4]
+  p.parameters[1].lower = -5e6;    // cohesion below zero (and then log_scale with lower <= 0)
+  p.parameters[0].lower = 3e11;    // lower > upper (2e11) and initial below lower
+  p.parameters[3].initial = 2e-4;  // outside [0, 1e-4]
   p.targets[1].weight = 0.0;
-  p.targets.erase(p.targets.begin()); // youngs_modulus missing
+  p.targets.erase(p.targets.begin());  // youngs_modulus missing
   p.targets.push_back({"porosity", 0.1, 1.0, 0.0, 0.0});
 
   const std::string msg = error_of(p, model, testing::quiet_options("staged"));
@@ -45,7 +46,8 @@ TEST(CalibrateValidation, ReportsEveryViolationBeforeAnyEvaluation) {
            "parameters.cohesion.lower = -5e+06 violates lower > 0 required by log_scale",
            "parameters.effective_modulus.lower = 3e+11 violates lower <= upper = 2e+11",
            "parameters.effective_modulus.initial = 3e+10 violates lower <= initial <= upper",
-           "parameters.control_gap.initial = 0.0002 violates lower <= initial <= upper = [0, 0.0001]",
+           "parameters.control_gap.initial = 0.0002 violates lower <= initial <= upper = [0, "
+           "0.0001]",
            "targets.peak_stress.weight = 0 violates 0 < weight < inf",
            "targets.youngs_modulus: missing (required by the study)",
            "targets.porosity: unknown target",
@@ -67,7 +69,7 @@ TEST(CalibrateValidation, ZeroTargetNeedsAScaleAndTiesAreChecked) {
       if (x.find(s) != std::string::npos) return true;
     return false;
   };
-  EXPECT_TRUE(has("targets.lm_to_fj_ratio.scale = 0 with value = 0")) ;
+  EXPECT_TRUE(has("targets.lm_to_fj_ratio.scale = 0 with value = 0"));
   EXPECT_TRUE(has("ties.tensile_strength.ratio = -1 violates 0 < ratio < inf"));
   EXPECT_TRUE(has("ties.control_gap.reference = 'nothing' is not a parameter of the problem"));
   EXPECT_TRUE(has("parameters.control_gap.free = true conflicts with a tie"));
@@ -79,8 +81,10 @@ TEST(CalibrateValidation, OptionsAreCheckedBeforeAnyEvaluation) {
   auto o = testing::quiet_options("nlopt");
   o.nlopt.algorithm = "newton";
   const std::string msg = error_of(testing::tied_problem(kProblemA), model, o);
-  EXPECT_NE(msg.find("nlopt.algorithm = 'newton' is unknown (known: bobyqa, cobyla, neldermead, sbplx, crs2_lm, esch, isres)"),
-            std::string::npos) << msg;
+  EXPECT_NE(msg.find("nlopt.algorithm = 'newton' is unknown (known: bobyqa, cobyla, neldermead, "
+                     "sbplx, crs2_lm, esch, isres)"),
+            std::string::npos)
+      << msg;
   o = testing::quiet_options("staged");
   o.staged.stages = {{"cohesion", "peak_stress"}};
   const std::string msg3 = error_of(testing::tied_problem(kProblemA), model, o);
@@ -100,15 +104,23 @@ TEST(CalibrateValidation, OptionsAreCheckedBeforeAnyEvaluation) {
   o.roughness_step = 0.02;
   o.roughness_tolerance_factor = -1;
   const std::string msg4 = error_of(testing::tied_problem(kProblemA), fresh, o);
-  EXPECT_NE(msg4.find("calibration.roughness_probes = 16 violates roughness_probes + max(noise_seeds, 1) < max_evaluations = 20"),
-            std::string::npos) << msg4;
-  EXPECT_NE(msg4.find("calibration.roughness_step = 0.02 violates 0 < step <= 0.01"), std::string::npos) << msg4;
-  EXPECT_NE(msg4.find("calibration.roughness_tolerance_factor = -1 violates >= 0"), std::string::npos) << msg4;
+  EXPECT_NE(msg4.find("calibration.roughness_probes = 16 violates roughness_probes + "
+                      "max(noise_seeds, 1) < max_evaluations = 20"),
+            std::string::npos)
+      << msg4;
+  EXPECT_NE(msg4.find("calibration.roughness_step = 0.02 violates 0 < step <= 0.01"),
+            std::string::npos)
+      << msg4;
+  EXPECT_NE(msg4.find("calibration.roughness_tolerance_factor = -1 violates >= 0"),
+            std::string::npos)
+      << msg4;
   o.roughness_probes = 1;
   o.roughness_step = 1e-4;
   o.roughness_tolerance_factor = 2;
   const std::string msg5 = error_of(testing::tied_problem(kProblemA), fresh, o);
-  EXPECT_NE(msg5.find("calibration.roughness_probes = 1 violates 0 (no probe) or >= 2"), std::string::npos) << msg5;
+  EXPECT_NE(msg5.find("calibration.roughness_probes = 1 violates 0 (no probe) or >= 2"),
+            std::string::npos)
+      << msg5;
   EXPECT_EQ(fresh.calls.load(), 0u);
 }
 
@@ -121,12 +133,15 @@ TEST(CalibrateValidation, PlatenModulusTargetIsPairedWithEffectiveModulus) {
   const ParameterSpace space(p);
   bool paired = false;
   for (const auto& st : default_stages(p, space))
-    paired = paired || (st.target == "youngs_modulus_platen" && st.parameter == "effective_modulus");
+    paired =
+        paired || (st.target == "youngs_modulus_platen" && st.parameter == "effective_modulus");
   EXPECT_TRUE(paired);
   p.targets.push_back({"youngs_modulus", kProblemA.youngs_modulus, 1.0, 0.0, 0.0});
   std::string msg;
-  for (const auto& e : testing::quiet_options("newton").validate(p, ParameterSpace(p))) msg += e + "\n";
-  EXPECT_NE(msg.find("staged: target 'youngs_modulus_platen' has no stage"), std::string::npos) << msg;
+  for (const auto& e : testing::quiet_options("newton").validate(p, ParameterSpace(p)))
+    msg += e + "\n";
+  EXPECT_NE(msg.find("staged: target 'youngs_modulus_platen' has no stage"), std::string::npos)
+      << msg;
 }
 
 TEST(CalibrateValidation, UnitCubeRoundTripAndTies) {

@@ -1,5 +1,6 @@
 // Engine-level checks of the bonded physics: flat joints inside the cycle, the crack log,
-// and RPT friction on a linear contact (the kernels themselves are verified in tests/fj, tests/rpt).
+// and RPT friction on a linear contact (the kernels themselves are verified in tests/fj,
+// tests/rpt).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -44,7 +45,8 @@ TEST(Bonded, FlatJointPairPulledApartBreaksInTensionAtStrengthTimesArea) {
   double min_fn = 0.0;
   for (int k = 0; k < 100000 && sim.cracks().empty(); ++k) {
     sim.step();
-    sim.for_each_contact([&](const Simulation::ContactView& c) { min_fn = std::min(min_fn, c.fn); });
+    sim.for_each_contact(
+        [&](const Simulation::ContactView& c) { min_fn = std::min(min_fn, c.fn); });
   }
   ASSERT_EQ(sim.cracks().size(), 2u);  // both elements, same cycle (uniform opening)
   EXPECT_EQ(sim.cracks()[0].mode, CrackMode::tension);
@@ -60,9 +62,9 @@ TEST(Bonded, HybridAssignmentByGapAndLaterContactsAreLinear) {
   auto sim = make_sim(explicit_lm(1e7, 1e7), 0.5);
   const double R = 1e-3;
   sim.add_particle(0.0, 0.0, R, 2700);
-  sim.add_particle(2 * R - 2e-5, 0.0, R, 2700);        // gap -2e-5 < g_c: flat joint
-  sim.add_particle(0.0, 2 * R - 5e-6, R, 2700);        // gap -5e-6 in [g_c, g_o]: linear
-  sim.add_particle(-2 * R - 1e-4, 0.0, R, 2700);       // gap 1e-4 > g_o: nothing now
+  sim.add_particle(2 * R - 2e-5, 0.0, R, 2700);   // gap -2e-5 < g_c: flat joint
+  sim.add_particle(0.0, 2 * R - 5e-6, R, 2700);   // gap -5e-6 in [g_c, g_o]: linear
+  sim.add_particle(-2 * R - 1e-4, 0.0, R, 2700);  // gap 1e-4 > g_o: nothing now
   Rng rng(2);
   const auto c = sim.install_flat_joints(fj_params(), -1e-5, 5e-5, rng);
   EXPECT_EQ(c.flat_joint, 1u);
@@ -84,12 +86,17 @@ Simulation cracking_block(std::uint64_t seed) {
   const double R = 1e-3;
   // 30 x 20 balls: more bodies and joints than kParallelMin, so the loops run threaded.
   for (int k = 0; k < 600; ++k)
-    sim.add_particle((k % 30) * 2 * R * 0.99, (k / 30) * 2 * R * 0.99, R * rng.uniform(0.995, 1.0), 2700);
+    sim.add_particle((k % 30) * 2 * R * 0.99, (k / 30) * 2 * R * 0.99, R * rng.uniform(0.995, 1.0),
+                     2700);
   auto p = fj_params();
   p.tensile_strength = 1e6;
   sim.install_flat_joints(p, -1e-6, 1e-5, rng);
   // Stretch the block: bottom row held, top row pulled up.
-  for (int k = 0; k < 30; ++k) { sim.set_fixity(k, true, true); sim.set_fixity(570 + k, true, true); sim.set_velocity(570 + k, 0.0, 0.05, 0.0); }
+  for (int k = 0; k < 30; ++k) {
+    sim.set_fixity(k, true, true);
+    sim.set_fixity(570 + k, true, true);
+    sim.set_velocity(570 + k, 0.0, 0.05, 0.0);
+  }
   return sim;
 }
 }  // namespace
@@ -100,7 +107,11 @@ TEST(Bonded, CrackLogSurvivesCheckpointRestartBitIdentically) {
   const Archive mid = a.checkpoint();
   a.step(600);
   ASSERT_GT(a.cracks().size(), 5u);
-  auto b = make_sim(explicit_lm(1e8, 5e7), 0.5, [] { EngineSettings s; s.local_damping = 0.7; return s; }());
+  auto b = make_sim(explicit_lm(1e8, 5e7), 0.5, [] {
+    EngineSettings s;
+    s.local_damping = 0.7;
+    return s;
+  }());
   b.restore(mid);
   b.step(600);
   ASSERT_EQ(a.cracks().size(), b.cracks().size());
@@ -163,7 +174,8 @@ TEST(Bonded, LinearContactSlidesAtTheEyringRateInBothForms) {
   vp.eyring = ep;
   rpt::RptCreepParams cp;
   cp.eyring = ep;
-  for (const rpt::FrictionLaw& law : {rpt::FrictionLaw{rpt::RptVelocityFriction(vp)}, rpt::FrictionLaw{rpt::RptCreepSlipFriction(cp)}}) {
+  for (const rpt::FrictionLaw& law : {rpt::FrictionLaw{rpt::RptVelocityFriction(vp)},
+                                      rpt::FrictionLaw{rpt::RptCreepSlipFriction(cp)}}) {
     for (double dt : {2e-7, 1e-7}) {
       const double v = steady_slide_speed(law, tau, dt);
       EXPECT_NEAR(v, v_exact, 0.02 * v_exact) << rpt::to_string(law) << " dt " << dt;
@@ -187,7 +199,10 @@ TEST(Bonded, StressCorrosionBreaksAHeldBondAtThePredictedTime) {
   const double kn = 10e9 / (2 * R), s0 = 5e6, sigma = 0.6 * s0;
   sim.mutable_particles().x[1] += sigma / kn;
   StressCorrosionParams sc;
-  sc.enabled = true; sc.rate = 2e8; sc.exponent = 4.0; sc.activation_ratio = 0.2;
+  sc.enabled = true;
+  sc.rate = 2e8;
+  sc.exponent = 4.0;
+  sc.activation_ratio = 0.2;
   sim.set_stress_corrosion(sc);
   const double dt = 1e-7;
   sim.set_timestep(dt);
@@ -208,7 +223,9 @@ namespace {
 // Normal force of the single ball-ball LM pair (0 when it carries none).
 double pair_normal_force(const Simulation& sim) {
   double fn = 0.0;
-  sim.for_each_contact([&](const Simulation::ContactView& c) { if (!c.flat_joint) fn = c.fn; });
+  sim.for_each_contact([&](const Simulation::ContactView& c) {
+    if (!c.flat_joint) fn = c.fn;
+  });
   return fn;
 }
 // Moves ball 1 (fixed) along x by `dx` in `n` cycles of the fixed timestep.
@@ -231,7 +248,7 @@ TEST(Bonded, StressFreeLinearPairCarriesOnlyTheOverlapBeyondItsReference) {
   sim.set_fixity(1, true, true);
   sim.set_timestep(1e-8);
   sim.step(1);
-  const double tol = 1e-6 * kn * d0;  // round-off of the positions
+  const double tol = 1e-6 * kn * d0;                  // round-off of the positions
   EXPECT_NEAR(pair_normal_force(sim), kn * d0, tol);  // absolute: kn x overlap
   EXPECT_EQ(sim.make_linear_contacts_stress_free(), 1u);
   sim.step(1);
@@ -242,7 +259,7 @@ TEST(Bonded, StressFreeLinearPairCarriesOnlyTheOverlapBeyondItsReference) {
   slide_ball(sim, 2 * d, 1000);  // back to d0 - d: still overlapping, but no force
   EXPECT_NEAR(pair_normal_force(sim), 0.0, tol);
   EXPECT_EQ(sim.lm_active_count(), 0u);
-  slide_ball(sim, d0, 1000);  // apart (gap d): the reference is forgotten
+  slide_ball(sim, d0, 1000);      // apart (gap d): the reference is forgotten
   slide_ball(sim, -2 * d, 1000);  // touch again, overlap d from zero
   EXPECT_NEAR(pair_normal_force(sim), kn * d, tol);
 

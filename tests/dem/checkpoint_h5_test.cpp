@@ -16,7 +16,10 @@ TEST(CheckpointH5, RestartFromFileContinuesBitIdentically) {
   auto a = make();
   test::add_random_box(a, 200, 0.03, 0.04, 0.6e-3, 0.9e-3, 21, 0.3);
   FlatJointParams fp;
-  fp.effective_modulus = 1e9; fp.stiffness_ratio = 2; fp.tensile_strength = 1e5; fp.cohesion = 1e5;
+  fp.effective_modulus = 1e9;
+  fp.stiffness_ratio = 2;
+  fp.tensile_strength = 1e5;
+  fp.cohesion = 1e5;
   fp.friction_angle = 0.5;
   a.step(2000);
   Rng rng(5);

@@ -18,9 +18,11 @@ TEST(LoadSplit, RangesCoverEveryItemOnce) {
   for (std::int64_t n : {0, 1, 7, 1000, 4097}) {
     std::vector<int> hits(static_cast<std::size_t>(n), 0);
     split.run(n, false, [&](std::int64_t lo, std::int64_t hi, int) {
-      for (std::int64_t i = lo; i < hi; ++i) ++hits[static_cast<std::size_t>(i)];  // disjoint ranges
+      for (std::int64_t i = lo; i < hi; ++i)
+        ++hits[static_cast<std::size_t>(i)];  // disjoint ranges
     });
-    for (std::int64_t i = 0; i < n; ++i) EXPECT_EQ(hits[static_cast<std::size_t>(i)], 1) << n << " " << i;
+    for (std::int64_t i = 0; i < n; ++i)
+      EXPECT_EQ(hits[static_cast<std::size_t>(i)], 1) << n << " " << i;
   }
   std::vector<int> serial(10, 0);
   split.run(10, true, [&](std::int64_t lo, std::int64_t hi, int t) {

@@ -37,17 +37,22 @@ TEST(PackingCsv, ReadsHeaderInAnyOrder) {
 }
 
 TEST(PackingCsv, MalformedInputNamesTheLine) {
-  EXPECT_NE(error_of(write_tmp("nocol.csv", "x,y\n1,2\n")).find("nocol.csv:1: header 'x,y' has no column 'r'"),
+  EXPECT_NE(error_of(write_tmp("nocol.csv", "x,y\n1,2\n"))
+                .find("nocol.csv:1: header 'x,y' has no column 'r'"),
             std::string::npos);
-  EXPECT_NE(error_of(write_tmp("nan.csv", "x,y,r\n0,0,0.001\n0.01,nan,0.001\n")).find("nan.csv:3: column 'y'"),
+  EXPECT_NE(error_of(write_tmp("nan.csv", "x,y,r\n0,0,0.001\n0.01,nan,0.001\n"))
+                .find("nan.csv:3: column 'y'"),
             std::string::npos);
-  EXPECT_NE(error_of(write_tmp("neg.csv", "x,y,r\n0,0,0.001\n0.01,0,-0.001\n")).find("neg.csv:3: column 'r' value -0.001 must be > 0"),
+  EXPECT_NE(error_of(write_tmp("neg.csv", "x,y,r\n0,0,0.001\n0.01,0,-0.001\n"))
+                .find("neg.csv:3: column 'r' value -0.001 must be > 0"),
             std::string::npos);
   EXPECT_NE(error_of(write_tmp("dup.csv", "x,y,r\n0,0,0.001\n0.01,0,0.001\n0.0,0.0,0.001\n"))
                 .find("dup.csv:4: disk duplicates the disk of line 2"),
             std::string::npos);
-  EXPECT_NE(error_of(write_tmp("short.csv", "x,y,r\n0,0\n")).find("short.csv:2: 2 columns"), std::string::npos);
-  EXPECT_NE(error_of(write_tmp("text.csv", "x,y,r\n0,0,abc\n")).find("text.csv:2: column 'r' value 'abc' is not a number"),
+  EXPECT_NE(error_of(write_tmp("short.csv", "x,y,r\n0,0\n")).find("short.csv:2: 2 columns"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_tmp("text.csv", "x,y,r\n0,0,abc\n"))
+                .find("text.csv:2: column 'r' value 'abc' is not a number"),
             std::string::npos);
   EXPECT_NE(error_of("/nonexistent/creepdem.csv").find("cannot open"), std::string::npos);
 }

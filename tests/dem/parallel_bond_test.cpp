@@ -64,7 +64,9 @@ TEST(ParallelBond, ValidateNamesKeyValueAndConstraint) {
   p.radius_multiplier = 0.0;
   const auto e = p.validate();
   ASSERT_EQ(e.size(), 2u);
-  EXPECT_NE(e[0].find("parallel_bond.tensile_strength = -1: must be finite and >= 0"), std::string::npos) << e[0];
+  EXPECT_NE(e[0].find("parallel_bond.tensile_strength = -1: must be finite and >= 0"),
+            std::string::npos)
+      << e[0];
   EXPECT_NE(e[1].find("parallel_bond.radius_multiplier = 0"), std::string::npos) << e[1];
   EXPECT_THROW((void)ParallelBondContact::install(p, kR, kR, 0.0, 0.5), InputError);
 }
@@ -93,12 +95,13 @@ TEST(ParallelBond, BreaksInTensionAtTensileStrengthTimesArea) {
   const auto p = pb_params();
   const Section s = section(p);
   auto st = ParallelBondContact::install(p, kR, kR, 0.0, 0.5);
-  const double strength = p.tensile_strength * s.a;  // sigma_c_bar A
+  const double strength = p.tensile_strength * s.a;     // sigma_c_bar A
   const double h = 1e-4 * strength / (s.kn_bar * s.a);  // opening increment: 1e-4 of the strength
   double last = 0.0;
   int k = 1;
   for (; k < 20000; ++k) {
-    const PairResult r = ParallelBondContact::update(st, p, kNoFriction, motion(k * h, 0.0, 0.0, 0.0), kCtx);
+    const PairResult r =
+        ParallelBondContact::update(st, p, kNoFriction, motion(k * h, 0.0, 0.0, 0.0), kCtx);
     if (r.breaks) {
       EXPECT_EQ(r.breaks, 1);  // tension bit
       EXPECT_EQ(r.normal_force, 0.0);
@@ -127,7 +130,8 @@ TEST(ParallelBond, BreaksInShearAtCohesionPlusFrictionTimesArea) {
     double last = 0.0;
     int k = 1;
     for (; k < 20000; ++k) {
-      const PairResult r = ParallelBondContact::update(st, p, kNoFriction, motion(-delta, v, 0.0, 0.0), kCtx);
+      const PairResult r =
+          ParallelBondContact::update(st, p, kNoFriction, motion(-delta, v, 0.0, 0.0), kCtx);
       if (r.breaks) {
         EXPECT_EQ(r.breaks, 1 << 4) << phi_deg;  // shear bit
         break;
@@ -149,7 +153,8 @@ TEST(ParallelBond, BreaksInBendingWhenMomentReachesStrengthTimesIOverR) {
   double last = 0.0;
   int k = 1;
   for (; k < 20000; ++k) {
-    const PairResult r = ParallelBondContact::update(st, p, kNoFriction, motion(0.0, 0.0, 0.0, dtheta), kCtx);
+    const PairResult r =
+        ParallelBondContact::update(st, p, kNoFriction, motion(0.0, 0.0, 0.0, dtheta), kCtx);
     if (r.breaks) {
       EXPECT_EQ(r.breaks, 1);  // bending breaks in tension (sigma_max)
       EXPECT_EQ(r.moment, 0.0);
@@ -179,7 +184,8 @@ TEST(ParallelBond, EnginePairPulledApartBreaksAtStrengthAndLogsOneCrack) {
   double min_fn = 0.0;
   for (int k = 0; k < 200000 && sim.cracks().empty(); ++k) {
     sim.step();
-    sim.for_each_contact([&](const Simulation::ContactView& c) { min_fn = std::min(min_fn, c.fn); });
+    sim.for_each_contact(
+        [&](const Simulation::ContactView& c) { min_fn = std::min(min_fn, c.fn); });
   }
   ASSERT_EQ(sim.cracks().size(), 1u);
   EXPECT_EQ(sim.cracks()[0].mode, CrackMode::tension);
@@ -199,7 +205,7 @@ TEST(ParallelBond, EnginePairPulledApartBreaksAtStrengthAndLogsOneCrack) {
 TEST(ParallelBond, HybridAssignmentKeepsLinearContactsBesideBonds) {
   auto sim = make_sim(explicit_lm(1e7, 1e7), 0.5);
   sim.add_particle(0.0, 0.0, kR, 2700);
-  sim.add_particle(2 * kR - 1e-6, 0.0, kR, 2700);      // gap -1e-6: bonded
+  sim.add_particle(2 * kR - 1e-6, 0.0, kR, 2700);         // gap -1e-6: bonded
   sim.add_particle(4 * kR - 1e-6 + 2e-6, 0.0, kR, 2700);  // gap +2e-6 to ball 1: linear
   Rng rng(1);
   const auto c = sim.install_bonds(BondParams{pb_params()}, 0.0, 5e-6, rng);
@@ -256,7 +262,8 @@ Simulation stretched_pb_block() {
   auto sim = make_sim(explicit_lm(1e8, 5e7), 0.5, s);
   Rng rng(5, "block");
   for (int k = 0; k < 600; ++k)
-    sim.add_particle((k % 30) * 2 * kR * 0.99, (k / 30) * 2 * kR * 0.99, kR * rng.uniform(0.995, 1.0), 2700);
+    sim.add_particle((k % 30) * 2 * kR * 0.99, (k / 30) * 2 * kR * 0.99,
+                     kR * rng.uniform(0.995, 1.0), 2700);
   auto p = pb_params();
   p.tensile_strength = 1e6;
   (void)sim.install_bonds(BondParams{p}, -1.2e-5, 1e-5, rng);
@@ -282,7 +289,8 @@ TEST(ParallelBond, BondedBlockIsThreadIndependent) {
   ASSERT_GT(a.pair_count(), 0u);  // linear contacts beside the bonds
   ASSERT_GT(a.cracks().size(), 0u);
   ASSERT_EQ(a.cracks().size(), b.cracks().size());
-  for (std::size_t k = 0; k < a.cracks().size(); ++k) EXPECT_EQ(a.cracks()[k].time, b.cracks()[k].time);
+  for (std::size_t k = 0; k < a.cracks().size(); ++k)
+    EXPECT_EQ(a.cracks()[k].time, b.cracks()[k].time);
   const auto ca = a.checkpoint(), cb = b.checkpoint();
   EXPECT_EQ(ca.reals, cb.reals);
   EXPECT_EQ(ca.ints, cb.ints);

@@ -17,9 +17,9 @@ namespace {
 constexpr double kRho = 2700.0;
 // Dyadic geometry: every position and branch vector below is exact in binary, so the
 // boundary pair's minimum image (x_B - x_A) - L equals the interior branch bit for bit.
-constexpr double kL = 0.0625;                // cell length [m]
-constexpr double kR = 1.0 / 1024.0;          // radius [m]
-constexpr double kDelta = 1.0 / 1048576.0;   // overlap [m]
+constexpr double kL = 0.0625;               // cell length [m]
+constexpr double kR = 1.0 / 1024.0;         // radius [m]
+constexpr double kDelta = 1.0 / 1048576.0;  // overlap [m]
 constexpr double kKn = 1e8, kKs = 5e7;
 
 // Ball A at xa, ball B to its left at distance 2R - delta (through the boundary when
@@ -55,12 +55,15 @@ Simulation periodic_box(int n) {
   const int cols = 22;  // the grid continues through the boundary
   for (int k = 0; k < n; ++k) {
     const int cx = k % cols, cy = k / cols;
-    const int id = sim.add_particle((cx + 0.5) * pitch, (cy + 0.5) * pitch, rng.uniform(0.85e-3, rmax), kRho);
+    const int id =
+        sim.add_particle((cx + 0.5) * pitch, (cy + 0.5) * pitch, rng.uniform(0.85e-3, rmax), kRho);
     sim.set_velocity(id, 0.5 + 0.3 * (2 * rng.uniform() - 1), 0.3 * (2 * rng.uniform() - 1), 0.0);
   }
   const double height = (n / cols + 1) * pitch;
   Wall b;
-  b.x0 = -0.01; b.x1 = width + 0.01; b.y0 = b.y1 = 0.0;
+  b.x0 = -0.01;
+  b.x1 = width + 0.01;
+  b.y0 = b.y1 = 0.0;
   sim.add_wall(b);
   Wall t = b;
   std::swap(t.x0, t.x1);
@@ -94,7 +97,9 @@ TEST(Periodic, PairAcrossTheBoundaryHasTheClosedFormNormalForce) {
     EXPECT_DOUBLE_EQ(sim.particles().fx[0], kKn * kDelta) << across;
     EXPECT_DOUBLE_EQ(sim.particles().fx[1], -kKn * kDelta) << across;
     // Strain energy Fn^2 / (2 kn) (same gap through the image).
-    EXPECT_NEAR(sim.energy().strain, 0.5 * kKn * kDelta * kDelta, 1e-12 * 0.5 * kKn * kDelta * kDelta) << across;
+    EXPECT_NEAR(sim.energy().strain, 0.5 * kKn * kDelta * kDelta,
+                1e-12 * 0.5 * kKn * kDelta * kDelta)
+        << across;
   }
 }
 
@@ -131,14 +136,17 @@ TEST(Periodic, MomentumConservedWhileBallsCrossTheBoundary) {
   auto sim = make_sim(explicit_lm(1e7, 5e6), 0.5);
   sim.set_periodic_x(0.0, 0.021);
   Wall b;
-  b.x0 = -0.005; b.x1 = 0.026; b.y0 = b.y1 = -1.2e-3;
+  b.x0 = -0.005;
+  b.x1 = 0.026;
+  b.y0 = b.y1 = -1.2e-3;
   sim.add_wall(b);
   b.y0 = b.y1 = 20.1e-3;
   std::swap(b.x0, b.x1);
   sim.add_wall(b);
   Rng rng(3, "periodic-momentum");
   for (int k = 0; k < 100; ++k) {
-    const int id = sim.add_particle((k % 10) * 2.1e-3, (k / 10) * 2.1e-3, rng.uniform(0.9e-3, 1.1e-3), kRho);
+    const int id =
+        sim.add_particle((k % 10) * 2.1e-3, (k / 10) * 2.1e-3, rng.uniform(0.9e-3, 1.1e-3), kRho);
     sim.set_velocity(id, 1.0 + rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-100, 100));
   }
   const auto [px0, py0, s0] = test::momentum(sim.particles());
@@ -148,7 +156,8 @@ TEST(Periodic, MomentumConservedWhileBallsCrossTheBoundary) {
     const auto& lm = sim.contact_set<LinearContact>();
     const auto& p = sim.particles();
     for (std::size_t k = 0; k < lm.size(); ++k)
-      across += lm.fn_out[k] != 0.0 && std::fabs(p.x[lm.second[k]] - p.x[lm.first[k]]) > 0.5 * 0.021;
+      across +=
+          lm.fn_out[k] != 0.0 && std::fabs(p.x[lm.second[k]] - p.x[lm.first[k]]) > 0.5 * 0.021;
   }
   const auto [px, py, s] = test::momentum(sim.particles());
   // The balls drift ~1 m/s for 20,000 x dt: many periods, wrapped at every rebuild.
@@ -160,7 +169,8 @@ TEST(Periodic, MomentumConservedWhileBallsCrossTheBoundary) {
   }
   // Forces are exact +-F pairs across the boundary too; only summation round-off remains.
   EXPECT_NEAR(px, px0, 1e-12 * s0);
-  (void)py; (void)py0;
+  (void)py;
+  (void)py0;
 }
 
 TEST(Periodic, OneAndTwoThreadsAndARestartGiveIdenticalState) {
@@ -215,7 +225,8 @@ TEST(Periodic, InputChecks) {
     other.restore(old);
     ADD_FAILURE() << "an old-format checkpoint was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("creepdem-dem-checkpoint-2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("creepdem-dem-checkpoint-2"), std::string::npos)
+        << e.what();
   }
 }
 

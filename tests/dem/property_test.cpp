@@ -29,7 +29,10 @@ Simulation busy_sim() {
   // 800 balls: enough pairs and bodies that every loop runs threaded (kParallelMin = 512).
   test::add_random_box(sim, 800, 0.08, 0.06, 0.6e-3, 0.9e-3, 9, 0.3);
   Wall top;
-  top.x0 = 0; top.y0 = 0.045; top.x1 = 0.08; top.y1 = 0.045;
+  top.x0 = 0;
+  top.y0 = 0.045;
+  top.x1 = 0.08;
+  top.y1 = 0.045;
   top.motion = WallMotion::servo;
   top.servo_dir_y = -1;
   top.servo_target = 1e5;
@@ -68,8 +71,14 @@ TEST(Property, RestartContinuesBitIdentically) {
   a.step(4000);
   ASSERT_GT(a.rebuild_count(), 3);
 
-  auto b = make_sim([] { LinearParams lm = explicit_lm(1e7, 5e6); lm.normal_damping_ratio = 0.05; lm.shear_damping_ratio = 0.05; return lm; }(),
-                    0.5, busy_settings(), 0.3);
+  auto b = make_sim(
+      [] {
+        LinearParams lm = explicit_lm(1e7, 5e6);
+        lm.normal_damping_ratio = 0.05;
+        lm.shear_damping_ratio = 0.05;
+        return lm;
+      }(),
+      0.5, busy_settings(), 0.3);
   b.restore(mid);
   b.step(4000);
   expect_same_state(a, b);
@@ -102,7 +111,8 @@ TEST(Property, EnergyBalanceWithFrictionDampingAndMovingWall) {
   const double e0 = sim.energy().balance_error();
   sim.step(8000);
   const auto e = sim.energy();
-  const double scale = e.kinetic + e.strain + e.slip + e.damping + e.dashpot + std::fabs(e.boundary_work);
+  const double scale =
+      e.kinetic + e.strain + e.slip + e.damping + e.dashpot + std::fabs(e.boundary_work);
   EXPECT_GT(e.slip, 0.0);
   EXPECT_GT(e.damping, 0.0);
   EXPECT_GT(e.dashpot, 0.0);
@@ -143,8 +153,10 @@ TEST(Property, RestartingTheClockAndWorkLeavesTheMotionUnchanged) {
   EXPECT_NEAR(b.time(), a.time() - t_a, 1e-12 * a.time());
   const Energy ea = a.energy(), eb = b.energy();
   EXPECT_NEAR(eb.damping, ea.damping - before.damping, 1e-9 * ea.damping);
-  EXPECT_NEAR(eb.boundary_work, ea.boundary_work - before.boundary_work, 1e-9 * std::fabs(ea.boundary_work));
-  const double scale = eb.kinetic + eb.strain + eb.slip + eb.damping + eb.dashpot + std::fabs(eb.boundary_work);
+  EXPECT_NEAR(eb.boundary_work, ea.boundary_work - before.boundary_work,
+              1e-9 * std::fabs(ea.boundary_work));
+  const double scale =
+      eb.kinetic + eb.strain + eb.slip + eb.damping + eb.dashpot + std::fabs(eb.boundary_work);
   EXPECT_NEAR(eb.balance_error(), e0.balance_error(), 0.02 * scale);
 }
 
@@ -162,7 +174,8 @@ TEST(Property, PermutedFrictionlessPackingEvolvesTheSame) {
   Simulation a = make(), b = make();
   const std::size_t n = a.particles().size();
   std::vector<std::int32_t> order(n);
-  for (std::size_t q = 0; q < n; ++q) order[q] = static_cast<std::int32_t>((q * 7919) % n);  // 7919 prime, n = 800
+  for (std::size_t q = 0; q < n; ++q)
+    order[q] = static_cast<std::int32_t>((q * 7919) % n);  // 7919 prime, n = 800
   ASSERT_GT(a.lm_active_count(), 0u);
   b.permute_particles(order);
   a.step(300);
@@ -175,8 +188,8 @@ TEST(Property, PermutedFrictionlessPackingEvolvesTheSame) {
     scale = std::max(scale, std::hypot(a.particles().vx[o], a.particles().vy[o]) * a.time());
     EXPECT_EQ(b.particles().r[q], a.particles().r[o]);
   }
-  EXPECT_GT(scale, 1e-6);            // the balls did move
-  EXPECT_LT(worst, 1e-9 * 0.08);     // positions agree to ~1e-9 of the box
+  EXPECT_GT(scale, 1e-6);         // the balls did move
+  EXPECT_LT(worst, 1e-9 * 0.08);  // positions agree to ~1e-9 of the box
   EXPECT_NEAR(b.energy().kinetic, a.energy().kinetic, 1e-9 * a.energy().kinetic + 1e-30);
 
   std::vector<std::int32_t> bad = order;

@@ -15,18 +15,21 @@ inline LinearParams explicit_lm(double kn, double ks) {
   return p;
 }
 
-inline Simulation make_sim(const LinearParams& lm, double mu, EngineSettings s = {}, double wall_mu = 0.0) {
-  return Simulation(s, lm, rpt::FrictionLaw{rpt::ConstantFriction{mu}}, lm, rpt::ConstantFriction{wall_mu});
+inline Simulation make_sim(const LinearParams& lm, double mu, EngineSettings s = {},
+                           double wall_mu = 0.0) {
+  return Simulation(s, lm, rpt::FrictionLaw{rpt::ConstantFriction{mu}}, lm,
+                    rpt::ConstantFriction{wall_mu});
 }
 
 inline bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 // A random loose assembly in a box of four fixed walls, with random velocities: exercises
 // contacts, walls and neighbour rebuilds.
-inline void add_random_box(Simulation& sim, int n, double width, double height, double rmin, double rmax,
-                           std::uint64_t seed, double speed) {
+inline void add_random_box(Simulation& sim, int n, double width, double height, double rmin,
+                           double rmax, std::uint64_t seed, double speed) {
   Rng rng(seed, "test-box");
   const int cols = static_cast<int>(width / (2.2 * rmax));
   for (int k = 0; k < n; ++k) {
@@ -36,10 +39,26 @@ inline void add_random_box(Simulation& sim, int n, double width, double height, 
     sim.set_velocity(id, speed * (2 * rng.uniform() - 1), speed * (2 * rng.uniform() - 1), 0.0);
   }
   Wall w;
-  w.x0 = 0; w.y0 = 0; w.x1 = width; w.y1 = 0; sim.add_wall(w);
-  w.x0 = width; w.y0 = 0; w.x1 = width; w.y1 = height; sim.add_wall(w);
-  w.x0 = width; w.y0 = height; w.x1 = 0; w.y1 = height; sim.add_wall(w);
-  w.x0 = 0; w.y0 = height; w.x1 = 0; w.y1 = 0; sim.add_wall(w);
+  w.x0 = 0;
+  w.y0 = 0;
+  w.x1 = width;
+  w.y1 = 0;
+  sim.add_wall(w);
+  w.x0 = width;
+  w.y0 = 0;
+  w.x1 = width;
+  w.y1 = height;
+  sim.add_wall(w);
+  w.x0 = width;
+  w.y0 = height;
+  w.x1 = 0;
+  w.y1 = height;
+  sim.add_wall(w);
+  w.x0 = 0;
+  w.y0 = height;
+  w.x1 = 0;
+  w.y1 = 0;
+  sim.add_wall(w);
 }
 
 // Linear momentum (x, y) and the sum of |m v|, the scale for the round-off tolerance.

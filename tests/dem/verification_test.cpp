@@ -35,8 +35,11 @@ ImpactResult run_impact(double damping_ratio, double kn) {
   bool started = false;
   for (int k = 0; k < 200000; ++k) {
     sim.step();
-    if (sim.lm_active_count() > 0) { ++active; started = true; }
-    else if (started) break;
+    if (sim.lm_active_count() > 0) {
+      ++active;
+      started = true;
+    } else if (started)
+      break;
   }
   const auto& p = sim.particles();
   return {active * sim.timestep(), (p.vx[1] - p.vx[0]) / (2 * v)};
@@ -70,13 +73,17 @@ struct PushResult {
 };
 // A disk pressed on a fixed wall by N and pushed along it by T (loads applied at t = 0).
 // A shear dashpot (off while slipping) removes the elastic start-up oscillation.
-PushResult push_disk(double T, double N, double mu, bool rotation_fixed, double time, double shear_damping) {
+PushResult push_disk(double T, double N, double mu, bool rotation_fixed, double time,
+                     double shear_damping) {
   const double kn = 1e7, R = 1e-3;
   LinearParams lm = explicit_lm(kn, kn);
   lm.shear_damping_ratio = shear_damping;
   auto sim = make_sim(lm, mu, {}, mu);
   Wall w;
-  w.x0 = -1.0; w.y0 = 0.0; w.x1 = 1.0; w.y1 = 0.0;
+  w.x0 = -1.0;
+  w.y0 = 0.0;
+  w.x1 = 1.0;
+  w.y1 = 0.0;
   sim.add_wall(w);
   sim.add_particle(0.0, R - N / kn, R, kRho);  // at the equilibrium overlap
   sim.set_external_load(0, T, -N, 0.0);
@@ -144,7 +151,8 @@ TEST(Verification, UndampedAssemblyConservesEnergyAndDriftShrinksWithTimestep) {
   // halving dt must cut the worst deviation by well over 2 (measured ~4.8).
   const double d1 = energy_drift(0.4, 100000);
   const double d2 = energy_drift(0.2, 200000);  // same physical time, half the step
-  std::printf("energy drift over 1e5 steps: safety 0.4 -> %.3e, safety 0.2 (2e5 steps) -> %.3e\n", d1, d2);
+  std::printf("energy drift over 1e5 steps: safety 0.4 -> %.3e, safety 0.2 (2e5 steps) -> %.3e\n",
+              d1, d2);
   RecordProperty("drift_safety_0_4", std::to_string(d1));
   RecordProperty("drift_safety_0_2", std::to_string(d2));
   EXPECT_LT(d1, 2e-2);
@@ -155,7 +163,8 @@ TEST(Verification, LinearMomentumConservedToRoundOff) {
   auto sim = make_sim(explicit_lm(1e7, 5e6), 0.5);
   Rng rng(3, "momentum");
   for (int k = 0; k < 100; ++k) {
-    const int id = sim.add_particle((k % 10) * 2.1e-3, (k / 10) * 2.1e-3, rng.uniform(0.9e-3, 1.1e-3), kRho);
+    const int id =
+        sim.add_particle((k % 10) * 2.1e-3, (k / 10) * 2.1e-3, rng.uniform(0.9e-3, 1.1e-3), kRho);
     sim.set_velocity(id, rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-100, 100));
   }
   const auto [px0, py0, s0] = test::momentum(sim.particles());
@@ -174,15 +183,32 @@ TEST(Verification, ServoWallHoldsTargetStress) {
   const double R = 1e-3, width = 20 * 2 * R, target = 1e6;
   Rng rng(5, "servo");
   for (int k = 0; k < 200; ++k)
-    sim.add_particle(R + (k % 20) * 2 * R, R + (k / 20) * 2 * R + 1e-5, R * rng.uniform(0.95, 1.0), kRho);
+    sim.add_particle(R + (k % 20) * 2 * R, R + (k / 20) * 2 * R + 1e-5, R * rng.uniform(0.95, 1.0),
+                     kRho);
   Wall w;
-  w.x0 = 0; w.y0 = 0; w.x1 = width; w.y1 = 0; sim.add_wall(w);
-  w.x0 = width; w.y0 = 0; w.x1 = width; w.y1 = 0.05; sim.add_wall(w);
-  w.x0 = 0; w.y0 = 0.05; w.x1 = 0; w.y1 = 0; sim.add_wall(w);
+  w.x0 = 0;
+  w.y0 = 0;
+  w.x1 = width;
+  w.y1 = 0;
+  sim.add_wall(w);
+  w.x0 = width;
+  w.y0 = 0;
+  w.x1 = width;
+  w.y1 = 0.05;
+  sim.add_wall(w);
+  w.x0 = 0;
+  w.y0 = 0.05;
+  w.x1 = 0;
+  w.y1 = 0;
+  sim.add_wall(w);
   Wall top;
-  top.x0 = 0; top.y0 = 20 * R + 2e-4; top.x1 = width; top.y1 = top.y0;
+  top.x0 = 0;
+  top.y0 = 20 * R + 2e-4;
+  top.x1 = width;
+  top.y1 = top.y0;
   top.motion = WallMotion::servo;
-  top.servo_dir_x = 0; top.servo_dir_y = -1;
+  top.servo_dir_x = 0;
+  top.servo_dir_y = -1;
   top.servo_target = target;
   top.servo_gain = 0.5;
   top.servo_max_speed = 0.05;
@@ -251,8 +277,9 @@ namespace {
 struct LatticeStrength {
   double tensile = 1e12, cohesion = 1e12, friction_angle = 0.5;  // default: elastic, nothing breaks
 };
-std::size_t add_bonded_lattice(Simulation& sim, int nx, int ny, double R, double Estar, double kappa,
-                               int skip_col = -1, int skip_row = -1, LatticeStrength strength = {}) {
+std::size_t add_bonded_lattice(Simulation& sim, int nx, int ny, double R, double Estar,
+                               double kappa, int skip_col = -1, int skip_row = -1,
+                               LatticeStrength strength = {}) {
   const double d = 2 * R;
   for (int r = 0; r < ny; ++r)
     for (int c = 0; c < nx; ++c)
@@ -275,7 +302,8 @@ TEST(Verification, BondedTriangularLatticeElasticConstants) {
   const double R = 1e-3, d = 2 * R, Estar = 30e9, kappa = 1.8;
   auto sim = make_sim(explicit_lm(1e8, 1e8), 0.5);
   const int nx = 30, ny = 30;
-  ASSERT_EQ(add_bonded_lattice(sim, nx, ny, R, Estar, kappa), static_cast<std::size_t>(3 * nx * ny - 2 * nx - 2 * ny + 1))
+  ASSERT_EQ(add_bonded_lattice(sim, nx, ny, R, Estar, kappa),
+            static_cast<std::size_t>(3 * nx * ny - 2 * nx - 2 * ny + 1))
       << "every lattice bond";
   std::vector<std::int32_t> interior;  // balls 3 rows/columns away from the edge
   for (int r = 3; r < ny - 3; ++r)
@@ -297,10 +325,14 @@ TEST(Verification, BondedTriangularLatticeElasticConstants) {
     const double dx = p.x[v.j] - p.x[v.i], dy = p.y[v.j] - p.y[v.i], l = std::hypot(dx, dy);
     const double nxv = dx / l, nyv = dy / l;
     const double Fx = v.fn * nxv - v.fs * nyv, Fy = v.fn * nyv + v.fs * nxv;
-    sxx += w * Fx * dx; syy += w * Fy * dy; sxy += w * 0.5 * (Fx * dy + Fy * dx);
+    sxx += w * Fx * dx;
+    syy += w * Fy * dy;
+    sxy += w * 0.5 * (Fx * dy + Fy * dx);
   });
   const double A = interior.size() * std::sqrt(3.0) / 2 * d * d;  // t = 1 m
-  sxx /= A; syy /= A; sxy /= A;
+  sxx /= A;
+  syy /= A;
+  sxy /= A;
   const double Kn = Estar, Ks = Estar / kappa;
   const double C11 = std::sqrt(3.0) / 4 * (3 * Kn + Ks), C12 = std::sqrt(3.0) / 4 * (Kn - Ks);
   // Tolerance 1e-5: the strain is 1e-7, so geometric nonlinearity is ~1e-7 relative; the rest
@@ -340,7 +372,10 @@ TEST(Verification, BondedTriangularLatticeFailsInShearAtTheClosedFormStrain) {
     }
     sim.set_timestep(dt);
     std::int64_t k = 0;
-    while (sim.cracks().empty() && k < 40000) { sim.step(); ++k; }
+    while (sim.cracks().empty() && k < 40000) {
+      sim.step();
+      ++k;
+    }
     ASSERT_FALSE(sim.cracks().empty()) << "phi " << phi;
     // The forces of step k see the positions after k - 1 moves.
     const double e_break = rate * dt * static_cast<double>(k - 1);
@@ -349,8 +384,10 @@ TEST(Verification, BondedTriangularLatticeFailsInShearAtTheClosedFormStrain) {
     // Every inclined bond breaks in that step, both elements, in shear; no horizontal one.
     const std::size_t horizontal = static_cast<std::size_t>(ny * (nx - 1));
     EXPECT_EQ(sim.cracks().size(), 2 * (bonds - horizontal)) << "phi " << phi;
-    EXPECT_EQ(sim.crack_count(CrackMode::shear), static_cast<std::int64_t>(2 * (bonds - horizontal)));
-    std::printf("lattice shear failure, phi %.0f deg: e = %.6e, closed form %.6e\n", phi * 180 / kPi, e_break, e_star);
+    EXPECT_EQ(sim.crack_count(CrackMode::shear),
+              static_cast<std::int64_t>(2 * (bonds - horizontal)));
+    std::printf("lattice shear failure, phi %.0f deg: e = %.6e, closed form %.6e\n",
+                phi * 180 / kPi, e_break, e_star);
   }
 }
 

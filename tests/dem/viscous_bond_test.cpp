@@ -41,7 +41,9 @@ ViscousBondParams vb_params(double a_n, double a_s, double n_n = 1.0, double n_s
   return p;
 }
 
-ParallelBondParams elastic(const ViscousBondParams& v) { return static_cast<const ParallelBondParams&>(v); }
+ParallelBondParams elastic(const ViscousBondParams& v) {
+  return static_cast<const ParallelBondParams&>(v);
+}
 
 PairMotion motion(double gap, double ds_dot, double w1, double w2) {
   PairMotion m{};
@@ -74,10 +76,18 @@ TEST(ViscousBond, ValidateNamesKeyValueAndConstraint) {
   p.shear_reference_stress = 0.0;
   const auto e = p.validate();
   ASSERT_EQ(e.size(), 4u);
-  EXPECT_NE(e[0].find("viscous_bond.tensile_strength = -1: must be finite and >= 0"), std::string::npos) << e[0];
-  EXPECT_NE(e[1].find("viscous_bond.normal_creep_exponent = 0.5: must be in [1, 20]"), std::string::npos) << e[1];
-  EXPECT_NE(e[2].find("viscous_bond.shear_creep_rate = -2: must be finite and >= 0"), std::string::npos) << e[2];
-  EXPECT_NE(e[3].find("viscous_bond.shear_reference_stress = 0: must be finite and > 0"), std::string::npos) << e[3];
+  EXPECT_NE(e[0].find("viscous_bond.tensile_strength = -1: must be finite and >= 0"),
+            std::string::npos)
+      << e[0];
+  EXPECT_NE(e[1].find("viscous_bond.normal_creep_exponent = 0.5: must be in [1, 20]"),
+            std::string::npos)
+      << e[1];
+  EXPECT_NE(e[2].find("viscous_bond.shear_creep_rate = -2: must be finite and >= 0"),
+            std::string::npos)
+      << e[2];
+  EXPECT_NE(e[3].find("viscous_bond.shear_reference_stress = 0: must be finite and > 0"),
+            std::string::npos)
+      << e[3];
   EXPECT_THROW((void)ViscousBondContact::install(p, kR, kR, 0.0, 0.5), InputError);
   EXPECT_TRUE(vb_params(0.0, 0.0).validate().empty());
 }
@@ -112,7 +122,8 @@ TEST(ViscousBond, ConstantTensileForceCreepsAtTheNortonRate) {
     double gap = 0.0;
     auto carried = [&](double g) {
       auto t = st;
-      return -ViscousBondContact::update(t, p, kNoFriction, motion(g, 0.0, 0.0, 0.0), ctx).normal_force;
+      return -ViscousBondContact::update(t, p, kNoFriction, motion(g, 0.0, 0.0, 0.0), ctx)
+                  .normal_force;
     };
     double g_first = 0.0;
     const int steps = 200;
@@ -127,12 +138,14 @@ TEST(ViscousBond, ConstantTensileForceCreepsAtTheNortonRate) {
         f1 = carried(g1) - force;
       }
       gap = g1;
-      const PairResult r = ViscousBondContact::update(st, p, kNoFriction, motion(gap, 0.0, 0.0, 0.0), ctx);
+      const PairResult r =
+          ViscousBondContact::update(st, p, kNoFriction, motion(gap, 0.0, 0.0, 0.0), ctx);
       ASSERT_NEAR(-r.normal_force, force, 1e-12 * force);
       if (k == 0) g_first = gap;
     }
     const double rate = (gap - g_first) / ((steps - 1) * dt);
-    const double expected = p.normal_creep_rate * std::pow(force / (s.a * p.normal_reference_stress), n);
+    const double expected =
+        p.normal_creep_rate * std::pow(force / (s.a * p.normal_reference_stress), n);
     EXPECT_NEAR(rate, expected, 1e-9 * expected) << "n " << n;
     // The elastic stretch is F/(kn_bar A): the rest of the opening is creep.
     EXPECT_NEAR(gap - st.creep_normal, force / (s.kn_bar * s.a), 1e-9 * force / (s.kn_bar * s.a));
@@ -165,7 +178,8 @@ TEST(ViscousBond, EngineBallUnderConstantForceCreepsAtTheNortonRate) {
     sim.step(100000);
     const double x2 = sim.particles().x[1], t2 = sim.time();
     const double rate = (x2 - x1) / (t2 - t1);
-    const double expected = p.normal_creep_rate * std::pow(force / (s.a * p.normal_reference_stress), n);
+    const double expected =
+        p.normal_creep_rate * std::pow(force / (s.a * p.normal_reference_stress), n);
     const double k = s.kn_bar * s.a, m = sim.particles().mass[1], omega = std::sqrt(k / m);
     EXPECT_NEAR(rate, expected, 2.0 / (omega * (t2 - t1)) * expected) << "n " << n;
     double fn = 0.0;
@@ -189,10 +203,12 @@ TEST(ViscousBond, RelaxationAtFixedDisplacementIsTheMaxwellExponentialForNEquals
   const double delta = 2e-7, d = 1e-7, theta = 1e-4;  // below the strengths
   auto st = ViscousBondContact::install(p, kR, kR, 0.0, 0.5);
   double work = 0.0;
-  PairResult r = ViscousBondContact::update(st, p, kNoFriction, motion(delta, d / dt, 0.0, theta / dt), ctx);
+  PairResult r =
+      ViscousBondContact::update(st, p, kNoFriction, motion(delta, d / dt, 0.0, theta / dt), ctx);
   work += r.dashpot_work;
   // Elastic energy the first update would have stored without creep.
-  const double w0 = 0.5 * s.kn_bar * s.a * delta * delta + 0.5 * s.ks_bar * s.a * d * d + 0.5 * s.kn_bar * s.i * theta * theta;
+  const double w0 = 0.5 * s.kn_bar * s.a * delta * delta + 0.5 * s.ks_bar * s.a * d * d +
+                    0.5 * s.kn_bar * s.i * theta * theta;
   const int steps = 3000;  // t = 3 tau_n
   for (int k = 2; k <= steps; ++k) {
     r = ViscousBondContact::update(st, p, kNoFriction, motion(delta, 0.0, 0.0, 0.0), ctx);
@@ -201,7 +217,8 @@ TEST(ViscousBond, RelaxationAtFixedDisplacementIsTheMaxwellExponentialForNEquals
   ASSERT_EQ(r.breaks, 0);
   const double t = steps * dt;
   const double hn = dt / tau_n, hs = dt / tau_s;
-  const double fn0 = -s.kn_bar * s.a * delta, fs0 = -s.ks_bar * s.a * d, m0 = -s.kn_bar * s.i * theta;
+  const double fn0 = -s.kn_bar * s.a * delta, fs0 = -s.ks_bar * s.a * d,
+               m0 = -s.kn_bar * s.i * theta;
   const double be_n = std::pow(1.0 + hn, -steps), be_s = std::pow(1.0 + hs, -steps);
   EXPECT_NEAR(r.normal_force / fn0, be_n, 1e-12);
   EXPECT_NEAR(r.moment / m0, be_n, 1e-12);
@@ -210,7 +227,8 @@ TEST(ViscousBond, RelaxationAtFixedDisplacementIsTheMaxwellExponentialForNEquals
   EXPECT_NEAR(r.normal_force / fn0 / std::exp(-t / tau_n), 1.0, tol_n);
   EXPECT_NEAR(r.moment / m0 / std::exp(-t / tau_n), 1.0, tol_n);
   EXPECT_NEAR(r.shear_force / fs0 / std::exp(-t / tau_s), 1.0, tol_s);
-  EXPECT_GT(std::fabs(r.normal_force / fn0 / std::exp(-t / tau_n) - 1.0), 0.1 * tol_n);  // BE bias is seen
+  EXPECT_GT(std::fabs(r.normal_force / fn0 / std::exp(-t / tau_n) - 1.0),
+            0.1 * tol_n);  // BE bias is seen
   // Creep dissipation (dashpot work) = stored energy lost, to the O(h) of the discrete work.
   const double w_end = ViscousBondContact::strain_energy(st, delta, 0.0);
   EXPECT_NEAR(work, w0 - w_end, 2.0 * hn * (w0 - w_end));
@@ -230,7 +248,8 @@ TEST(ViscousBond, PowerLawRelaxationConvergesAtFirstOrderToTheClosedForm) {
     const ContactStepContext ctx{dt, false, StressCorrosionParams{}};
     auto st = ViscousBondContact::install(p, kR, kR, 0.0, 0.5);
     PairResult r{};
-    for (int k = 0; k < steps; ++k) r = ViscousBondContact::update(st, p, kNoFriction, motion(delta, 0.0, 0.0, 0.0), ctx);
+    for (int k = 0; k < steps; ++k)
+      r = ViscousBondContact::update(st, p, kNoFriction, motion(delta, 0.0, 0.0, 0.0), ctx);
     return -r.normal_force / (s.kn_bar * s.a) / exact - 1.0;
   };
   const double e1 = error_at(2000), e2 = error_at(4000);
@@ -249,8 +268,8 @@ TEST(ViscousBond, ZeroCreepRateIsBitIdenticalToTheParallelBond) {
   const rpt::ConstantFriction mu{0.5};
   int broke = -1;
   for (int k = 0; k < 4000; ++k) {
-    const PairMotion m = motion(-1e-8 + 1e-9 * k - 2e-9 * std::sin(0.01 * k), 1e-3 * std::cos(0.003 * k), 0.0,
-                                0.05 * std::sin(0.007 * k));
+    const PairMotion m = motion(-1e-8 + 1e-9 * k - 2e-9 * std::sin(0.01 * k),
+                                1e-3 * std::cos(0.003 * k), 0.0, 0.05 * std::sin(0.007 * k));
     const PairResult a = ViscousBondContact::update(sv, vp, mu, m, ctx);
     const PairResult b = ParallelBondContact::update(sp, pp, mu, m, ctx);
     ASSERT_EQ(std::memcmp(&a.normal_force, &b.normal_force, sizeof(double)), 0) << k;
@@ -258,7 +277,8 @@ TEST(ViscousBond, ZeroCreepRateIsBitIdenticalToTheParallelBond) {
     ASSERT_EQ(std::memcmp(&a.moment, &b.moment, sizeof(double)), 0) << k;
     ASSERT_EQ(a.breaks, b.breaks) << k;
     if (a.breaks && broke < 0) broke = k;
-    ASSERT_EQ(ViscousBondContact::strain_energy(sv, m.frame.gap, 0.0), ParallelBondContact::strain_energy(sp, m.frame.gap, 0.0));
+    ASSERT_EQ(ViscousBondContact::strain_energy(sv, m.frame.gap, 0.0),
+              ParallelBondContact::strain_energy(sp, m.frame.gap, 0.0));
   }
   EXPECT_GT(broke, 0);  // the path reaches the strength
 }
@@ -273,7 +293,8 @@ Simulation stretched_block(const P& bond) {
   auto sim = make_sim(explicit_lm(1e8, 5e7), 0.5, s);
   Rng rng(5, "block");
   for (int k = 0; k < 600; ++k)
-    sim.add_particle((k % 30) * 2 * kR * 0.99, (k / 30) * 2 * kR * 0.99, kR * rng.uniform(0.995, 1.0), 2700);
+    sim.add_particle((k % 30) * 2 * kR * 0.99, (k / 30) * 2 * kR * 0.99,
+                     kR * rng.uniform(0.995, 1.0), 2700);
   P p = bond;
   p.tensile_strength = 1e6;
   (void)sim.install_bonds(BondParams{p}, -1.2e-5, 1e-5, rng);
@@ -292,7 +313,8 @@ void expect_same_motion(const Simulation& a, const Simulation& b) {
   EXPECT_TRUE(bitwise_equal(a.particles().w, b.particles().w));
   EXPECT_TRUE(bitwise_equal(a.particles().torque, b.particles().torque));
   ASSERT_EQ(a.cracks().size(), b.cracks().size());
-  for (std::size_t k = 0; k < a.cracks().size(); ++k) EXPECT_EQ(a.cracks()[k].time, b.cracks()[k].time);
+  for (std::size_t k = 0; k < a.cracks().size(); ++k)
+    EXPECT_EQ(a.cracks()[k].time, b.cracks()[k].time);
 }
 }  // namespace
 
@@ -330,7 +352,8 @@ TEST(ViscousBond, CreepingBlockIsThreadIndependent) {
   e.step(1500);
   EXPECT_FALSE(bitwise_equal(a.particles().y, e.particles().y));
   double creep = 0.0;
-  for (const auto& st : a.contact_set<ViscousBondContact>().state) creep += std::fabs(st.creep_normal);
+  for (const auto& st : a.contact_set<ViscousBondContact>().state)
+    creep += std::fabs(st.creep_normal);
   EXPECT_GT(creep, 0.0);
 }
 

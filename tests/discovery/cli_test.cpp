@@ -50,11 +50,13 @@ class JsonChecker {
   bool string() {
     if (s_[i_] != '"') return false;
     for (++i_; i_ < s_.size(); ++i_) {
-      if (s_[i_] == '\\') ++i_;
+      if (s_[i_] == '\\')
+        ++i_;
       else if (s_[i_] == '"') {
         ++i_;
         return true;
-      } else if (static_cast<unsigned char>(s_[i_]) < 0x20) return false;
+      } else if (static_cast<unsigned char>(s_[i_]) < 0x20)
+        return false;
     }
     return false;
   }
@@ -118,7 +120,8 @@ TEST(DiscoveryCli, SaltTestReportAndJson) {
   fs::remove_all(out);
   // Fewer fit points, resamples and candidates than the documented run keep this CI-fast.
   const int rc = run(kExe + " --mapping " + kSrc + "/studies/lab/z3leine.toml --base burgers" +
-                     " --max-fit-points 200 --bootstrap 4 --effects norton arrhenius drift --out " + out.string());
+                     " --max-fit-points 200 --bootstrap 4 --effects norton arrhenius drift --out " +
+                     out.string());
   ASSERT_EQ(rc, 0);
   for (const char* f : {"report.md", "summary.json", "gap.csv", "candidates.csv", "discovery.png",
                         "plots/discovery.dat", "plots/discovery.gp"})
@@ -141,15 +144,22 @@ TEST(DiscoveryCli, BadInputExitsOneAndKeepsOldOutput) {
   fs::remove_all(dir);
   fs::create_directories(dir / "out");
   { std::ofstream(dir / "out" / "keep.txt") << "old"; }
-  { std::ofstream(dir / "bad.csv") << "time_s,axial_stress_MPa,axial_strain_pct\n0,1,0\n1,nan,0\n"; }
-  EXPECT_EQ(run(kExe + " --data " + (dir / "bad.csv").string() + " --out " + (dir / "out").string()), 1);
-  EXPECT_EQ(run(kExe + " --data " + (dir / "missing.csv").string() + " --out " + (dir / "out").string()), 1);
+  {
+    std::ofstream(dir / "bad.csv") << "time_s,axial_stress_MPa,axial_strain_pct\n0,1,0\n1,nan,0\n";
+  }
+  EXPECT_EQ(
+      run(kExe + " --data " + (dir / "bad.csv").string() + " --out " + (dir / "out").string()), 1);
+  EXPECT_EQ(
+      run(kExe + " --data " + (dir / "missing.csv").string() + " --out " + (dir / "out").string()),
+      1);
   EXPECT_EQ(run(kExe + " --mapping " + kSrc + "/studies/lab/z3leine.toml --base maxwell --out " +
-                (dir / "out").string()), 1);
+                (dir / "out").string()),
+            1);
   // A valid run is refused too: "out" is not a creepdem result (io/output_dir.hpp), and the
   // refusal comes before any fit.
   EXPECT_EQ(run(kExe + " --mapping " + kSrc + "/studies/lab/z3leine.toml --no-plots --out " +
-                (dir / "out").string()), 1);
+                (dir / "out").string()),
+            1);
   EXPECT_EQ(slurp(dir / "out" / "keep.txt"), "old");
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();

@@ -24,8 +24,10 @@ namespace st = creepdem::study;
 std::string fit_text() {
   std::string t = st::testing::tiny_text();
   st::testing::replace(t, "loading_strain_rate_per_s = 0.05", "loading_strain_rate_per_s = 0.2");
-  st::testing::replace(t, "stress_MPa = 3.3\nduration_h = 100.0", "stress_MPa = 20.0\nduration_h = 25.0");
-  st::testing::replace(t, "stress_MPa = 6.6\nduration_h = 100.0", "stress_MPa = 23.0\nduration_h = 25.0");
+  st::testing::replace(t, "stress_MPa = 3.3\nduration_h = 100.0",
+                       "stress_MPa = 20.0\nduration_h = 25.0");
+  st::testing::replace(t, "stress_MPa = 6.6\nduration_h = 100.0",
+                       "stress_MPa = 23.0\nduration_h = 25.0");
   st::testing::replace(t, "[[test.stage]]\nstress_MPa = 9.9\nduration_h = 100.0\n", "");
   return t;
 }
@@ -63,17 +65,22 @@ TEST(DemBaseFit, RecoversTimeScaleAndTensileStrengthOfADemRecord) {
   EXPECT_LT(std::abs(std::log2(f.time_scale / (4.0 * ts0))), 0.25) << f.time_scale;
   EXPECT_LT(std::abs(f.strength / t0 - 0.8), 0.05) << f.strength;
   EXPECT_FALSE(f.budget_reached);
-  // Not 0 at the truth: the record's hold starts are estimated on its 600-s samples (2.2e-6 measured).
+  // Not 0 at the truth: the record's hold starts are estimated on its 600-s samples (2.2e-6
+  // measured).
   EXPECT_GT(f.rmse_before, 3.0 * f.rmse_after);
   EXPECT_EQ(f.dem_runs + f.from_disk, f.points_evaluated.size());
   EXPECT_EQ(f.from_disk, 0u);
   EXPECT_EQ(f.study.contacts.flat_joint.tensile_strength, f.strength);
   for (const auto& p : f.points_evaluated)
-    std::printf("  point: time scale x%.4g, tensile x%.3g: hold RMSE %.4g%s, %.1f s\n", p.time_scale_factor,
-                p.strength_factor, std::sqrt(p.sse / static_cast<double>(f.points)), p.failed ? " (failed)" : "",
+    std::printf("  point: time scale x%.4g, tensile x%.3g: hold RMSE %.4g%s, %.1f s\n",
+                p.time_scale_factor, p.strength_factor,
+                std::sqrt(p.sse / static_cast<double>(f.points)), p.failed ? " (failed)" : "",
                 p.seconds);
-  std::printf("fit: %d rounds, %zu DEM runs, %.1f s; time scale x%.4g, tensile x%.4g, hold RMSE %.3g -> %.3g\n",
-              f.rounds, f.dem_runs, f.seconds, f.time_scale / ts0, f.strength / t0, f.rmse_before, f.rmse_after);
+  std::printf(
+      "fit: %d rounds, %zu DEM runs, %.1f s; time scale x%.4g, tensile x%.4g, hold RMSE %.3g -> "
+      "%.3g\n",
+      f.rounds, f.dem_runs, f.seconds, f.time_scale / ts0, f.strength / t0, f.rmse_before,
+      f.rmse_after);
 
   // A second fit on the cache: the same search, every point from disk.
   const d::DemBaseFitResult g = d::fit_dem_base(study, rec, {}, o, b);
@@ -81,7 +88,8 @@ TEST(DemBaseFit, RecoversTimeScaleAndTensileStrengthOfADemRecord) {
   EXPECT_EQ(g.from_disk, f.points_evaluated.size());
   EXPECT_EQ(g.time_scale, f.time_scale);
   EXPECT_EQ(g.strength, f.strength);
-  std::printf("second fit: %zu DEM runs, %zu from the disk cache, %.2f s\n", g.dem_runs, g.from_disk, g.seconds);
+  std::printf("second fit: %zu DEM runs, %zu from the disk cache, %.2f s\n", g.dem_runs,
+              g.from_disk, g.seconds);
   std::filesystem::remove_all(cache);
 }
 

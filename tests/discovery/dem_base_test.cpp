@@ -125,7 +125,8 @@ TEST(DemBaseDiskCache, ASecondBaseReusesTheRunsOnDisk) {
   d::EffectFit strong;
   {
     const d::DemBase a(st::testing::tiny_study(), o);
-    const d::EffectFit b = a.fit(std::nullopt, std::vector<double>{0.0}, std::vector<double>{0.0}, nullptr);
+    const d::EffectFit b =
+        a.fit(std::nullopt, std::vector<double>{0.0}, std::vector<double>{0.0}, nullptr);
     base_eps = series(a.run_for(b));
     strong.effect = d::Effect::degradation;
     strong.values = {a.corrosion_rate_at(2)};
@@ -135,7 +136,8 @@ TEST(DemBaseDiskCache, ASecondBaseReusesTheRunsOnDisk) {
   }
   log.clear();
   const d::DemBase b(st::testing::tiny_study(), o);
-  const d::EffectFit f = b.fit(std::nullopt, std::vector<double>{0.0}, std::vector<double>{0.0}, nullptr);
+  const d::EffectFit f =
+      b.fit(std::nullopt, std::vector<double>{0.0}, std::vector<double>{0.0}, nullptr);
   EXPECT_EQ(series(b.run_for(f)), base_eps);
   EXPECT_EQ(series(b.run_for(strong)), strong_eps);
   EXPECT_EQ(b.dem_runs(), 0u);

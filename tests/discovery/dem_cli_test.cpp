@@ -41,8 +41,8 @@ TEST(DiscoveryDemCli, BaseDemWithoutStudyExits1) {
 
 TEST(DiscoveryDemCli, StudyWithContinuumBaseExits1) {
   const fs::path out = out_dir("mixed");
-  EXPECT_EQ(run(kExe + salt() + " --study " + kSrc + "/studies/quick.toml --base norton_burgers --out " +
-                out.string()),
+  EXPECT_EQ(run(kExe + salt() + " --study " + kSrc +
+                "/studies/quick.toml --base norton_burgers --out " + out.string()),
             1);
   EXPECT_FALSE(fs::exists(out));
 }
@@ -66,9 +66,9 @@ TEST(DiscoveryDemCli, BadBaseFitBudgetIsRefusedNamingTheOption) {
   std::ofstream(study) << creepdem::study::testing::tiny_text();
   for (const std::string v : {"0", "2", "-5", "1001", "abc"}) {
     const fs::path out = dir / "out", err = dir / "err.txt";
-    const int rc = std::system((kExe + salt() + " --study " + study.string() + " --base-fit-runs " + v +
-                                " --no-plots --cache " + (dir / "cache").string() + " --out " + out.string() +
-                                " > /dev/null 2> " + err.string())
+    const int rc = std::system((kExe + salt() + " --study " + study.string() + " --base-fit-runs " +
+                                v + " --no-plots --cache " + (dir / "cache").string() + " --out " +
+                                out.string() + " > /dev/null 2> " + err.string())
                                    .c_str());
     ASSERT_TRUE(WIFEXITED(rc));
     // Out of range: the library's message (exit 1); not a number: CLI11's (its own exit code).
@@ -78,7 +78,8 @@ TEST(DiscoveryDemCli, BadBaseFitBudgetIsRefusedNamingTheOption) {
     EXPECT_NE(WEXITSTATUS(rc), 0) << v;
     const std::string e = creepdem::study::testing::read_text(err.string());
     EXPECT_NE(e.find("--base-fit-runs"), std::string::npos) << v << ": " << e;
-    EXPECT_EQ(e.find("dem base fit: point"), std::string::npos) << v << ": a DEM run was made: " << e;
+    EXPECT_EQ(e.find("dem base fit: point"), std::string::npos)
+        << v << ": a DEM run was made: " << e;
     EXPECT_FALSE(fs::exists(out)) << v;
   }
   fs::remove_all(dir);
@@ -90,16 +91,19 @@ TEST(DiscoveryDemCli, ASecondRunReusesTheDemRunFromTheDiskCache) {
   std::ofstream(study) << creepdem::study::testing::tiny_text();
   // The record: the study's own run (the salt record's holds are not at the tiny study's
   // stresses, so the base fit would find no hold to fit), in a cache of its own.
-  const std::string record =
-      creepdem::study::cached_run(creepdem::study::testing::tiny_study(), {(dir / "record").string(), {}, true}).file;
+  const std::string record = creepdem::study::cached_run(creepdem::study::testing::tiny_study(),
+                                                         {(dir / "record").string(), {}, true})
+                                 .file;
   const auto discover = [&](const std::string& out) {
     const std::string err = (dir / (out + ".err")).string(), so = (dir / (out + ".out")).string();
-    const int rc = std::system((kExe + " --reference-kind dem --data " + record + " --study " + study.string() +
-                                " --effects drift --no-plots --base-fit-runs 3 --cache " +
-                                (dir / "cache").string() + " --out " + (dir / out).string() + " > " + so + " 2> " + err)
-                                   .c_str());
+    const int rc = std::system(
+        (kExe + " --reference-kind dem --data " + record + " --study " + study.string() +
+         " --effects drift --no-plots --base-fit-runs 3 --cache " + (dir / "cache").string() +
+         " --out " + (dir / out).string() + " > " + so + " 2> " + err)
+            .c_str());
     EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << creepdem::study::testing::read_text(err);
-    return std::make_pair(creepdem::study::testing::read_text(so), creepdem::study::testing::read_text(err));
+    return std::make_pair(creepdem::study::testing::read_text(so),
+                          creepdem::study::testing::read_text(err));
   };
   const auto [out1, err1] = discover("a");
   // The base fit evaluates 3 lattice points (the budget); the base is then its best point,
@@ -108,8 +112,10 @@ TEST(DiscoveryDemCli, ASecondRunReusesTheDemRunFromTheDiskCache) {
   const auto [out2, err2] = discover("b");
   EXPECT_NE(err2.find("discover: 0 DEM runs, 4 from the disk cache"), std::string::npos) << err2;
   EXPECT_NE(err2.find("dem base: base from the disk cache"), std::string::npos) << err2;
-  const std::string report = creepdem::study::testing::read_text((dir / "b" / "report.md").string());
-  EXPECT_NE(report.find("3 lattice points: 0 DEM runs, 3 from the disk cache"), std::string::npos) << report;
+  const std::string report =
+      creepdem::study::testing::read_text((dir / "b" / "report.md").string());
+  EXPECT_NE(report.find("3 lattice points: 0 DEM runs, 3 from the disk cache"), std::string::npos)
+      << report;
   EXPECT_NE(report.find("The budget (--base-fit-runs) was reached"), std::string::npos) << report;
   // The same named effect and gap (stdout's first line up to the run time).
   const auto head = [](const std::string& s) { return s.substr(0, s.find(" report ")); };

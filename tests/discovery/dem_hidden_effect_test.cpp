@@ -73,7 +73,7 @@ class DemDiscovery : public ::testing::Test {
   static void SetUpTestSuite() {
     d::DemBaseOptions bo;
     bo.cache_dir = cache_dir();
-    bo.corrosion_exponent = kExponent;        // held at the truth: only the rate is recovered
+    bo.corrosion_exponent = kExponent;  // held at the truth: only the rate is recovered
     bo.corrosion_activation_ratio = kActivation;
     bo.rate_lower = 1e5;
     bo.rate_upper = 1e9;
@@ -131,9 +131,8 @@ TEST_F(DemDiscovery, HiddenStressCorrosionIsNamedAndRecovered) {
     std::printf("  %s: Delta BIC %.1f, held-out %.3g -> %.3g, %s", d::info(c.effect).key,
                 c.delta_bic, c.heldout_base, c.heldout_candidate, c.verdict().c_str());
     if (c.bootstrap)
-      std::printf("; bootstrap %zu/%zu stable, parameter 16-84 %% %.4g-%.4g",
-                  c.bootstrap->stable, c.bootstrap->resamples, c.bootstrap->parameter_lo,
-                  c.bootstrap->parameter_hi);
+      std::printf("; bootstrap %zu/%zu stable, parameter 16-84 %% %.4g-%.4g", c.bootstrap->stable,
+                  c.bootstrap->resamples, c.bootstrap->parameter_lo, c.bootstrap->parameter_hi);
     std::printf("\n");
   }
   for (const auto& g : r.gap)
@@ -170,8 +169,8 @@ TEST_F(DemDiscovery, HiddenStressCorrosionIsNamedAndRecovered) {
 }
 
 TEST_F(DemDiscovery, NegativeControlNamesNothing) {
-  const d::EffectFit none = base_->fit(std::nullopt, std::vector<double>{0.0},
-                                       std::vector<double>{0.0}, nullptr);
+  const d::EffectFit none =
+      base_->fit(std::nullopt, std::vector<double>{0.0}, std::vector<double>{0.0}, nullptr);
   m::VirtualLabSettings lab;
   lab.sampling_interval = kInterval;
   lab.white_noise = kWhite;

@@ -67,10 +67,22 @@ TEST(DemSchema, StressCorrosionErrorsNameFileLineKeyAndConstraint) {
     FAIL() << "expected StudyError";
   } catch (const st::StudyError& e) {
     const std::string m = all(e);
-    EXPECT_NE(m.find("s.toml:" + std::to_string(line + 1) + ":18: key 'contacts.stress_corrosion.rate_MPa_per_s' = -1: must be finite and >= 0"), std::string::npos) << m;
-    EXPECT_NE(m.find("s.toml:" + std::to_string(line + 2) + ":20: key 'contacts.stress_corrosion.activation_ratio' = 1: must be finite and >= 0 and < 1"), std::string::npos) << m;
-    EXPECT_NE(m.find("key 'contacts.stress_corrosion.exponent' is missing"), std::string::npos) << m;
-    EXPECT_NE(m.find("s.toml:" + std::to_string(line + 3) + ":1: key 'contacts.stress_corrosion.expo' is not part of the schema"), std::string::npos) << m;
+    EXPECT_NE(
+        m.find("s.toml:" + std::to_string(line + 1) +
+               ":18: key 'contacts.stress_corrosion.rate_MPa_per_s' = -1: must be finite and >= 0"),
+        std::string::npos)
+        << m;
+    EXPECT_NE(m.find("s.toml:" + std::to_string(line + 2) +
+                     ":20: key 'contacts.stress_corrosion.activation_ratio' = 1: must be finite "
+                     "and >= 0 and < 1"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("key 'contacts.stress_corrosion.exponent' is missing"), std::string::npos)
+        << m;
+    EXPECT_NE(m.find("s.toml:" + std::to_string(line + 3) +
+                     ":1: key 'contacts.stress_corrosion.expo' is not part of the schema"),
+              std::string::npos)
+        << m;
     EXPECT_EQ(e.messages().size(), 4u) << m;
   }
 }
@@ -92,7 +104,8 @@ TEST(DemSchema, OverridesSetCorrosionAndTemperatureOnly) {
   EXPECT_DOUBLE_EQ(u.contacts.flat_joint.tensile_strength, s.contacts.flat_joint.tensile_strength);
   const st::Study same = st::with_overrides(s, {});
   EXPECT_FALSE(same.contacts.stress_corrosion.enabled);
-  EXPECT_DOUBLE_EQ(same.contacts.friction.eyring.temperature, s.contacts.friction.eyring.temperature);
+  EXPECT_DOUBLE_EQ(same.contacts.friction.eyring.temperature,
+                   s.contacts.friction.eyring.temperature);
 }
 
 TEST(DemSchema, BaseOptionsTakeTheStudysExponentAndRatio) {
@@ -114,7 +127,8 @@ namespace {
 // The base fit's options are checked before any DEM run; messages name the option.
 TEST(DemBaseFitOptions, BadBudgetAndUnknownStrengthAreRefusedNamingTheOption) {
   namespace d = creepdem::discovery;
-  const auto study = creepdem::study::load_study(std::string(CREEPDEM_SOURCE_DIR) + "/studies/quick.toml");
+  const auto study =
+      creepdem::study::load_study(std::string(CREEPDEM_SOURCE_DIR) + "/studies/quick.toml");
   const creepdem::models::LabRecord empty;  // never read: the options fail first
   for (int runs : {-1, 0, 2, 1001}) {
     d::DemBaseFitOptions o;
@@ -124,7 +138,8 @@ TEST(DemBaseFitOptions, BadBudgetAndUnknownStrengthAreRefusedNamingTheOption) {
       (void)d::fit_dem_base(study, empty, {}, o, {});
       ADD_FAILURE() << "max_runs " << runs << " accepted";
     } catch (const creepdem::models::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("--base-fit-runs) = " + std::to_string(runs)), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("--base-fit-runs) = " + std::to_string(runs)),
+                std::string::npos)
           << e.what();
     }
   }
@@ -139,7 +154,8 @@ TEST(DemBaseFitOptions, BadBudgetAndUnknownStrengthAreRefusedNamingTheOption) {
   } catch (const creepdem::models::InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("'cohesion'"), std::string::npos) << m;
-    EXPECT_NE(m.find("cohesion_MPa, tensile_strength_MPa"), std::string::npos) << m;  // the table's keys
+    EXPECT_NE(m.find("cohesion_MPa, tensile_strength_MPa"), std::string::npos)
+        << m;  // the table's keys
   }
   d::DemBaseFitOptions bad_bracket;
   bad_bracket.strength_lower = 1.2;

@@ -48,8 +48,8 @@ TEST(DiscoveryFalsePositive, RateOverSeeds) {
         double best = -1e300;
         for (const auto& c : r.candidates) best = std::max(best, c.delta_bic);
         std::printf("%s kind %d seed %llu: named %s, max Delta BIC %.2f\n", sample, kind,
-                    static_cast<unsigned long long>(seed),
-                    r.named ? d::info(*r.named).key : "none", best);
+                    static_cast<unsigned long long>(seed), r.named ? d::info(*r.named).key : "none",
+                    best);
         if (r.named) ++named;
       }
     }

@@ -36,13 +36,13 @@ m::LoadHistory schedule_history(const std::string& sample) {
 }
 
 struct Hidden {
-  std::string name;     // test name
-  std::string sample;   // schedule
-  std::string effect;   // expected key
-  double value;         // true value of the effect's reported parameter
-  double tolerance;     // |log(fit/true)| for log parameters, |fit - true| otherwise
+  std::string name;    // test name
+  std::string sample;  // schedule
+  std::string effect;  // expected key
+  double value;        // true value of the effect's reported parameter
+  double tolerance;    // |log(fit/true)| for log parameters, |fit - true| otherwise
   bool log_tolerance;
-  double gap_factor;    // required gap(before)/gap(after)
+  double gap_factor;  // required gap(before)/gap(after)
 };
 
 void PrintTo(const Hidden& h, std::ostream* os) { *os << h.name; }
@@ -168,12 +168,13 @@ TEST_P(DiscoveryHiddenEffect, NamedRecoveredAndGapShrinks) {
   const double truth = h.effect == "power_transient"
                            ? h.value * reference_stress(res) / m::kReferenceStress
                            : h.value;
-  const double err = h.log_tolerance ? std::abs(std::log(fitted / truth)) : std::abs(fitted - truth);
+  const double err =
+      h.log_tolerance ? std::abs(std::log(fitted / truth)) : std::abs(fitted - truth);
   const double before = rms_gap(res.prediction_before, r.truth);
   const double after = rms_gap(res.prediction_after, r.truth);
-  std::printf("  %s: true %.6g fitted %.6g (err %.3g, tol %.3g); gap %.3g -> %.3g (x%.2f); %.1f s\n",
-              inf.parameter, truth, fitted, err, h.tolerance, before, after, before / after,
-              res.seconds);
+  std::printf(
+      "  %s: true %.6g fitted %.6g (err %.3g, tol %.3g); gap %.3g -> %.3g (x%.2f); %.1f s\n",
+      inf.parameter, truth, fitted, err, h.tolerance, before, after, before / after, res.seconds);
   EXPECT_LT(err, h.tolerance) << inf.parameter;
   EXPECT_GT(before / after, h.gap_factor);
 }
@@ -196,8 +197,10 @@ INSTANTIATE_TEST_SUITE_P(
         Hidden{"drift_3e9_sample2", "sample2", "drift", 3e-9, 0.3e-9, false, 3.0},
         Hidden{"power_transient_1e5_sample1", "sample1", "power_transient", 1e-5, 0.2, true, 3.0},
         Hidden{"power_transient_3e5_sample2", "sample2", "power_transient", 3e-5, 0.2, true, 3.0},
-        Hidden{"stress_transient_k004_sample1", "sample1", "stress_transient", -0.04, 0.01, false, 3.0},
-        Hidden{"stress_transient_k010_sample2", "sample2", "stress_transient", -0.10, 0.02, false, 3.0}),
+        Hidden{"stress_transient_k004_sample1", "sample1", "stress_transient", -0.04, 0.01, false,
+               3.0},
+        Hidden{"stress_transient_k010_sample2", "sample2", "stress_transient", -0.10, 0.02, false,
+               3.0}),
     [](const ::testing::TestParamInfo<Hidden>& i) { return i.param.name; });
 
 struct Control {
@@ -285,7 +288,8 @@ TEST_P(DiscoveryTwoEffects, NamesBothAndStops) {
   o.max_fit_points = 400;
   const d::DiscoveryResult res = d::discover(v.record, m::SegmentationSettings{}, o);
   for (const auto& r : res.rounds) {
-    std::printf("  round on %s: named %s\n", r.base.c_str(), r.named ? d::info(*r.named).key : "none");
+    std::printf("  round on %s: named %s\n", r.base.c_str(),
+                r.named ? d::info(*r.named).key : "none");
     for (const auto& c : r.candidates)
       std::printf("    %-16s dBIC %10.2f  %s\n", d::info(c.effect).key, c.delta_bic,
                   c.verdict().c_str());
@@ -303,7 +307,8 @@ TEST_P(DiscoveryTwoEffects, NamesBothAndStops) {
     double s = 0.0;
     std::size_t n = 0;
     for (std::size_t k = 0; k < res.gap.size(); ++k) {
-      s += res.rounds[0].stage_rmse_after[k] * res.rounds[0].stage_rmse_after[k] * res.gap[k].points;
+      s +=
+          res.rounds[0].stage_rmse_after[k] * res.rounds[0].stage_rmse_after[k] * res.gap[k].points;
       n += res.gap[k].points;
     }
     return std::sqrt(s / static_cast<double>(n));
@@ -314,11 +319,11 @@ TEST_P(DiscoveryTwoEffects, NamesBothAndStops) {
   EXPECT_GT(before / after, 3.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Iterative, DiscoveryTwoEffects,
-    ::testing::Values(TwoHidden{"norton_drift_sample2", "sample2", "norton", "drift"},
-                      TwoHidden{"power_transient_norton_sample1", "sample1", "power_transient",
-                                "norton"}),
-    [](const ::testing::TestParamInfo<TwoHidden>& i) { return i.param.name; });
+INSTANTIATE_TEST_SUITE_P(Iterative, DiscoveryTwoEffects,
+                         ::testing::Values(TwoHidden{"norton_drift_sample2", "sample2", "norton",
+                                                     "drift"},
+                                           TwoHidden{"power_transient_norton_sample1", "sample1",
+                                                     "power_transient", "norton"}),
+                         [](const ::testing::TestParamInfo<TwoHidden>& i) { return i.param.name; });
 
 }  // namespace

@@ -60,7 +60,8 @@ d::DiscoveryResult run(const Case& c) {
     const m::BurgersModel model;
     g = ct::generate(model, {8e9, 2e15, 2e10, 1e14}, history(), s);
     if (c.effect == "drift")
-      for (std::size_t i = 0; i < g.record.size(); ++i) g.record.axial_strain[i] += 3e-9 * g.record.time[i];
+      for (std::size_t i = 0; i < g.record.size(); ++i)
+        g.record.axial_strain[i] += 3e-9 * g.record.time[i];
   }
   d::DiscoveryOptions o;
   o.max_fit_points = 200;
@@ -74,8 +75,10 @@ TEST_P(DiscoveryFixedInterval, FinishesAndNamesTheHiddenEffect) {
   const Case& c = GetParam();
   const d::DiscoveryResult r = run(c);
   for (const auto& x : r.candidates)
-    std::printf("  %-12s dBIC %10.2f  %s\n", d::info(x.effect).key, x.delta_bic, x.verdict().c_str());
-  std::printf("  %s: RMSE %.3g -> %.3g, %.1f s\n", c.name.c_str(), r.rmse_before, r.rmse_after, r.seconds);
+    std::printf("  %-12s dBIC %10.2f  %s\n", d::info(x.effect).key, x.delta_bic,
+                x.verdict().c_str());
+  std::printf("  %s: RMSE %.3g -> %.3g, %.1f s\n", c.name.c_str(), r.rmse_before, r.rmse_after,
+              r.seconds);
   EXPECT_TRUE(std::isfinite(r.rmse_before) && std::isfinite(r.rmse_after));
   if (c.effect.empty()) {
     EXPECT_FALSE(r.named.has_value()) << "named " << d::info(*r.named).key;
@@ -85,11 +88,12 @@ TEST_P(DiscoveryFixedInterval, FinishesAndNamesTheHiddenEffect) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Logging, DiscoveryFixedInterval,
-    ::testing::Values(Case{"burgers_60s", 60, 0, ""}, Case{"burgers_60s_ramp_samples", 60, 1, ""},
-                      Case{"burgers_300s", 300, 0, ""}, Case{"damage_sample1_120s", 120, 0, "damage"}),
-    [](const ::testing::TestParamInfo<Case>& i) { return i.param.name; });
+INSTANTIATE_TEST_SUITE_P(Logging, DiscoveryFixedInterval,
+                         ::testing::Values(Case{"burgers_60s", 60, 0, ""},
+                                           Case{"burgers_60s_ramp_samples", 60, 1, ""},
+                                           Case{"burgers_300s", 300, 0, ""},
+                                           Case{"damage_sample1_120s", 120, 0, "damage"}),
+                         [](const ::testing::TestParamInfo<Case>& i) { return i.param.name; });
 
 // The library refuses what the CSV reader would refuse when a caller builds the record itself.
 TEST(DiscoveryExtremeInputs, HugeTimeOffsetAndOverflowingStrainsAreErrors) {

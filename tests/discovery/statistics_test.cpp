@@ -53,7 +53,8 @@ TEST(DiscoveryStatistics, RunsAndLjungBoxCalibratedOnWhiteNoise) {
   EXPECT_LE(lb_reject, 19);
   // A step (systematic misfit) gives far too few runs.
   std::vector<double> step(200);
-  for (std::size_t i = 0; i < step.size(); ++i) step[i] = (i < 100 ? -1.0 : 1.0) + 0.1 * rng.normal();
+  for (std::size_t i = 0; i < step.size(); ++i)
+    step[i] = (i < 100 ? -1.0 : 1.0) + 0.1 * rng.normal();
   EXPECT_LT(d::runs_test(step).z, -10.0);
 }
 

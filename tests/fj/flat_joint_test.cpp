@@ -69,8 +69,8 @@ TEST(FlatJoint, BondedPairBreaksInTensionAtTensileStrengthTimesArea) {
   for (int nr = 1; nr <= kMaxFlatJointElements; ++nr) {
     const double g0 = 2e-7;  // non-zero installation gap: the reference gap must be honoured
     FlatJointState s = bonded_joint(nr, g0);
-    const double area = 2.0 * kR;                      // A = 2 R_fj t
-    const double expected = s.tensile_strength * area;  // 1e4 N
+    const double area = 2.0 * kR;                        // A = 2 R_fj t
+    const double expected = s.tensile_strength * area;   // 1e4 N
     const double du = 1e-3 * s.tensile_strength / s.kn;  // 0.1 % of the break opening
     double peak_tension = 0.0;
     bool broke = false;
@@ -152,8 +152,8 @@ TEST(FlatJoint, ShearIncrementAppliedOnceInTheBreakingStep) {
   FAIL() << "no shear break";
 }
 
-// A tension break releases the bond's shear force (docs/physics.md eq. 2.5-1); if part of the element
-// is still closed (bending), shear then rebuilds incrementally from zero under friction.
+// A tension break releases the bond's shear force (docs/physics.md eq. 2.5-1); if part of the
+// element is still closed (bending), shear then rebuilds incrementally from zero under friction.
 TEST(FlatJoint, TensionBreakReleasesTheBondShearForce) {
   FlatJointState s = bonded_joint(1);
   const double g = 2.0 * s.tensile_strength / s.kn;  // centroid twice past the tensile limit
@@ -245,7 +245,8 @@ TEST(FlatJoint, UnbondedPartialContactMatchesNumericalPressureIntegral) {
         const double theta = q == 0.0 ? sign * 4e-4 : g / x0;
         const FlatJointResult r = update_flat_joint(s, kMu, at(g, 0.0, theta));
         const Integral ref = numeric_unbonded(s.kn, s.half_length, g, theta);
-        const double scale_f = s.kn * 2.0 * s.half_length * (std::abs(g) + std::abs(theta) * s.half_length);
+        const double scale_f =
+            s.kn * 2.0 * s.half_length * (std::abs(g) + std::abs(theta) * s.half_length);
         EXPECT_NEAR(r.normal_force, ref.force, 1e-6 * scale_f) << nr << " " << q << " " << sign;
         EXPECT_NEAR(r.moment, ref.moment, 1e-6 * scale_f * s.half_length)
             << nr << " " << q << " " << sign;
@@ -272,8 +273,8 @@ TEST(FlatJoint, StrainEnergyIsThePotentialOfForceAndMoment) {
       (flat_joint_strain_energy(sp, g) - flat_joint_strain_energy(sm, g)) / (2.0 * h);
   EXPECT_NEAR(dw_dtheta, -r.moment, 1e-6 * std::abs(r.moment));
   const double hg = 1e-4 * std::abs(g);
-  const double dw_dg = (flat_joint_strain_energy(s, g + hg) - flat_joint_strain_energy(s, g - hg)) /
-                       (2.0 * hg);
+  const double dw_dg =
+      (flat_joint_strain_energy(s, g + hg) - flat_joint_strain_energy(s, g - hg)) / (2.0 * hg);
   EXPECT_NEAR(dw_dg, -r.normal_force, 1e-6 * r.normal_force);  // compression resists closing
 
   // Bonded closed forms: 0.5 F^2/(kn A) + 0.5 kn I theta^2 + 0.5 Fs^2/(ks A).
@@ -376,9 +377,10 @@ TEST(FlatJoint, ParamsValidationListsEveryViolation) {
   bad.gapped_fraction = -0.1;
   bad.initial_gap = -1.0;
   const auto v = bad.validate();
-  const char* keys[] = {"effective_modulus", "stiffness_ratio", "tensile_strength", "cohesion",
-                        "friction_angle",    "radius_multiplier", "num_elements",
-                        "bonded_fraction",   "gapped_fraction",   "initial_gap"};
+  const char* keys[] = {"effective_modulus", "stiffness_ratio", "tensile_strength",
+                        "cohesion",          "friction_angle",  "radius_multiplier",
+                        "num_elements",      "bonded_fraction", "gapped_fraction",
+                        "initial_gap"};
   ASSERT_EQ(v.size(), std::size(keys));
   for (std::size_t i = 0; i < v.size(); ++i) {
     EXPECT_NE(v[i].find(std::string("flat_joint.") + keys[i] + " = "), std::string::npos) << v[i];
@@ -402,10 +404,8 @@ TEST(FlatJoint, ParamsValidationListsEveryViolation) {
   EXPECT_NE(vz[0].find("initial_gap"), std::string::npos);
 
   EXPECT_THROW((void)install_flat_joint(bad, kR, kR, 0.0, false, 0.5), std::invalid_argument);
-  EXPECT_THROW((void)install_flat_joint(rock(2), -kR, kR, 0.0, false, 0.5),
-               std::invalid_argument);
-  EXPECT_THROW((void)install_flat_joint(rock(2), kR, kR, 0.0, false, 1.0),
-               std::invalid_argument);
+  EXPECT_THROW((void)install_flat_joint(rock(2), -kR, kR, 0.0, false, 0.5), std::invalid_argument);
+  EXPECT_THROW((void)install_flat_joint(rock(2), kR, kR, 0.0, false, 1.0), std::invalid_argument);
 }
 
 // Installation: stiffness and size from the deformability method (sections 2.1, 2.2).

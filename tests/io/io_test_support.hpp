@@ -56,8 +56,7 @@ inline void expect_identical(const dem::Archive& want, const dem::Archive& got) 
     ASSERT_TRUE(got.reals.count(key)) << key;
     const auto& g = got.reals.at(key);
     ASSERT_EQ(v.size(), g.size()) << key;
-    EXPECT_EQ(0, v.empty() ? 0 : std::memcmp(v.data(), g.data(), v.size() * sizeof(double)))
-        << key;
+    EXPECT_EQ(0, v.empty() ? 0 : std::memcmp(v.data(), g.data(), v.size() * sizeof(double))) << key;
   }
   EXPECT_EQ(want.ints, got.ints);
   EXPECT_EQ(want.texts, got.texts);

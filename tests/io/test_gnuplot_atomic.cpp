@@ -59,7 +59,8 @@ TEST(IoGnuplot, MissingOutputAndMissingExecutable) {
     run_gnuplot({dir.path().string(), "quiet.gp", "print 1\n", {"never.png"}});
     FAIL() << "no error";
   } catch (const GnuplotError& e) {
-    EXPECT_NE(std::string(e.what()).find("did not produce 'never.png'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did not produce 'never.png'"), std::string::npos)
+        << e.what();
   }
   try {
     run_gnuplot({dir.path().string(), "x.gp", "print 1\n", {}}, "/nonexistent/gnuplot");
@@ -73,9 +74,7 @@ TEST(IoGnuplot, MissingOutputAndMissingExecutable) {
   EXPECT_TRUE(t == "pngcairo" || t == "png") << t;
 }
 
-TEST(IoGnuplot, QuoteDoublesSingleQuotes) {
-  EXPECT_EQ(gnuplot_quote("it's"), "'it''s'");
-}
+TEST(IoGnuplot, QuoteDoublesSingleQuotes) { EXPECT_EQ(gnuplot_quote("it's"), "'it''s'"); }
 
 // --- atomic file writer ----------------------------------------------------------------
 

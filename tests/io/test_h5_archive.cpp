@@ -331,7 +331,8 @@ TEST(IoArchive, ChecksumsCatchChangedBytesAndCanBeRequired) {
   write_archive(f, a);
   expect_identical(a, read_archive(f, "/", creepdem::io::Checksum::required));
   std::string b = file_bytes(f);
-  const std::string needle(reinterpret_cast<const char*>(a.reals["state/x"].data()), 4 * sizeof(double));
+  const std::string needle(reinterpret_cast<const char*>(a.reals["state/x"].data()),
+                           4 * sizeof(double));
   const auto at = b.find(needle);
   ASSERT_NE(at, std::string::npos);
   b[at + 9] = static_cast<char>(b[at + 9] ^ 0x01);  // 0.25 -> 0.25 + 1 ulp

@@ -14,7 +14,8 @@ using namespace creepdem::io;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("creepdem-outdir-" + name + "-" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("creepdem-outdir-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -37,7 +38,8 @@ TEST(IoOutputDir, NormalisationDropsTrailingSeparatorsAndDots) {
   EXPECT_EQ(normalize_output_path("."), fs::current_path());
   EXPECT_EQ(normalize_output_path("./"), fs::current_path());
   // The sibling work directory lies beside the output, never inside it.
-  EXPECT_EQ(normalize_output_path(d.string() + "/out/").string() + ".partial", (d / "out.partial").string());
+  EXPECT_EQ(normalize_output_path(d.string() + "/out/").string() + ".partial",
+            (d / "out.partial").string());
   EXPECT_THROW((void)normalize_output_path(""), OutputError);
   EXPECT_THROW((void)normalize_output_path("/"), OutputError);
   EXPECT_THROW((void)normalize_output_path("/.."), OutputError);
@@ -53,7 +55,8 @@ TEST(IoOutputDir, OnlyAbsentEmptyOrMarkedDirectoriesMayBeReplaced) {
   EXPECT_NE(replace_refusal(d / "file").find("existing file"), std::string::npos);
   fs::create_directories(d / "unrelated");
   put(d / "unrelated" / "thesis.tex", "precious\n");
-  EXPECT_NE(replace_refusal(d / "unrelated").find("does not hold a creepdem result"), std::string::npos);
+  EXPECT_NE(replace_refusal(d / "unrelated").find("does not hold a creepdem result"),
+            std::string::npos);
   fs::create_symlink(d / "empty", d / "link");
   EXPECT_NE(replace_refusal(d / "link").find("symbolic link"), std::string::npos);
   write_result_marker(d / "unrelated", "test");
@@ -63,7 +66,8 @@ TEST(IoOutputDir, OnlyAbsentEmptyOrMarkedDirectoriesMayBeReplaced) {
     ADD_FAILURE() << "a regular file was accepted";
   } catch (const OutputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("--out " + (d / "file").string() + " is an existing file"), std::string::npos) << m;
+    EXPECT_NE(m.find("--out " + (d / "file").string() + " is an existing file"), std::string::npos)
+        << m;
     EXPECT_NE(m.find("--force"), std::string::npos) << m;
   }
   EXPECT_NO_THROW(check_replaceable(d / "file", true));
@@ -99,11 +103,14 @@ TEST(IoOutputDir, ASecondLockOnTheSameOutputIsRefusedUntilTheFirstIsReleased) {
     const OutputLock first(d / "out");
     EXPECT_TRUE(fs::exists(d / "out.lock"));
     try {
-      const OutputLock second(d / "out/");  // flock conflicts between open files, even in one process
+      const OutputLock second(d /
+                              "out/");  // flock conflicts between open files, even in one process
       ADD_FAILURE() << "second lock granted";
     } catch (const OutputError& e) {
       const std::string m = e.what();
-      EXPECT_NE(m.find("is in use by another run (pid " + std::to_string(::getpid()) + ")"), std::string::npos) << m;
+      EXPECT_NE(m.find("is in use by another run (pid " + std::to_string(::getpid()) + ")"),
+                std::string::npos)
+          << m;
     }
     // Another output is independent.
     EXPECT_NO_THROW(OutputLock(d / "other"));

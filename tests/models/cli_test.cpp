@@ -104,7 +104,8 @@ TEST(ModelsCli, VirtualLabCsvRoundTripsThroughHeaderConventions) {
   const auto csv = (dir / "s2.csv").string();
   const std::string cmd = std::string(MODELS_VIRTUAL_LAB_EXE) + " --schedule " + kRoot +
                           "/studies/lab/sample2_schedule.toml --model burgers --param "
-                          "maxwell_modulus=2e10 --white-noise 1e-6 --seed 3 --out " + csv;
+                          "maxwell_modulus=2e10 --white-noise 1e-6 --seed 3 --out " +
+                          csv;
   ASSERT_EQ(run(cmd), 0);
   const auto rec = read_lab_csv(csv, mapping_from_header(csv));
   EXPECT_GT(rec.size(), 4000u);
@@ -124,9 +125,8 @@ TEST(ModelsCli, CompareOnSaltWritesFiniteReport) {
                           out.string();
   ASSERT_EQ(run(cmd), 0);
   for (const char* f : {"report.md", "fit_parameters.csv", "stage_errors.csv", "stage_errors.md",
-                        "stages.csv", "stages.md", "strain_vs_time.png",
-                        "log_rate_vs_log_time.png", "hold_rate_errors.csv", "hold_rates.png",
-                        ".creepdem-result"})
+                        "stages.csv", "stages.md", "strain_vs_time.png", "log_rate_vs_log_time.png",
+                        "hold_rate_errors.csv", "hold_rates.png", ".creepdem-result"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream in(out / "fit_parameters.csv");
   std::string line;
@@ -166,8 +166,8 @@ TEST(ModelsCli, CompareOnSaltWritesFiniteReport) {
   EXPECT_NE(report.find("z3leine.toml"), std::string::npos);
   // Per-hold fits: the five creep holds for the axial strain and for the lateral extension,
   // each followed by the Burgers hold form (R^2 > 0.95 on this record; measured 0.96-0.997).
-  for (const char* f : {"hold_fits.csv", "hold_fits_axial.png", "hold_fits_lateral.png",
-                        "lateral_vs_time.png"})
+  for (const char* f :
+       {"hold_fits.csv", "hold_fits_axial.png", "hold_fits_lateral.png", "lateral_vs_time.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream h(out / "hold_fits.csv");
   std::getline(h, line);

@@ -35,7 +35,8 @@ LoadHistory corpus_history() {
 class Dir {
  public:
   explicit Dir(const std::string& tag)
-      : path_(fs::temp_directory_path() / ("creepdem_corpus_" + tag + "_" + std::to_string(::getpid()))) {
+      : path_(fs::temp_directory_path() /
+              ("creepdem_corpus_" + tag + "_" + std::to_string(::getpid()))) {
     fs::create_directories(path_);
   }
   ~Dir() { fs::remove_all(path_); }
@@ -50,8 +51,8 @@ class Dir {
 };
 
 // Every dialect, unit, sign and layout in a deterministic mixed design (each value of every
-// dimension occurs; 96 files per logging interval, 16 at 1 s), read back through the mapping and, for the
-// plain layout, through header conventions as well.
+// dimension occurs; 96 files per logging interval, 16 at 1 s), read back through the mapping and,
+// for the plain layout, through header conventions as well.
 TEST(ModelsRecordCorpus, EveryExportReadsBackToTheGeneratedRecord) {
   const auto t0 = std::chrono::steady_clock::now();
   Dir dir("read");
@@ -86,9 +87,11 @@ TEST(ModelsRecordCorpus, EveryExportReadsBackToTheGeneratedRecord) {
       const int layout = (c / 16) % 3;  // plain, lab by numeric time, lab by date and clock
       e.lab_layout = layout > 0;
       e.declare_decimal = c % 3 != 0;
-      const std::string stem = "r" + std::to_string(static_cast<int>(interval)) + "_" + std::to_string(c);
+      const std::string stem =
+          "r" + std::to_string(static_cast<int>(interval)) + "_" + std::to_string(c);
       const std::string csv = dir.write(stem + ".csv", ct::write_csv(g.record, e));
-      const std::string map = dir.write(stem + ".toml", ct::write_mapping(e, stem + ".csv", layout == 2));
+      const std::string map =
+          dir.write(stem + ".toml", ct::write_mapping(e, stem + ".csv", layout == 2));
       ++files;
       std::vector<ReferenceRecord> reads{LabCsvReader("", map).read()};
       // Header conventions carry no sign convention: only files with compression positive.
@@ -106,7 +109,8 @@ TEST(ModelsRecordCorpus, EveryExportReadsBackToTheGeneratedRecord) {
         }
         if (e.lab_layout) EXPECT_GE(r.metadata.size(), 4u) << csv;
         EXPECT_NE(r.dialect.find(e.decimal == ',' ? "decimal comma" : "decimal point"),
-                  std::string::npos) << csv << ": " << r.dialect;
+                  std::string::npos)
+            << csv << ": " << r.dialect;
       }
     }
   }
@@ -171,17 +175,16 @@ TEST_P(ModelsFitCorpus, CompareRecoversBurgersParameters) {
   EXPECT_TRUE(std::isfinite(sum.models[0].overall.rmse));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Logging, ModelsFitCorpus,
-    ::testing::Values(FitCase{"every_1s", 1, 0, 0, 0, 0},
-                      FitCase{"every_10s_jitter", 10, 0, 0.3, 0, 0},
-                      FitCase{"every_60s_no_ramp_samples", 60, 0, 0, 0, 0},
-                      FitCase{"every_60s_ramp_samples", 60, 1, 0, 0, 0},
-                      FitCase{"every_60s_jitter_gap", 60, 0, 0.3, 1800, 0},
-                      FitCase{"every_60s_outliers", 60, 0, 0, 0, 5},
-                      FitCase{"every_600s_no_ramp_samples", 600, 0, 0, 0, 0},
-                      FitCase{"every_600s_ramp_samples", 600, 2, 0, 0, 0}),
-    [](const ::testing::TestParamInfo<FitCase>& i) { return i.param.name; });
+INSTANTIATE_TEST_SUITE_P(Logging, ModelsFitCorpus,
+                         ::testing::Values(FitCase{"every_1s", 1, 0, 0, 0, 0},
+                                           FitCase{"every_10s_jitter", 10, 0, 0.3, 0, 0},
+                                           FitCase{"every_60s_no_ramp_samples", 60, 0, 0, 0, 0},
+                                           FitCase{"every_60s_ramp_samples", 60, 1, 0, 0, 0},
+                                           FitCase{"every_60s_jitter_gap", 60, 0, 0.3, 1800, 0},
+                                           FitCase{"every_60s_outliers", 60, 0, 0, 0, 5},
+                                           FitCase{"every_600s_no_ramp_samples", 600, 0, 0, 0, 0},
+                                           FitCase{"every_600s_ramp_samples", 600, 2, 0, 0, 0}),
+                         [](const ::testing::TestParamInfo<FitCase>& i) { return i.param.name; });
 
 }  // namespace
 }  // namespace creepdem::models

@@ -43,7 +43,8 @@ TEST(DemReference, ReadsTheTimeSeriesOnTheLabClock) {
   EXPECT_DOUBLE_EQ(r.record.axial_stress[3], 3.3e6);
   EXPECT_DOUBLE_EQ(r.record.axial_strain[5], e1[5]);
   EXPECT_DOUBLE_EQ(r.record.lateral_strain[5], e3[5]);  // one convention: extension negative
-  for (std::size_t k = 1; k < r.record.size(); ++k) EXPECT_GT(r.record.time[k], r.record.time[k - 1]);
+  for (std::size_t k = 1; k < r.record.size(); ++k)
+    EXPECT_GT(r.record.time[k], r.record.time[k - 1]);
   // The run's own stages replace stress segmentation: rows [0, 10) loading, [10, 49) the hold.
   ASSERT_TRUE(r.known_stages.has_value());
   ASSERT_EQ(r.known_stages->stages.size(), 2u);
@@ -87,7 +88,10 @@ TEST(DemReference, ColumnsOfUnequalLengthAreRefused) {
     for (const std::size_t len : {std::size_t{1}, n / 2, n - 1, n + 7}) {
       dem::Archive a;
       for (const auto& c : series) {
-        const std::vector<double>& src = c == "t_lab" ? t : c == "sigma1" ? s : c == "t_dem" ? td : e;
+        const std::vector<double>& src = c == "t_lab"    ? t
+                                         : c == "sigma1" ? s
+                                         : c == "t_dem"  ? td
+                                                         : e;
         std::vector<double> v = src;
         if (c == victim) v.resize(len, src.back() + 1.0);
         a.reals["time_series/" + c] = v;
@@ -113,8 +117,10 @@ TEST(DemReference, ColumnsOfUnequalLengthAreRefused) {
     a.ints["stages/kind"] = {0, 1};
     a.reals["stages/target_stress"] = {3.3e6, 3.3e6};
     a.reals["stages/t_dem_start"] = {0.0, 1e-3};
-    if (std::string(victim) == "kind") a.ints["stages/kind"] = {0};
-    else a.reals["stages/" + std::string(victim)] = {0.0};
+    if (std::string(victim) == "kind")
+      a.ints["stages/kind"] = {0};
+    else
+      a.reals["stages/" + std::string(victim)] = {0.0};
     io::write_archive(file, a);
     EXPECT_THROW((void)models::make_reference_reader("dem", file, "")->read(), models::InputError)
         << victim;

@@ -56,8 +56,9 @@ TEST(EffectBurgers, EachEffectMatchesItsClosedForm) {
     m::EffectSwitches on;
     on.seating = true;
     const double a = 0.4, sc = 5e6;
-    const auto r = m::simulate(m::EffectBurgersModel(on, set), std::vector<double>{kEm, kEtaM, kEk, kEtaK, a, sc},
-                               jump_history(), t, tight());
+    const auto r =
+        m::simulate(m::EffectBurgersModel(on, set),
+                    std::vector<double>{kEm, kEtaM, kEk, kEtaK, a, sc}, jump_history(), t, tight());
     const double extra = sc * std::log((1 - a * std::exp(-kSigma / sc)) / (1 - a)) / kEm;
     for (std::size_t i = 0; i < t.size(); ++i)
       EXPECT_NEAR(r.strain[i], burgers(t[i]) + extra, 1e-9) << t[i];
@@ -66,8 +67,9 @@ TEST(EffectBurgers, EachEffectMatchesItsClosedForm) {
     m::EffectSwitches on;
     on.degradation = true;
     const double tau = 4e4;
-    const auto r = m::simulate(m::EffectBurgersModel(on, set), std::vector<double>{kEm, kEtaM, kEk, kEtaK, tau},
-                               jump_history(), t, tight());
+    const auto r =
+        m::simulate(m::EffectBurgersModel(on, set),
+                    std::vector<double>{kEm, kEtaM, kEk, kEtaK, tau}, jump_history(), t, tight());
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double lin = kSigma * t[i] / kEtaM;
       const double deg = kSigma * tau / kEtaM * std::expm1(t[i] / tau);
@@ -78,8 +80,9 @@ TEST(EffectBurgers, EachEffectMatchesItsClosedForm) {
     m::EffectSwitches on;
     on.norton = true;
     const double n = 2.5;
-    const auto r = m::simulate(m::EffectBurgersModel(on, set), std::vector<double>{kEm, kEtaM, kEk, kEtaK, n},
-                               jump_history(), t, tight());
+    const auto r =
+        m::simulate(m::EffectBurgersModel(on, set), std::vector<double>{kEm, kEtaM, kEk, kEtaK, n},
+                    jump_history(), t, tight());
     const double f = std::pow(kSigma / set.norton_reference_stress, n - 1.0);
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double lin = kSigma * t[i] / kEtaM;
@@ -101,8 +104,8 @@ TEST(EffectBurgers, EachEffectMatchesItsClosedForm) {
     m::LoadHistory h = jump_history();
     const double temp = 303.15, q = 50e3;
     h.temperature = m::PiecewiseLinear({0.0, 1e5}, {temp, temp});
-    const auto r = m::simulate(m::EffectBurgersModel(on, set), std::vector<double>{kEm, kEtaM, kEk, kEtaK, q},
-                               h, t, tight());
+    const auto r = m::simulate(m::EffectBurgersModel(on, set),
+                               std::vector<double>{kEm, kEtaM, kEk, kEtaK, q}, h, t, tight());
     const double f = std::exp(q / m::kGasConstant * (1 / temp - 1 / set.reference_temperature));
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double e = m::burgers_strain(kEm, kEtaM * f, kEk, kEtaK * f, h.stress, t[i]);
@@ -146,12 +149,12 @@ TEST(EffectBurgers, TransientEffectsNeutralAndClosedForm) {
     m::EffectSwitches on;
     on.power_transient = true;
     const double a = 3e-4, mm = 0.3;
-    const auto r = m::simulate(m::EffectBurgersModel(on, set),
-                               std::vector<double>{kEm, kEtaM, kEk, kEtaK, a, mm}, jump_history(),
-                               t, tight());
+    const auto r =
+        m::simulate(m::EffectBurgersModel(on, set),
+                    std::vector<double>{kEm, kEtaM, kEk, kEtaK, a, mm}, jump_history(), t, tight());
     for (std::size_t i = 0; i < t.size(); ++i) {
-      const double e = burgers(t[i]) + a * (kSigma / set.norton_reference_stress) *
-                                           std::pow(t[i] / 3600.0, mm);
+      const double e =
+          burgers(t[i]) + a * (kSigma / set.norton_reference_stress) * std::pow(t[i] / 3600.0, mm);
       EXPECT_NEAR(r.strain[i], e, 1e-7 * e) << t[i];
     }
   }

@@ -23,8 +23,9 @@ const BurgersParams kTrue{8e9, 2e16, 5e9, 5e13};
 // Three ramp-and-hold stages (2 MPa/h ramps, 40 h holds) and one unloading.
 PiecewiseLinear stepped_history() {
   const double h = 3600.0;
-  return PiecewiseLinear({0, 2.5 * h, 42.5 * h, 44 * h, 84 * h, 85.5 * h, 125.5 * h, 130 * h, 170 * h},
-                         {0, 5e6, 5e6, 8e6, 8e6, 11e6, 11e6, 2e6, 2e6});
+  return PiecewiseLinear(
+      {0, 2.5 * h, 42.5 * h, 44 * h, 84 * h, 85.5 * h, 125.5 * h, 130 * h, 170 * h},
+      {0, 5e6, 5e6, 8e6, 8e6, 11e6, 11e6, 2e6, 2e6});
 }
 
 std::vector<double> grid(double a, double b, int n) {
@@ -36,8 +37,8 @@ std::vector<double> grid(double a, double b, int n) {
 std::vector<double> closed(const PiecewiseLinear& s, const std::vector<double>& t) {
   std::vector<double> y;
   for (double x : t)
-    y.push_back(burgers_strain(kTrue.maxwell_modulus, kTrue.maxwell_viscosity,
-                               kTrue.kelvin_modulus, kTrue.kelvin_viscosity, s, x));
+    y.push_back(burgers_strain(kTrue.maxwell_modulus, kTrue.maxwell_viscosity, kTrue.kelvin_modulus,
+                               kTrue.kelvin_viscosity, s, x));
   return y;
 }
 
@@ -50,8 +51,7 @@ TEST(ModelsFitBurgers, ClosedFormRecoversNoiseFreeParameters) {
   const FitResult r = fit_burgers_closed_form(s, t, y, kStart, FitOptions{});
   ASSERT_TRUE(r.converged) << r.message;
   const auto truth = kTrue.to_vector();
-  for (std::size_t i = 0; i < 4; ++i)
-    EXPECT_NEAR(r.values[i] / truth[i], 1.0, 1e-4) << r.names[i];
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.values[i] / truth[i], 1.0, 1e-4) << r.names[i];
   EXPECT_LT(r.rmse, 1e-10);
 }
 
@@ -161,13 +161,15 @@ TEST(ModelsFitCvode, DamageBurgersRecoversDamageLaw) {
 
 TEST(ModelsGoodness, StageErrorsAreExactForKnownResiduals) {
   std::vector<Stage> st(2);
-  st[0].begin = 0; st[0].end = 2;
-  st[1].begin = 2; st[1].end = 4;
+  st[0].begin = 0;
+  st[0].end = 2;
+  st[1].begin = 2;
+  st[1].end = 4;
   const std::vector<double> d{1, 3, 0, 2};
   const std::vector<double> p{2, 2, 0, 2};
   const auto e = stage_errors(st, d, p);
   EXPECT_DOUBLE_EQ(e[0].rmse, 1.0);
-  EXPECT_DOUBLE_EQ(e[0].r2, 0.0);   // SS_res = 2 = SS_tot
+  EXPECT_DOUBLE_EQ(e[0].r2, 0.0);  // SS_res = 2 = SS_tot
   EXPECT_DOUBLE_EQ(e[1].rmse, 0.0);
   EXPECT_DOUBLE_EQ(e[1].r2, 1.0);
 }

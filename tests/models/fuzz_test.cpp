@@ -38,8 +38,9 @@ class Dir {
 
 std::string mutate(const std::string& seed, Rng& rng) {
   std::string s = seed;
-  static const char* inserts[] = {",", ";", "\t", "\"", "\n", "\r\n", "-", ".", "e", "9",
-                                  "1e308", "nan", "#", "[", "]", ":", " ", "PM", "\xEF\xBB\xBF"};
+  static const char* inserts[] = {",", ";", "\t", "\"",    "\n",          "\r\n", "-",
+                                  ".", "e", "9",  "1e308", "nan",         "#",    "[",
+                                  "]", ":", " ",  "PM",    "\xEF\xBB\xBF"};
   const auto pick = [&rng](std::size_t n) {
     return std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)));
   };
@@ -47,10 +48,18 @@ std::string mutate(const std::string& seed, Rng& rng) {
   for (int k = 0; k < edits && !s.empty(); ++k) {
     const std::size_t at = pick(s.size());
     switch (pick(8)) {
-      case 0: s[at] = static_cast<char>(s[at] ^ (1 << pick(8))); break;
-      case 1: s.erase(at, 1 + pick(5)); break;
-      case 2: s.insert(at, inserts[pick(sizeof inserts / sizeof *inserts)]); break;
-      case 3: s.insert(at, 1, '\0'); break;
+      case 0:
+        s[at] = static_cast<char>(s[at] ^ (1 << pick(8)));
+        break;
+      case 1:
+        s.erase(at, 1 + pick(5));
+        break;
+      case 2:
+        s.insert(at, inserts[pick(sizeof inserts / sizeof *inserts)]);
+        break;
+      case 3:
+        s.insert(at, 1, '\0');
+        break;
       case 4: {  // duplicate a line
         const auto b = s.rfind('\n', at);
         const auto e = s.find('\n', at);
@@ -58,13 +67,17 @@ std::string mutate(const std::string& seed, Rng& rng) {
         s.insert(lb, s.substr(lb, (e == std::string::npos ? s.size() : e + 1) - lb));
         break;
       }
-      case 5: s.resize(at); break;  // truncation
+      case 5:
+        s.resize(at);
+        break;   // truncation
       case 6: {  // drop a line
         const auto e = s.find('\n', at);
         s.erase(at, e == std::string::npos ? std::string::npos : e - at + 1);
         break;
       }
-      default: s.insert(at, std::to_string(pick(100000))); break;
+      default:
+        s.insert(at, std::to_string(pick(100000)));
+        break;
     }
   }
   return s;
@@ -79,17 +92,20 @@ bool names_a_line(const std::string& msg, const std::string& path) {
   return digits > 0 && i < msg.size() && msg[i] == ':';
 }
 
-const char* kPlain = "# logger export\ntime_s,axial_stress_MPa,axial_strain_%\n0,0,0\n60,5,0.0625\n"
-                     "120,5,0.0701\n180,10,0.131\n240,10,0.139\n300,10,0.143\n";
-const char* kSemicolon = "\xEF\xBB\xBFtime (h);axial_stress [MPa];axial_strain (microstrain);temperature_C\r\n"
-                         "0;0;0;21,5\r\n0,5;5;625,1;21,4\r\n1;5;700,2;21,3\r\n1,5;10;1310;21,2\r\n"
-                         "2;10;1390,5;21,1\r\n";
-const char* kLab = "Report\nHeight;100;mm\nOperator: A. Smith\n\n"
-                   "Datum;Uhrzeit;Zeit;Zeit;Spannung;Dehnung;T;T\n"
-                   "Date;Time;time;time;stress;strain;T;T\n;;[h];[d];[MPa];[%];[\u00b0C];[\u00b0C]\n"
-                   "02/28/2024;11:59:00 PM;0;0;1,5;0,01;30;21\n"
-                   "02/29/2024;12:00:30 AM;0,025;0,001;2,5;0,02;30;21\n"
-                   "02/29/2024;1:00:30 AM;1,025;0,04;2,5;0,03;30;21\n";
+const char* kPlain =
+    "# logger export\ntime_s,axial_stress_MPa,axial_strain_%\n0,0,0\n60,5,0.0625\n"
+    "120,5,0.0701\n180,10,0.131\n240,10,0.139\n300,10,0.143\n";
+const char* kSemicolon =
+    "\xEF\xBB\xBFtime (h);axial_stress [MPa];axial_strain (microstrain);temperature_C\r\n"
+    "0;0;0;21,5\r\n0,5;5;625,1;21,4\r\n1;5;700,2;21,3\r\n1,5;10;1310;21,2\r\n"
+    "2;10;1390,5;21,1\r\n";
+const char* kLab =
+    "Report\nHeight;100;mm\nOperator: A. Smith\n\n"
+    "Datum;Uhrzeit;Zeit;Zeit;Spannung;Dehnung;T;T\n"
+    "Date;Time;time;time;stress;strain;T;T\n;;[h];[d];[MPa];[%];[\u00b0C];[\u00b0C]\n"
+    "02/28/2024;11:59:00 PM;0;0;1,5;0,01;30;21\n"
+    "02/29/2024;12:00:30 AM;0,025;0,001;2,5;0,02;30;21\n"
+    "02/29/2024;1:00:30 AM;1,025;0,04;2,5;0,03;30;21\n";
 
 LabMapping lab_mapping(bool by_clock) {
   LabMapping m;
@@ -172,8 +188,8 @@ TEST(ModelsReaderFuzz, MappingReaderParsesOrNamesTheLine) {
         EXPECT_TRUE(names_a_line(e.what(), path)) << e.what();
       }
     }
-  std::printf("{\"mapping_fuzz_inputs\": %zu, \"parsed\": %zu, \"refused\": %zu}\n", inputs,
-              parsed, refused);
+  std::printf("{\"mapping_fuzz_inputs\": %zu, \"parsed\": %zu, \"refused\": %zu}\n", inputs, parsed,
+              refused);
   EXPECT_EQ(inputs, 400u);
   EXPECT_GT(parsed, 0u);
   EXPECT_GT(refused, 0u);

@@ -6,13 +6,13 @@
 // hold that the model itself produces from rest.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <unistd.h>
 #include <iostream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,11 +22,11 @@
 #include "models/errors.hpp"
 #include "models/fit/fit.hpp"
 #include "models/model_registry.hpp"
-#include "models/report/compare.hpp"
-#include "models/virtual_lab.hpp"
 #include "models/random.hpp"
+#include "models/report/compare.hpp"
 #include "models/simulate.hpp"
 #include "models/transient.hpp"
+#include "models/virtual_lab.hpp"
 
 namespace creepdem::models {
 namespace {
@@ -76,7 +76,8 @@ TEST(ModelsHoldFit, BurgersSecondHoldRecoversViscosityAndKelvinAmplitude) {
 
 TEST(ModelsHoldFit, DamageHoldRecoversRemainingLifeAndBurgersCannotFollowIt) {
   const double s1 = 10e6, s2 = 14e6, t1 = 20 * kH;
-  const double r = 4.0, ad = 1.0 / ((r + 1.0) * std::pow(s2 / 1e6, r) * 60.0 * kH);  // t_f(s2) = 60 h
+  const double r = 4.0,
+               ad = 1.0 / ((r + 1.0) * std::pow(s2 / 1e6, r) * 60.0 * kH);  // t_f(s2) = 60 h
   const DamageBurgersParams p{kEM, kEtaM, kEK, kEtaK, ad, r};
   // Damage after hold 1, then the remaining life at s2 (integral of the Kachanov law).
   const double x0r1 = 1.0 - (r + 1.0) * ad * std::pow(s1 / 1e6, r) * t1;  // (1 - D0)^(r+1)
@@ -91,8 +92,8 @@ TEST(ModelsHoldFit, DamageHoldRecoversRemainingLifeAndBurgersCannotFollowIt) {
   const SimulationResult sim = simulate(model, p.to_vector(), LoadHistory{hist, {}}, t);
   ASSERT_EQ(sim.strain.size(), t.size());
   // CVODE fails at t1 + life: the remaining-life formula itself.
-  const SimulationResult fail = simulate(model, p.to_vector(), LoadHistory{hist, {}},
-                                         std::vector<double>{t1 + 1.5 * life});
+  const SimulationResult fail =
+      simulate(model, p.to_vector(), LoadHistory{hist, {}}, std::vector<double>{t1 + 1.5 * life});
   ASSERT_TRUE(fail.failed);
   EXPECT_NEAR((fail.failure_time - t1) / life, 1.0, 1e-4);
 
@@ -100,7 +101,8 @@ TEST(ModelsHoldFit, DamageHoldRecoversRemainingLifeAndBurgersCannotFollowIt) {
   const double creep = sim.strain.back() - sim.strain.front();
   EXPECT_NEAR(d.values[4] / life, 1.0, 1e-3) << "remaining life";
   EXPECT_NEAR(d.values[5] / r, 1.0, 1e-2) << "damage exponent";
-  EXPECT_NEAR(d.values[1] / (kEtaM * std::pow(x0r1, 1.0 / (r + 1.0))), 1.0, 1e-3) << "eta_M (1 - D0)";
+  EXPECT_NEAR(d.values[1] / (kEtaM * std::pow(x0r1, 1.0 / (r + 1.0))), 1.0, 1e-3)
+      << "eta_M (1 - D0)";
   EXPECT_LT(d.rmse, 1e-6 * creep);
   // The Maxwell rate rises by (1 - 0.98)^(-1/(r+1)) = 2.19 over the hold; with the decaying
   // Kelvin rate the end rate is ~1.9x the minimum.
@@ -185,8 +187,10 @@ TEST(ModelsHoldFit, EveryRegistryModelRecoversItsOwnHoldFromRest) {
         const PronyModel prony;
         if (i == 1 || prony.retardation_time(p, i - 2) > hold / 10) continue;
       }
-      if (want[i] == 0.0) EXPECT_EQ(f.values[i], 0.0) << name << " " << f.names[i];  // held
-      else EXPECT_NEAR(f.values[i] / want[i], 1.0, 1e-3) << name << " " << f.names[i];
+      if (want[i] == 0.0)
+        EXPECT_EQ(f.values[i], 0.0) << name << " " << f.names[i];  // held
+      else
+        EXPECT_NEAR(f.values[i] / want[i], 1.0, 1e-3) << name << " " << f.names[i];
     }
   }
 }

@@ -213,7 +213,8 @@ TEST(ModelsLabCsv, TwoRolesOnOneColumnAreAnError) {
   m.lateral_strain = col("e1", "%");
   const auto e = error_of(p, m);
   EXPECT_NE(e.find("roles 'axial_strain' and 'lateral_strain' are both mapped to column 'e1' (3)"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   m = simple_mapping();
   m.axial_strain = col("", "%", 0, 2);  // by index: the stress column
   EXPECT_NE(error_of(p, m).find("both mapped"), std::string::npos);
@@ -223,7 +224,8 @@ TEST(ModelsLabCsv, TwoRolesOnOneColumnAreAnError) {
 // (declared or detected), read by a mapping and by header conventions.
 TEST(ModelsLabCsv, SpreadsheetDialectsReadTheSameRecord) {
   TempDir d;
-  const std::string rows[3][3] = {{"0", "1.5", "0.1"}, {"60", "2.5", "-0.0432"}, {"120", "2.5", "0.25"}};
+  const std::string rows[3][3] = {
+      {"0", "1.5", "0.1"}, {"60", "2.5", "-0.0432"}, {"120", "2.5", "0.25"}};
   int n = 0;
   for (const char* sep : {",", ";", "\t"})
     for (const char dec : {'.', ','})
@@ -246,7 +248,8 @@ TEST(ModelsLabCsv, SpreadsheetDialectsReadTheSameRecord) {
           EXPECT_DOUBLE_EQ(rec.axial_strain[1], -0.000432) << p;
           EXPECT_DOUBLE_EQ(rec.time[2], 120.0) << p;
           EXPECT_NE(rec.dialect.find(dec == ',' ? "decimal comma" : "decimal point"),
-                    std::string::npos) << rec.dialect;
+                    std::string::npos)
+              << rec.dialect;
         }
   EXPECT_EQ(n, 20);
 }
@@ -267,10 +270,12 @@ TEST(ModelsLabCsv, AmbiguousOrMixedDialectIsAnError) {
   const auto e3 = error_of(d.write("th.csv", "t;s1;e1\n0;1.500,5;0\n60;2;0\n"), simple_mapping());
   EXPECT_NE(e3.find("thousands"), std::string::npos) << e3;
   // Separator that two candidates split consistently.
-  const auto e4 = error_of(d.write("amb.csv", "t,a;s1,b;e1\n0,1;2,3;4\n1,1;2,3;4\n"), simple_mapping());
+  const auto e4 =
+      error_of(d.write("amb.csv", "t,a;s1,b;e1\n0,1;2,3;4\n1,1;2,3;4\n"), simple_mapping());
   EXPECT_NE(e4.find("separator is ambiguous"), std::string::npos) << e4;
   // UTF-16 is refused, not misread.
-  const auto e5 = error_of(d.write("u16.csv", std::string("\xFF\xFE", 2) + "t,s1,e1\n"), simple_mapping());
+  const auto e5 =
+      error_of(d.write("u16.csv", std::string("\xFF\xFE", 2) + "t,s1,e1\n"), simple_mapping());
   EXPECT_NE(e5.find("UTF-16"), std::string::npos) << e5;
 }
 
@@ -350,7 +355,9 @@ TEST(ModelsLabCsv, LabExportWithMetadataHeaderRowsAndClock) {
   nou.format.unit_row = 0;
   EXPECT_NE(error_of(p, nou).find("no unit"), std::string::npos);
   // Bad clock and date cells name line and column.
-  const auto q = d.write("bad.csv", "Date;Time;t;s;e\n;;[s];[MPa];[%]\n02/30/2024;1:00 PM;0;1;0\n03/01/2024;1:00 PM;0;1;0\n");
+  const auto q = d.write(
+      "bad.csv",
+      "Date;Time;t;s;e\n;;[s];[MPa];[%]\n02/30/2024;1:00 PM;0;1;0\n03/01/2024;1:00 PM;0;1;0\n");
   auto b = c;
   b.format.delimiter = ';';
   b.format.header_row = 1;
@@ -392,7 +399,8 @@ TEST(ModelsLabMapping, TableAndColumnKeys) {
   EXPECT_NE(bad("[columns.time]\nname = 't'\nindex = 1\noccurrence = 1\n").find("give one"),
             std::string::npos);
   EXPECT_NE(bad("[columns.date]\nname = 'd'\nformat = 'DD.MM.YYYY'\n[columns.axial_stress]\n"
-                "name='s'\n[columns.axial_strain]\nname='e'\n").find("go together"),
+                "name='s'\n[columns.axial_strain]\nname='e'\n")
+                .find("go together"),
             std::string::npos);
   EXPECT_NE(bad("[columns.time]\nname='t'\n[columns.axial_stress]\nname='s'\n"
                 "[columns.axial_strain]\nname='e'\n[segmentation]\nwindow_s = nan\n")
@@ -426,7 +434,10 @@ TEST(ModelsLabSalt, SegmentationFindsFiveCreepHolds) {
   for (int i = 0; i < 5; ++i) {
     EXPECT_NEAR(creep[static_cast<std::size_t>(i)].level / 1e6, expect[i], 0.3) << i;
     EXPECT_NEAR(creep[static_cast<std::size_t>(i)].t_begin / 3600, start_h[i], 2.0) << i;
-    EXPECT_GT((creep[static_cast<std::size_t>(i)].t_end - creep[static_cast<std::size_t>(i)].t_begin) / 3600, 90.0);
+    EXPECT_GT(
+        (creep[static_cast<std::size_t>(i)].t_end - creep[static_cast<std::size_t>(i)].t_begin) /
+            3600,
+        90.0);
   }
   int recovery = 0;
   for (const auto& s : seg.stages) recovery += s.kind == StageKind::recovery_hold;

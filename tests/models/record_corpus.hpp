@@ -34,19 +34,19 @@ inline models::PiecewiseLinear step_history(const std::vector<double>& levels, d
 }
 
 struct Sampling {
-  double interval = 60.0;       // [s] logger interval
-  double ramp_interval = 0.0;   // [s] extra samples on ramps; 0 = none (logger interval only)
-  double jitter = 0.0;          // fraction of the interval, uniform +-
+  double interval = 60.0;      // [s] logger interval
+  double ramp_interval = 0.0;  // [s] extra samples on ramps; 0 = none (logger interval only)
+  double jitter = 0.0;         // fraction of the interval, uniform +-
   double gap_start = 0.0, gap_length = 0.0;  // [s] no samples in [gap_start, +gap_length)
-  double white_noise = 0.0;     // [-] strain
-  double stress_noise = 0.0;    // [Pa]
-  std::size_t outliers = 0;     // strain spikes of 50 x white noise (or 1e-4) at random rows
+  double white_noise = 0.0;                  // [-] strain
+  double stress_noise = 0.0;                 // [Pa]
+  std::size_t outliers = 0;  // strain spikes of 50 x white noise (or 1e-4) at random rows
   std::uint64_t seed = 1;
 };
 
 struct Generated {
-  models::LabRecord record;      // the "measured" record, SI, compression positive
-  std::vector<double> truth;     // noise-free model strain at the record times
+  models::LabRecord record;   // the "measured" record, SI, compression positive
+  std::vector<double> truth;  // noise-free model strain at the record times
   std::vector<std::size_t> outlier_rows;
 };
 
@@ -100,8 +100,8 @@ struct Export {
   std::string strain_unit = "%";    // %, microstrain, absolute
   bool extension_positive = false;  // the file's sign convention (compression negative)
   std::string temperature_unit;     // "" = no temperature column; "C" or "K"
-  bool lab_layout = false;  // metadata block, 3 header rows (German, English, units), the time
-                            // column twice (h and d), cell and room temperature, date + AM/PM
+  bool lab_layout = false;      // metadata block, 3 header rows (German, English, units), the time
+                                // column twice (h and d), cell and room temperature, date + AM/PM
   bool declare_decimal = true;  // write [table] decimal into the mapping (else auto)
 };
 
@@ -135,7 +135,10 @@ inline void date_clock(double seconds, std::string& date, std::string& clock) {
   for (long k = 0; k < day; ++k)
     if (++d > mdays[m - 1]) {
       d = 1;
-      if (++m > 12) { m = 1; ++y; }
+      if (++m > 12) {
+        m = 1;
+        ++y;
+      }
     }
   const long isec = static_cast<long>(std::floor(sod));
   const double frac = sod - static_cast<double>(isec);
@@ -181,13 +184,13 @@ inline std::string write_csv(const models::LabRecord& r, const Export& e,
   o << "Diameter" << d << cell(50.0, e.decimal) << d << "mm" << nl;
   o << "Density" << d << cell(2.65, e.decimal) << d << "g/cm3" << nl;
   o << "Operator: A. Smith" << nl << nl;
-  o << "Datum" << d << "Uhrzeit" << d << "Zeit" << d << "Zeit" << d << "Spannung" << d
-    << "Dehnung" << d << "Temperatur" << d << "Temperatur" << nl;
+  o << "Datum" << d << "Uhrzeit" << d << "Zeit" << d << "Zeit" << d << "Spannung" << d << "Dehnung"
+    << d << "Temperatur" << d << "Temperatur" << nl;
   o << "Date" << d << "Time" << d << "time" << d << "time" << d << "stress" << d << "strain" << d
     << "T" << d << "T" << nl;
-  o << "" << d << "" << d << "[" << e.time_unit << "]" << d << "[d]" << d << "["
-    << e.stress_unit << "]" << d << "[" << (e.strain_unit == "microstrain" ? "\u00b5\u03b5" : e.strain_unit)
-    << "]" << d << deg << d << deg << nl;
+  o << "" << d << "" << d << "[" << e.time_unit << "]" << d << "[d]" << d << "[" << e.stress_unit
+    << "]" << d << "[" << (e.strain_unit == "microstrain" ? "\u00b5\u03b5" : e.strain_unit) << "]"
+    << d << deg << d << deg << nl;
   for (std::size_t i = 0; i < r.size(); ++i) {
     std::string date, clock;
     date_clock(r.time[i], date, clock);

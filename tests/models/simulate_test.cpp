@@ -146,13 +146,15 @@ TEST(ModelsNortonBurgers, LinearExponentEqualsLinearBurgers) {
   // n = 1, A_N = sigma_u/eta_M reproduces the linear Maxwell dashpot exactly.
   const BurgersModel linear(MaxwellDashpot::linear), norton(MaxwellDashpot::norton);
   const std::vector<double> pl = kBurgers.to_vector();
-  const std::vector<double> pn{kBurgers.maxwell_modulus, kReferenceStress / kBurgers.maxwell_viscosity,
-                               1.0, kBurgers.kelvin_modulus, kBurgers.kelvin_viscosity};
+  const std::vector<double> pn{kBurgers.maxwell_modulus,
+                               kReferenceStress / kBurgers.maxwell_viscosity, 1.0,
+                               kBurgers.kelvin_modulus, kBurgers.kelvin_viscosity};
   const LoadHistory h{PiecewiseLinear({0.0, 100.0, 1e5, 1.001e5}, {0.0, 8e6, 8e6, 1e6}), {}};
   const auto times = linspace(50.0, 2e5, 80);
   const auto a = simulate(linear, pl, h, times);
   const auto b = simulate(norton, pn, h, times);
-  for (std::size_t i = 0; i < times.size(); ++i) EXPECT_NEAR(a.strain[i], b.strain[i], 1e-8 * a.strain[i]);
+  for (std::size_t i = 0; i < times.size(); ++i)
+    EXPECT_NEAR(a.strain[i], b.strain[i], 1e-8 * a.strain[i]);
 }
 
 TEST(ModelsNortonBurgers, SteadyRateFollowsPowerLaw) {

@@ -25,8 +25,8 @@ constexpr double kH = 3600.0;
 
 // Salt-like parameter sets (strains of order 1e-3 at 15 MPa, transients over tens of hours).
 // power_transient: steady 1e-9 /s and transient 5e-4 after 1 h at 15 MPa.
-const std::vector<double> kPower{2e10, 1e-9 / std::pow(15.0, 4.0), 4.0,
-                                 5e-4 / std::pow(15.0, 1.5), 1.5, 0.3};
+const std::vector<double> kPower{
+    2e10, 1e-9 / std::pow(15.0, 4.0), 4.0, 5e-4 / std::pow(15.0, 1.5), 1.5, 0.3};
 const std::vector<double> kLog{2e10, 1e-9 / std::pow(15.0, 4.0), 4.0, 0.23, 1e-3};
 const std::vector<double> kLubby2{2e10, 1e17, -0.15, 3e10, -0.1, 3e14, -0.08};
 const std::vector<double> kProny{2e10, 1e17, 1e11, 5e10, 3e10, 2e10, 4e10};
@@ -78,21 +78,24 @@ TEST(ModelsTransientCvode, PowerLawConstantStressMatchesClosedForm) {
 TEST(ModelsTransientCvode, PowerLawRampsStepsAndUnloadingMatchStrainHardeningClosedForm) {
   const PowerTransientModel model;
   // Ramps at 2 MPa/h, holds, a jump, an unloading to 3 MPa and to zero (transient stops).
-  const PiecewiseLinear s({0, 3 * kH, 40 * kH, 40 * kH, 80 * kH, 84 * kH, 120 * kH, 121 * kH, 150 * kH},
-                          {0, 6e6, 6e6, 14e6, 14e6, 3e6, 3e6, 0.0, 0.0});
+  const PiecewiseLinear s(
+      {0, 3 * kH, 40 * kH, 40 * kH, 80 * kH, 84 * kH, 120 * kH, 121 * kH, 150 * kH},
+      {0, 6e6, 6e6, 14e6, 14e6, 3e6, 3e6, 0.0, 0.0});
   const LoadHistory h{s, {}};
   std::vector<double> t;
   for (int i = 0; i <= 300; ++i) t.push_back(150 * kH * i / 300.0);
   const auto r = simulate(model, kPower, h, t);
-  const double w = worst_relative(r, t, [&](double x) { return power_transient_strain(kPower, s, x); });
+  const double w =
+      worst_relative(r, t, [&](double x) { return power_transient_strain(kPower, s, x); });
   std::printf("power_transient ramps/steps: worst relative %.3g\n", w);
   EXPECT_LT(w, 1e-6);
   // Strain hardening: after the step to 14 MPa the transient continues from the strain reached,
   // so its rate is below that of a virgin specimen loaded to 14 MPa at the same clock time.
   const double tau = 1 * kH;
-  const double hardened = r.strain_rate[static_cast<std::size_t>((40 * kH + tau) / (150 * kH) * 300)];
-  const double virgin = kPower[3] * kPower[5] * std::pow(14.0, kPower[4]) *
-                        std::pow(tau / kH, kPower[5] - 1.0) / kH;
+  const double hardened =
+      r.strain_rate[static_cast<std::size_t>((40 * kH + tau) / (150 * kH) * 300)];
+  const double virgin =
+      kPower[3] * kPower[5] * std::pow(14.0, kPower[4]) * std::pow(tau / kH, kPower[5] - 1.0) / kH;
   EXPECT_LT(hardened, virgin);
 }
 
@@ -115,7 +118,8 @@ TEST(ModelsTransientCvode, LogarithmicConstantAndSteppedMatchClosedForm) {
   const LoadHistory h{st.to_piecewise(160 * kH), {}};
   const auto t = hold_times(st.step_times, 160 * kH, 40);
   const auto r = simulate(model, kLog, h, t);
-  const double w = worst_relative(r, t, [&](double x) { return log_transient_strain(kLog, st, x); });
+  const double w =
+      worst_relative(r, t, [&](double x) { return log_transient_strain(kLog, st, x); });
   std::printf("log_transient stepped: worst relative %.3g\n", w);
   EXPECT_LT(w, 1e-6);
 }
@@ -133,21 +137,22 @@ TEST(ModelsTransientCvode, Lubby2ConstantAndSteppedMatchClosedForm) {
   std::vector<double> p = kLubby2;
   p[2] = p[4] = p[6] = 0.0;
   const auto rb = simulate(model, p, h, t);
-  const double wb = worst_relative(rb, t, [&](double x) {
-    return burgers_strain(p[0], p[1], p[3], p[5], h.stress, x);
-  });
+  const double wb = worst_relative(
+      rb, t, [&](double x) { return burgers_strain(p[0], p[1], p[3], p[5], h.stress, x); });
   EXPECT_LT(wb, 1e-6);
 }
 
 TEST(ModelsTransientCvode, PronyMatchesBoltzmannSuperposition) {
   const PronyModel model;
-  const PiecewiseLinear s({0, 3 * kH, 40 * kH, 40 * kH, 80 * kH, 84 * kH, 120 * kH, 121 * kH, 150 * kH},
-                          {0, 6e6, 6e6, 14e6, 14e6, 3e6, 3e6, 0.0, 0.0});
+  const PiecewiseLinear s(
+      {0, 3 * kH, 40 * kH, 40 * kH, 80 * kH, 84 * kH, 120 * kH, 121 * kH, 150 * kH},
+      {0, 6e6, 6e6, 14e6, 14e6, 3e6, 3e6, 0.0, 0.0});
   const LoadHistory h{s, {}};
   std::vector<double> t;
   for (int i = 0; i <= 300; ++i) t.push_back(150 * kH * i / 300.0);
   const auto r = simulate(model, kProny, h, t);
-  const double w = worst_relative(r, t, [&](double x) { return prony_strain(model, kProny, s, x); });
+  const double w =
+      worst_relative(r, t, [&](double x) { return prony_strain(model, kProny, s, x); });
   std::printf("prony ramps/steps/recovery: worst relative %.3g\n", w);
   EXPECT_LT(w, 1e-6);
   // One element is Burgers.
@@ -193,8 +198,10 @@ std::vector<double> perturbed(const CreepModel& m, const std::vector<double>& p)
   const auto specs = m.parameters();
   std::vector<double> s = p;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (specs[i].log_scale) s[i] *= i % 2 ? 0.7 : 1.5;
-    else s[i] += (i % 2 ? -0.05 : 0.05) * (specs[i].upper - specs[i].lower);
+    if (specs[i].log_scale)
+      s[i] *= i % 2 ? 0.7 : 1.5;
+    else
+      s[i] += (i % 2 ? -0.05 : 0.05) * (specs[i].upper - specs[i].lower);
     s[i] = std::clamp(s[i], specs[i].lower, specs[i].upper);
   }
   return s;
@@ -213,8 +220,8 @@ void check_fit(const CreepModel& model, const std::vector<double>& truth, double
     const FitResult r = fit_model(model, h, t, y0, start, fo, sim);
     double worst = 0.0;
     for (std::size_t i = 0; i < truth.size(); ++i)
-      worst = std::max(worst, std::abs(r.values[i] - truth[i]) /
-                                  std::max(std::abs(truth[i]), 1e-3));
+      worst =
+          std::max(worst, std::abs(r.values[i] - truth[i]) / std::max(std::abs(truth[i]), 1e-3));
     std::printf("%s noise-free: worst relative parameter error %.3g (%d iterations, %.2f s)\n",
                 model.name().c_str(), worst, r.iterations, r.seconds);
     EXPECT_LT(worst, noise_tol) << model.name();
@@ -241,8 +248,12 @@ void check_fit(const CreepModel& model, const std::vector<double>& truth, double
   EXPECT_EQ(inside, static_cast<int>(truth.size())) << model.name();
 }
 
-TEST(ModelsTransientFit, PowerLawRecoversParameters) { check_fit(PowerTransientModel{}, kPower, 1e-4); }
-TEST(ModelsTransientFit, LogarithmicRecoversParameters) { check_fit(LogTransientModel{}, kLog, 1e-4); }
+TEST(ModelsTransientFit, PowerLawRecoversParameters) {
+  check_fit(PowerTransientModel{}, kPower, 1e-4);
+}
+TEST(ModelsTransientFit, LogarithmicRecoversParameters) {
+  check_fit(LogTransientModel{}, kLog, 1e-4);
+}
 TEST(ModelsTransientFit, Lubby2RecoversParameters) { check_fit(Lubby2Model{}, kLubby2, 1e-4); }
 // Three elements whose times (3e2, 3e3, 3e4 s) the 40-h holds resolve: a longer retardation
 // time than the record is not identifiable from it (its covariance is rank-deficient).

@@ -22,8 +22,7 @@ double rk4_relax(const EyringLaw& law, EyringForm form, double t0, double fn, do
   double t = t0, time = 0.0;
   while (time < dt) {
     const double h = std::min(0.002 / stiffness(t), dt - time);
-    const double k1 = f(t), k2 = f(t + 0.5 * h * k1), k3 = f(t + 0.5 * h * k2),
-                 k4 = f(t + h * k3);
+    const double k1 = f(t), k2 = f(t + 0.5 * h * k1), k3 = f(t + 0.5 * h * k2), k4 = f(t + h * k3);
     t += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     time += h;
   }
@@ -90,8 +89,7 @@ TEST(RptCreepSlip, TwoHalfStepsEqualOneStep) {
         const double t0 = ratio * fn;
         const double one = law.relax(t0, fn, ks, dt);
         const double two = law.relax(law.relax(t0, fn, ks, 0.5 * dt), fn, ks, 0.5 * dt);
-        EXPECT_NEAR(two / one, 1.0, 1e-12) << to_string(form) << " T/N=" << ratio
-                                           << " dt=" << dt;
+        EXPECT_NEAR(two / one, 1.0, 1e-12) << to_string(form) << " T/N=" << ratio << " dt=" << dt;
       }
     }
   }

@@ -18,7 +18,8 @@ bool any_contains(const std::vector<std::string>& msgs, const std::string& s) {
 }
 
 // Seed paper Table 1 (T = 293 K, lambda = 3e-10 m, dF = 100 kJ/mol, n1 = 1e9 /N) and its
-// Eq. 6 prefactor 2.727e-15 m/s; beta = 37.08 = lambda/(2 k T n1) (Eyring 1936; docs/physics.md 4.2).
+// Eq. 6 prefactor 2.727e-15 m/s; beta = 37.08 = lambda/(2 k T n1) (Eyring 1936;
+// docs/physics.md 4.2).
 TEST(RptEyring, TableOneConstants) {
   const EyringLaw law;  // defaults are Table 1
   EXPECT_NEAR(law.alpha0(), 2.727e-15, 1e-3 * 2.727e-15);

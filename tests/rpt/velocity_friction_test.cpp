@@ -39,8 +39,8 @@ TEST(RptVelocity, ZeroSpeedPolicy) {
     p.form = form;
     const RptVelocityFriction f0(p);
     EXPECT_EQ(f0.mu(0.0), 0.0) << to_string(form);
-    EXPECT_EQ(f0.mu(0.1 * f0.law().alpha()), form == EyringForm::kExp ? 0.0
-                                                 : f0.law().mu_sinh(0.1 * f0.law().alpha()));
+    EXPECT_EQ(f0.mu(0.1 * f0.law().alpha()),
+              form == EyringForm::kExp ? 0.0 : f0.law().mu_sinh(0.1 * f0.law().alpha()));
     p.mu_min = 0.2;
     const RptVelocityFriction f1(p);
     EXPECT_EQ(f1.mu(0.0), 0.2) << to_string(form);

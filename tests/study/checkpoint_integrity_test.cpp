@@ -61,7 +61,9 @@ std::string bytes_of(const std::string& path) {
 }
 
 bool same_bits(const dem::Archive& a, const dem::Archive& b) {
-  if (a.texts != b.texts || a.units != b.units || a.ints != b.ints || a.reals.size() != b.reals.size()) return false;
+  if (a.texts != b.texts || a.units != b.units || a.ints != b.ints ||
+      a.reals.size() != b.reals.size())
+    return false;
   for (const auto& [k, v] : a.reals) {
     const auto it = b.reals.find(k);
     if (it == b.reals.end() || it->second.size() != v.size() ||
@@ -99,7 +101,8 @@ int read_in_child(const std::string& file) {
     try {
       const Fixture& f = fixture();
       const auto run = study::read_run_checkpoint(f.study, file);
-      const bool same = same_bits(run->sim_archive(), f.sim) && same_bits(run->runner_archive(), f.runner) &&
+      const bool same = same_bits(run->sim_archive(), f.sim) &&
+                        same_bits(run->runner_archive(), f.runner) &&
                         same_bits(study::pack_record(run->record()), f.record);
       code = same ? identical : changed;
     } catch (const std::exception&) {
@@ -121,7 +124,9 @@ TEST(CheckpointIntegrity, OutOfRangeIndicesAreRefusedByName) {
   {
     dem::Archive r = f.runner;
     r.ints["ints"][2] = n + 7;  // left gage ball
-    expect_refused(f.sim, r, f.record, "left gage ball = " + std::to_string(n + 7) + " is outside the " + std::to_string(n) + " particles");
+    expect_refused(f.sim, r, f.record,
+                   "left gage ball = " + std::to_string(n + 7) + " is outside the " +
+                       std::to_string(n) + " particles");
   }
   {
     dem::Archive r = f.runner;
@@ -143,7 +148,9 @@ TEST(CheckpointIntegrity, OutOfRangeIndicesAreRefusedByName) {
   {
     dem::Archive s = f.sim;
     s.ints["pairs/i"][0] = n;
-    expect_refused(s, f.runner, f.record, "pairs/i[0] = " + std::to_string(n) + " outside the " + std::to_string(n) + " particles");
+    expect_refused(
+        s, f.runner, f.record,
+        "pairs/i[0] = " + std::to_string(n) + " outside the " + std::to_string(n) + " particles");
   }
   {
     dem::Archive s = f.sim;
@@ -201,7 +208,7 @@ TEST(CheckpointIntegrity, MutatedCheckpointsAreRefusedOrReadBackIdentical) {
   const std::string original = bytes_of(f.file);
   ASSERT_EQ(read_in_child(f.file), identical);
   std::mt19937_64 rng(20261218);
-  int counts[4] = {0, 0, 0, 0};  // identical, -, refused, changed
+  int counts[4] = {0, 0, 0, 0};                           // identical, -, refused, changed
   int flips = 0, flips_refused = 0, flips_identical = 0;  // the single-byte flips among them
   constexpr int kMutations = 300;
   for (int m = 0; m < kMutations; ++m) {
@@ -213,7 +220,8 @@ TEST(CheckpointIntegrity, MutatedCheckpointsAreRefusedOrReadBackIdentical) {
         b[at] = static_cast<char>(b[at] ^ static_cast<char>(1 + rng() % 255));
         break;
       case 2:  // a run of up to 16 random bytes
-        for (std::size_t k = at; k < std::min(b.size(), at + 1 + rng() % 16); ++k) b[k] = static_cast<char>(rng());
+        for (std::size_t k = at; k < std::min(b.size(), at + 1 + rng() % 16); ++k)
+          b[k] = static_cast<char>(rng());
         break;
       case 3:  // truncated
         b.resize(at);
@@ -222,8 +230,9 @@ TEST(CheckpointIntegrity, MutatedCheckpointsAreRefusedOrReadBackIdentical) {
     const std::string file = f.dir + "/mutated.h5";
     std::ofstream(file, std::ios::binary | std::ios::trunc) << b;
     const int r = read_in_child(file);
-    ASSERT_TRUE(r == identical || r == refused || r == changed) << "mutation " << m << " at byte " << at << ": "
-                                                                << (r >= 100 ? "signal " + std::to_string(r - 100) : "exit " + std::to_string(r));
+    ASSERT_TRUE(r == identical || r == refused || r == changed)
+        << "mutation " << m << " at byte " << at << ": "
+        << (r >= 100 ? "signal " + std::to_string(r - 100) : "exit " + std::to_string(r));
     ++counts[r];
     if (m % 4 < 2) {
       ++flips;
@@ -231,9 +240,11 @@ TEST(CheckpointIntegrity, MutatedCheckpointsAreRefusedOrReadBackIdentical) {
       flips_identical += r == identical;
     }
   }
-  std::printf("{\"mutations\": %d, \"refused\": %d, \"accepted_identical\": %d, \"accepted_changed\": %d, "
-              "\"byte_flips\": %d, \"byte_flips_refused\": %d, \"byte_flips_accepted_identical\": %d}\n",
-              kMutations, counts[refused], counts[identical], counts[changed], flips, flips_refused, flips_identical);
+  std::printf(
+      "{\"mutations\": %d, \"refused\": %d, \"accepted_identical\": %d, \"accepted_changed\": %d, "
+      "\"byte_flips\": %d, \"byte_flips_refused\": %d, \"byte_flips_accepted_identical\": %d}\n",
+      kMutations, counts[refused], counts[identical], counts[changed], flips, flips_refused,
+      flips_identical);
   EXPECT_EQ(counts[changed], 0);
   EXPECT_GT(counts[refused], kMutations / 2);
 }

@@ -16,7 +16,8 @@ struct CliResult {
 };
 
 // Runs `creep ARGS` (from `cwd` when given), its stdout and stderr kept in `dir`.
-inline CliResult creep(const std::string& args, const std::string& dir, const std::string& cwd = "") {
+inline CliResult creep(const std::string& args, const std::string& dir,
+                       const std::string& cwd = "") {
   const std::string o = dir + "/stdout", e = dir + "/stderr";
   const std::string cd = cwd.empty() ? "" : "cd " + cwd + " && ";
   const int rc = std::system((cd + CREEP_EXE + " " + args + " > " + o + " 2> " + e).c_str());

@@ -23,7 +23,9 @@ TEST(CreepCli, ValidateNamesFileLineAndKeyOfAnUnknownKey) {
   const std::string bad = write(dir + "/bad.toml", t);
   const CliResult r = creep("validate " + bad, dir);
   EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.err.find(bad + ":14:1: key 'sample.widht_mm' is not part of the schema"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(bad + ":14:1: key 'sample.widht_mm' is not part of the schema"),
+            std::string::npos)
+      << r.err;
   const CliResult ok = creep("validate studies/quick.toml", dir);
   EXPECT_EQ(ok.rc, 0) << ok.err;
   EXPECT_NE(ok.out.find("valid study 'quick'"), std::string::npos) << ok.out;
@@ -50,18 +52,26 @@ TEST(CreepCli, RunWithABadStudyLeavesTheOutputDirectoryAlone) {
 TEST(CreepCli, UcsWritesTheSampledCurveAndRefusesAMissingDirectoryBeforeRunning) {
   const std::string dir = temp_dir("cli-ucs");
   const std::string study = write(dir + "/tiny.toml", tiny_text());
-  const CliResult bad = creep("ucs " + study + " --threads 1 --cache " + dir + "/cache --series " + dir + "/no/curve.csv", dir);
+  const CliResult bad = creep(
+      "ucs " + study + " --threads 1 --cache " + dir + "/cache --series " + dir + "/no/curve.csv",
+      dir);
   EXPECT_EQ(bad.rc, 1);
-  EXPECT_NE(bad.err.find("--series '" + dir + "/no/curve.csv': directory does not exist"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--series '" + dir + "/no/curve.csv': directory does not exist"),
+            std::string::npos)
+      << bad.err;
   EXPECT_FALSE(fs::exists(dir + "/cache"));  // refused before genesis
-  const CliResult r = creep("ucs " + study + " --threads 1 --cache " + dir + "/cache --series " + dir + "/curve.csv", dir);
+  const CliResult r = creep(
+      "ucs " + study + " --threads 1 --cache " + dir + "/cache --series " + dir + "/curve.csv",
+      dir);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.out.rfind("{\"E_GPa\": ", 0), 0u) << r.out;
   const std::string csv = read_text(dir + "/curve.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
-  EXPECT_EQ(header,
-            "t_dem_s,t_lab_s,stage,sigma1_Pa,eps1,eps3,eps1_platen,width_m,wall_top_y_m,wall_bottom_y_m,"
-            "tension_cracks,shear_cracks,kinetic_J,strain_energy_J,slip_J,damping_J,boundary_work_J,sigma3_Pa");
+  EXPECT_EQ(
+      header,
+      "t_dem_s,t_lab_s,stage,sigma1_Pa,eps1,eps3,eps1_platen,width_m,wall_top_y_m,wall_bottom_y_m,"
+      "tension_cracks,shear_cracks,kinetic_J,strain_energy_J,slip_J,damping_J,boundary_work_J,"
+      "sigma3_Pa");
   std::size_t rows = 0;
   double last_sigma = 0.0, max_sigma = 0.0;
   std::istringstream lines(csv.substr(header.size() + 1));

@@ -12,8 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -30,10 +30,12 @@ namespace fs = std::filesystem;
 namespace st = creepdem::study;
 using st::testing::read_text;
 
-const std::vector<std::string> kModels{"burgers",       "norton_burgers", "damage_burgers",
-                                       "power_transient", "log_transient", "lubby2", "prony"};
+const std::vector<std::string> kModels{
+    "burgers",       "norton_burgers", "damage_burgers", "power_transient",
+    "log_transient", "lubby2",         "prony"};
 // Few fit points and iterations: the table's completeness is tested here, not fit quality.
-const std::string kFast = " --no-plots --no-per-hold --no-lateral --max-fit-points 300 --max-iterations 30";
+const std::string kFast =
+    " --no-plots --no-per-hold --no-lateral --max-fit-points 300 --max-iterations 30";
 
 struct CliResult {
   int rc = -1;
@@ -42,7 +44,8 @@ struct CliResult {
 
 CliResult compare(const std::string& args, const std::string& dir) {
   const std::string o = dir + "/stdout", e = dir + "/stderr";
-  const int rc = std::system((std::string(COMPARE_EXE) + " " + args + " > " + o + " 2> " + e).c_str());
+  const int rc =
+      std::system((std::string(COMPARE_EXE) + " " + args + " > " + o + " 2> " + e).c_str());
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_text(o), read_text(e)};
 }
 
@@ -126,7 +129,8 @@ TEST(CompareStudy, RunsTheDemOnceThenReusesIt) {
   std::map<std::string, std::set<std::string>> stages;
   for (const auto& h : holds) stages[h[0]].insert(h[1]);
   ASSERT_EQ(stages.size(), kModels.size());
-  for (const auto& [model, s] : stages) EXPECT_EQ(s, (std::set<std::string>{"3", "5", "7"})) << model;
+  for (const auto& [model, s] : stages)
+    EXPECT_EQ(s, (std::set<std::string>{"3", "5", "7"})) << model;
   const std::string report = read_text((dir / "a" / "report.md").string());
   EXPECT_NE(report.find("## Which model represents the reference best"), std::string::npos);
   EXPECT_NE(report.find("kind: dem"), std::string::npos);
@@ -154,12 +158,13 @@ TEST(CompareStudy, TertiaryHoldIsNamedAndBurgersFailsThere) {
   st::RunRecord r = st::testing::synthetic_record();
   const double t2 = 1.2, tr = 0.82, A = 2e-4;
   for (auto& row : r.series)
-    if (row.stage == 2 && row.t_dem > t2 && row.sigma1 == 20e6) row.eps1 += A * std::log(tr / (tr - (row.t_dem - t2)));
+    if (row.stage == 2 && row.t_dem > t2 && row.sigma1 == 20e6)
+      row.eps1 += A * std::log(tr / (tr - (row.t_dem - t2)));
   const fs::path dir = st::testing::temp_dir("compare-tertiary");
   const std::string h5 = (dir / "tertiary.h5").string();
   st::write_results(h5, r);
-  const auto res = compare("--reference-kind dem --data " + h5 + kFast + " --out " + (dir / "o").string(),
-                           dir.string());
+  const auto res = compare(
+      "--reference-kind dem --data " + h5 + kFast + " --out " + (dir / "o").string(), dir.string());
   ASSERT_EQ(res.rc, 0) << res.err;
   const auto holds = csv_rows((dir / "o" / "model_holds.csv").string());
   std::set<std::string> models;
@@ -193,8 +198,11 @@ TEST(CompareStudy, BadInputExits1NamingFileLineKeyAndKeepsTheOldResult) {
   const std::string h5 = (dir / "synthetic.h5").string();
   st::write_results(h5, st::testing::synthetic_record());
   const fs::path old = dir / "old";
-  ASSERT_EQ(compare("--reference-kind dem --data " + h5 + " --models burgers" + kFast + " --out " + old.string(),
-                    dir.string()).rc, 0);
+  ASSERT_EQ(compare("--reference-kind dem --data " + h5 + " --models burgers" + kFast + " --out " +
+                        old.string(),
+                    dir.string())
+                .rc,
+            0);
   const std::string old_report = read_text((old / "report.md").string());
 
   std::string text = st::testing::tiny_text();
@@ -202,8 +210,9 @@ TEST(CompareStudy, BadInputExits1NamingFileLineKeyAndKeepsTheOldResult) {
   const std::string bad = write((dir / "bad.toml").string(), text);
   std::size_t line = 1;
   for (std::size_t p = 0; p < text.find("stress_MPa = -6.6"); ++p) line += text[p] == '\n';
-  const auto r = compare("--study " + bad + " --cache " + (dir / "cache").string() + " --force --out " + old.string(),
-                         dir.string());
+  const auto r = compare(
+      "--study " + bad + " --cache " + (dir / "cache").string() + " --force --out " + old.string(),
+      dir.string());
   EXPECT_EQ(r.rc, 1) << r.err;
   EXPECT_NE(r.err.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("stress_MPa"), std::string::npos) << r.err;
@@ -218,10 +227,14 @@ TEST(CompareStudy, BadInputExits1NamingFileLineKeyAndKeepsTheOldResult) {
   EXPECT_NE(u.err.find("unknown.toml:"), std::string::npos) << u.err;
   EXPECT_NE(u.err.find("bogus"), std::string::npos) << u.err;
   EXPECT_FALSE(fs::exists(dir / "u"));
-  EXPECT_EQ(compare("--study " + (dir / "missing.toml").string() + " --out " + (dir / "m").string(), dir.string()).rc, 1);
+  EXPECT_EQ(compare("--study " + (dir / "missing.toml").string() + " --out " + (dir / "m").string(),
+                    dir.string())
+                .rc,
+            1);
   EXPECT_FALSE(fs::exists(dir / "m"));
-  const auto mixed = compare("--study " + bad + " --mapping studies/lab/z3leine.toml --out " + (dir / "x").string(),
-                             dir.string());
+  const auto mixed = compare(
+      "--study " + bad + " --mapping studies/lab/z3leine.toml --out " + (dir / "x").string(),
+      dir.string());
   EXPECT_EQ(mixed.rc, 1);
   EXPECT_NE(mixed.err.find("--study"), std::string::npos) << mixed.err;
   EXPECT_FALSE(fs::exists(dir / "x"));
@@ -229,13 +242,17 @@ TEST(CompareStudy, BadInputExits1NamingFileLineKeyAndKeepsTheOldResult) {
   // Valid values the DEM cannot meet (genesis cannot hold the isotropic stress within 1e-12):
   // a solver failure, exit 2, naming the study and genesis' reason; the old result stays.
   std::string strict = st::testing::tiny_text();
-  st::testing::replace(strict, "isotropic_stress_tolerance = 0.5", "isotropic_stress_tolerance = 1e-12");
+  st::testing::replace(strict, "isotropic_stress_tolerance = 0.5",
+                       "isotropic_stress_tolerance = 1e-12");
   const std::string unreachable = write((dir / "unreachable.toml").string(), strict);
-  const auto g = compare("--study " + unreachable + " --cache " + (dir / "cache-g").string() + " --force --out " +
-                             old.string(), dir.string());
+  const auto g = compare("--study " + unreachable + " --cache " + (dir / "cache-g").string() +
+                             " --force --out " + old.string(),
+                         dir.string());
   EXPECT_EQ(g.rc, 2) << g.err;
-  EXPECT_NE(g.err.find("the DEM creep test of " + unreachable + " failed: genesis: isotropic stress"),
-            std::string::npos) << g.err;
+  EXPECT_NE(
+      g.err.find("the DEM creep test of " + unreachable + " failed: genesis: isotropic stress"),
+      std::string::npos)
+      << g.err;
   EXPECT_EQ(read_text((old / "report.md").string()), old_report);
   fs::remove_all(dir);
 }

@@ -18,8 +18,9 @@ using namespace creepdem::study;
 namespace {
 Study confined(double sigma3_mpa) {
   std::string t = study::testing::tiny_text();
-  study::testing::replace(t, "initial_stress_MPa = 0.5 ", "initial_stress_MPa = 0.5\nconfining_stress_MPa = " +
-                                                      std::to_string(sigma3_mpa) + " ");
+  study::testing::replace(
+      t, "initial_stress_MPa = 0.5 ",
+      "initial_stress_MPa = 0.5\nconfining_stress_MPa = " + std::to_string(sigma3_mpa) + " ");
   return parse_study(t, "tiny_confined.toml", "studies");
 }
 }  // namespace
@@ -67,7 +68,8 @@ TEST(ConfinedCreep, UniaxialUnlessTheStudyGivesSigma3) {
 
 TEST(ConfinedCreep, StudyAndScheduleSigma3MustAgreeAndStayBelowTheFirstStage) {
   std::string t = study::testing::tiny_text();
-  study::testing::replace(t, "initial_stress_MPa = 0.5 ", "initial_stress_MPa = 0.5\nconfining_stress_MPa = 4.0 ");
+  study::testing::replace(t, "initial_stress_MPa = 0.5 ",
+                          "initial_stress_MPa = 0.5\nconfining_stress_MPa = 4.0 ");
   try {
     (void)parse_study(t, "bad.toml", "studies");
     FAIL() << "sigma3 above the first stage accepted";
@@ -76,7 +78,8 @@ TEST(ConfinedCreep, StudyAndScheduleSigma3MustAgreeAndStayBelowTheFirstStage) {
     EXPECT_NE(std::string(e.what()).find("bad.toml"), std::string::npos) << e.what();
   }
   std::string n = study::testing::tiny_text();
-  study::testing::replace(n, "initial_stress_MPa = 0.5 ", "initial_stress_MPa = 0.5\nconfining_stress_MPa = -1 ");
+  study::testing::replace(n, "initial_stress_MPa = 0.5 ",
+                          "initial_stress_MPa = 0.5\nconfining_stress_MPa = -1 ");
   EXPECT_THROW((void)parse_study(n, "neg.toml", "studies"), StudyError);
 }
 
@@ -94,7 +97,8 @@ TEST(ConfinedCreep, ResumeFromACheckpointIsBitIdentical) {
   EXPECT_TRUE(fa.reals == fc.reals);
   const RunRecord ra = a.finish(), rc = c.finish();
   ASSERT_EQ(ra.series.size(), rc.series.size());
-  for (std::size_t k = 0; k < ra.series.size(); ++k) EXPECT_EQ(ra.series[k].sigma3, rc.series[k].sigma3);
+  for (std::size_t k = 0; k < ra.series.size(); ++k)
+    EXPECT_EQ(ra.series[k].sigma3, rc.series[k].sigma3);
 }
 
 // The UCS modulus is fitted on the deviator (the triaxial convention): a record whose sigma1 =
@@ -118,7 +122,10 @@ TEST(ConfinedCreep, UcsModulusIsTheDeviatorSlopeBetween10And50PercentOfItsPeak) 
   }
   EXPECT_NEAR(ucs_modulus(r, &SeriesRow::eps1), E, 1e-9 * E);
   // Uniaxial (sigma3 = 0), the same curve: the rule is the sigma1 window, unchanged.
-  for (auto& row : r.series) { row.sigma1 -= s3; row.sigma3 = 0; }
+  for (auto& row : r.series) {
+    row.sigma1 -= s3;
+    row.sigma3 = 0;
+  }
   r.peak_stress = q_peak;
   EXPECT_NEAR(ucs_modulus(r, &SeriesRow::eps1), E, 1e-9 * E);
 }
@@ -134,7 +141,7 @@ TEST(ConfinedCreep, UcsTestOfAConfinedStudyIsAConfinedCompressionTest) {
   int n = 0;
   for (const auto& row : b.series) {
     if (row.sigma1 > b.peak_stress * 0.9) break;  // before the peak region
-    if (row.sigma1 < 2.5e6) continue;              // consolidated
+    if (row.sigma1 < 2.5e6) continue;             // consolidated
     mean += row.sigma3;
     ++n;
   }
@@ -147,9 +154,11 @@ TEST(ConfinedCreep, UcsTestOfAConfinedStudyIsAConfinedCompressionTest) {
   for (const auto& row : b.series) {
     x.push_back(row.eps1);
     y.push_back(row.sigma1 - row.sigma3);
-    if (row.sigma1 > best) { best = row.sigma1; s3p = row.sigma3; }
+    if (row.sigma1 > best) {
+      best = row.sigma1;
+      s3p = row.sigma3;
+    }
   }
   const double q = b.peak_stress - s3p;
   EXPECT_EQ(b.youngs_modulus, fit_slope(x, y, 0.1 * q, 0.5 * q));
 }
-

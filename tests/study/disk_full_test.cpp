@@ -39,12 +39,14 @@ TEST(CreepDiskFull, EveryFinalFileIsCompleteAndAFailedRunKeepsThePreviousResult)
   // 160 kB: no checkpoint fits; 420 kB: checkpoints fit, the results do not; 1600 kB: all fits.
   for (const int kb : {160, 420, 700, 1600}) {
     const std::string opts = "size=" + std::to_string(kb) + "k";
-    if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, opts.c_str()) != 0) GTEST_SKIP() << "cannot mount tmpfs";
+    if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, opts.c_str()) != 0)
+      GTEST_SKIP() << "cannot mount tmpfs";
     fs::create_directories(mnt + "/out");
     std::ofstream(mnt + "/out/.creepdem-result") << "previous\n";
     std::ofstream(mnt + "/out/previous.txt") << "previous result\n";
-    const int rc = run(std::string(CREEP_EXE) + " run " + study + " --out " + mnt + "/out --cache " + dir +
-                       "/cache --threads 1 > " + dir + "/stdout 2> " + dir + "/stderr");
+    const int rc =
+        run(std::string(CREEP_EXE) + " run " + study + " --out " + mnt + "/out --cache " + dir +
+            "/cache --threads 1 > " + dir + "/stdout 2> " + dir + "/stderr");
     const std::string err = read_text(dir + "/stderr");
     EXPECT_TRUE(rc == 0 || rc == 1) << kb << " kB: exit " << rc << "\n" << err;
     if (rc == 0) {
@@ -61,7 +63,8 @@ TEST(CreepDiskFull, EveryFinalFileIsCompleteAndAFailedRunKeepsThePreviousResult)
       const std::string name = e.path().filename().string();
       EXPECT_EQ(name.find(".tmp-"), std::string::npos) << kb << " kB: temporary left: " << e.path();
       if (e.path().extension() == ".h5") {
-        EXPECT_NO_THROW((void)creepdem::io::read_archive(e.path().string())) << kb << " kB: " << e.path();
+        EXPECT_NO_THROW((void)creepdem::io::read_archive(e.path().string()))
+            << kb << " kB: " << e.path();
       }
     }
     ASSERT_EQ(::umount(mnt.c_str()), 0);

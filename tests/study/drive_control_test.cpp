@@ -60,7 +60,11 @@ TEST(RecentRate, OneStallDoesNotDominate) {
   RecentRate r(10);
   r.add(0.0, 0.0);
   double t = 0.0, w = 0.0;
-  for (int k = 0; k < 10; ++k) { t += 1.0; w += 1000.0; r.add(t, w); }
+  for (int k = 0; k < 10; ++k) {
+    t += 1.0;
+    w += 1000.0;
+    r.add(t, w);
+  }
   t += 1.0;  // one second with no progress (a checkpoint write)
   r.add(t, w);
   EXPECT_DOUBLE_EQ(r.rate(), 900.0);  // 9 000 cycles over the last 10 s
@@ -111,7 +115,7 @@ TEST(ThreadGovernor, IdleMachineKeepsAllThreads) {
   for (int t : used) ones += t == 1;
   EXPECT_EQ(g.chosen(), 2);
   EXPECT_EQ(g.switches(), 0);
-  EXPECT_GE(ones, 9);   // about one probe a minute over 10 minutes
+  EXPECT_GE(ones, 9);  // about one probe a minute over 10 minutes
   EXPECT_LE(ones, 11);
 }
 
@@ -128,7 +132,8 @@ TEST(ThreadGovernor, FallsBackUnderLoadAndReturnsWhenItLeaves) {
   double now = 0.0;
   (void)simulate(g, now, 100.0, speed);
   EXPECT_EQ(g.chosen(), 2);
-  (void)simulate(g, now, 100.0 + 5.0 + 5.0 + 2.0 + 0.1, speed);  // a stretch into the load, its slow one, the probe
+  (void)simulate(g, now, 100.0 + 5.0 + 5.0 + 2.0 + 0.1,
+                 speed);  // a stretch into the load, its slow one, the probe
   EXPECT_EQ(g.chosen(), 1);
   double slow = 0.0;  // wall seconds spent on two threads while loaded
   double t = now;

@@ -38,8 +38,10 @@ TEST(StudyGenesis, MeetsItsTargets) {
             s.genesis.stress_tolerance * s.genesis.isotropic_stress);
   // Hybrid split: N_FJ is the integer nearest N / (1 + ratio) (dem/hybrid_assignment.hpp).
   const double n = static_cast<double>(g.flat_joints + g.linear_contacts);
-  EXPECT_LE(std::fabs(static_cast<double>(g.flat_joints) - n / (1.0 + *s.genesis.target_lm_to_fj)), 1.0);
-  EXPECT_LE(a.report.floaters_left, static_cast<std::int64_t>(0.1 * static_cast<double>(g.particles)));
+  EXPECT_LE(std::fabs(static_cast<double>(g.flat_joints) - n / (1.0 + *s.genesis.target_lm_to_fj)),
+            1.0);
+  EXPECT_LE(a.report.floaters_left,
+            static_cast<std::int64_t>(0.1 * static_cast<double>(g.particles)));
   EXPECT_GT(g.porosity, 0.08);
   EXPECT_LT(g.porosity, 0.3);
   EXPECT_GT(g.mean_coordination, 2.5);
@@ -138,7 +140,8 @@ TEST(StudyGenesis, PackingIgnoresTheBondedModulusAsItsKeyDoes) {
     std::filesystem::remove_all(d2);
     std::filesystem::create_directories(d2);
     (void)make_sample(t, {d2, {}});
-    const auto a = creepdem::io::read_archive(d1 + file, "/sim"), b = creepdem::io::read_archive(d2 + file, "/sim");
+    const auto a = creepdem::io::read_archive(d1 + file, "/sim"),
+               b = creepdem::io::read_archive(d2 + file, "/sim");
     EXPECT_EQ(a.real("particles/x"), b.real("particles/x"));
     EXPECT_EQ(a.real("particles/r"), b.real("particles/r"));
   }
@@ -160,8 +163,8 @@ TEST(StudyGenesis, TransientHighReadingDoesNotTrapTheStressSearch) {
 }
 
 // A packing far softer than the material (overlaps ~1e4 times the material's at sigma_0, the
-// reading of the seed's g_c = -3.085e-2 mm in docs/creep_test.md, "The seed's network"): with absolute
-// linear contacts the bonding step loads every touching LM pair with kn x overlap, and the
+// reading of the seed's g_c = -3.085e-2 mm in docs/creep_test.md, "The seed's network"): with
+// absolute linear contacts the bonding step loads every touching LM pair with kn x overlap, and the
 // release breaks the flat joints; with stress_free_linear_contacts the specimen comes out of
 // genesis intact, as it does at the material's own packing stiffness.
 TEST(StudyGenesis, SoftPackingNeedsStressFreeLinearContacts) {
@@ -178,8 +181,8 @@ TEST(StudyGenesis, SoftPackingNeedsStressFreeLinearContacts) {
   const std::size_t broken = cracks_after_genesis(s, fj_abs);
   s.genesis.stress_free_linear_contacts = true;
   const std::size_t intact = cracks_after_genesis(s, fj_free);
-  std::printf("soft packing: %zu joints; cracks at release %zu (absolute LM), %zu (stress-free)\n", fj_abs,
-              broken, intact);
+  std::printf("soft packing: %zu joints; cracks at release %zu (absolute LM), %zu (stress-free)\n",
+              fj_abs, broken, intact);
   EXPECT_EQ(fj_abs, fj_free);  // same packing, same assignment
   // One crack per broken element; the tiny study's joints have 2 elements.
   EXPECT_GT(broken, fj_abs) << "absolute LM: " << broken << " cracks in " << fj_abs << " joints";
@@ -188,10 +191,16 @@ TEST(StudyGenesis, SoftPackingNeedsStressFreeLinearContacts) {
   // separated, so the coordination is that of the installed pairs.
   const Sample b = make_sample(s);
   const auto& g = b.report.summary;
-  const double installed = 2.0 * static_cast<double>(g.flat_joints + g.linear_contacts) / static_cast<double>(g.particles);
-  std::printf("stress-free: mean coordination %.4f, installed pairs give %.4f\n", g.mean_coordination, installed);
+  const double installed = 2.0 * static_cast<double>(g.flat_joints + g.linear_contacts) /
+                           static_cast<double>(g.particles);
+  std::printf("stress-free: mean coordination %.4f, installed pairs give %.4f\n",
+              g.mean_coordination, installed);
   EXPECT_NEAR(g.mean_coordination, installed, 0.02 * installed);
-  EXPECT_NE(sample_cache_key(s), [&] { Study t = s; t.genesis.stress_free_linear_contacts = false; return sample_cache_key(t); }());
+  EXPECT_NE(sample_cache_key(s), [&] {
+    Study t = s;
+    t.genesis.stress_free_linear_contacts = false;
+    return sample_cache_key(t);
+  }());
 }
 
 // A specimen that is still moving after genesis.max_equilibrium_cycles is a clear failure, not
@@ -207,7 +216,8 @@ TEST(StudyGenesis, ASpecimenOutOfEquilibriumAfterReleaseIsAnError) {
     ADD_FAILURE() << "a specimen out of equilibrium was accepted";
   } catch (const creepdem::dem::InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("not in equilibrium: equilibrium ratio 1 after 0 cycles"), std::string::npos) << m;
+    EXPECT_NE(m.find("not in equilibrium: equilibrium ratio 1 after 0 cycles"), std::string::npos)
+        << m;
     EXPECT_NE(m.find("must be < 0.1"), std::string::npos) << m;
   }
   std::filesystem::remove_all(dir);

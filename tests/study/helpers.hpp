@@ -24,7 +24,8 @@ inline std::string read_text(const std::string& path) {
 
 inline void replace(std::string& s, const std::string& a, const std::string& b) {
   const auto p = s.find(a);
-  if (p == std::string::npos) throw std::runtime_error("test helper: '" + a + "' not in quick.toml");
+  if (p == std::string::npos)
+    throw std::runtime_error("test helper: '" + a + "' not in quick.toml");
   s.replace(p, a.size(), b);
 }
 

@@ -23,11 +23,14 @@ using namespace creepdem::study::testing;
 namespace {
 
 std::string accelerated_text(const std::string& k, std::string t = tiny_text()) {
-  replace(t, "continue_to_failure = false", "continue_to_failure = false\nhold_acceleration = " + k);
+  replace(t, "continue_to_failure = false",
+          "continue_to_failure = false\nhold_acceleration = " + k);
   return t;
 }
 
-Study accelerated(double k) { return parse_study(accelerated_text(std::to_string(k)), "tiny.toml", "studies"); }
+Study accelerated(double k) {
+  return parse_study(accelerated_text(std::to_string(k)), "tiny.toml", "studies");
+}
 
 struct Finished {
   RunRecord record;
@@ -44,7 +47,8 @@ Finished run_to_end(const Study& s, const Sample& sample) {
 std::vector<const SeriesRow*> rows_of(const RunRecord& r, const StageRecord& st) {
   std::vector<const SeriesRow*> out;
   for (const auto& row : r.series)
-    if (row.stage == st.index && row.t_dem >= st.t_dem_start && row.t_dem <= st.t_dem_end) out.push_back(&row);
+    if (row.stage == st.index && row.t_dem >= st.t_dem_start && row.t_dem <= st.t_dem_end)
+      out.push_back(&row);
   return out;
 }
 
@@ -53,7 +57,8 @@ std::vector<const SeriesRow*> rows_of(const RunRecord& r, const StageRecord& st)
 TEST(HoldAcceleration, HoldsTakeAKthOfTheDemTimeWhileTheLabClockKeepsTheSchedule) {
   constexpr double k = 4.0;
   const Study base = load_study("studies/quick.toml");
-  const Study fast = parse_study(accelerated_text("4", read_text("studies/quick.toml")), "studies/quick.toml", "studies");
+  const Study fast = parse_study(accelerated_text("4", read_text("studies/quick.toml")),
+                                 "studies/quick.toml", "studies");
   ASSERT_EQ(fast.test.hold_acceleration, k);
   EXPECT_EQ(sample_cache_key(base), sample_cache_key(fast));  // the same specimen
   const Sample sample = make_sample(base);
@@ -69,7 +74,8 @@ TEST(HoldAcceleration, HoldsTakeAKthOfTheDemTimeWhileTheLabClockKeepsTheSchedule
   double hold_dem_a = 0;
   for (std::size_t s = 0; s < b.record.stages.size(); ++s) {
     const StageRecord &sa = a.record.stages[s], &sb = b.record.stages[s];
-    SCOPED_TRACE("stage " + std::to_string(sb.index) + (sb.kind == StageKind::creep ? " creep" : " loading"));
+    SCOPED_TRACE("stage " + std::to_string(sb.index) +
+                 (sb.kind == StageKind::creep ? " creep" : " loading"));
     ASSERT_EQ(sa.kind, sb.kind);
     const auto rb = rows_of(b.record, sb);
     ASSERT_GE(rb.size(), 2u);
@@ -88,7 +94,8 @@ TEST(HoldAcceleration, HoldsTakeAKthOfTheDemTimeWhileTheLabClockKeepsTheSchedule
     EXPECT_NEAR(lab, sb.lab_duration, k * chunk / ts * (1.0 + 1e-9));
     // As many rows per hold as without acceleration (sample interval / K; log rows alike).
     const auto ra = rows_of(a.record, sa);
-    EXPECT_NEAR(static_cast<double>(rb.size()), static_cast<double>(ra.size()), 0.1 * static_cast<double>(ra.size()));
+    EXPECT_NEAR(static_cast<double>(rb.size()), static_cast<double>(ra.size()),
+                0.1 * static_cast<double>(ra.size()));
     // Creep strain per hold: the quasi-static result, within 2 % of the unaccelerated run's
     // (measured: -0.04, -0.13, +0.34 %; docs/performance.md, "Quasi-static holds").
     const double ca = sa.eps1_end - sa.eps1_start, cb = sb.eps1_end - sb.eps1_start;
@@ -99,10 +106,12 @@ TEST(HoldAcceleration, HoldsTakeAKthOfTheDemTimeWhileTheLabClockKeepsTheSchedule
   // The lab clock never runs backwards and ends where the unaccelerated one does.
   for (std::size_t i = 1; i < b.record.series.size(); ++i)
     ASSERT_GE(b.record.series[i].t_lab, b.record.series[i - 1].t_lab) << "row " << i;
-  EXPECT_NEAR(b.record.series.back().t_lab, a.record.series.back().t_lab, 0.01 * a.record.series.back().t_lab);
+  EXPECT_NEAR(b.record.series.back().t_lab, a.record.series.back().t_lab,
+              0.01 * a.record.series.back().t_lab);
   // The steps saved: (1 - 1/K) of the holds' steps (the step moves a little at rebuilds).
   const double saved = static_cast<double>(a.record.steps - b.record.steps);
-  EXPECT_NEAR(saved, (1.0 - 1.0 / k) * hold_dem_a / a.dt, 0.05 * (1.0 - 1.0 / k) * hold_dem_a / a.dt);
+  EXPECT_NEAR(saved, (1.0 - 1.0 / k) * hold_dem_a / a.dt,
+              0.05 * (1.0 - 1.0 / k) * hold_dem_a / a.dt);
 }
 
 // A run stopped inside an accelerated hold and resumed from its checkpoint ends bit-identical
@@ -136,13 +145,15 @@ TEST(HoldAcceleration, BadValuesAreRejectedNamingTheKey) {
       (void)parse_study(accelerated_text(bad), "tiny.toml", "studies");
       ADD_FAILURE() << "accepted hold_acceleration = " << bad;
     } catch (const StudyError& e) {
-      EXPECT_NE(std::string(e.what()).find("test.hold_acceleration"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("test.hold_acceleration"), std::string::npos)
+          << e.what();
     }
   }
   // The stage-1 search would measure the accelerated scale.
   std::string t = accelerated_text("4");
   replace(t, "mode = \"friction_rate_scale\"   # t_DEM / t_lab = 1 / rate_scale",
-          "mode = \"lab_stage1_creep_strain\"\nlab_stage1_creep_strain = 1e-6\nmax_stage1_dem_s = 0.01");
+          "mode = \"lab_stage1_creep_strain\"\nlab_stage1_creep_strain = 1e-6\nmax_stage1_dem_s = "
+          "0.01");
   try {
     (void)parse_study(t, "tiny.toml", "studies");
     ADD_FAILURE() << "accepted hold_acceleration with lab_stage1_creep_strain";

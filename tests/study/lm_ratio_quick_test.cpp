@@ -27,11 +27,14 @@ TEST(StudyLmRatioQuick, NoLinearContactsMeansNoFirstStageCreep) {
   const RunRecord a = run_study(lm0, {dir, {}});
   const RunRecord b = run_study(lm175, {dir, {}});
   const double c0 = first_creep(a), c175 = first_creep(b);
-  std::printf("quick, first-stage creep strain: LM 0 %% = %.4e (%zu LM), LM 17.5 %% = %.4e (%zu LM, g_c = %.3e m)\n",
-              c0, a.genesis.linear_contacts, c175, b.genesis.linear_contacts, b.genesis.control_gap);
+  std::printf(
+      "quick, first-stage creep strain: LM 0 %% = %.4e (%zu LM), LM 17.5 %% = %.4e (%zu LM, g_c = "
+      "%.3e m)\n",
+      c0, a.genesis.linear_contacts, c175, b.genesis.linear_contacts, b.genesis.control_gap);
   EXPECT_EQ(a.genesis.linear_contacts, 0u);
   EXPECT_NEAR(b.genesis.lm_to_fj_ratio, 0.1751, 0.005);
-  EXPECT_LT(b.genesis.control_gap, 0.0);  // LM contacts are touching pairs, as the seed's g_c < 0 implies
+  EXPECT_LT(b.genesis.control_gap,
+            0.0);  // LM contacts are touching pairs, as the seed's g_c < 0 implies
   EXPECT_GT(c175, 1e-6);
   EXPECT_LT(std::fabs(c0), 0.1 * c175);
   std::filesystem::remove_all(dir);

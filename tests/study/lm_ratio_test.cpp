@@ -53,9 +53,11 @@ TEST(StudyLmRatio, NoLinearContactsMeansLessFirstStageCreep) {
   const RunRecord a = run_study(lm0, {dir, {}});
   const RunRecord b = run_study(lm175, {dir, {}});
   const double c0 = first_platen_creep(a), c175 = first_platen_creep(b);
-  std::printf("first-stage creep strain (platens): LM 0 %% = %.4e (%zu LM at genesis), LM 17.5 %% = %.4e "
-              "(%zu LM); measurement circle: %.4e and %.4e\n", c0, a.genesis.linear_contacts, c175,
-              b.genesis.linear_contacts, first_creep(a), first_creep(b));
+  std::printf(
+      "first-stage creep strain (platens): LM 0 %% = %.4e (%zu LM at genesis), LM 17.5 %% = %.4e "
+      "(%zu LM); measurement circle: %.4e and %.4e\n",
+      c0, a.genesis.linear_contacts, c175, b.genesis.linear_contacts, first_creep(a),
+      first_creep(b));
   EXPECT_EQ(a.genesis.linear_contacts, 0u);
   EXPECT_GT(b.genesis.linear_contacts, 0u);
   EXPECT_GT(c175, 0.0);

@@ -18,7 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -57,10 +59,14 @@ TEST(CreepOut, AnExistingFileOrUnrelatedDirectoryIsNeverReplacedWithoutForce) {
 TEST(CreepOut, ResumeWithoutACheckpointIsRefusedBeforeAnyWork) {
   const std::string dir = temp_dir("out-resume-none");
   const std::string study = write(dir + "/tiny.toml", tiny_text());
-  const CliResult r = creep("run " + study + " --resume --out " + dir + "/out --cache " + dir + "/cache --threads 1", dir);
+  const CliResult r = creep(
+      "run " + study + " --resume --out " + dir + "/out --cache " + dir + "/cache --threads 1",
+      dir);
   EXPECT_EQ(r.rc, 2);
-  EXPECT_TRUE(has(r.err, "--resume: no checkpoint at " + dir + "/out.partial/checkpoint.h5")) << r.err;
-  for (const char* p : {"/out", "/out.partial", "/out.lock", "/cache"}) EXPECT_FALSE(fs::exists(dir + p)) << p;
+  EXPECT_TRUE(has(r.err, "--resume: no checkpoint at " + dir + "/out.partial/checkpoint.h5"))
+      << r.err;
+  for (const char* p : {"/out", "/out.partial", "/out.lock", "/cache"})
+    EXPECT_FALSE(fs::exists(dir + p)) << p;
   fs::remove_all(dir);
 }
 
@@ -72,7 +78,8 @@ TEST(CreepOut, ASecondRunOnALockedOutputIsRefused) {
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
   ASSERT_EQ(::write(fd, "4242\n", 5), 5);
-  const CliResult r = creep("run " + study + " --out " + dir + "/out/ --cache " + dir + "/cache --threads 1", dir);
+  const CliResult r =
+      creep("run " + study + " --out " + dir + "/out/ --cache " + dir + "/cache --threads 1", dir);
   EXPECT_EQ(r.rc, 2);
   EXPECT_TRUE(has(r.err, "--out " + dir + "/out is in use by another run (pid 4242)")) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/cache"));

@@ -39,7 +39,9 @@ TEST(ParallelBondStudy, BothBondSectionsOrABadValueAreErrorsNamingTheKey) {
     (void)parse_study(u, "bad.toml", "studies");
     FAIL() << "negative strength accepted";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("contacts.parallel_bond.tensile_strength_MPa"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("contacts.parallel_bond.tensile_strength_MPa"),
+              std::string::npos)
+        << e.what();
   }
 }
 

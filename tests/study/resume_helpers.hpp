@@ -12,12 +12,14 @@
 namespace creepdem::study::testing {
 
 // `b` continued from its checkpoint written to `file` and read back, run to the end.
-inline std::unique_ptr<UcmctRun> resume_through_file(const Study& s, const UcmctRun& b, const std::string& file) {
+inline std::unique_ptr<UcmctRun> resume_through_file(const Study& s, const UcmctRun& b,
+                                                     const std::string& file) {
   {
     const auto sim = b.sim_archive(), runner = b.runner_archive();
     io::write_archives(file, {{"/sim", &sim}, {"/runner", &runner}});
   }
-  auto c = std::make_unique<UcmctRun>(s, io::read_archive(file, "/sim"), io::read_archive(file, "/runner"), b.record());
+  auto c = std::make_unique<UcmctRun>(s, io::read_archive(file, "/sim"),
+                                      io::read_archive(file, "/runner"), b.record());
   while (!c->done()) (void)c->advance(1e9);
   return c;
 }

@@ -42,7 +42,10 @@ TEST(RunCache, KeyFollowsTheTestAndNotTheNumerics) {
   with("one stage fewer", [](st::Study& s) { s.test.stages.pop_back(); });
   with("confining stress", [](st::Study& s) { s.test.confining_stress = 1e5; });
   with("loading rate", [](st::Study& s) { s.test.loading_strain_rate *= 2; });
-  with("time scale", [](st::Study& s) { s.test.time_scale.mode = st::TimeScaleMode::given; s.test.time_scale.t_dem_per_t_lab = 1e-8; });
+  with("time scale", [](st::Study& s) {
+    s.test.time_scale.mode = st::TimeScaleMode::given;
+    s.test.time_scale.t_dem_per_t_lab = 1e-8;
+  });
   with("failure rule", [](st::Study& s) { s.test.failure.strain_limit = 0.02; });
   with("servo", [](st::Study& s) { s.test.servo_gain = 0.4; });
   with("rate window", [](st::Study& s) { s.test.failure.creep_rate_window = 1e-3; });
@@ -75,7 +78,8 @@ TEST(RunCache, HitReadsTheStoredRecordWithoutARun) {
   const st::RunRecord stored = st::testing::synthetic_record();
   st::write_results(file, stored);
   std::vector<std::string> lines;
-  const st::CachedRun c = st::cached_run(s, {dir, [&](const std::string& l) { lines.push_back(l); }, true});
+  const st::CachedRun c =
+      st::cached_run(s, {dir, [&](const std::string& l) { lines.push_back(l); }, true});
   EXPECT_TRUE(c.from_cache);
   EXPECT_EQ(c.file, file);
   EXPECT_EQ(c.key, st::run_cache_key(s));

@@ -8,8 +8,8 @@
 #include <omp.h>
 
 #include "helpers.hpp"
-#include "resume_helpers.hpp"
 #include "io/h5_archive.hpp"
+#include "resume_helpers.hpp"
 #include "study/genesis.hpp"
 #include "study/run_driver.hpp"
 #include "study/ucmct.hpp"
@@ -29,7 +29,8 @@ TEST(StudyRun, QuickStudyRecordIsSane) {
     if (st.kind != StageKind::creep) continue;
     ++creep_stages;
     SCOPED_TRACE("creep stage " + std::to_string(st.index));
-    EXPECT_NEAR(st.t_dem_end - st.t_dem_start, st.lab_duration * r.time_scale, 1e-3 * st.lab_duration * r.time_scale);
+    EXPECT_NEAR(st.t_dem_end - st.t_dem_start, st.lab_duration * r.time_scale,
+                1e-3 * st.lab_duration * r.time_scale);
     // Rows of the hold: sigma1 within the servo tolerance, creep strain >= 0, rate falling.
     std::vector<const SeriesRow*> rows;
     for (const auto& row : r.series)
@@ -41,13 +42,15 @@ TEST(StudyRun, QuickStudyRecordIsSane) {
     // Mean rate over the first and the last third of the hold (primary creep decelerates).
     auto strain_at = [&](double t) {
       const SeriesRow* best = rows.front();
-      for (const auto* q : rows) if (std::fabs(q->t_dem - t) < std::fabs(best->t_dem - t)) best = q;
+      for (const auto* q : rows)
+        if (std::fabs(q->t_dem - t) < std::fabs(best->t_dem - t)) best = q;
       return *best;
     };
     const double d = st.t_dem_end - st.t_dem_start;
     const SeriesRow a = strain_at(st.t_dem_start + 0.02 * d), b = strain_at(st.t_dem_start + d / 3);
     const SeriesRow c = strain_at(st.t_dem_end - d / 3), e = strain_at(st.t_dem_end);
-    const double early = (b.eps1 - a.eps1) / (b.t_dem - a.t_dem), late = (e.eps1 - c.eps1) / (e.t_dem - c.t_dem);
+    const double early = (b.eps1 - a.eps1) / (b.t_dem - a.t_dem),
+                 late = (e.eps1 - c.eps1) / (e.t_dem - c.t_dem);
     EXPECT_GT(early, late);
   }
   EXPECT_EQ(creep_stages, 3);
@@ -91,7 +94,10 @@ TEST(StudyRun, UcsTestReportsModulusAndPeak) {
   EXPECT_LT(first.damping, 1e-2 * last.damping);
   EXPECT_LT(first.boundary_work, 1e-2 * last.boundary_work);
   std::vector<double> x, y;  // the series is the curve E was fitted on
-  for (const auto& row : r.series) { x.push_back(row.eps1); y.push_back(row.sigma1); }
+  for (const auto& row : r.series) {
+    x.push_back(row.eps1);
+    y.push_back(row.sigma1);
+  }
   EXPECT_EQ(r.youngs_modulus, fit_slope(x, y, 0.1 * r.peak_stress, 0.5 * r.peak_stress));
   // A stronger bond raises the peak (same packing, overrides only).
   ParameterOverrides o;
@@ -167,7 +173,8 @@ TEST(StudyRun, ThreadCountSwitchMidRunGivesTheSameState) {
     (void)switched.advance(0.05);
   }
   omp_set_num_threads(1);
-  while (fixed.simulation().step_count() < switched.simulation().step_count()) (void)fixed.advance(0.0);
+  while (fixed.simulation().step_count() < switched.simulation().step_count())
+    (void)fixed.advance(0.0);
   ASSERT_EQ(fixed.simulation().step_count(), switched.simulation().step_count());
   EXPECT_GT(k, 3);
   EXPECT_TRUE(fixed.sim_archive().reals == switched.sim_archive().reals);
@@ -221,7 +228,8 @@ TEST(StudyRun, StepsLeftCountsDownTheSchedule) {
   const Progress p2 = run.progress();
   ASSERT_EQ(p2.phase, "creep");
   ASSERT_EQ(p2.stage, p1.stage);
-  EXPECT_NEAR(p1.steps_left - p2.steps_left, static_cast<double>(p2.steps - p1.steps), 1e-6 * p1.steps_left);
+  EXPECT_NEAR(p1.steps_left - p2.steps_left, static_cast<double>(p2.steps - p1.steps),
+              1e-6 * p1.steps_left);
   // A hold and what follows it: at least the rest of this hold's cycles.
   const double dt = run.simulation().timestep();
   EXPECT_GE(p2.steps_left * dt, 0.0);

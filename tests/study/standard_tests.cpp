@@ -21,14 +21,16 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // vertical pull each column is a chain of springs kn A = (E*/2R)(2R t) = E* t in series at a
 // spacing 2R, and the horizontal joints carry nothing (no Poisson effect in a square lattice):
 // sigma = E* eps exactly (docs/flat_joint.md, kn = E*/(R1+R2)).
-dem::Simulation lattice(int cols, int rows, double R, double e_star, std::vector<std::int32_t>& bottom,
-                        std::vector<std::int32_t>& top, int grip_rows) {
+dem::Simulation lattice(int cols, int rows, double R, double e_star,
+                        std::vector<std::int32_t>& bottom, std::vector<std::int32_t>& top,
+                        int grip_rows) {
   dem::EngineSettings es;
   es.local_damping = 0.7;
   dem::LinearParams lm;
   lm.effective_modulus = e_star;
   lm.stiffness_ratio = 2.0;
-  dem::Simulation sim(es, lm, rpt::FrictionLaw{rpt::ConstantFriction{0.5}}, lm, rpt::ConstantFriction{0.0});
+  dem::Simulation sim(es, lm, rpt::FrictionLaw{rpt::ConstantFriction{0.5}}, lm,
+                      rpt::ConstantFriction{0.0});
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < cols; ++i) {
       const auto id = sim.add_particle((2 * i + 1) * R, (2 * j + 1) * R, R, 2700.0);
@@ -70,7 +72,8 @@ TEST(StandardTests, ElasticLatticeInTensionCarriesEStarTimesStrain) {
 
 TEST(StandardTests, MohrCoulombFitRecoversCohesionAndFrictionAngle) {
   const double c = 12e6, phi = 35 * kDeg;
-  const double q = (1 + std::sin(phi)) / (1 - std::sin(phi)), s0 = 2 * c * std::cos(phi) / (1 - std::sin(phi));
+  const double q = (1 + std::sin(phi)) / (1 - std::sin(phi)),
+               s0 = 2 * c * std::cos(phi) / (1 - std::sin(phi));
   std::vector<double> s3{0, 2e6, 5e6, 10e6, 20e6}, s1;
   for (double x : s3) s1.push_back(s0 + q * x);
   const auto f = fit_mohr_coulomb(s3, s1);
@@ -114,8 +117,8 @@ class QuickSpecimen : public ::testing::Test {
   static void TearDownTestSuite() {
     for (auto* p : {unconfined_, confined_, tension_, brazilian_}) delete p;
   }
-  static inline StandardTestResult *unconfined_ = nullptr, *confined_ = nullptr, *tension_ = nullptr,
-                                   *brazilian_ = nullptr;
+  static inline StandardTestResult *unconfined_ = nullptr, *confined_ = nullptr,
+                                   *tension_ = nullptr, *brazilian_ = nullptr;
 };
 }  // namespace
 
@@ -158,9 +161,11 @@ TEST_F(QuickSpecimen, BrazilianDiscIsCutFromTheSpecimenAndFailsInTension) {
   EXPECT_GT(z.peak_stress, 0.0);
   EXPECT_LT(z.peak_stress, unconfined_->peak_stress);
   EXPECT_GT(z.tension_cracks, 0);
-  EXPECT_NEAR(z.peak_force, z.peak_stress * std::numbers::pi * z.diameter / 2.0, 1e-9 * z.peak_force);
+  EXPECT_NEAR(z.peak_force, z.peak_stress * std::numbers::pi * z.diameter / 2.0,
+              1e-9 * z.peak_force);
 }
 
 TEST(StandardTests, BadConfiningStressIsRejectedBeforeAnyRun) {
-  EXPECT_THROW((void)run_biaxial_test(load_study("studies/quick.toml"), -1e6, {}, {}), dem::InputError);
+  EXPECT_THROW((void)run_biaxial_test(load_study("studies/quick.toml"), -1e6, {}, {}),
+               dem::InputError);
 }

@@ -23,7 +23,9 @@ namespace {
 std::string tiny_corroded_text() {
   std::string t = tiny_text();
   replace(t, "loading_strain_rate_per_s = 0.05", "loading_strain_rate_per_s = 0.5");
-  replace(t, "[genesis]", "[contacts.stress_corrosion]\nrate_MPa_per_s = 80\nexponent = 10\nactivation_ratio = 0.3\n\n[genesis]");
+  replace(t, "[genesis]",
+          "[contacts.stress_corrosion]\nrate_MPa_per_s = 80\nexponent = 10\nactivation_ratio = "
+          "0.3\n\n[genesis]");
   return t;
 }
 
@@ -62,8 +64,10 @@ TEST(StaticFatigueFit, StandardErrorsMatchTheClosedForm) {
 }
 
 TEST(StaticFatigueOptions, ParseNamesTheTokenThatIsNotANumber) {
-  EXPECT_EQ(parse_fractions({"0.75", " 0.85", "9.5e-1"}, "--fractions"), (std::vector<double>{0.75, 0.85, 0.95}));
-  for (const std::vector<std::string>& bad : {std::vector<std::string>{}, {""}, {"0.8", "x"}, {"0.8abc"}, {"nan?"}}) {
+  EXPECT_EQ(parse_fractions({"0.75", " 0.85", "9.5e-1"}, "--fractions"),
+            (std::vector<double>{0.75, 0.85, 0.95}));
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{}, {""}, {"0.8", "x"}, {"0.8abc"}, {"nan?"}}) {
     try {
       (void)parse_fractions(bad, "--fractions");
       ADD_FAILURE() << "accepted " << bad.size() << " token(s)";
@@ -79,7 +83,8 @@ TEST(StaticFatigueOptions, RefuseFractionsOutsideTheOpenUnitInterval) {
   o.rate_window = 1e-4;
   o.fractions = {0.7, 0.9};
   EXPECT_NO_THROW(validate_fatigue_options(o, "--fractions"));
-  for (const std::vector<double>& bad : {std::vector<double>{}, {0.0}, {1.0}, {0.8, -0.1}, {1.5}, {NAN}}) {
+  for (const std::vector<double>& bad :
+       {std::vector<double>{}, {0.0}, {1.0}, {0.8, -0.1}, {1.5}, {NAN}}) {
     o.fractions = bad;
     try {
       validate_fatigue_options(o, "--fractions");
@@ -100,18 +105,26 @@ TEST(StaticFatigueCli, BadFractionsAreRefusedBeforeAnyRun) {
   fs::create_directories(dir + "/out");
   write(dir + "/out/fatigue.csv", "earlier results\n");
   for (const std::string f : {"0", "1", "0.8,1.2", "-0.5", "abc", "0.8,x", "''"}) {
-    const CliResult r = creep("fatigue " + study + " --fractions " + f + " --max-hold-dem-s 0.01 --cache " + dir +
-                                  "/cache --out " + dir + "/out",
-                              dir);
+    const CliResult r =
+        creep("fatigue " + study + " --fractions " + f + " --max-hold-dem-s 0.01 --cache " + dir +
+                  "/cache --out " + dir + "/out",
+              dir);
     EXPECT_NE(r.rc, 0) << f;
     EXPECT_NE(r.err.find("--fractions"), std::string::npos) << f << ": " << r.err;
   }
-  EXPECT_NE(creep("fatigue " + study + " --fractions abc --max-hold-dem-s 0.01", dir).err.find("--fractions: 'abc' is not a number"),
+  EXPECT_NE(creep("fatigue " + study + " --fractions abc --max-hold-dem-s 0.01", dir)
+                .err.find("--fractions: 'abc' is not a number"),
             std::string::npos);
-  const CliResult cap = creep("fatigue " + study + " --fractions 0.8 --max-hold-dem-s -1 --cache " + dir + "/cache", dir);
+  const CliResult cap = creep(
+      "fatigue " + study + " --fractions 0.8 --max-hold-dem-s -1 --cache " + dir + "/cache", dir);
   EXPECT_NE(cap.rc, 0);
-  EXPECT_NE(cap.err.find("--max-hold-dem-s -1: the hold cap must be finite and > 0"), std::string::npos) << cap.err;
-  const CliResult ucs = creep("fatigue " + study + " --fractions 0.8 --max-hold-dem-s 0.01 --ucs-MPa -3 --cache " + dir + "/cache", dir);
+  EXPECT_NE(cap.err.find("--max-hold-dem-s -1: the hold cap must be finite and > 0"),
+            std::string::npos)
+      << cap.err;
+  const CliResult ucs =
+      creep("fatigue " + study + " --fractions 0.8 --max-hold-dem-s 0.01 --ucs-MPa -3 --cache " +
+                dir + "/cache",
+            dir);
   EXPECT_NE(ucs.rc, 0);
   EXPECT_NE(ucs.err.find("--ucs-MPa -3"), std::string::npos) << ucs.err;
   EXPECT_EQ(read_text(dir + "/out/fatigue.csv"), "earlier results\n");
@@ -139,8 +152,8 @@ TEST(StaticFatigueProperty, HigherStressFailsNoLaterWithStressCorrosion) {
   // Ordering time: on the ramp 0, censored beyond the cap.
   auto t_of = [&](const FatigueHold& h) {
     return h.outcome == FatigueOutcome::failed_on_loading ? 0.0
-           : h.outcome == FatigueOutcome::censored      ? INFINITY
-                                                        : h.t_failure;
+           : h.outcome == FatigueOutcome::censored        ? INFINITY
+                                                          : h.t_failure;
   };
   // Not vacuous: the two higher fractions fail in their holds, within the cap.
   for (std::size_t k = 1; k < 3; ++k) {
@@ -149,7 +162,8 @@ TEST(StaticFatigueProperty, HigherStressFailsNoLaterWithStressCorrosion) {
     EXPECT_LT(r.holds[k].t_failure, o.max_hold);
   }
   for (std::size_t k = 1; k < 3; ++k)
-    EXPECT_LE(t_of(r.holds[k]), t_of(r.holds[k - 1])) << r.holds[k].fraction << " vs " << r.holds[k - 1].fraction;
+    EXPECT_LE(t_of(r.holds[k]), t_of(r.holds[k - 1]))
+        << r.holds[k].fraction << " vs " << r.holds[k - 1].fraction;
   // Censored holds are not fitted: the fit has exactly the failed ones.
   std::size_t failed = 0;
   for (const auto& h : r.holds) failed += h.outcome == FatigueOutcome::failed ? 1 : 0;
@@ -168,14 +182,18 @@ TEST(StaticFatigueProperty, HigherStressFailsNoLaterWithStressCorrosion) {
 TEST(StaticFatigueOptions, RateWindowKeyIsReadAndChecked) {
   EXPECT_EQ(tiny_study().test.failure.creep_rate_window, 0.0);
   EXPECT_EQ(tiny_study().test.failure.stress_loss_delay, 0.0);
-  const Study s = parse_study(tiny_text() + "\n[test.failure]\ncreep_rate_window_dem_s = 2.5e-4\nstress_loss_delay_dem_s = 7.5e-4\n",
-                              "w.toml", "studies");
+  const Study s = parse_study(
+      tiny_text() +
+          "\n[test.failure]\ncreep_rate_window_dem_s = 2.5e-4\nstress_loss_delay_dem_s = 7.5e-4\n",
+      "w.toml", "studies");
   EXPECT_DOUBLE_EQ(s.test.failure.creep_rate_window, 2.5e-4);
   EXPECT_DOUBLE_EQ(s.test.failure.stress_loss_delay, 7.5e-4);
   try {
-    (void)parse_study(tiny_text() + "\n[test.failure]\ncreep_rate_window_dem_s = -1\n", "w.toml", "studies");
+    (void)parse_study(tiny_text() + "\n[test.failure]\ncreep_rate_window_dem_s = -1\n", "w.toml",
+                      "studies");
     ADD_FAILURE() << "accepted a negative window";
   } catch (const StudyError& e) {
-    EXPECT_NE(std::string(e.what()).find("test.failure.creep_rate_window_dem_s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.failure.creep_rate_window_dem_s"), std::string::npos)
+        << e.what();
   }
 }

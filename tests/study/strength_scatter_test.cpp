@@ -14,12 +14,16 @@ using namespace creepdem::study;
 namespace {
 Study scattered(const std::string& sd_t, const std::string& sd_c) {
   std::string t = study::testing::read_text("studies/quick.toml");
-  study::testing::replace(t, "cohesion_MPa = 49.48 ", "cohesion_MPa = 49.48\ntensile_strength_sd_MPa = " + sd_t +
-                                                      "\ncohesion_sd_MPa = " + sd_c + " ");
+  study::testing::replace(t, "cohesion_MPa = 49.48 ",
+                          "cohesion_MPa = 49.48\ntensile_strength_sd_MPa = " + sd_t +
+                              "\ncohesion_sd_MPa = " + sd_c + " ");
   return parse_study(t, "scatter.toml", "studies");
 }
 
-struct Moments { double mean_t, sd_t, mean_c, sd_c; std::size_t n; };
+struct Moments {
+  double mean_t, sd_t, mean_c, sd_c;
+  std::size_t n;
+};
 
 // The packing is cached in `cache` (its key does not depend on strengths); the bonding is
 // redone for each new sample key.
@@ -30,11 +34,15 @@ Moments strengths(const Study& s, const std::string& cache) {
   double st = 0, st2 = 0, sc = 0, sc2 = 0;
   const auto& fj = sim.flat_joints();
   for (const auto& j : fj) {
-    st += j.tensile_strength; st2 += j.tensile_strength * j.tensile_strength;
-    sc += j.cohesion; sc2 += j.cohesion * j.cohesion;
+    st += j.tensile_strength;
+    st2 += j.tensile_strength * j.tensile_strength;
+    sc += j.cohesion;
+    sc2 += j.cohesion * j.cohesion;
   }
   const double n = static_cast<double>(fj.size());
-  auto sd = [n](double s1, double s2) { return std::sqrt(std::max(0.0, (s2 - s1 * s1 / n) / (n - 1))); };
+  auto sd = [n](double s1, double s2) {
+    return std::sqrt(std::max(0.0, (s2 - s1 * s1 / n) / (n - 1)));
+  };
   return {st / n, sd(st, st2), sc / n, sd(sc, sc2), fj.size()};
 }
 }  // namespace

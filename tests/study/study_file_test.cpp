@@ -89,9 +89,14 @@ TEST(StudyFile, AllViolationsAreReportedAtOnce) {
   std::string all;
   for (const auto& e : errs) all += e + "\n";
   EXPECT_NE(all.find("sample.radius_ratio' = 0.5"), std::string::npos) << all;
-  EXPECT_NE(all.find("contacts.friction.law' = 'coulomb': must be one of constant"), std::string::npos) << all;
-  EXPECT_NE(all.find("output.sample_interval_dems' is not part of the schema"), std::string::npos) << all;
-  EXPECT_NE(all.find("bad.toml:" + std::to_string(line_of(t, "sample_interval_dems")) + ":"), std::string::npos) << all;
+  EXPECT_NE(all.find("contacts.friction.law' = 'coulomb': must be one of constant"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("output.sample_interval_dems' is not part of the schema"), std::string::npos)
+      << all;
+  EXPECT_NE(all.find("bad.toml:" + std::to_string(line_of(t, "sample_interval_dems")) + ":"),
+            std::string::npos)
+      << all;
 }
 
 TEST(StudyFile, MissingPhysicsKeyHasNoDefault) {
@@ -104,10 +109,12 @@ TEST(StudyFile, MissingPhysicsKeyHasNoDefault) {
 
 TEST(StudyFile, ExactlyOneOfControlGapAndRatio) {
   std::string t = read_text("studies/quick.toml");
-  replace(t, "target_lm_to_fj_ratio = 0.1751", "target_lm_to_fj_ratio = 0.1751\ncontrol_gap_mm = -0.001");
+  replace(t, "target_lm_to_fj_ratio = 0.1751",
+          "target_lm_to_fj_ratio = 0.1751\ncontrol_gap_mm = -0.001");
   const auto errs = errors_of(t);
   ASSERT_EQ(errs.size(), 1u);
-  EXPECT_NE(errs[0].find("exactly one of control_gap_mm and target_lm_to_fj_ratio"), std::string::npos);
+  EXPECT_NE(errs[0].find("exactly one of control_gap_mm and target_lm_to_fj_ratio"),
+            std::string::npos);
 }
 
 TEST(StudyFile, SyntaxErrorHasPosition) {
@@ -132,12 +139,17 @@ TEST(StudyFile, StressFreeLinearContactsIsAnOptionalBoolean) {
   std::string t = read_text("studies/quick.toml");
   EXPECT_FALSE(parse_study(t, "quick.toml", "studies").genesis.stress_free_linear_contacts);
   std::string u = t;
-  replace(u, "installation_gap_mm = 0.0", "stress_free_linear_contacts = true\ninstallation_gap_mm = 0.0");
+  replace(u, "installation_gap_mm = 0.0",
+          "stress_free_linear_contacts = true\ninstallation_gap_mm = 0.0");
   EXPECT_TRUE(parse_study(u, "quick.toml", "studies").genesis.stress_free_linear_contacts);
-  replace(t, "installation_gap_mm = 0.0", "stress_free_linear_contacts = 1\ninstallation_gap_mm = 0.0");
+  replace(t, "installation_gap_mm = 0.0",
+          "stress_free_linear_contacts = 1\ninstallation_gap_mm = 0.0");
   const auto errs = errors_of(t);
   ASSERT_EQ(errs.size(), 1u);
-  EXPECT_NE(errs[0].find("bad.toml:" + std::to_string(line_of(t, "stress_free_linear_contacts")) + ":"), std::string::npos) << errs[0];
+  EXPECT_NE(
+      errs[0].find("bad.toml:" + std::to_string(line_of(t, "stress_free_linear_contacts")) + ":"),
+      std::string::npos)
+      << errs[0];
   EXPECT_NE(errs[0].find("stress_free_linear_contacts"), std::string::npos) << errs[0];
   EXPECT_NE(errs[0].find("must be true or false"), std::string::npos) << errs[0];
 }

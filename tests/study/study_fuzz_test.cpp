@@ -27,16 +27,20 @@ TEST(StudyFuzz, MutatedStudiesParseOrThrowStudyError) {
   constexpr int kInputs = 400;
   for (int k = 0; k < kInputs; ++k) {
     const std::string& path = seeds[static_cast<std::size_t>(k) % seeds.size()];
-    const std::string text = creepdem::testing::mutate(creepdem::study::testing::read_text(path), rng);
+    const std::string text =
+        creepdem::testing::mutate(creepdem::study::testing::read_text(path), rng);
     try {
       const Study s = parse_study(text, "fuzz.toml", "studies");
       (void)genesis_particle_count(s.sample);
       ++parsed;
     } catch (const StudyError& e) {
       ++refused;
-      EXPECT_EQ(std::string(e.what()).rfind("fuzz.toml", 0), 0u) << "input " << k << ": " << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("fuzz.toml", 0), 0u)
+          << "input " << k << ": " << e.what();
     } catch (const std::exception& e) {
-      ADD_FAILURE() << "input " << k << " (from " << path << "): " << typeid(e).name() << ": " << e.what() << "\n" << text;
+      ADD_FAILURE() << "input " << k << " (from " << path << "): " << typeid(e).name() << ": "
+                    << e.what() << "\n"
+                    << text;
     }
   }
   std::printf("{\"inputs\": %d, \"parsed\": %d, \"refused\": %d}\n", kInputs, parsed, refused);

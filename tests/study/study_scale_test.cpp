@@ -55,27 +55,36 @@ TEST(StudyScale, BallCountsOutsideTheStatedRangeAreRefused) {
   // count, not by shape.
   std::string t = quick_with("width_mm = 20.0", "width_mm = 20000.0");
   replace(t, "height_mm = 40.0", "height_mm = 0.5");
-  EXPECT_NE(errors_of(t).find("mean ball radii: must be between 3 and 100000"), std::string::npos) << errors_of(t);
+  EXPECT_NE(errors_of(t).find("mean ball radii: must be between 3 and 100000"), std::string::npos)
+      << errors_of(t);
 }
 
 TEST(StudyScale, RunawayOrVanishingDurationsAreRefused) {
   const std::string given = "mode = \"given\"\nt_dem_per_t_lab = ";
   // 1e-300: every 100 h hold is over before the first control chunk.
-  std::string e = errors_of(quick_with("mode = \"friction_rate_scale\"   # t_DEM / t_lab = 1 / rate_scale", given + "1e-300"));
-  EXPECT_NE(e.find("key 'test.time_scale.t_dem_per_t_lab' = 1e-300: stage 1's hold of 100 h lasts"), std::string::npos) << e;
+  std::string e = errors_of(quick_with(
+      "mode = \"friction_rate_scale\"   # t_DEM / t_lab = 1 / rate_scale", given + "1e-300"));
+  EXPECT_NE(e.find("key 'test.time_scale.t_dem_per_t_lab' = 1e-300: stage 1's hold of 100 h lasts"),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("less than one control chunk"), std::string::npos) << e;
   // 1e3: 300 h of lab time become 1e9 s of DEM time.
-  e = errors_of(quick_with("mode = \"friction_rate_scale\"   # t_DEM / t_lab = 1 / rate_scale", given + "1e3"));
+  e = errors_of(quick_with("mode = \"friction_rate_scale\"   # t_DEM / t_lab = 1 / rate_scale",
+                           given + "1e3"));
   EXPECT_NE(e.find("DEM steps"), std::string::npos) << e;
   EXPECT_NE(e.find("more than 1e+10"), std::string::npos) << e;
   // The shipped time scale passes (EveryShippedStudyValidates covers the rest).
-  EXPECT_EQ(errors_of(quick_with("mode = \"friction_rate_scale\"   # t_DEM / t_lab = 1 / rate_scale", given + "1e-8")), "");
+  EXPECT_EQ(
+      errors_of(quick_with("mode = \"friction_rate_scale\"   # t_DEM / t_lab = 1 / rate_scale",
+                           given + "1e-8")),
+      "");
 }
 
 TEST(StudyScale, NonFiniteNumbersNameFileLineAndKey) {
   for (const std::string v : {"nan", "inf", "-inf", "+nan"}) {
     const std::string e = errors_of(quick_with("radius_min_mm = 0.6", "radius_min_mm = " + v));
-    EXPECT_NE(e.find("bad.toml:15:17: key 'sample.radius_min_mm'"), std::string::npos) << v << "\n" << e;
+    EXPECT_NE(e.find("bad.toml:15:17: key 'sample.radius_min_mm'"), std::string::npos) << v << "\n"
+                                                                                       << e;
     EXPECT_NE(e.find("must be finite"), std::string::npos) << v << "\n" << e;
   }
 }
@@ -93,13 +102,16 @@ TEST(StudyScale, DevicesAndHugeFilesAreNotRead) {
     (void)load_study(dir + "/s.toml");
     ADD_FAILURE() << "/dev/zero accepted";
   } catch (const StudyError& e) {
-    EXPECT_NE(std::string(e.what()).find("/dev/zero: the schedule file is not a regular file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: the schedule file is not a regular file"),
+              std::string::npos)
+        << e.what();
   }
   try {
     (void)load_study("/dev/zero");
     ADD_FAILURE() << "/dev/zero accepted as a study";
   } catch (const StudyError& e) {
-    EXPECT_NE(std::string(e.what()).find("the study file is not a regular file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the study file is not a regular file"), std::string::npos)
+        << e.what();
   }
   {
     std::ofstream big(dir + "/big.toml");
@@ -110,7 +122,10 @@ TEST(StudyScale, DevicesAndHugeFilesAreNotRead) {
     (void)load_study(dir + "/big.toml");
     ADD_FAILURE() << "a 17 MB study accepted";
   } catch (const StudyError& e) {
-    EXPECT_NE(std::string(e.what()).find("more than the 16777216 a study or schedule file may have"), std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("more than the 16777216 a study or schedule file may have"),
+        std::string::npos)
+        << e.what();
   }
   std::filesystem::remove_all(dir);
 }

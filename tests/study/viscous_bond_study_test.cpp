@@ -21,7 +21,9 @@ std::string vb_text() { return read_text("studies/quick_viscous_bond.toml"); }
 // 1-based line of the first occurrence of `what` in `text`.
 int line_of(const std::string& text, const std::string& what) {
   const auto at = text.find(what);
-  return at == std::string::npos ? -1 : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  return at == std::string::npos
+             ? -1
+             : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
 }
 
 std::string error_of(const std::string& text, const std::string& file) {
@@ -54,25 +56,34 @@ TEST(ViscousBondStudy, BadOrMissingKeysAreErrorsNamingFileLineAndKey) {
   std::string t = vb_text();
   replace(t, "normal_creep_exponent = 1 ", "normal_creep_exponent = 0.5 ");
   const std::string e = error_of(t, "bad.toml");
-  const std::string at = "bad.toml:" + std::to_string(line_of(t, "normal_creep_exponent = 0.5")) + ":";
+  const std::string at =
+      "bad.toml:" + std::to_string(line_of(t, "normal_creep_exponent = 0.5")) + ":";
   EXPECT_NE(e.find(at), std::string::npos) << e;
   EXPECT_NE(e.find("contacts.viscous_bond.normal_creep_exponent"), std::string::npos) << e;
   std::string u = vb_text();
   replace(u, "shear_creep_rate_m_per_s = 4.4e-5", "shear_creep_rate_m_per_s = -1");
-  EXPECT_NE(error_of(u, "neg.toml").find("contacts.viscous_bond.shear_creep_rate_m_per_s"), std::string::npos);
+  EXPECT_NE(error_of(u, "neg.toml").find("contacts.viscous_bond.shear_creep_rate_m_per_s"),
+            std::string::npos);
   std::string v = vb_text();
   replace(v, "shear_reference_stress_MPa = 10 ", "# removed ");
   const std::string m = error_of(v, "missing.toml");
-  EXPECT_NE(m.find("contacts.viscous_bond.shear_reference_stress_MPa' is missing"), std::string::npos) << m;
+  EXPECT_NE(m.find("contacts.viscous_bond.shear_reference_stress_MPa' is missing"),
+            std::string::npos)
+      << m;
   // Two bond sections.
   std::string w = vb_text();
-  replace(w, "[contacts.friction]", "[contacts.parallel_bond]\neffective_modulus_GPa = 1\n\n[contacts.friction]");
-  EXPECT_NE(error_of(w, "both.toml").find("give one of contacts.flat_joint, contacts.parallel_bond and contacts.viscous_bond"),
-            std::string::npos);
+  replace(w, "[contacts.friction]",
+          "[contacts.parallel_bond]\neffective_modulus_GPa = 1\n\n[contacts.friction]");
+  EXPECT_NE(
+      error_of(w, "both.toml")
+          .find(
+              "give one of contacts.flat_joint, contacts.parallel_bond and contacts.viscous_bond"),
+      std::string::npos);
   // An accelerated hold would not accelerate the bond creep.
   std::string h = vb_text();
   replace(h, "continue_to_failure = false", "continue_to_failure = false\nhold_acceleration = 4");
-  EXPECT_NE(error_of(h, "acc.toml").find("'test.hold_acceleration' = 4: must be 1 with contacts.viscous_bond"),
+  EXPECT_NE(error_of(h, "acc.toml")
+                .find("'test.hold_acceleration' = 4: must be 1 with contacts.viscous_bond"),
             std::string::npos);
 }
 

@@ -5,9 +5,9 @@
 #include <unistd.h>
 
 #include <bit>
-#include <cstdlib>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -20,23 +20,29 @@ namespace creepdem::study::testing {
 // Burgers creep at constant stress (Kelvin + Maxwell dashpot, instantaneous part left to the
 // loading ramp): eps(tau) = eps0 + a (1 - exp(-tau / tau2)) + b tau.
 struct Burgers {
-  double a = 2e-4;     // delayed elastic strain sigma / E2 [-]
-  double tau2 = 0.1;   // retardation time eta2 / E2 [s]
-  double b = 1e-4;     // steady rate sigma / eta1 [1/s]
-  [[nodiscard]] double strain(double tau) const { return a * (1 - std::exp(-tau / tau2)) + b * tau; }
+  double a = 2e-4;    // delayed elastic strain sigma / E2 [-]
+  double tau2 = 0.1;  // retardation time eta2 / E2 [s]
+  double b = 1e-4;    // steady rate sigma / eta1 [1/s]
+  [[nodiscard]] double strain(double tau) const {
+    return a * (1 - std::exp(-tau / tau2)) + b * tau;
+  }
   [[nodiscard]] double rate(double tau) const { return a / tau2 * std::exp(-tau / tau2) + b; }
 };
 
-inline constexpr double kDt = 1e-3;          // sampling interval [s]
-inline constexpr double kE = 20e9;           // loading modulus [Pa]
+inline constexpr double kDt = 1e-3;               // sampling interval [s]
+inline constexpr double kE = 20e9;                // loading modulus [Pa]
 inline constexpr double kTimeScale = 1.0 / 3600;  // 1 s DEM = 1 h lab
 
 // Stage 0 loads to 10 MPa, stage 1 creeps there for 1 s (DEM), stage 2 loads to 20 MPa, and
 // creeps for 0.8 s of its scheduled 2 s (not completed, failure during creep).
 inline RunRecord synthetic_record() {
   RunRecord r;
-  r.provenance = {"studies/synthetic.toml", "# synthetic\nseed = 7\nname = \"ε σ ``` |\"\n",
-                  "0.1.0 test", "Release", 0xfedcba9876543210ULL, "2024-05-01T12:00:00Z",
+  r.provenance = {"studies/synthetic.toml",
+                  "# synthetic\nseed = 7\nname = \"ε σ ``` |\"\n",
+                  "0.1.0 test",
+                  "Release",
+                  0xfedcba9876543210ULL,
+                  "2024-05-01T12:00:00Z",
                   "testhost"};
   r.genesis = {50, 60, 12, 0.16, 3.9, 12.0 / 60.0, 1e-5, 1.2e6, "abc123"};
   r.time_scale = kTimeScale;
@@ -151,7 +157,12 @@ inline RunRecord synthetic_record() {
     r.snapshots.push_back(std::move(s));
   }
 
-  r.failure = {true, 2, StageKind::creep, 2.0, 2.0 / kTimeScale, 20e6,
+  r.failure = {true,
+               2,
+               StageKind::creep,
+               2.0,
+               2.0 / kTimeScale,
+               20e6,
                "strain runaway under constant stress (synthetic)"};
   return r;
 }

@@ -130,11 +130,16 @@ double exact_exponent(const std::vector<double>& tau, const std::function<double
   for (double t : tau) {
     if (t < from || t > to) continue;
     const double x = std::log(t), y = std::log(rate(t));
-    n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
   }
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
-double exact_late_exponent(const std::vector<double>& tau, const std::function<double(double)>& rate) {
+double exact_late_exponent(const std::vector<double>& tau,
+                           const std::function<double(double)>& rate) {
   return exact_exponent(tau, rate, 0.5, 1.0);
 }
 
@@ -149,7 +154,8 @@ std::vector<double> hold_times(const RunRecord& r) {
 void make_logarithmic(RunRecord& r, double c, double tau0) {
   const double e1 = r.stages[1].eps1_start;
   for (auto& row : r.series)
-    if (row.t_dem > 0.1 && row.t_dem <= 1.1) row.eps1 = e1 + c * std::log1p((row.t_dem - 0.1) / tau0);
+    if (row.t_dem > 0.1 && row.t_dem <= 1.1)
+      row.eps1 = e1 + c * std::log1p((row.t_dem - 0.1) / tau0);
 }
 
 TEST(StudyResultsStages, LateRateExponentSeparatesSecondaryFromLogarithmicCreep) {
@@ -219,29 +225,35 @@ TEST(StudyResultsReport, WritesMarkdownFiguresAndCsvs) {
   write_report(out, r, opt);
 
   const std::string md = testing::file_bytes(out + "/report.md");
-  for (const char* section : {"# Synthetic creep test", "## Summary", "## Failure", "## Stages",
-                              "## Figures", "## Limitations", "## Sample genesis",
-                              "## Provenance"}) {
+  for (const char* section :
+       {"# Synthetic creep test", "## Summary", "## Failure", "## Stages", "## Figures",
+        "## Limitations", "## Sample genesis", "## Provenance"}) {
     EXPECT_NE(md.find(section), std::string::npos) << section;
   }
   EXPECT_EQ(md.find(dir.path().string()), std::string::npos) << "absolute path in report.md";
   EXPECT_NE(md.find("Stage 2 (creep, 20 MPa) did not complete"), std::string::npos);
   EXPECT_NE(md.find(r.time_scale_source), std::string::npos);
   EXPECT_NE(md.find(r.failure.description), std::string::npos);
-  EXPECT_NE(md.find("````toml\n# synthetic"), std::string::npos) << "fence longer than ``` in the study";
+  EXPECT_NE(md.find("````toml\n# synthetic"), std::string::npos)
+      << "fence longer than ``` in the study";
   EXPECT_NE(md.find("| 1 | creep | 10 | 3600 | 1 |"), std::string::npos);
 
   // Every linked file exists; every PNG is one.
   const std::regex link(R"(\]\((figures/[^)]+)\))");
   std::set<std::string> linked;
-  for (auto it = std::sregex_iterator(md.begin(), md.end(), link); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), link); it != std::sregex_iterator();
+       ++it) {
     linked.insert((*it)[1]);
   }
-  const std::set<std::string> pngs{
-      "figures/fig1_stress_strain_vs_time.png", "figures/fig2_stress_strain.png",
-      "figures/fig3a_rate_vs_time.png", "figures/fig3b_rate_loglog.png",
-      "figures/fig4_cracks_vs_time.png", "figures/fig5_specimen.png",
-      "figures/fig6_bonded_network.png", "figures/fig7_force_chains.png", "figures/fig8_crack_map.png"};
+  const std::set<std::string> pngs{"figures/fig1_stress_strain_vs_time.png",
+                                   "figures/fig2_stress_strain.png",
+                                   "figures/fig3a_rate_vs_time.png",
+                                   "figures/fig3b_rate_loglog.png",
+                                   "figures/fig4_cracks_vs_time.png",
+                                   "figures/fig5_specimen.png",
+                                   "figures/fig6_bonded_network.png",
+                                   "figures/fig7_force_chains.png",
+                                   "figures/fig8_crack_map.png"};
   for (const auto& p : pngs) {
     EXPECT_TRUE(linked.count(p)) << p << " not linked";
     EXPECT_TRUE(is_png(out + "/" + p)) << p;
@@ -307,4 +319,3 @@ TEST(StudyResultsReport, InvalidOptionsAreListed) {
 
 }  // namespace
 }  // namespace creepdem::study
-

@@ -48,7 +48,8 @@ TEST(StudyResultsArchive, RoundTripIsBitwiseThroughHdf5) {
   ScratchDir dir;
   const RunRecord r = awkward_record();
   io::write_archive(dir.file("checkpoint.h5"), record_to_archive(r), "/record");
-  testing::expect_same_record(r, record_from_archive(io::read_archive(dir.file("checkpoint.h5"), "/record")));
+  testing::expect_same_record(
+      r, record_from_archive(io::read_archive(dir.file("checkpoint.h5"), "/record")));
 }
 
 // test.hold_acceleration travels with the record; a file written before it existed reads 1.
@@ -71,8 +72,8 @@ TEST(StudyResultsArchive, RepeatedAndUnsortedSnapshotStagesKeepTheirOrder) {
   Snapshot extra = r.snapshots[0];
   extra.t_dem = 5;
   r.snapshots.insert(r.snapshots.begin(), extra);  // stage 1 twice
-  r.snapshots[0].stage = 10;                        // stage_10 sorts before stage_2
-  r.snapshots.push_back(r.snapshots[2]);            // stage 2 twice
+  r.snapshots[0].stage = 10;                       // stage_10 sorts before stage_2
+  r.snapshots.push_back(r.snapshots[2]);           // stage 2 twice
   EXPECT_EQ(snapshot_group(r, 0), "snapshots/stage_10");
   EXPECT_EQ(snapshot_group(r, 1), "snapshots/stage_1");
   EXPECT_EQ(snapshot_group(r, 2), "snapshots/stage_2");
@@ -129,16 +130,17 @@ TEST(StudyResultsFile, LayoutDatasetsAndUnits) {
     return it == a.units.end() ? std::string("<none>") : it->second;
   };
   EXPECT_EQ(a.text("format"), kRecordFormat);
-  for (const char* k : {"study_path", "study_text", "version", "build_type", "started_utc", "host"}) {
+  for (const char* k :
+       {"study_path", "study_text", "version", "build_type", "started_utc", "host"}) {
     EXPECT_TRUE(a.texts.count(std::string("provenance/") + k)) << k;
   }
   EXPECT_EQ(a.text("provenance/study_text"), r.provenance.study_text);
   EXPECT_EQ(static_cast<std::uint64_t>(a.integer("provenance/seed").at(0)), r.provenance.seed);
 
   const std::map<std::string, std::string> genesis{
-      {"particles", "1"}, {"flat_joints", "1"}, {"linear_contacts", "1"}, {"porosity", "1"},
-      {"mean_coordination", "1"}, {"lm_to_fj_ratio", "1"}, {"control_gap", "m"},
-      {"isotropic_stress", "Pa"}};
+      {"particles", "1"},   {"flat_joints", "1"},       {"linear_contacts", "1"},
+      {"porosity", "1"},    {"mean_coordination", "1"}, {"lm_to_fj_ratio", "1"},
+      {"control_gap", "m"}, {"isotropic_stress", "Pa"}};
   for (const auto& [k, u] : genesis) EXPECT_EQ(unit("genesis/" + k), u) << k;
   EXPECT_EQ(a.integer("genesis/particles").at(0), 50);
   EXPECT_EQ(a.real("genesis/isotropic_stress").at(0), 1.2e6);
@@ -155,9 +157,9 @@ TEST(StudyResultsFile, LayoutDatasetsAndUnits) {
   EXPECT_EQ(a.real("time_series/shear_cracks").back(), 2.0);
 
   const std::map<std::string, std::string> stage_units{
-      {"index", "1"}, {"kind", "<none>"}, {"target_stress", "Pa"}, {"lab_duration", "s"},
-      {"t_dem_start", "s"}, {"t_dem_end", "s"}, {"eps1_start", "1"}, {"eps1_end", "1"},
-      {"completed", "<none>"}};
+      {"index", "1"},        {"kind", "<none>"},   {"target_stress", "Pa"},
+      {"lab_duration", "s"}, {"t_dem_start", "s"}, {"t_dem_end", "s"},
+      {"eps1_start", "1"},   {"eps1_end", "1"},    {"completed", "<none>"}};
   for (const auto& [k, u] : stage_units) {
     EXPECT_EQ(unit("stages/" + k), u) << k;
     const std::string key = "stages/" + k;
@@ -169,9 +171,9 @@ TEST(StudyResultsFile, LayoutDatasetsAndUnits) {
   EXPECT_EQ(a.real("stages/lab_duration")[3], 7200.0);
 
   const std::map<std::string, std::string> crack_units{
-      {"time", "s"}, {"x", "m"}, {"y", "m"}, {"length", "m"}, {"normal_angle", "rad"},
-      {"ball1", "<none>"}, {"ball2", "<none>"}, {"element", "<none>"}, {"mode", "<none>"},
-      {"stage", "<none>"}};
+      {"time", "s"},           {"x", "m"},          {"y", "m"},          {"length", "m"},
+      {"normal_angle", "rad"}, {"ball1", "<none>"}, {"ball2", "<none>"}, {"element", "<none>"},
+      {"mode", "<none>"},      {"stage", "<none>"}};
   for (const auto& [k, u] : crack_units) {
     EXPECT_EQ(unit("cracks/" + k), u) << k;
     const std::string key = "cracks/" + k;
@@ -188,14 +190,15 @@ TEST(StudyResultsFile, LayoutDatasetsAndUnits) {
     EXPECT_EQ(a.real(g + "/t_dem").at(0), s.t_dem);
     EXPECT_EQ(unit(g + "/t_dem"), "s");
     const std::map<std::string, std::pair<const std::vector<double>*, std::string>> particles{
-        {"x", {&s.x, "m"}}, {"y", {&s.y, "m"}}, {"r", {&s.r, "m"}},
+        {"x", {&s.x, "m"}},     {"y", {&s.y, "m"}},     {"r", {&s.r, "m"}},
         {"vx", {&s.vx, "m/s"}}, {"vy", {&s.vy, "m/s"}}, {"omega", {&s.omega, "rad/s"}}};
     for (const auto& [name, v] : particles) {
       EXPECT_EQ(a.real(g + "/particles/" + name), *v.first) << g << name;
       EXPECT_EQ(unit(g + "/particles/" + name), v.second) << g << name;
     }
     const std::map<std::string, std::pair<const std::vector<double>*, std::string>> forces{
-        {"fn", {&s.contact_fn, "N"}}, {"fs", {&s.contact_fs, "N"}},
+        {"fn", {&s.contact_fn, "N"}},
+        {"fs", {&s.contact_fs, "N"}},
         {"moment", {&s.contact_moment, "N*m"}}};
     for (const auto& [name, v] : forces) {
       EXPECT_EQ(a.real(g + "/contacts/" + name), *v.first) << g << name;
@@ -312,7 +315,9 @@ class MiniXml {
   }
   std::string name() {
     const std::size_t b = pos_;
-    while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == ':' || s_[pos_] == '_')) ++pos_;
+    while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) ||
+                                s_[pos_] == ':' || s_[pos_] == '_'))
+      ++pos_;
     if (b == pos_) throw std::runtime_error("expected a name at " + std::to_string(pos_));
     return s_.substr(b, pos_ - b);
   }
@@ -348,7 +353,8 @@ class MiniXml {
       if (s_.compare(pos_, 2, "</") == 0) {
         pos_ += 2;
         const std::string closing = name();
-        if (closing != e.name) throw std::runtime_error("</" + closing + "> closes <" + e.name + ">");
+        if (closing != e.name)
+          throw std::runtime_error("</" + closing + "> closes <" + e.name + ">");
         skip_ws();
         expect('>');
         return e;
@@ -398,7 +404,8 @@ TEST(StudyResultsXdmf, WellFormedAndEveryReferenceResolves) {
     EXPECT_EQ(snap.attributes.at("CollectionType"), "Spatial");
     std::vector<const XmlElement*> times, grids, topologies;
     collect(snap, "Time", times);
-    for (const XmlElement* t : times) EXPECT_DOUBLE_EQ(std::stod(t->attributes.at("Value")), s.t_dem);
+    for (const XmlElement* t : times)
+      EXPECT_DOUBLE_EQ(std::stod(t->attributes.at("Value")), s.t_dem);
     for (const auto& c : snap.children) {
       if (c.name == "Grid") grids.push_back(&c);
     }
@@ -439,8 +446,10 @@ TEST(StudyResultsXdmf, WellFormedAndEveryReferenceResolves) {
   EXPECT_TRUE(seen.count("snapshots/stage_2/cracks/mode"));
   // The crack datasets of a snapshot are the record's cracks up to its time, in order.
   EXPECT_EQ(a.integer("snapshots/stage_1/cracks/mode"), (std::vector<std::int64_t>{0, 0}));
-  EXPECT_EQ(a.integer("snapshots/stage_2/cracks/stage"), (std::vector<std::int64_t>{1, 1, 2, 2, 2, 2}));
-  EXPECT_EQ(a.real("snapshots/stage_2/cracks/time"), (std::vector<double>{0.3, 0.6, 1.15, 1.3, 1.7, 1.9}));
+  EXPECT_EQ(a.integer("snapshots/stage_2/cracks/stage"),
+            (std::vector<std::int64_t>{1, 1, 2, 2, 2, 2}));
+  EXPECT_EQ(a.real("snapshots/stage_2/cracks/time"),
+            (std::vector<double>{0.3, 0.6, 1.15, 1.3, 1.7, 1.9}));
   EXPECT_EQ(a.real("snapshots/stage_2/cracks/xyz")[3 * 5], r.cracks[5].x);
   EXPECT_EQ(a.real("snapshots/stage_2/cracks/xyz")[3 * 5 + 1], r.cracks[5].y);
 }

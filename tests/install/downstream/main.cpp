@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   }
   try {
     const auto s = creepdem::study::load_study(argv[1]);
-    std::printf("creepdem %s: study '%s', %lld balls, E* %.6g Pa\n", creepdem::kVersion, s.name.c_str(),
+    std::printf("creepdem %s: study '%s', %lld balls, E* %.6g Pa\n", creepdem::kVersion,
+                s.name.c_str(),
                 static_cast<long long>(creepdem::study::genesis_particle_count(s.sample)),
                 s.contacts.linear.effective_modulus);
   } catch (const std::exception& e) {
