@@ -115,6 +115,25 @@ inline void bond_corrosion(S& s, const ContactStepContext& c, double sigma) noex
   }
 }
 
+// The bond's elastic forces into r, unless they exceed its strength: then the bond breaks
+// (r.breaks; no bond force this step). Corrosion acts on a bond that holds.
+template <class S>
+inline void apply_bond_forces(S& s, const ContactStepContext& c, double fn_b, double fs_b,
+                              double m_b, double a, double i, PairResult& r) noexcept {
+  double sigma = 0.0;
+  if (const std::uint8_t b = bond_failure(s, fn_b, fs_b, m_b, a, i, sigma)) {
+    s.bonded = 0;
+    s.bond_shear_force = 0.0;
+    r.breaks = b;
+    return;
+  }
+  s.bond_shear_force = fs_b;
+  r.normal_force += fn_b;
+  r.shear_force += fs_b;
+  r.moment = m_b;
+  bond_corrosion(s, c, sigma);
+}
+
 // Strain energy of a bonded contact: the linear part, and the bond springs at elastic opening
 // en, rotation th (the parallel bond: en = g_s, th = theta_b).
 template <class S>
@@ -195,18 +214,7 @@ struct ParallelBondContact {
     const double fn_b = -s.bond_kn * a * gs;
     const double fs_b = s.bond_shear_force - s.bond_ks * a * d_shear;
     const double m_b = -s.bond_kn * i * s.bend_rotation;
-    double sigma = 0.0;
-    if (const std::uint8_t b = bond_failure(s, fn_b, fs_b, m_b, a, i, sigma)) {
-      s.bonded = 0;
-      s.bond_shear_force = 0.0;
-      r.breaks = b;
-      return r;
-    }
-    s.bond_shear_force = fs_b;
-    r.normal_force += fn_b;
-    r.shear_force += fs_b;
-    r.moment = m_b;
-    bond_corrosion(s, c, sigma);
+    apply_bond_forces(s, c, fn_b, fs_b, m_b, a, i, r);
     return r;
   }
 

@@ -164,18 +164,7 @@ struct ViscousBondContact {
     }
     const double fn_b = -s.bond_kn * a * (gs - s.creep_normal);
     const double m_b = -s.bond_kn * i * (s.bend_rotation - s.creep_rotation);
-    double sigma = 0.0;
-    if (const std::uint8_t b = bond_failure(s, fn_b, fs_b, m_b, a, i, sigma)) {
-      s.bonded = 0;
-      s.bond_shear_force = 0.0;
-      r.breaks = b;
-      return r;
-    }
-    s.bond_shear_force = fs_b;
-    r.normal_force += fn_b;
-    r.shear_force += fs_b;
-    r.moment = m_b;
-    bond_corrosion(s, c, sigma);
+    apply_bond_forces(s, c, fn_b, fs_b, m_b, a, i, r);
     return r;
   }
 
