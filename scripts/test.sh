@@ -12,7 +12,11 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 if [ "${1:-}" = "--sanitize" ]; then
   "$here/scripts/setup.sh" --no-build
   regex="${2:-}"
-  flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+  # Eigen allocates through its own aligned malloc when __SANITIZE_ADDRESS__ is defined, the
+  # uninstrumented Debian libraries (Ceres) through malloc: inline Eigen code shared between
+  # the two would then free with the wrong function (ASan "bad-free" inside Ceres' covariance).
+  # glibc's malloc on x86-64 is 16-byte aligned, Eigen's default alignment, so tell Eigen so.
+  flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   cmake -S "$here" -B "$here/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCREEPDEM_WITH_MPI=OFF \
