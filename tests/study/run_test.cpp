@@ -198,7 +198,9 @@ TEST(StudyRun, DriverWithThreadFallbackIsBitIdentical) {
   omp_set_num_threads(2);
   UcmctRun b(s, sample);
   DriveOptions on;
-  on.print_every = 0.2;
+  // A progress call after every stretch (print_every 0), so `used` sees the count of each one,
+  // probes included: with 0.2 s a loaded machine could report only the 1-thread stretches.
+  on.print_every = 0.0;
   on.thread_reprobe_interval = 0.0;
   on.thread_probe_seconds = 0.1;
   std::set<int> used;
